@@ -44,6 +44,9 @@ pub enum Error {
     /// Writing output failed.
     #[error("output: {0}")]
     Output(String),
+    /// The caller asked the work to stop (e.g. Ctrl-C).
+    #[error("interrupted")]
+    Cancelled,
 }
 
 impl Error {
@@ -71,6 +74,15 @@ pub fn positive(field: &str, value: f64) -> Result<f64> {
         ));
     }
     Ok(value)
+}
+
+/// Check that a scalar input is finite.
+pub fn finite(field: &str, value: f64) -> Result<f64> {
+    if value.is_finite() {
+        Ok(value)
+    } else {
+        Err(Error::input(field, format!("must be finite (got {value})")))
+    }
 }
 
 /// Check that a scalar input is finite and non-negative.

@@ -57,11 +57,13 @@
 //!   labelled so.
 
 pub mod analysis;
+pub mod app;
 pub mod error;
 pub mod geometry;
 pub mod hydro;
 pub mod io;
 pub mod kinematics;
+pub mod problem;
 pub mod quadrature;
 pub mod swim;
 

@@ -5,7 +5,7 @@ mod common;
 use heliswim::analysis::period_average;
 use heliswim::hydro::rft::{RftModel, RftOptions};
 use heliswim::hydro::{Configuration, Hydrodynamics};
-use heliswim::io::config::Problem;
+use heliswim::problem::Problem;
 use heliswim::swim::{Actuation, ActuationFrame, DofMask, SwimState, solve};
 use nalgebra::Vector3;
 

@@ -169,7 +169,7 @@ pub fn series(
 /// HI coefficients of a problem from the boundary-integral model (its
 /// channel, if any, and its mesh), with `n` samples per period.
 pub fn hi_of_problem(
-    p: &crate::io::config::Problem,
+    p: &crate::problem::Problem,
     n: usize,
 ) -> Result<(HiCoefficients, usize, f64)> {
     let m = p.bem_model()?;

@@ -10,18 +10,8 @@ use crate::error::{Error, Result};
 use crate::io::config::Config;
 use std::f64::consts::PI;
 
-/// Interpolated coefficients.
-#[derive(Debug, Clone, Copy, PartialEq)]
-pub struct HiInterpolated {
-    /// `Υ_{T,x}`.
-    pub upsilon_t_x: f64,
-    /// `Υ_{T,yz}`.
-    pub upsilon_t_lateral: f64,
-    /// `Υ_{R,x}`.
-    pub upsilon_r_x: f64,
-    /// `φ` (rad).
-    pub phase_angle: f64,
-}
+/// Interpolated coefficients (the problem's HI values).
+pub use crate::problem::HiValues as HiInterpolated;
 
 /// A parsed HI table.
 #[derive(Debug, Clone)]

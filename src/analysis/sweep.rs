@@ -31,7 +31,42 @@ pub struct Axis {
     pub values: Vec<f64>,
 }
 
+/// Largest number of cases in one sweep (the grid is held in memory, and
+/// a million cases is weeks of boundary-integral work).
+pub const MAX_CASES: usize = 1_000_000;
+
+/// Number of cases of a grid, overflow-checked and at most [`MAX_CASES`].
+pub fn case_count(axes: &[Axis]) -> Result<usize> {
+    axes.iter()
+        .try_fold(1usize, |n, a| n.checked_mul(a.values.len()))
+        .filter(|n| *n <= MAX_CASES)
+        .ok_or_else(|| {
+            Error::input(
+                "--vary",
+                format!("the grid has more than {MAX_CASES} cases"),
+            )
+        })
+}
+
 impl Axis {
+    /// An axis from a key and its values (finite, at least one).
+    pub fn new(key: &str, values: Vec<f64>) -> Result<Self> {
+        let field = format!("vary[{key}]");
+        if key.trim().is_empty() {
+            return Err(Error::input("vary", "empty config key"));
+        }
+        if values.is_empty() {
+            return Err(Error::input(field, "give at least one value"));
+        }
+        if values.iter().any(|v| !v.is_finite()) {
+            return Err(Error::input(field, "values must be finite"));
+        }
+        Ok(Axis {
+            key: key.trim().to_string(),
+            values,
+        })
+    }
+
     /// Parse `key=a:b:n` or `key=v1,v2,...`.
     pub fn parse(spec: &str) -> Result<Self> {
         let (key, vals) = spec.split_once('=').ok_or_else(|| {
@@ -58,6 +93,9 @@ impl Axis {
                 .map_err(|_| bad("n must be a whole number"))?;
             if n == 0 {
                 return Err(bad("n must be at least 1"));
+            }
+            if n > MAX_CASES {
+                return Err(bad(&format!("n must be at most {MAX_CASES}")));
             }
             if n == 1 {
                 vec![a]
@@ -131,20 +169,25 @@ fn set_key(tree: &mut toml::Value, key: &str, value: toml::Value) -> Result<()> 
 /// Run the sweep, journaling to `journal`; `compute` maps a config to a JSON
 /// result. At most `max_new` new cases are computed (None: all). Returns the
 /// results by case index (complete or not).
+#[allow(clippy::too_many_arguments)]
 pub fn run(
     base: &Config,
     axes: &[Axis],
     signature: &str,
-    journal: &Path,
+    journal: Option<&Path>,
     max_new: Option<usize>,
+    check: &(dyn Fn(&Config) -> Result<()> + Sync),
     compute: &(dyn Fn(&Config) -> Result<serde_json::Value> + Sync),
-    progress: &(dyn Fn() + Sync),
+    progress: &(dyn Fn() -> Result<()> + Sync),
 ) -> Result<BTreeMap<usize, serde_json::Value>> {
     let all = cases(axes);
     // Validate every case up front: a bad value fails before any work.
     for c in &all {
-        apply(base, axes, c)?.problem()?;
+        check(&apply(base, axes, c)?)?;
     }
+    let Some(journal) = journal else {
+        return run_in_memory(base, axes, &all, compute, progress);
+    };
     let mut done = read_journal(journal, signature)?;
     let todo: Vec<usize> = (0..all.len())
         .filter(|i| !done.contains_key(i))
@@ -190,7 +233,7 @@ pub fn run(
                 .and_then(|_| f.sync_data())
                 .map_err(|e| Error::Output(e.to_string()))?;
             drop(f);
-            progress();
+            progress()?;
             Ok((i, result))
         })
         .collect();
@@ -200,6 +243,62 @@ pub fn run(
         done.insert(i, v);
     }
     Ok(done)
+}
+
+/// All cases in parallel without a journal (the Python front's sweep).
+fn run_in_memory(
+    base: &Config,
+    axes: &[Axis],
+    all: &[Vec<f64>],
+    compute: &(dyn Fn(&Config) -> Result<serde_json::Value> + Sync),
+    progress: &(dyn Fn() -> Result<()> + Sync),
+) -> Result<BTreeMap<usize, serde_json::Value>> {
+    let prev = faer::get_global_parallelism();
+    faer::set_global_parallelism(faer::Par::Seq);
+    let results: Vec<Result<(usize, serde_json::Value)>> = (0..all.len())
+        .into_par_iter()
+        .map(|i| {
+            let result = compute(&apply(base, axes, &all[i])?)?;
+            progress()?;
+            Ok((i, result))
+        })
+        .collect();
+    faer::set_global_parallelism(prev);
+    results.into_iter().collect()
+}
+
+/// The table as numeric columns: the axis keys, then the flattened results
+/// (the same columns as [`write_table`]).
+pub fn columns(
+    axes: &[Axis],
+    results: &BTreeMap<usize, serde_json::Value>,
+) -> Result<Vec<(String, Vec<f64>)>> {
+    let all = cases(axes);
+    let mut cols: Vec<(String, Vec<f64>)> =
+        axes.iter().map(|a| (a.key.clone(), Vec::new())).collect();
+    let names: Vec<String> = results
+        .values()
+        .next()
+        .map(|v| flatten(v).into_iter().map(|(k, _)| k).collect())
+        .unwrap_or_default();
+    cols.extend(names.iter().map(|n| (n.clone(), Vec::new())));
+    for (i, v) in results {
+        let values = all
+            .get(*i)
+            .ok_or_else(|| Error::Output(format!("sweep result for unknown case {i}")))?;
+        for (k, x) in values.iter().enumerate() {
+            cols[k].1.push(*x);
+        }
+        let map: BTreeMap<String, String> = flatten(v).into_iter().collect();
+        for (k, n) in names.iter().enumerate() {
+            let x = map
+                .get(n)
+                .and_then(|t| t.parse::<f64>().ok())
+                .unwrap_or(f64::NAN);
+            cols[axes.len() + k].1.push(x);
+        }
+    }
+    Ok(cols)
 }
 
 /// Completed cases recorded in a journal (a torn last line is ignored). The
@@ -275,7 +374,10 @@ pub fn write_table(
     text.push('\n');
     for (i, v) in results {
         let mut row = vec![i.to_string()];
-        row.extend(all[*i].iter().map(|x| x.to_string()));
+        let values = all
+            .get(*i)
+            .ok_or_else(|| Error::Output(format!("sweep result for unknown case {i}")))?;
+        row.extend(values.iter().map(|x| x.to_string()));
         let map: BTreeMap<String, String> = flatten(v).into_iter().collect();
         row.extend(cols.iter().map(|c| map.get(c).cloned().unwrap_or_default()));
         text.push_str(&row.join(","));

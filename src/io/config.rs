@@ -1,5 +1,5 @@
-//! TOML configuration (unknown keys rejected) and its validation into a
-//! [`Problem`].
+//! TOML configuration (unknown keys rejected): the schema of the input.
+//! Its validation into a [`crate::problem::Problem`] lives in [`crate::problem`].
 //!
 //! ```toml
 //! [fluid]
@@ -32,13 +32,12 @@
 //! # phase_angle_pi = 1.17     # improved-rft only: phi / pi
 //! ```
 
-use crate::error::{Error, Result, positive};
-use crate::geometry::{Body, Handedness, Helix, Swimmer};
-use crate::hydro::bem::swimmer::{BemModel, ChannelSpec, MeshOptions};
-use crate::hydro::rft::{CoefficientSet, RftModel, RftOptions, TailQuadrature};
-use crate::swim::{Actuation, ActuationFrame, DofMask};
+use crate::error::{Error, Result};
+use crate::geometry::Handedness;
+use crate::hydro::bem::swimmer::{ChannelSpec, MeshOptions};
+use crate::hydro::rft::{CoefficientSet, TailQuadrature};
+use crate::swim::ActuationFrame;
 use serde::{Deserialize, Serialize};
-use std::f64::consts::PI;
 
 /// The whole configuration file.
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
@@ -205,48 +204,6 @@ impl Default for ModelConfig {
     }
 }
 
-/// A validated problem: geometry, fluid, model options, actuation, DOFs.
-#[derive(Debug, Clone)]
-pub struct Problem {
-    /// Geometry.
-    pub swimmer: Swimmer,
-    /// Viscosity.
-    pub viscosity: f64,
-    /// Density, if given.
-    pub density: Option<f64>,
-    /// RFT options.
-    pub rft: RftOptions,
-    /// Actuation.
-    pub actuation: Actuation,
-    /// Free DOFs.
-    pub dofs: DofMask,
-    /// Frequency `f`.
-    pub frequency: f64,
-    /// Channel (boundary-integral model only).
-    pub channel: Option<ChannelSpec>,
-    /// Boundary-integral mesh.
-    pub mesh: MeshOptions,
-}
-
-impl Problem {
-    /// Build the RFT model (classic or improved). RFT is a free-space model:
-    /// a `[channel]` is ignored.
-    pub fn rft_model(&self) -> Result<RftModel> {
-        RftModel::new(&self.swimmer, self.viscosity, self.rft)
-    }
-
-    /// Build the boundary-integral model (assembles and solves; seconds for
-    /// thousands of panels).
-    pub fn bem_model(&self) -> Result<BemModel> {
-        BemModel::new(
-            &self.swimmer,
-            self.viscosity,
-            &self.mesh,
-            self.channel.as_ref(),
-        )
-    }
-}
-
 impl Config {
     /// Parse TOML text. `origin` names the source in messages.
     pub fn from_toml(text: &str, origin: &str) -> Result<Self> {
@@ -288,133 +245,5 @@ impl Config {
     /// Serialize to TOML.
     pub fn to_toml(&self) -> String {
         toml::to_string(self).expect("config serializes")
-    }
-
-    /// Validate every field and build the [`Problem`].
-    pub fn problem(&self) -> Result<Problem> {
-        let mu = positive("fluid.viscosity", self.fluid.viscosity)?;
-        if let Some(rho) = self.fluid.density {
-            positive("fluid.density", rho)?;
-        }
-        let body = match self.body.shape {
-            ShapeName::Sphere => {
-                let d = positive("body.diameter", self.body.diameter)?;
-                if let Some(l) = self.body.length {
-                    positive("body.length", l)?;
-                    if ((l - d) / d).abs() > 1e-12 {
-                        return Err(Error::input(
-                            "body.length",
-                            format!(
-                                "a sphere needs length = diameter (got {l} and {d}); use shape = \"spheroid\""
-                            ),
-                        ));
-                    }
-                }
-                Body::sphere(d)?
-            }
-            ShapeName::Spheroid => {
-                let l = self.body.length.ok_or_else(|| {
-                    Error::input("body.length", "required for shape = \"spheroid\"")
-                })?;
-                Body::spheroid(l, self.body.diameter)?
-            }
-            ShapeName::Capsule => {
-                let l = self.body.length.ok_or_else(|| {
-                    Error::input("body.length", "required for shape = \"capsule\"")
-                })?;
-                Body::capsule(l, self.body.diameter)?
-            }
-        };
-        let t = &self.tail;
-        let tail = Helix::new(
-            t.amplitude,
-            t.wavelength,
-            t.length,
-            t.radius,
-            t.handedness,
-            t.ramp,
-            0.0,
-        )?;
-        let gap = t.gap.unwrap_or(t.radius);
-        let swimmer = Swimmer::new(body, tail, gap)?;
-        let f = self.actuation.frequency;
-        if !f.is_finite() || f == 0.0 {
-            return Err(Error::input(
-                "actuation.frequency",
-                format!("must be finite and non-zero (got {f})"),
-            ));
-        }
-        let m = &self.model;
-        let dofs = DofMask::parse(&m.dofs)?;
-        let mut upsilon_t = m.upsilon_t;
-        let mut upsilon_r = m.upsilon_r;
-        let phase_angle = match (m.kind, m.phase_angle_pi, &m.hi_table) {
-            (ModelKind::Rft, None, None) => None,
-            (ModelKind::Rft, _, _) => {
-                return Err(Error::input(
-                    if m.hi_table.is_some() {
-                        "model.hi_table"
-                    } else {
-                        "model.phase_angle_pi"
-                    },
-                    "only used with kind = \"improved-rft\"",
-                ));
-            }
-            (ModelKind::ImprovedRft, Some(_), Some(_)) => {
-                return Err(Error::input(
-                    "model.hi_table",
-                    "give either phase_angle_pi or hi_table, not both",
-                ));
-            }
-            (ModelKind::ImprovedRft, None, None) => {
-                return Err(Error::input(
-                    "model.phase_angle_pi",
-                    "required for kind = \"improved-rft\" (the HI phase angle φ/π of eq. 19), or give model.hi_table",
-                ));
-            }
-            (ModelKind::ImprovedRft, Some(p), None) => {
-                if !p.is_finite() {
-                    return Err(Error::input("model.phase_angle_pi", "must be finite"));
-                }
-                Some(p * PI)
-            }
-            (ModelKind::ImprovedRft, None, Some(path)) => {
-                let table = crate::analysis::surrogate::HiTable::read(path)?;
-                let h = table.interpolate(&table.point_of(self)?)?;
-                upsilon_t = [h.upsilon_t_x, h.upsilon_t_lateral, h.upsilon_t_lateral];
-                upsilon_r[0] = h.upsilon_r_x;
-                Some(h.phase_angle)
-            }
-        };
-        let rft = RftOptions {
-            coefficients: m.coefficients,
-            upsilon_t,
-            upsilon_r,
-            phase_angle,
-            quadrature: m.quadrature.unwrap_or_default(),
-        };
-        rft.validate()?;
-        let problem = Problem {
-            swimmer,
-            viscosity: mu,
-            density: self.fluid.density,
-            rft,
-            actuation: Actuation {
-                omega: 2.0 * PI * f,
-                frame: self.actuation.frame,
-            },
-            dofs,
-            frequency: f,
-            channel: self.channel,
-            mesh: self.mesh.unwrap_or_default(),
-        };
-        problem.mesh.validate()?;
-        if let Some(c) = &problem.channel {
-            // Geometry checks of the channel (touching, fitting) without solving.
-            crate::hydro::bem::swimmer::check_channel(&problem.swimmer, c)?;
-        }
-        // Building the model checks the coefficient validity (e.g. log argument).
-        problem.rft_model()?;
-        Ok(problem)
     }
 }

@@ -1,9 +1,10 @@
-//! Input and output: configuration files, presets, reports, CSV, plots.
+//! Input and output: the configuration schema, presets, CSV, plots.
+//! Nothing here computes physics or calls the analyses.
 
 pub mod config;
 pub mod output;
 pub mod plot;
 pub mod presets;
 
-pub use config::{Config, Problem};
+pub use config::Config;
 pub use presets::Preset;

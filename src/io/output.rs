@@ -1,660 +1,7 @@
-//! Reports (human tables and JSON) and CSV time series.
+//! Output writers: CSV time series and the finite-number check of JSON reports.
 
-use crate::analysis::{Calibration, NetMotion, PeriodAverage};
 use crate::error::{Error, Result, all_finite};
-use crate::io::config::Problem;
-use crate::io::presets::Preset;
-use crate::kinematics::{Stats, Trajectory};
-use nalgebra::Vector3;
-use serde::Serialize;
-use std::f64::consts::PI;
-use std::fmt::Write as _;
-
-fn v3(v: &Vector3<f64>) -> [f64; 3] {
-    [v.x, v.y, v.z]
-}
-
-/// The conventions a result was computed with.
-#[derive(Debug, Clone, Serialize)]
-pub struct Conventions {
-    /// Model name.
-    pub model: String,
-    /// Actuation frame (`lab` or `body`).
-    pub actuation_frame: String,
-    /// Free DOFs.
-    pub dofs: String,
-    /// Local coefficient set.
-    pub coefficients: String,
-    /// Tail handedness.
-    pub handedness: String,
-    /// Frames and signs, in words.
-    pub frames: &'static str,
-    /// Unit system.
-    pub units: String,
-}
-
-const FRAMES: &str = "swimmer frame: origin at body centre, x along the body axis, tail on +x; torques about the body centre; forces are those the fluid exerts; angular velocities in rad per time unit";
-
-impl Conventions {
-    /// Conventions of a problem.
-    pub fn of(problem: &Problem, model: &str, units: &str) -> Self {
-        Conventions {
-            model: model.to_string(),
-            actuation_frame: format!("{:?}", problem.actuation.frame).to_lowercase(),
-            dofs: problem.dofs.label(),
-            coefficients: format!("{:?}", problem.rft.coefficients),
-            handedness: format!("{:?}", problem.swimmer.tail.handedness).to_lowercase(),
-            frames: FRAMES,
-            units: units.to_string(),
-        }
-    }
-}
-
-/// Period-averaged result of a model (the `rft` command's JSON).
-#[derive(Debug, Clone, Serialize)]
-pub struct AverageReport {
-    /// Where the input came from.
-    pub source: String,
-    /// Conventions used.
-    pub conventions: Conventions,
-    /// Mean swimmer-frame velocity `[U_x, U_y, U_z]` (length/time).
-    pub mean_velocity: [f64; 3],
-    /// Mean body angular velocity `[Ω_x, Ω_y, Ω_z]` (rad/time).
-    pub mean_angular_velocity: [f64; 3],
-    /// `Ω_x/2π` (Hz when time is in s).
-    pub mean_body_rotation_hz: f64,
-    /// Period of the tail's rotation relative to the body.
-    pub period: f64,
-    /// Mean motor rate (rad/time).
-    pub motor_rate: f64,
-    /// Mean fluid force on the body.
-    pub body_force_mean: [f64; 3],
-    /// Mean fluid force on the tail.
-    pub tail_force_mean: [f64; 3],
-    /// Mean fluid torque on the body.
-    pub body_torque_mean: [f64; 3],
-    /// Mean fluid torque on the tail.
-    pub tail_torque_mean: [f64; 3],
-    /// Mean constraint force of frozen DOFs.
-    pub constraint_force_mean: [f64; 3],
-    /// Mean constraint torque of frozen DOFs.
-    pub constraint_torque_mean: [f64; 3],
-    /// Mean motor torque on the tail.
-    pub motor_torque_mean: f64,
-    /// Mean motor power (= dissipation).
-    pub motor_power_mean: f64,
-    /// Largest lateral speed over the period.
-    pub max_lateral_speed: f64,
-    /// Long-time lab-frame swimming velocity (screw axis).
-    pub net_velocity_lab: [f64; 3],
-    /// Its magnitude.
-    pub net_speed: f64,
-    /// Tail arc length, `α`, number of waves.
-    pub tail: TailReport,
-    /// Reference values of the paper for this preset.
-    #[serde(skip_serializing_if = "Option::is_none")]
-    pub reference: Option<serde_json::Value>,
-    /// The same averages with the other actuation convention.
-    #[serde(skip_serializing_if = "Option::is_none")]
-    pub other_frame: Option<OtherFrame>,
-    /// Number of unknowns of the boundary-integral solve.
-    #[serde(skip_serializing_if = "Option::is_none")]
-    pub unknowns: Option<usize>,
-    /// Seconds spent in assembly and solve.
-    #[serde(skip_serializing_if = "Option::is_none")]
-    pub seconds: Option<f64>,
-    /// Panels on body, tail and wall.
-    #[serde(skip_serializing_if = "Option::is_none")]
-    pub panels: Option<[usize; 3]>,
-    /// The channel, if the model has one.
-    #[serde(skip_serializing_if = "Option::is_none")]
-    pub channel: Option<crate::hydro::bem::swimmer::ChannelSpec>,
-}
-
-/// Boundary-integral details for a report.
-#[derive(Debug, Clone, Copy)]
-pub struct BemInfo {
-    /// Unknowns.
-    pub unknowns: usize,
-    /// Seconds.
-    pub seconds: f64,
-    /// Panels on body, tail, wall.
-    pub panels: [usize; 3],
-    /// Channel.
-    pub channel: Option<crate::hydro::bem::swimmer::ChannelSpec>,
-}
-
-/// Result under the other actuation convention.
-#[derive(Debug, Clone, Serialize)]
-pub struct OtherFrame {
-    /// Its actuation frame.
-    pub actuation_frame: String,
-    /// Mean velocity.
-    pub mean_velocity: [f64; 3],
-    /// Mean angular velocity.
-    pub mean_angular_velocity: [f64; 3],
-}
-
-/// Derived tail geometry.
-#[derive(Debug, Clone, Serialize)]
-pub struct TailReport {
-    /// Chord (arc) length `ℓ`.
-    pub arc_length: f64,
-    /// `α = L/ℓ`.
-    pub alpha: f64,
-    /// `N_λ = L/λ`.
-    pub waves: f64,
-    /// RFT tangential coefficient `c_t` (RFT models only).
-    #[serde(skip_serializing_if = "Option::is_none")]
-    pub c_t: Option<f64>,
-    /// RFT normal coefficient `c_n` (RFT models only).
-    #[serde(skip_serializing_if = "Option::is_none")]
-    pub c_n: Option<f64>,
-}
-
-/// The paper's values for a preset, as JSON.
-pub fn reference_json(preset: &Preset) -> Option<serde_json::Value> {
-    let mut m = serde_json::Map::new();
-    if let Some(t) = preset.table3 {
-        m.insert(
-            "table3".into(),
-            serde_json::json!({
-                "observed_speed": t.observed_speed, "observed_rotation_hz": t.observed_rotation_hz,
-                "rft_speed": t.rft_speed, "rft_rotation_hz": t.rft_rotation_hz,
-                "upsilon_t_x": t.upsilon_t_x, "upsilon_r_x": t.upsilon_r_x,
-            }),
-        );
-    }
-    if let Some(t) = preset.table6 {
-        m.insert(
-            "table6".into(),
-            serde_json::json!({
-                "upsilon_t_x": t.upsilon_t_x, "upsilon_t_lateral": t.upsilon_t_lateral,
-                "upsilon_r_x": t.upsilon_r_x, "phase_angle_pi": t.phase_angle_pi,
-            }),
-        );
-    }
-    if let Some(c) = preset.cfd {
-        m.insert(
-            "cfd".into(),
-            serde_json::json!({"velocity": c.velocity, "rotation": c.rotation,
-                "channel_diameter": c.channel_diameter, "channel_length": c.channel_length}),
-        );
-    }
-    if m.is_empty() {
-        None
-    } else {
-        Some(serde_json::Value::Object(m))
-    }
-}
-
-impl AverageReport {
-    /// Assemble the report; fails on any non-finite number.
-    #[allow(clippy::too_many_arguments)]
-    pub fn new(
-        source: String,
-        conventions: Conventions,
-        avg: &PeriodAverage,
-        net: &NetMotion,
-        tail: TailReport,
-        reference: Option<serde_json::Value>,
-        other_frame: Option<OtherFrame>,
-        bem: Option<BemInfo>,
-    ) -> Result<Self> {
-        let r = AverageReport {
-            source,
-            conventions,
-            mean_velocity: v3(&avg.velocity),
-            mean_angular_velocity: v3(&avg.angular_velocity),
-            mean_body_rotation_hz: avg.angular_velocity.x / (2.0 * PI),
-            period: avg.period,
-            motor_rate: avg.motor_rate,
-            body_force_mean: v3(&avg.body_force),
-            tail_force_mean: v3(&avg.tail_force),
-            body_torque_mean: v3(&avg.body_torque),
-            tail_torque_mean: v3(&avg.tail_torque),
-            constraint_force_mean: v3(&avg.constraint_force),
-            constraint_torque_mean: v3(&avg.constraint_torque),
-            motor_torque_mean: avg.motor_torque,
-            motor_power_mean: avg.motor_power,
-            max_lateral_speed: avg.max_lateral_speed,
-            net_velocity_lab: v3(&net.net_velocity),
-            net_speed: net.net_speed,
-            tail,
-            reference,
-            other_frame,
-            unknowns: bem.map(|b| b.unknowns),
-            seconds: bem.map(|b| b.seconds),
-            panels: bem.map(|b| b.panels),
-            channel: bem.and_then(|b| b.channel),
-        };
-        let json = serde_json::to_value(&r).map_err(|e| Error::Output(e.to_string()))?;
-        check_json_finite(&json)?;
-        Ok(r)
-    }
-
-    /// Human-readable table.
-    pub fn human(&self, preset: Option<&Preset>) -> String {
-        let mut s = String::new();
-        let c = &self.conventions;
-        let _ = writeln!(s, "heliswim {} — {}", c.model, self.source);
-        let _ = writeln!(
-            s,
-            "conventions: actuation frame = {}, dofs = {}, coefficients = {}, {}-handed tail; units: {}",
-            c.actuation_frame, c.dofs, c.coefficients, c.handedness, c.units
-        );
-        let _ = writeln!(s, "  ({})", c.frames);
-        let _ = writeln!(s);
-        let _ = writeln!(
-            s,
-            "period-averaged (swimmer frame)      x             y             z"
-        );
-        let row = |s: &mut String, name: &str, v: [f64; 3]| {
-            let _ = writeln!(
-                s,
-                "  {name:<32} {:>13.6e} {:>13.6e} {:>13.6e}",
-                v[0], v[1], v[2]
-            );
-        };
-        row(&mut s, "velocity U", self.mean_velocity);
-        row(
-            &mut s,
-            "body angular velocity Ω [rad/t]",
-            self.mean_angular_velocity,
-        );
-        row(&mut s, "fluid force on body", self.body_force_mean);
-        row(&mut s, "fluid force on tail", self.tail_force_mean);
-        row(&mut s, "constraint force", self.constraint_force_mean);
-        row(&mut s, "constraint torque", self.constraint_torque_mean);
-        row(
-            &mut s,
-            "net lab velocity (screw axis)",
-            self.net_velocity_lab,
-        );
-        let _ = writeln!(s);
-        let _ = writeln!(
-            s,
-            "  body rotation Ω_x/2π             {:>13.6}",
-            self.mean_body_rotation_hz
-        );
-        let _ = writeln!(
-            s,
-            "  motor rate / 2π                  {:>13.6}",
-            self.motor_rate / (2.0 * PI)
-        );
-        let _ = writeln!(
-            s,
-            "  period (relative rotation)       {:>13.6e}",
-            self.period
-        );
-        let _ = writeln!(
-            s,
-            "  max lateral speed                {:>13.6e}",
-            self.max_lateral_speed
-        );
-        let _ = writeln!(
-            s,
-            "  motor torque, power              {:>13.6e} {:>13.6e}",
-            self.motor_torque_mean, self.motor_power_mean
-        );
-        let _ = writeln!(
-            s,
-            "  tail: arc length {:.6e}, α = {:.6}, N_λ = {:.4}",
-            self.tail.arc_length, self.tail.alpha, self.tail.waves
-        );
-        if let (Some(ct), Some(cn)) = (self.tail.c_t, self.tail.c_n) {
-            let _ = writeln!(s, "  RFT coefficients: c_t = {ct:.6e}, c_n = {cn:.6e}");
-        }
-        if let (Some(n), Some(t), Some(p)) = (self.unknowns, self.seconds, self.panels) {
-            let _ = writeln!(
-                s,
-                "  boundary integral: {n} unknowns ({} body, {} tail, {} wall panels), {t:.2} s",
-                p[0], p[1], p[2]
-            );
-            match &self.channel {
-                Some(c) => {
-                    let _ = writeln!(
-                        s,
-                        "  channel: diameter {}, length {}, {} ends",
-                        c.diameter,
-                        c.length,
-                        if c.capped { "capped" } else { "open" }
-                    );
-                }
-                None => {
-                    let _ = writeln!(s, "  unbounded fluid (no channel)");
-                }
-            }
-        }
-        if let Some(o) = &self.other_frame {
-            let _ = writeln!(
-                s,
-                "  with actuation frame = {}: U_x = {:.6e}, Ω_x/2π = {:.6}",
-                o.actuation_frame,
-                o.mean_velocity[0],
-                o.mean_angular_velocity[0] / (2.0 * PI)
-            );
-        }
-        if let Some(p) = preset {
-            if let Some(t) = p.table3 {
-                let _ = writeln!(s);
-                let _ = writeln!(s, "Table III of the paper ({}):", p.name);
-                let _ = writeln!(s, "                     U_x [µm/s]   Ω_x [Hz]");
-                let _ = writeln!(
-                    s,
-                    "  observed [50]      {:>10.3} {:>10.3}",
-                    t.observed_speed * 1e6,
-                    t.observed_rotation_hz
-                );
-                let _ = writeln!(
-                    s,
-                    "  paper's RFT        {:>10.3} {:>10.3}",
-                    t.rft_speed * 1e6,
-                    t.rft_rotation_hz
-                );
-                let _ = writeln!(
-                    s,
-                    "  heliswim ({:<5})   {:>10.3} {:>10.3}   (magnitudes; swimming is body-first, toward −x)",
-                    c.actuation_frame,
-                    self.mean_velocity[0].abs() * 1e6,
-                    self.mean_body_rotation_hz.abs()
-                );
-                if let Some(o) = &self.other_frame {
-                    let _ = writeln!(
-                        s,
-                        "  heliswim ({:<5})   {:>10.3} {:>10.3}",
-                        o.actuation_frame,
-                        o.mean_velocity[0].abs() * 1e6,
-                        (o.mean_angular_velocity[0] / (2.0 * PI)).abs()
-                    );
-                }
-                let _ = writeln!(s, "  (differences: see README, 'Reproducing Table III')");
-            }
-            if let Some(t) = p.table6 {
-                let _ = writeln!(s);
-                let _ = writeln!(
-                    s,
-                    "Table VI HI coefficients (for model.kind = \"improved-rft\"): Υ_T,x = {}, Υ_T,yz = {}, Υ_R,x = {}, φ = {}π",
-                    t.upsilon_t_x, t.upsilon_t_lateral, t.upsilon_r_x, t.phase_angle_pi
-                );
-            }
-            if let Some(cf) = p.cfd {
-                let _ = writeln!(s);
-                let _ = writeln!(
-                    s,
-                    "paper's CFD (channel {} × {}): V_x = {} D f, Ω_x = {} f;  heliswim {}: |U_x| = {:.4}, |Ω_x|/2π = {:.4}",
-                    cf.channel_diameter,
-                    cf.channel_length,
-                    cf.velocity,
-                    cf.rotation,
-                    c.model,
-                    self.mean_velocity[0].abs(),
-                    self.mean_body_rotation_hz.abs()
-                );
-            }
-        }
-        s
-    }
-}
-
-/// Calibration report (the `calibrate` command's JSON).
-#[derive(Debug, Clone, Serialize)]
-pub struct CalibrationReport {
-    /// Input source.
-    pub source: String,
-    /// Conventions.
-    pub conventions: Conventions,
-    /// Observed speed.
-    pub observed_speed: f64,
-    /// Observed body rotation (Hz).
-    pub observed_rotation_hz: f64,
-    /// `Υ_{T,x}`.
-    pub upsilon_t_x: f64,
-    /// `Υ_{R,x}`.
-    pub upsilon_r_x: f64,
-    /// Largest relative mismatch at the solution.
-    pub residual: f64,
-    /// Newton iterations.
-    pub iterations: usize,
-    /// Model speed at the solution.
-    pub speed: f64,
-    /// Model rotation (Hz) at the solution.
-    pub rotation_hz: f64,
-    /// Model speed before calibration.
-    pub speed_uncorrected: f64,
-    /// Model rotation (Hz) before calibration.
-    pub rotation_hz_uncorrected: f64,
-    /// The paper's factors, when the preset has them.
-    #[serde(skip_serializing_if = "Option::is_none")]
-    pub paper_upsilon_t_x: Option<f64>,
-    /// The paper's `Υ_{R,x}`.
-    #[serde(skip_serializing_if = "Option::is_none")]
-    pub paper_upsilon_r_x: Option<f64>,
-}
-
-impl CalibrationReport {
-    /// Build from a calibration.
-    pub fn new(
-        source: String,
-        conventions: Conventions,
-        u: f64,
-        w: f64,
-        c: &Calibration,
-        preset: Option<&Preset>,
-    ) -> Result<Self> {
-        all_finite(
-            "calibration",
-            &[
-                c.upsilon_t_x,
-                c.upsilon_r_x,
-                c.residual,
-                c.speed,
-                c.rotation_hz,
-            ],
-        )?;
-        let t3 = preset.and_then(|p| p.table3);
-        Ok(CalibrationReport {
-            source,
-            conventions,
-            observed_speed: u,
-            observed_rotation_hz: w,
-            upsilon_t_x: c.upsilon_t_x,
-            upsilon_r_x: c.upsilon_r_x,
-            residual: c.residual,
-            iterations: c.iterations,
-            speed: c.speed,
-            rotation_hz: c.rotation_hz,
-            speed_uncorrected: c.speed_uncorrected,
-            rotation_hz_uncorrected: c.rotation_hz_uncorrected,
-            paper_upsilon_t_x: t3.map(|t| t.upsilon_t_x),
-            paper_upsilon_r_x: t3.map(|t| t.upsilon_r_x),
-        })
-    }
-
-    /// Human-readable table.
-    pub fn human(&self) -> String {
-        let mut s = String::new();
-        let c = &self.conventions;
-        let _ = writeln!(s, "heliswim calibrate — {}", self.source);
-        let _ = writeln!(
-            s,
-            "conventions: actuation frame = {}, dofs = {}, coefficients = {}",
-            c.actuation_frame, c.dofs, c.coefficients
-        );
-        let _ = writeln!(s);
-        let _ = writeln!(s, "                       speed            rotation [Hz]");
-        let _ = writeln!(
-            s,
-            "  observed             {:>14.6e}   {:>12.6}",
-            self.observed_speed, self.observed_rotation_hz
-        );
-        let _ = writeln!(
-            s,
-            "  model, uncorrected   {:>14.6e}   {:>12.6}",
-            self.speed_uncorrected, self.rotation_hz_uncorrected
-        );
-        let _ = writeln!(
-            s,
-            "  model, calibrated    {:>14.6e}   {:>12.6}",
-            self.speed, self.rotation_hz
-        );
-        let _ = writeln!(s);
-        let _ = writeln!(
-            s,
-            "  Υ_T,x = {:.6}{}",
-            self.upsilon_t_x,
-            self.paper_upsilon_t_x
-                .map(|p| format!("   (paper: {p})"))
-                .unwrap_or_default()
-        );
-        let _ = writeln!(
-            s,
-            "  Υ_R,x = {:.6}{}",
-            self.upsilon_r_x,
-            self.paper_upsilon_r_x
-                .map(|p| format!("   (paper: {p})"))
-                .unwrap_or_default()
-        );
-        let _ = writeln!(
-            s,
-            "  residual (max relative error) {:.3e} after {} Newton iterations",
-            self.residual, self.iterations
-        );
-        s
-    }
-}
-
-/// Summary of a trajectory run (the `trajectory` command's JSON).
-#[derive(Debug, Clone, Serialize)]
-pub struct TrajectoryReport {
-    /// Input source.
-    pub source: String,
-    /// Conventions.
-    pub conventions: Conventions,
-    /// Duration.
-    pub duration: f64,
-    /// Whole periods simulated.
-    pub periods: usize,
-    /// Number of samples.
-    pub samples: usize,
-    /// Mean swimmer-frame velocity over the whole periods (trapezoid on the samples).
-    pub mean_velocity: [f64; 3],
-    /// Mean body angular velocity over the whole periods.
-    pub mean_angular_velocity: [f64; 3],
-    /// Mean lab velocity: end displacement / duration.
-    pub mean_lab_velocity: [f64; 3],
-    /// Final lab position.
-    pub final_position: [f64; 3],
-    /// Mean motor power over the run.
-    pub motor_power_mean: f64,
-    /// Accepted integrator steps.
-    pub steps: usize,
-    /// Rejected steps.
-    pub rejected_steps: usize,
-    /// Right-hand-side evaluations.
-    pub evaluations: usize,
-    /// Mean fluid force on the body over the run.
-    pub body_force_mean: [f64; 3],
-    /// Mean fluid force on the tail over the run.
-    pub tail_force_mean: [f64; 3],
-    /// Unknowns (boundary-integral runs).
-    #[serde(skip_serializing_if = "Option::is_none")]
-    pub unknowns: Option<usize>,
-    /// Wall-clock seconds (boundary-integral runs).
-    #[serde(skip_serializing_if = "Option::is_none")]
-    pub seconds: Option<f64>,
-}
-
-impl TrajectoryReport {
-    /// Summarise a trajectory.
-    pub fn new(
-        source: String,
-        conventions: Conventions,
-        periods: usize,
-        traj: &Trajectory,
-        stats: Stats,
-    ) -> Result<Self> {
-        let s = &traj.samples;
-        let n = s.len();
-        let dur = s[n - 1].time - s[0].time;
-        let trap3 = |f: &dyn Fn(usize) -> Vector3<f64>| -> Vector3<f64> {
-            let mut acc = Vector3::zeros();
-            for i in 1..n {
-                acc += (f(i) + f(i - 1)) * (0.5 * (s[i].time - s[i - 1].time));
-            }
-            acc / dur
-        };
-        let mv = trap3(&|i| s[i].state.velocity);
-        let mw = trap3(&|i| s[i].state.angular_velocity);
-        let mp = trap3(&|i| Vector3::new(s[i].state.motor_power, 0.0, 0.0)).x;
-        let fb = trap3(&|i| s[i].state.body_force);
-        let ft = trap3(&|i| s[i].state.tail_force);
-        let r = TrajectoryReport {
-            source,
-            conventions,
-            duration: dur,
-            periods,
-            samples: n,
-            mean_velocity: v3(&mv),
-            mean_angular_velocity: v3(&mw),
-            mean_lab_velocity: v3(&(s[n - 1].position / dur)),
-            final_position: v3(&s[n - 1].position),
-            motor_power_mean: mp,
-            steps: stats.accepted,
-            rejected_steps: stats.rejected,
-            evaluations: stats.evaluations,
-            body_force_mean: v3(&fb),
-            tail_force_mean: v3(&ft),
-            unknowns: None,
-            seconds: None,
-        };
-        let json = serde_json::to_value(&r).map_err(|e| Error::Output(e.to_string()))?;
-        check_json_finite(&json)?;
-        Ok(r)
-    }
-
-    /// Human-readable summary.
-    pub fn human(&self) -> String {
-        let mut s = String::new();
-        let c = &self.conventions;
-        let _ = writeln!(
-            s,
-            "heliswim trajectory — {} ({} periods, {} samples)",
-            self.source, self.periods, self.samples
-        );
-        let _ = writeln!(
-            s,
-            "conventions: actuation frame = {}, dofs = {}, model = {}",
-            c.actuation_frame, c.dofs, c.model
-        );
-        let row = |s: &mut String, name: &str, v: [f64; 3]| {
-            let _ = writeln!(
-                s,
-                "  {name:<34} {:>13.6e} {:>13.6e} {:>13.6e}",
-                v[0], v[1], v[2]
-            );
-        };
-        row(&mut s, "mean velocity (swimmer frame)", self.mean_velocity);
-        row(
-            &mut s,
-            "mean angular velocity (swimmer)",
-            self.mean_angular_velocity,
-        );
-        row(
-            &mut s,
-            "mean lab velocity (displacement/t)",
-            self.mean_lab_velocity,
-        );
-        row(&mut s, "final lab position", self.final_position);
-        let _ = writeln!(s, "  mean motor power {:.6e}", self.motor_power_mean);
-        let _ = writeln!(
-            s,
-            "  integrator: {} steps ({} rejected), {} evaluations",
-            self.steps, self.rejected_steps, self.evaluations
-        );
-        s
-    }
-}
+use crate::kinematics::Trajectory;
 
 /// Reject any non-finite number in a JSON tree (serde_json writes them as `null`).
 pub fn check_json_finite(v: &serde_json::Value) -> Result<()> {
@@ -715,43 +62,78 @@ pub const CSV_HEADER: [&str; 35] = [
     "motor_power",
 ];
 
+/// One sample as the row of [`CSV_HEADER`] (lab-frame position and
+/// orientation, swimmer-frame velocities, forces and torques, lab-frame
+/// velocities).
+pub fn sample_row(s: &crate::kinematics::Sample) -> [f64; 35] {
+    let q = s.orientation.quaternion();
+    let st = &s.state;
+    let mut row = [0.0; 35];
+    row[..9].copy_from_slice(&[
+        s.time,
+        s.position.x,
+        s.position.y,
+        s.position.z,
+        q.w,
+        q.i,
+        q.j,
+        q.k,
+        s.tail_phase,
+    ]);
+    for (k, v) in [
+        st.velocity,
+        st.angular_velocity,
+        s.velocity_lab,
+        s.angular_velocity_lab,
+        st.body_force,
+        st.body_torque,
+        st.tail_force,
+        st.tail_torque,
+    ]
+    .iter()
+    .enumerate()
+    {
+        row[9 + 3 * k..12 + 3 * k].copy_from_slice(&[v.x, v.y, v.z]);
+    }
+    row[33] = st.motor_torque;
+    row[34] = st.motor_power;
+    row
+}
+
+/// The time series as named columns (the CSV's header and values), checked finite.
+pub fn columns(traj: &Trajectory) -> Result<Vec<(&'static str, Vec<f64>)>> {
+    let mut cols: Vec<(&'static str, Vec<f64>)> = CSV_HEADER
+        .iter()
+        .map(|h| (*h, Vec::with_capacity(traj.samples.len())))
+        .collect();
+    for s in &traj.samples {
+        let row = sample_row(s);
+        all_finite("trajectory sample", &row)?;
+        for (c, x) in cols.iter_mut().zip(row) {
+            c.1.push(x);
+        }
+    }
+    Ok(cols)
+}
+
 /// Write a trajectory as CSV (one row per sample; columns of [`CSV_HEADER`]).
 pub fn write_csv<W: std::io::Write>(traj: &Trajectory, w: W) -> Result<()> {
     let mut wr = csv::Writer::from_writer(w);
     let err = |e: csv::Error| Error::Output(e.to_string());
     wr.write_record(CSV_HEADER).map_err(err)?;
     for s in &traj.samples {
-        let q = s.orientation.quaternion();
-        let st = &s.state;
-        let mut row = vec![
-            s.time,
-            s.position.x,
-            s.position.y,
-            s.position.z,
-            q.w,
-            q.i,
-            q.j,
-            q.k,
-            s.tail_phase,
-        ];
-        for v in [
-            st.velocity,
-            st.angular_velocity,
-            s.velocity_lab,
-            s.angular_velocity_lab,
-            st.body_force,
-            st.body_torque,
-            st.tail_force,
-            st.tail_torque,
-        ] {
-            row.extend_from_slice(&[v.x, v.y, v.z]);
-        }
-        row.push(st.motor_torque);
-        row.push(st.motor_power);
+        let row = sample_row(s);
         all_finite("trajectory sample", &row)?;
         wr.write_record(row.iter().map(|x| format!("{x:.12e}")))
             .map_err(err)?;
     }
     wr.flush().map_err(|e| Error::Output(e.to_string()))?;
     Ok(())
+}
+
+/// Write a trajectory time series to a CSV file at `path`.
+pub fn write_csv_file(traj: &Trajectory, path: &std::path::Path) -> Result<()> {
+    let f = std::fs::File::create(path)
+        .map_err(|e| Error::Output(format!("{}: {e}", path.display())))?;
+    write_csv(traj, std::io::BufWriter::new(f))
 }

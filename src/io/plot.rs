@@ -150,6 +150,24 @@ fn draw<DB: DrawingBackend>(
     Ok(())
 }
 
+/// Check that a plot path ends in `.svg` or `.png` (before any work is done).
+pub fn check_format(path: &Path) -> Result<()> {
+    match path
+        .extension()
+        .and_then(|e| e.to_str())
+        .map(|e| e.to_ascii_lowercase())
+    {
+        Some(e) if e == "svg" || e == "png" => Ok(()),
+        _ => Err(Error::input(
+            "--plot",
+            format!(
+                "unsupported plot format `{}`: use a .svg or .png file name",
+                path.display()
+            ),
+        )),
+    }
+}
+
 /// Plot a trajectory to `path`; the format follows the extension (`.svg` or `.png`).
 pub fn plot_trajectory(traj: &Trajectory, path: &Path, title: &str) -> Result<()> {
     register_font();

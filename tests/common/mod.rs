@@ -1,8 +1,8 @@
 //! Shared helpers of the integration tests.
 #![allow(dead_code)]
 
-use heliswim::io::config::Problem;
 use heliswim::io::presets;
+use heliswim::problem::Problem;
 
 /// Validated problem of a preset.
 pub fn preset_problem(name: &str) -> Problem {

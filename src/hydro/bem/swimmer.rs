@@ -348,24 +348,28 @@ impl Hydrodynamics for BemModel {
     }
 }
 
+/// Rigid motion of a part: translational velocity `U` and angular velocity
+/// `Ω` about the swimmer-frame origin (swimmer frame).
+pub type RigidMotion = (nalgebra::Vector3<f64>, nalgebra::Vector3<f64>);
+
 /// Fluid velocity at `points` (swimmer frame) around the swimmer at tail
-/// phase `psi` moving as `state` says (body `U, Ω_b`; tail `U, Ω_t`), with the
-/// channel (if any) at rest. For flow fields, streamlines and the pump effect.
+/// phase `psi`, the body moving with `body` and the tail with `tail` (both
+/// about the body centre), the channel (if any) at rest. For flow fields,
+/// streamlines and the pump effect.
+#[allow(clippy::too_many_arguments)]
 pub fn flow_field(
     swimmer: &Swimmer,
     mu: f64,
     mesh: &MeshOptions,
     channel: Option<&ChannelSpec>,
     psi: f64,
-    state: &crate::swim::SwimState,
+    body: RigidMotion,
+    tail: RigidMotion,
     points: &[nalgebra::Vector3<f64>],
 ) -> Result<Vec<nalgebra::Vector3<f64>>> {
     let s = surfaces(swimmer, mesh, channel, psi)?;
     let refs: Vec<&Surface> = s.iter().collect();
-    let mut motions = vec![
-        Some((state.velocity, state.angular_velocity)),
-        Some((state.velocity, state.tail_angular_velocity)),
-    ];
+    let mut motions = vec![Some(body), Some(tail)];
     if refs.len() > 2 {
         motions.push(None);
     }

@@ -1,0 +1,292 @@
+//! Commands on the boundary-integral model: `bem` (period averages, or time
+//! stepping through the channel) and `resistance` (matrices of the parts).
+
+use super::report::reference_json;
+use super::report::{AverageReport, BemInfo, Conventions, TailReport, TrajectoryReport};
+use super::rft::{check_phases, intervals, run_trajectory};
+use super::{BemOverrides, Loaded, Progress};
+use crate::analysis::{net_motion, period_average};
+use crate::error::{Error, Result, all_finite, positive};
+use crate::hydro::bem::stepping::ChannelStepper;
+use crate::hydro::bem::swimmer::{BemModel, ChannelSpec};
+use crate::hydro::{Configuration, Hydrodynamics};
+use crate::io::config::Config;
+use crate::io::output::write_csv_file;
+use crate::kinematics::{Tolerances, TrajectoryOptions, simulate};
+use serde::Serialize;
+use std::path::PathBuf;
+
+/// Options of the `bem` command.
+#[derive(Debug, Clone)]
+pub struct BemRequest {
+    /// Mesh and channel overrides.
+    pub overrides: BemOverrides,
+    /// Phase samples per period for the averages.
+    pub phases: usize,
+    /// Write a time series over whole periods to this CSV file.
+    pub out: Option<PathBuf>,
+    /// Periods of the time series (and of the time stepping).
+    pub periods: usize,
+    /// Relative tolerance of the time stepping.
+    pub rtol: f64,
+}
+
+impl Default for BemRequest {
+    fn default() -> Self {
+        BemRequest {
+            overrides: BemOverrides::default(),
+            phases: 64,
+            out: None,
+            periods: 1,
+            rtol: 1e-5,
+        }
+    }
+}
+
+fn configured(input: &Loaded, o: &BemOverrides) -> Result<Config> {
+    let mut c = input.config.clone();
+    o.apply(&mut c)?;
+    Ok(c)
+}
+
+/// `heliswim bem`: period averages from the boundary-integral model (one
+/// solve per period by the axial rotation symmetry), optionally a time series
+/// over `periods` written as CSV.
+pub fn bem(input: &Loaded, req: &BemRequest, progress: &dyn Progress) -> Result<AverageReport> {
+    check_phases("--phases", req.phases)?;
+    let n = req
+        .out
+        .as_ref()
+        .map(|_| intervals(req.periods, 64))
+        .transpose()?;
+    let config = configured(input, &req.overrides)?;
+    let p = super::problem(&config)?;
+    progress.begin(1, "assembling and solving the boundary-integral problem");
+    let model = p.bem_model();
+    progress.finish();
+    let model = model?;
+    let avg = period_average(&model, &p.actuation, &p.dofs, req.phases)?;
+    let net = net_motion(
+        &model,
+        &p.actuation,
+        &p.dofs,
+        avg.period,
+        Tolerances::default(),
+        p.swimmer.body.axial_length(),
+    )?;
+    let info = BemInfo {
+        unknowns: model.unknowns,
+        seconds: model.seconds,
+        panels: model.panels,
+        channel: model.channel,
+    };
+    let report = AverageReport::new(
+        input.source.clone(),
+        Conventions::of(&p, &model.name(), &input.units),
+        &avg,
+        &net,
+        TailReport::of(&p, None),
+        input.preset.as_ref().and_then(reference_json),
+        None,
+        Some(info),
+    )?;
+    if let (Some(path), Some(n)) = (&req.out, n) {
+        let opts = TrajectoryOptions {
+            duration: avg.period * req.periods as f64,
+            intervals: n,
+            tolerances: Tolerances::default(),
+            length_scale: p.swimmer.body.axial_length(),
+        };
+        let traj = simulate(&model, &p.actuation, &p.dofs, &opts, &mut |_, _| {})?;
+        write_csv_file(&traj, path)?;
+    }
+    Ok(report)
+}
+
+/// `heliswim bem --time-stepping`: the swimmer moved through its channel in
+/// time (the paper's moving-mesh run), re-solved at every stage with the wall
+/// factored once.
+pub fn bem_time_stepping(
+    input: &Loaded,
+    req: &BemRequest,
+    progress: &dyn Progress,
+) -> Result<TrajectoryReport> {
+    let samples = 16;
+    let n = intervals(req.periods, samples)?;
+    positive("--rtol", req.rtol)?;
+    let config = configured(input, &req.overrides)?;
+    let p = super::problem(&config)?;
+    let channel = p.channel.ok_or_else(|| {
+        Error::input(
+            "--time-stepping",
+            "needs a channel ([channel] or --channel-diameter)",
+        )
+    })?;
+    let t = std::time::Instant::now();
+    progress.begin(1, "factoring the channel wall");
+    let stepper = ChannelStepper::new(&p.swimmer, p.viscosity, &p.mesh, &channel);
+    progress.finish();
+    let stepper = stepper?;
+    // Period of the relative rotation from the rotation-invariant model at the start.
+    let period = 2.0 * std::f64::consts::PI
+        / crate::swim::solve(
+            &stepper.resistance(&Configuration::at_phase(0.0))?,
+            &p.actuation,
+            &p.dofs,
+        )?
+        .motor_rate
+        .abs();
+    let opts = TrajectoryOptions {
+        duration: period * req.periods as f64,
+        intervals: n,
+        tolerances: Tolerances {
+            rtol: req.rtol,
+            atol: req.rtol * 1e-3,
+        },
+        length_scale: p.swimmer.body.axial_length(),
+    };
+    let traj = run_trajectory(&stepper, &p, &opts, progress)?;
+    if let Some(path) = &req.out {
+        write_csv_file(&traj, path)?;
+    }
+    let stats = traj.stats;
+    let mut report = TrajectoryReport::new(
+        input.source.clone(),
+        Conventions::of(&p, &stepper.name(), &input.units),
+        req.periods,
+        traj,
+        stats,
+    )?;
+    report.unknowns = Some(stepper.unknowns);
+    report.seconds = Some(t.elapsed().as_secs_f64());
+    report.written = [req.out.clone(), None];
+    Ok(report)
+}
+
+/// Which part's resistance to compute.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize)]
+#[serde(rename_all = "lowercase")]
+pub enum Part {
+    /// The body alone (6×6).
+    Body,
+    /// The tail alone (6×6).
+    Tail,
+    /// Body and tail together (12×12 grand resistance).
+    Swimmer,
+}
+
+impl Part {
+    /// Parse `body`, `tail` or `swimmer`.
+    pub fn parse(field: &str, s: &str) -> Result<Self> {
+        match s {
+            "body" => Ok(Part::Body),
+            "tail" => Ok(Part::Tail),
+            "swimmer" => Ok(Part::Swimmer),
+            other => Err(Error::input(
+                field,
+                format!("unknown part `{other}`; use body, tail or swimmer"),
+            )),
+        }
+    }
+}
+
+/// Sign convention of a resistance report.
+pub const CONVENTION: &str = "fluid force and torque on the part(s) = −matrix · motion; torques and rotations about the swimmer-frame origin (body centre)";
+
+/// The `resistance` command's report.
+#[derive(Debug, Clone, Serialize)]
+pub struct ResistanceReport {
+    /// Input source.
+    pub source: String,
+    /// Part.
+    pub part: Part,
+    /// Order of rows and columns.
+    pub ordering: &'static str,
+    /// Sign convention.
+    pub convention: &'static str,
+    /// The matrix, row by row (6×6 or 12×12).
+    pub matrix: Vec<Vec<f64>>,
+    /// Unknowns of the solve.
+    pub unknowns: usize,
+    /// Seconds spent.
+    pub seconds: f64,
+    /// The channel, if any.
+    pub channel: Option<ChannelSpec>,
+}
+
+impl ResistanceReport {
+    /// Human-readable matrix.
+    pub fn human(&self) -> String {
+        use std::fmt::Write as _;
+        let part = serde_json::to_value(self.part)
+            .ok()
+            .and_then(|v| v.as_str().map(String::from))
+            .unwrap_or_default();
+        let mut s = format!(
+            "heliswim resistance — {} — part {part} ({} unknowns, {:.2} s)\n",
+            self.source, self.unknowns, self.seconds
+        );
+        let _ = writeln!(
+            s,
+            "fluid wrench = −R · motion, about the body centre; ordering {}",
+            self.ordering
+        );
+        for r in &self.matrix {
+            let _ = writeln!(
+                s,
+                "{}",
+                r.iter()
+                    .map(|v| format!("{v:>12.4e}"))
+                    .collect::<Vec<_>>()
+                    .join(" ")
+            );
+        }
+        s
+    }
+}
+
+/// `heliswim resistance`: the boundary-integral resistance of the body, the
+/// tail, or both, about the body centre (the channel, if any, held fixed).
+pub fn resistance(
+    input: &Loaded,
+    overrides: &BemOverrides,
+    part: Part,
+    progress: &dyn Progress,
+) -> Result<ResistanceReport> {
+    let config = configured(input, overrides)?;
+    let p = super::problem(&config)?;
+    progress.begin(1, "assembling and solving the boundary-integral problem");
+    let t = std::time::Instant::now();
+    let res = match part {
+        Part::Swimmer => p.bem_model().map(|m| {
+            let mut d = nalgebra::DMatrix::zeros(12, 12);
+            d.copy_from(&m.r0);
+            (d, m.unknowns)
+        }),
+        Part::Body => {
+            BemModel::single_part(&p.swimmer, p.viscosity, &p.mesh, p.channel.as_ref(), 0)
+        }
+        Part::Tail => {
+            BemModel::single_part(&p.swimmer, p.viscosity, &p.mesh, p.channel.as_ref(), 1)
+        }
+    };
+    progress.finish();
+    let (m, unknowns) = res?;
+    all_finite("resistance matrix", m.as_slice())?;
+    Ok(ResistanceReport {
+        source: input.source.clone(),
+        part,
+        ordering: if m.nrows() == 12 {
+            "[body U, body Ω, tail U, tail Ω]"
+        } else {
+            "[U, Ω]"
+        },
+        convention: CONVENTION,
+        matrix: (0..m.nrows())
+            .map(|i| (0..m.ncols()).map(|j| m[(i, j)]).collect())
+            .collect(),
+        unknowns,
+        seconds: t.elapsed().as_secs_f64(),
+        channel: p.channel,
+    })
+}

@@ -1,0 +1,234 @@
+//! The application layer: one library function per command, each returning a
+//! typed, serialisable report. The CLI (`src/main.rs`) and the Python package
+//! (`python/`) are thin fronts over these functions: they parse their inputs,
+//! call one function here, and print or convert the report.
+//!
+//! | command | function | report |
+//! |---|---|---|
+//! | `rft` | [`rft::rft`] | [`AverageReport`] |
+//! | `trajectory` | [`rft::trajectory`] | [`TrajectoryReport`] |
+//! | `calibrate` | [`rft::calibrate`] | [`CalibrationReport`] |
+//! | `bem` | [`bem::bem`], [`bem::bem_time_stepping`] | [`AverageReport`], [`TrajectoryReport`] |
+//! | `resistance` | [`bem::resistance`] | [`bem::ResistanceReport`] |
+//! | `hi` | [`hi::hi`] | [`hi::HiReport`] |
+//! | `hi-study` | [`hi::hi_study`] | [`hi::HiStudyReport`] |
+//! | `sweep` | [`sweep::sweep`] | [`sweep::SweepReport`] |
+//! | `compare` | [`compare::compare`] | [`compare::CompareReport`] |
+//! | `validate` | [`validate::validate`] | [`validate::ValidationReport`] |
+//! | `presets` | [`presets::list`], [`presets::show`] | [`presets::PresetInfo`] |
+//!
+//! Long work reports to a [`Progress`] observer, which may also cancel it
+//! between solves (the Python front uses this for Ctrl-C).
+
+pub mod bem;
+pub mod compare;
+pub mod hi;
+pub mod model;
+pub mod presets;
+pub mod report;
+pub mod rft;
+pub mod sweep;
+pub mod validate;
+
+pub use report::{AverageReport, CalibrationReport, Conventions, TrajectoryReport};
+
+use crate::analysis::surrogate::HiTable;
+use crate::error::{Error, Result};
+use crate::hydro::bem::swimmer::ChannelSpec;
+use crate::hydro::rft::CoefficientSet;
+use crate::io::config::Config;
+use crate::io::presets::{self as preset_table, Preset};
+use crate::problem::Problem;
+use crate::swim::ActuationFrame;
+use std::path::PathBuf;
+
+/// Observer of long work (argmin-style): told how much there is and how far
+/// it got; asked between units of work whether to stop.
+pub trait Progress: Sync {
+    /// A new stage of `total` units named `what` begins.
+    fn begin(&self, _total: u64, _what: &str) {}
+    /// `done` units of the current stage are finished.
+    fn set(&self, _done: u64) {}
+    /// One more unit is finished.
+    fn inc(&self) {}
+    /// The stage is over.
+    fn finish(&self) {}
+    /// `true` asks the work to stop at the next check (e.g. Ctrl-C).
+    fn cancelled(&self) -> bool {
+        false
+    }
+}
+
+/// A [`Progress`] that shows nothing and never cancels.
+pub struct Silent;
+impl Progress for Silent {}
+
+/// Error if the observer asks to stop.
+pub fn check_cancel(progress: &dyn Progress) -> Result<()> {
+    if progress.cancelled() {
+        Err(Error::Cancelled)
+    } else {
+        Ok(())
+    }
+}
+
+/// Where a configuration comes from.
+#[derive(Debug, Clone)]
+pub enum Source {
+    /// A built-in preset by name.
+    Preset(String),
+    /// A TOML file.
+    File(PathBuf),
+    /// A configuration already in memory (e.g. a Python dict), with a label.
+    Config(Box<Config>, String),
+}
+
+/// Command-line style overrides of a configuration.
+#[derive(Debug, Clone, Default)]
+pub struct Overrides {
+    /// `actuation.frame`.
+    pub frame: Option<ActuationFrame>,
+    /// `model.dofs`.
+    pub dofs: Option<String>,
+    /// `model.coefficients`.
+    pub coefficients: Option<CoefficientSet>,
+}
+
+/// A loaded configuration with what is known about its origin.
+#[derive(Debug, Clone)]
+pub struct Loaded {
+    /// The configuration (overrides applied).
+    pub config: Config,
+    /// The preset it came from, if any (reference values of the paper).
+    pub preset: Option<Preset>,
+    /// Origin in words (`preset base-case`, `config f.toml`).
+    pub source: String,
+    /// Unit system in words.
+    pub units: String,
+}
+
+/// Load a configuration and apply overrides (no validation yet).
+pub fn load(source: &Source, overrides: &Overrides) -> Result<Loaded> {
+    let mut l = match source {
+        Source::Preset(name) => {
+            let p = preset_table::get(name)?;
+            Loaded {
+                config: p.config.clone(),
+                source: format!("preset {name}"),
+                units: p.units.to_string(),
+                preset: Some(p),
+            }
+        }
+        Source::File(path) => Loaded {
+            config: Config::from_file(path)?,
+            preset: None,
+            source: format!("config {}", path.display()),
+            units: "as given in the config (any consistent system)".into(),
+        },
+        Source::Config(c, label) => Loaded {
+            config: (**c).clone(),
+            preset: None,
+            source: label.clone(),
+            units: "as given in the config (any consistent system)".into(),
+        },
+    };
+    if let Some(f) = overrides.frame {
+        l.config.actuation.frame = f;
+    }
+    if let Some(d) = &overrides.dofs {
+        l.config.model.dofs = d.clone();
+    }
+    if let Some(c) = overrides.coefficients {
+        l.config.model.coefficients = c;
+    }
+    Ok(l)
+}
+
+/// Validate a configuration into a [`Problem`], loading its HI surrogate
+/// table (`model.hi_table`) first if it names one: the one place where that
+/// file is read.
+pub fn problem(config: &Config) -> Result<Problem> {
+    match &config.model.hi_table {
+        Some(path) => {
+            let table = HiTable::read(path)?;
+            let h = table.interpolate(&table.point_of(config)?)?;
+            Problem::from_config(config, Some(&h))
+        }
+        None => Problem::from_config(config, None),
+    }
+}
+
+/// Boundary-integral overrides of a configuration (`--mesh`,
+/// `--channel-diameter`, `--channel-length`, `--free-space`).
+#[derive(Debug, Clone, Copy, Default)]
+pub struct BemOverrides {
+    /// `mesh.refine`.
+    pub mesh: Option<f64>,
+    /// Channel diameter (adds a channel if the config has none).
+    pub channel_diameter: Option<f64>,
+    /// Channel length (default: the config's, or 10 × the diameter).
+    pub channel_length: Option<f64>,
+    /// Drop any channel: unbounded fluid.
+    pub free_space: bool,
+}
+
+impl BemOverrides {
+    /// Apply to a configuration.
+    pub fn apply(&self, config: &mut Config) -> Result<()> {
+        if self.free_space && (self.channel_diameter.is_some() || self.channel_length.is_some()) {
+            return Err(Error::input(
+                "--free-space",
+                "cannot be combined with --channel-diameter/--channel-length",
+            ));
+        }
+        if let Some(r) = self.mesh {
+            let mut m = config.mesh.unwrap_or_default();
+            m.refine = r;
+            config.mesh = Some(m);
+        }
+        if self.free_space {
+            config.channel = None;
+        }
+        if self.channel_diameter.is_some() || self.channel_length.is_some() {
+            let diameter = self
+                .channel_diameter
+                .or(config.channel.map(|c| c.diameter))
+                .ok_or_else(|| {
+                    Error::input(
+                        "--channel-diameter",
+                        "required with --channel-length when the config has no [channel]",
+                    )
+                })?;
+            let base = config.channel.unwrap_or(ChannelSpec {
+                diameter,
+                length: 10.0 * diameter,
+                center: None,
+                offset: [0.0, 0.0],
+                capped: false,
+            });
+            config.channel = Some(ChannelSpec {
+                diameter,
+                length: self.channel_length.unwrap_or(base.length),
+                ..base
+            });
+        }
+        Ok(())
+    }
+}
+
+/// Check that a count is at least `min` and at most `max` (why is said in `why`).
+pub fn count(field: &str, value: usize, min: usize, max: usize, why: &str) -> Result<usize> {
+    if value < min {
+        return Err(Error::input(
+            field,
+            format!("must be at least {min} (got {value})"),
+        ));
+    }
+    if value > max {
+        return Err(Error::input(
+            field,
+            format!("must be at most {max} (got {value}): {why}"),
+        ));
+    }
+    Ok(value)
+}

@@ -1,0 +1,252 @@
+//! Commands on resistive force theory: `rft` (period averages),
+//! `trajectory` (6-DOF time series) and `calibrate` (Table III factors).
+
+use super::report::{AverageReport, CalibrationReport, Conventions, OtherFrame, TailReport};
+use super::report::{TrajectoryReport, reference_json};
+use super::{Loaded, Progress, count};
+use crate::analysis::{Observation, net_motion, period_average};
+use crate::error::{Error, Result, positive};
+use crate::hydro::Hydrodynamics;
+use crate::io::output::write_csv_file;
+use crate::io::plot::plot_trajectory;
+use crate::kinematics::{Tolerances, TrajectoryOptions, simulate};
+use crate::problem::Problem;
+use crate::swim::{Actuation, ActuationFrame};
+use std::path::PathBuf;
+
+/// Largest number of phase samples per period: the phase quadrature
+/// converges spectrally (64 samples reach 1e-12), so more only costs time
+/// and memory.
+pub const MAX_PHASES: usize = 1 << 20;
+
+/// Largest number of trajectory samples kept in memory (each ~300 bytes: 300 MB).
+pub const MAX_SAMPLES: usize = 1_000_000;
+
+/// Check a phase-sample count (`--phases`).
+pub fn check_phases(field: &str, phases: usize) -> Result<usize> {
+    count(
+        field,
+        phases,
+        4,
+        MAX_PHASES,
+        "the phase quadrature is spectrally accurate long before that",
+    )
+}
+
+/// `heliswim rft`: period averages, net lab-frame motion and the same
+/// averages under the other actuation convention, from RFT.
+pub fn rft(input: &Loaded, phases: usize) -> Result<AverageReport> {
+    check_phases("--phases", phases)?;
+    let p = super::problem(&input.config)?;
+    let model = p.rft_model()?;
+    let avg = period_average(&model, &p.actuation, &p.dofs, phases)?;
+    let net = net_motion(
+        &model,
+        &p.actuation,
+        &p.dofs,
+        avg.period,
+        Tolerances::default(),
+        p.swimmer.body.axial_length(),
+    )?;
+    let other = match p.actuation.frame {
+        ActuationFrame::Lab => ActuationFrame::Body,
+        ActuationFrame::Body => ActuationFrame::Lab,
+    };
+    let other_avg = period_average(
+        &model,
+        &Actuation {
+            frame: other,
+            ..p.actuation
+        },
+        &p.dofs,
+        phases,
+    )?;
+    let v = |x: nalgebra::Vector3<f64>| [x.x, x.y, x.z];
+    AverageReport::new(
+        input.source.clone(),
+        Conventions::of(&p, &model.name(), &input.units),
+        &avg,
+        &net,
+        TailReport::of(&p, Some(&model)),
+        input.preset.as_ref().and_then(reference_json),
+        Some(OtherFrame {
+            actuation_frame: format!("{other:?}").to_lowercase(),
+            mean_velocity: v(other_avg.velocity),
+            mean_angular_velocity: v(other_avg.angular_velocity),
+        }),
+        None,
+    )
+}
+
+/// Options of the `trajectory` command.
+#[derive(Debug, Clone)]
+pub struct TrajectoryRequest {
+    /// Whole periods of the tail's rotation relative to the body.
+    pub periods: usize,
+    /// Output samples per period.
+    pub samples_per_period: usize,
+    /// Relative tolerance of the integrator.
+    pub rtol: f64,
+    /// Absolute tolerance (positions in body lengths).
+    pub atol: f64,
+    /// Write the time series to this CSV file.
+    pub out: Option<PathBuf>,
+    /// Plot to this .svg or .png file.
+    pub plot: Option<PathBuf>,
+}
+
+impl Default for TrajectoryRequest {
+    fn default() -> Self {
+        TrajectoryRequest {
+            periods: 3,
+            samples_per_period: 64,
+            rtol: 1e-9,
+            atol: 1e-12,
+            out: None,
+            plot: None,
+        }
+    }
+}
+
+/// Number of output intervals of a run, overflow- and size-checked.
+pub fn intervals(periods: usize, per_period: usize) -> Result<usize> {
+    count(
+        "--periods",
+        periods,
+        1,
+        MAX_SAMPLES,
+        "too many samples to keep",
+    )?;
+    count(
+        "--samples-per-period",
+        per_period,
+        2,
+        MAX_SAMPLES,
+        "too many samples to keep",
+    )?;
+    periods
+        .checked_mul(per_period)
+        .filter(|n| *n <= MAX_SAMPLES)
+        .ok_or_else(|| {
+            Error::input(
+                "--periods",
+                format!(
+                    "periods × samples per period must be at most {MAX_SAMPLES} samples (about 300 MB)"
+                ),
+            )
+        })
+}
+
+/// Integrate a trajectory of `model`, reporting each output sample.
+pub fn run_trajectory(
+    model: &dyn Hydrodynamics,
+    p: &Problem,
+    opts: &TrajectoryOptions,
+    progress: &dyn Progress,
+) -> Result<crate::kinematics::Trajectory> {
+    progress.begin(opts.intervals as u64, "samples");
+    let t = simulate(model, &p.actuation, &p.dofs, opts, &mut |i, _| {
+        progress.set(i as u64)
+    });
+    progress.finish();
+    t
+}
+
+/// `heliswim trajectory`: the 6-DOF (or constrained) RFT trajectory over
+/// whole periods, optionally written as CSV and plotted.
+pub fn trajectory(
+    input: &Loaded,
+    req: &TrajectoryRequest,
+    progress: &dyn Progress,
+) -> Result<TrajectoryReport> {
+    let n = intervals(req.periods, req.samples_per_period)?;
+    positive("--rtol", req.rtol)?;
+    positive("--atol", req.atol)?;
+    if let Some(path) = &req.plot {
+        crate::io::plot::check_format(path)?;
+    }
+    let p = super::problem(&input.config)?;
+    let model = p.rft_model()?;
+    let avg = period_average(&model, &p.actuation, &p.dofs, 64)?;
+    let opts = TrajectoryOptions {
+        duration: avg.period * req.periods as f64,
+        intervals: n,
+        tolerances: Tolerances {
+            rtol: req.rtol,
+            atol: req.atol,
+        },
+        length_scale: p.swimmer.body.axial_length(),
+    };
+    let traj = run_trajectory(&model, &p, &opts, progress)?;
+    if let Some(path) = &req.out {
+        write_csv_file(&traj, path)?;
+    }
+    if let Some(path) = &req.plot {
+        plot_trajectory(
+            &traj,
+            path,
+            &format!("heliswim {} — {}", model.name(), input.source),
+        )?;
+    }
+    let stats = traj.stats;
+    let mut r = TrajectoryReport::new(
+        input.source.clone(),
+        Conventions::of(&p, &model.name(), &input.units),
+        req.periods,
+        traj,
+        stats,
+    )?;
+    r.written = [req.out.clone(), req.plot.clone()];
+    Ok(r)
+}
+
+/// `heliswim calibrate`: the `Υ_T,x`, `Υ_R,x` that make RFT reproduce an
+/// observed speed and body rotation (Table III); the observation defaults to
+/// the preset's.
+pub fn calibrate(
+    input: &Loaded,
+    observed_speed: Option<f64>,
+    observed_rotation_hz: Option<f64>,
+    tol: f64,
+) -> Result<CalibrationReport> {
+    positive("--tol", tol)?;
+    let p = super::problem(&input.config)?;
+    let t3 = input.preset.as_ref().and_then(|p| p.table3);
+    let u = observed_speed
+        .or(t3.map(|t| t.observed_speed))
+        .ok_or_else(|| {
+            Error::input(
+                "--observed-speed",
+                "required (this input carries no observation)",
+            )
+        })?;
+    let w = observed_rotation_hz
+        .or(t3.map(|t| t.observed_rotation_hz))
+        .ok_or_else(|| {
+            Error::input(
+                "--observed-rotation-hz",
+                "required (this input carries no observation)",
+            )
+        })?;
+    let model_name = p.rft_model()?.name();
+    let c = crate::analysis::calibrate(
+        &p.swimmer,
+        p.viscosity,
+        &p.rft,
+        &p.actuation,
+        &p.dofs,
+        Observation {
+            speed: u,
+            rotation_hz: w,
+        },
+        tol,
+    )?;
+    CalibrationReport::new(
+        input.source.clone(),
+        Conventions::of(&p, &model_name, &input.units),
+        u,
+        w,
+        &c,
+        input.preset.as_ref(),
+    )
+}

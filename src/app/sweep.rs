@@ -1,0 +1,193 @@
+//! The `sweep` command: a grid over any config keys, cases in parallel,
+//! resumable through a journal (see [`crate::analysis::sweep`]).
+
+use super::{Progress, check_cancel};
+use crate::analysis::hi::hi_of_problem;
+use crate::analysis::period_average;
+use crate::analysis::sweep::{self, Axis, columns, read_journal, write_table};
+use crate::error::{Error, Result};
+use crate::io::config::Config;
+use serde::Serialize;
+use std::path::PathBuf;
+
+/// What each case computes.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize)]
+#[serde(rename_all = "lowercase")]
+pub enum SweepModel {
+    /// Period averages from RFT.
+    Rft,
+    /// Period averages from the boundary-integral solver.
+    Bem,
+    /// HI coefficients from the boundary-integral solver.
+    Hi,
+}
+
+impl SweepModel {
+    /// Parse `rft`, `bem` or `hi`.
+    pub fn parse(field: &str, s: &str) -> Result<Self> {
+        match s {
+            "rft" => Ok(SweepModel::Rft),
+            "bem" => Ok(SweepModel::Bem),
+            "hi" => Ok(SweepModel::Hi),
+            other => Err(Error::input(
+                field,
+                format!("unknown sweep model `{other}`; use rft, bem or hi"),
+            )),
+        }
+    }
+}
+
+/// Options of a sweep.
+#[derive(Debug, Clone)]
+pub struct SweepRequest {
+    /// Axes of the grid (`key=a:b:n` or `key=v1,v2,…` each).
+    pub axes: Vec<Axis>,
+    /// What to compute per case.
+    pub model: SweepModel,
+    /// Result table (CSV), written atomically when the sweep completes; no
+    /// table and no journal when `None`.
+    pub out: Option<PathBuf>,
+    /// Journal of finished cases (default `OUT.journal.jsonl`).
+    pub journal: Option<PathBuf>,
+    /// Compute at most this many new cases, then stop.
+    pub max_cases: Option<usize>,
+}
+
+/// The result of a sweep.
+#[derive(Debug, Clone, Serialize)]
+pub struct SweepReport {
+    /// Cases in the grid.
+    pub cases: usize,
+    /// Cases done (this run and earlier ones).
+    pub done: usize,
+    /// Table written (when complete and `out` was given).
+    pub table: Option<PathBuf>,
+    /// Journal used.
+    pub journal: Option<PathBuf>,
+    /// The table as numeric columns, in case order: the axis keys, then the results.
+    pub columns: Vec<(String, Vec<f64>)>,
+}
+
+impl SweepReport {
+    /// One line for the terminal.
+    pub fn human(&self) -> String {
+        let journal = self
+            .journal
+            .as_ref()
+            .map(|j| j.display().to_string())
+            .unwrap_or_else(|| "none".into());
+        match (&self.table, self.done == self.cases) {
+            (Some(t), true) => format!(
+                "sweep complete: {} cases → {} (journal {journal})\n",
+                self.cases,
+                t.display()
+            ),
+            (None, true) => format!("sweep complete: {} cases\n", self.cases),
+            _ => format!(
+                "sweep paused: {}/{} cases done (journal {journal}); run the same command again to continue\n",
+                self.done, self.cases
+            ),
+        }
+    }
+}
+
+/// Result of one case as the JSON object journaled and tabulated.
+pub fn case_result(model: SweepModel, cfg: &Config) -> Result<serde_json::Value> {
+    let p = super::problem(cfg)?;
+    Ok(match model {
+        SweepModel::Rft | SweepModel::Bem => {
+            let (a, unknowns) = if model == SweepModel::Rft {
+                (
+                    period_average(&p.rft_model()?, &p.actuation, &p.dofs, 64)?,
+                    None,
+                )
+            } else {
+                let m = p.bem_model()?;
+                (
+                    period_average(&m, &p.actuation, &p.dofs, 64)?,
+                    Some(m.unknowns),
+                )
+            };
+            let mut v = serde_json::json!({
+                "mean_velocity": [a.velocity.x, a.velocity.y, a.velocity.z],
+                "mean_angular_velocity": [a.angular_velocity.x, a.angular_velocity.y, a.angular_velocity.z],
+                "mean_body_rotation_hz": a.angular_velocity.x / (2.0 * std::f64::consts::PI),
+                "motor_power_mean": a.motor_power,
+            });
+            if let Some(n) = unknowns {
+                v["unknowns"] = n.into();
+            }
+            v
+        }
+        SweepModel::Hi => {
+            let (h, n, _) = hi_of_problem(&p, 32)?;
+            let mut v = serde_json::to_value(h).map_err(|e| Error::Output(e.to_string()))?;
+            v["unknowns"] = n.into();
+            v
+        }
+    })
+}
+
+/// `heliswim sweep`: run the grid (resuming from the journal), write the table
+/// when every case is done.
+pub fn sweep(base: &Config, req: &SweepRequest, progress: &dyn Progress) -> Result<SweepReport> {
+    if req.axes.is_empty() {
+        return Err(Error::input("--vary", "give at least one axis"));
+    }
+    let journal = req.out.as_ref().map(|out| {
+        req.journal.clone().unwrap_or_else(|| {
+            let mut s = out.as_os_str().to_owned();
+            s.push(".journal.jsonl");
+            PathBuf::from(s)
+        })
+    });
+    // The same signature as earlier versions wrote, so their journals resume.
+    let signature = format!(
+        "{}|{:?}|{}",
+        match req.model {
+            SweepModel::Rft => "Rft",
+            SweepModel::Bem => "Bem",
+            SweepModel::Hi => "Hi",
+        },
+        req.axes,
+        base.to_toml()
+    );
+    let total = sweep::case_count(&req.axes)?;
+    let already = match &journal {
+        Some(j) => read_journal(j, &signature)?.len(),
+        None => 0,
+    };
+    progress.begin(total as u64, "cases");
+    progress.set(already as u64);
+    let model = req.model;
+    let results = sweep::run(
+        base,
+        &req.axes,
+        &signature,
+        journal.as_deref(),
+        req.max_cases,
+        &|c| super::problem(c).map(|_| ()),
+        &|c| case_result(model, c),
+        &|| {
+            progress.inc();
+            check_cancel(progress)
+        },
+    );
+    progress.finish();
+    let results = results?;
+    let complete = results.len() == total;
+    let table = match (&req.out, complete) {
+        (Some(out), true) => {
+            write_table(out, &req.axes, &results)?;
+            Some(out.clone())
+        }
+        _ => None,
+    };
+    Ok(SweepReport {
+        cases: total,
+        done: results.len(),
+        table,
+        journal,
+        columns: columns(&req.axes, &results)?,
+    })
+}

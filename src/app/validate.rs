@@ -1,0 +1,69 @@
+//! The `validate` command: the paper's validation cases (sections III.B–D)
+//! with the boundary-integral solver and RFT beside it.
+
+use super::{Progress, check_cancel};
+use crate::analysis::validation::{self, ValidationRow};
+use crate::error::{Result, positive};
+use serde::Serialize;
+use std::fmt::Write as _;
+
+/// The `validate` report (JSON: the array of rows).
+#[derive(Debug, Clone, Serialize)]
+#[serde(transparent)]
+pub struct ValidationReport {
+    /// One row per case.
+    pub rows: Vec<ValidationRow>,
+}
+
+/// `heliswim validate`: every validation case at mesh refinement `refine`.
+pub fn validate(refine: f64, progress: &dyn Progress) -> Result<ValidationReport> {
+    positive("--mesh", refine)?;
+    progress.begin(9, "validation cases");
+    let mut cancelled = Ok(());
+    let rows = validation::run(refine, &mut |i, _, _name| {
+        progress.set(i as u64);
+        if cancelled.is_ok() {
+            cancelled = check_cancel(progress);
+        }
+    });
+    progress.finish();
+    cancelled?;
+    Ok(ValidationReport { rows: rows? })
+}
+
+impl ValidationReport {
+    /// Human-readable table.
+    pub fn human(&self) -> String {
+        let mut s = String::new();
+        let _ = writeln!(
+            s,
+            "heliswim validate — boundary-integral solver vs the paper (magnitudes; Ω_x/ω = body turns per tail turn)"
+        );
+        let _ = writeln!(
+            s,
+            "| case | fluid | scale | BEM V_x | BEM Ω_x/ω | RFT V_x | RFT Ω_x/ω | paper CFD V_x, Ω_x/ω | unknowns | s |"
+        );
+        let _ = writeln!(s, "|---|---|---|---|---|---|---|---|---|---|");
+        for r in &self.rows {
+            let paper = r
+                .paper
+                .map(|(v, w)| format!("{v}, {w}"))
+                .unwrap_or_else(|| "—".into());
+            let _ = writeln!(
+                s,
+                "| {} | {} | {} | {:.4} | {:.4} | {:.4} | {:.4} | {} | {} | {:.1} |",
+                r.case,
+                r.domain,
+                r.velocity_scale,
+                r.bem_velocity,
+                r.bem_rotation,
+                r.rft_velocity,
+                r.rft_rotation,
+                paper,
+                r.unknowns,
+                r.seconds
+            );
+        }
+        s
+    }
+}

@@ -1,0 +1,251 @@
+//! The validated domain object ([`Problem`]) and the model factory
+//! ([`ModelSpec`] → `Box<dyn Hydrodynamics>`).
+//!
+//! Data flows one way: [`Config`] (the TOML schema, [`crate::io::config`]) →
+//! [`Problem`] (every field checked, geometry built) → a hydrodynamic model
+//! ([`Problem::model`]) → the force-free solve and the analyses. Validation
+//! performs no I/O and no boundary-integral solve.
+
+use crate::error::{Error, Result, positive};
+use crate::geometry::{Body, Helix, Swimmer};
+use crate::hydro::Hydrodynamics;
+use crate::hydro::bem::swimmer::{BemModel, ChannelSpec, MeshOptions};
+use crate::hydro::rft::{RftModel, RftOptions};
+use crate::io::config::{Config, ModelKind, ShapeName};
+use crate::swim::{Actuation, DofMask};
+use serde::Serialize;
+use std::f64::consts::PI;
+
+/// HI coefficients (eqs. 15–19) supplied to an improved-RFT problem, e.g.
+/// interpolated from a surrogate table.
+#[derive(Debug, Clone, Copy, PartialEq, Serialize)]
+pub struct HiValues {
+    /// `Υ_{T,x}`.
+    pub upsilon_t_x: f64,
+    /// `Υ_{T,yz}`.
+    pub upsilon_t_lateral: f64,
+    /// `Υ_{R,x}`.
+    pub upsilon_r_x: f64,
+    /// `φ` (rad).
+    pub phase_angle: f64,
+}
+
+/// Which hydrodynamic model to build from a problem.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize)]
+#[serde(rename_all = "kebab-case")]
+pub enum ModelSpec {
+    /// Resistive force theory as the problem's `[model]` says: classic
+    /// (eqs. 3, 7) or improved (eq. 19 body block).
+    Rft,
+    /// The boundary-integral model (assembles and solves once).
+    Bem,
+}
+
+impl ModelSpec {
+    /// Parse `"rft"`, `"improved-rft"` (both RFT, the problem's options decide) or `"bem"`.
+    pub fn parse(field: &str, s: &str) -> Result<Self> {
+        match s {
+            "rft" | "improved-rft" => Ok(ModelSpec::Rft),
+            "bem" => Ok(ModelSpec::Bem),
+            other => Err(Error::input(
+                field,
+                format!("unknown model `{other}`; use rft, improved-rft or bem"),
+            )),
+        }
+    }
+}
+
+/// A validated problem: geometry, fluid, model options, actuation, DOFs.
+#[derive(Debug, Clone)]
+pub struct Problem {
+    /// Geometry.
+    pub swimmer: Swimmer,
+    /// Viscosity.
+    pub viscosity: f64,
+    /// Density, if given.
+    pub density: Option<f64>,
+    /// RFT options.
+    pub rft: RftOptions,
+    /// Actuation.
+    pub actuation: Actuation,
+    /// Free DOFs.
+    pub dofs: DofMask,
+    /// Frequency `f`.
+    pub frequency: f64,
+    /// Channel (boundary-integral model only).
+    pub channel: Option<ChannelSpec>,
+    /// Boundary-integral mesh.
+    pub mesh: MeshOptions,
+}
+
+impl Problem {
+    /// Build the RFT model (classic or improved). RFT is a free-space model:
+    /// a `[channel]` is ignored.
+    pub fn rft_model(&self) -> Result<RftModel> {
+        RftModel::new(&self.swimmer, self.viscosity, self.rft)
+    }
+
+    /// Build the boundary-integral model (assembles and solves; seconds for
+    /// thousands of panels).
+    pub fn bem_model(&self) -> Result<BemModel> {
+        BemModel::new(
+            &self.swimmer,
+            self.viscosity,
+            &self.mesh,
+            self.channel.as_ref(),
+        )
+    }
+
+    /// Build a model (the factory). The boundary-integral model assembles and
+    /// solves (seconds for thousands of panels).
+    pub fn model(&self, spec: ModelSpec) -> Result<Box<dyn Hydrodynamics + Send + Sync>> {
+        Ok(match spec {
+            ModelSpec::Rft => Box::new(self.rft_model()?),
+            ModelSpec::Bem => Box::new(self.bem_model()?),
+        })
+    }
+
+    /// Validate every field of `config` and build the problem. `hi` carries
+    /// the HI coefficients of an improved-RFT model read from a surrogate
+    /// table (`model.hi_table`); the table is loaded by the caller (see
+    /// [`crate::app::problem`]), never here, so that validation does no I/O.
+    pub fn from_config(config: &Config, hi: Option<&HiValues>) -> Result<Problem> {
+        let this = config;
+        let mu = positive("fluid.viscosity", this.fluid.viscosity)?;
+        if let Some(rho) = this.fluid.density {
+            positive("fluid.density", rho)?;
+        }
+        let body = match this.body.shape {
+            ShapeName::Sphere => {
+                let d = positive("body.diameter", this.body.diameter)?;
+                if let Some(l) = this.body.length {
+                    positive("body.length", l)?;
+                    if ((l - d) / d).abs() > 1e-12 {
+                        return Err(Error::input(
+                            "body.length",
+                            format!(
+                                "a sphere needs length = diameter (got {l} and {d}); use shape = \"spheroid\""
+                            ),
+                        ));
+                    }
+                }
+                Body::sphere(d)?
+            }
+            ShapeName::Spheroid => {
+                let l = this.body.length.ok_or_else(|| {
+                    Error::input("body.length", "required for shape = \"spheroid\"")
+                })?;
+                Body::spheroid(l, this.body.diameter)?
+            }
+            ShapeName::Capsule => {
+                let l = this.body.length.ok_or_else(|| {
+                    Error::input("body.length", "required for shape = \"capsule\"")
+                })?;
+                Body::capsule(l, this.body.diameter)?
+            }
+        };
+        let t = &this.tail;
+        let tail = Helix::new(
+            t.amplitude,
+            t.wavelength,
+            t.length,
+            t.radius,
+            t.handedness,
+            t.ramp,
+            0.0,
+        )?;
+        let gap = t.gap.unwrap_or(t.radius);
+        let swimmer = Swimmer::new(body, tail, gap)?;
+        let f = this.actuation.frequency;
+        if !f.is_finite() || f == 0.0 {
+            return Err(Error::input(
+                "actuation.frequency",
+                format!("must be finite and non-zero (got {f})"),
+            ));
+        }
+        let m = &this.model;
+        let dofs = DofMask::parse(&m.dofs)?;
+        let mut upsilon_t = m.upsilon_t;
+        let mut upsilon_r = m.upsilon_r;
+        let phase_angle = match (m.kind, m.phase_angle_pi, &m.hi_table) {
+            (ModelKind::Rft, None, None) => None,
+            (ModelKind::Rft, _, _) => {
+                return Err(Error::input(
+                    if m.hi_table.is_some() {
+                        "model.hi_table"
+                    } else {
+                        "model.phase_angle_pi"
+                    },
+                    "only used with kind = \"improved-rft\"",
+                ));
+            }
+            (ModelKind::ImprovedRft, Some(_), Some(_)) => {
+                return Err(Error::input(
+                    "model.hi_table",
+                    "give either phase_angle_pi or hi_table, not both",
+                ));
+            }
+            (ModelKind::ImprovedRft, None, None) => {
+                return Err(Error::input(
+                    "model.phase_angle_pi",
+                    "required for kind = \"improved-rft\" (the HI phase angle φ/π of eq. 19), or give model.hi_table",
+                ));
+            }
+            (ModelKind::ImprovedRft, Some(p), None) => {
+                if !p.is_finite() {
+                    return Err(Error::input("model.phase_angle_pi", "must be finite"));
+                }
+                Some(p * PI)
+            }
+            (ModelKind::ImprovedRft, None, Some(path)) => {
+                let h = hi.ok_or_else(|| {
+                    Error::input(
+                        "model.hi_table",
+                        format!("the HI table {path} must be loaded first (heliswim::app::problem loads it)"),
+                    )
+                })?;
+                upsilon_t = [h.upsilon_t_x, h.upsilon_t_lateral, h.upsilon_t_lateral];
+                upsilon_r[0] = h.upsilon_r_x;
+                Some(h.phase_angle)
+            }
+        };
+        let rft = RftOptions {
+            coefficients: m.coefficients,
+            upsilon_t,
+            upsilon_r,
+            phase_angle,
+            quadrature: m.quadrature.unwrap_or_default(),
+        };
+        rft.validate()?;
+        let problem = Problem {
+            swimmer,
+            viscosity: mu,
+            density: this.fluid.density,
+            rft,
+            actuation: Actuation {
+                omega: 2.0 * PI * f,
+                frame: this.actuation.frame,
+            },
+            dofs,
+            frequency: f,
+            channel: this.channel,
+            mesh: this.mesh.unwrap_or_default(),
+        };
+        problem.mesh.validate()?;
+        if let Some(c) = &problem.channel {
+            // Geometry checks of the channel (touching, fitting) without solving.
+            crate::hydro::bem::swimmer::check_channel(&problem.swimmer, c)?;
+        }
+        // Building the model checks the coefficient validity (e.g. log argument).
+        problem.rft_model()?;
+        Ok(problem)
+    }
+}
+
+impl Config {
+    /// Validate into a [`Problem`] (see [`Problem::from_config`]). A config
+    /// with `model.hi_table` needs the table loaded: use [`crate::app::problem`].
+    pub fn problem(&self) -> Result<Problem> {
+        Problem::from_config(self, None)
+    }
+}
