@@ -219,9 +219,28 @@ impl Config {
                         .rev()
                         .map(str::trim)
                         .find(|l| l.starts_with('[') && l.ends_with(']'));
-                    match table {
-                        Some(t) => format!("line {line}, in {t}: {msg}"),
-                        None => format!("line {line}: {msg}"),
+                    // The key on the offending line (`key = value`), named
+                    // with its table as a dotted field (`fluid.viscosity`).
+                    let line_text = text[before.rfind('\n').map_or(0, |i| i + 1)..]
+                        .lines()
+                        .next()
+                        .unwrap_or("")
+                        .trim();
+                    let key = line_text
+                        .split_once('=')
+                        .map(|(k, _)| k.trim().trim_matches('"'))
+                        .filter(|k| !k.is_empty() && !k.starts_with('['));
+                    let field = match (table, key) {
+                        (Some(t), Some(k)) => {
+                            Some(format!("{}.{k}", t.trim_matches(|c| c == '[' || c == ']')))
+                        }
+                        (None, Some(k)) => Some(k.to_string()),
+                        _ => None,
+                    };
+                    match (field, table) {
+                        (Some(f), _) => format!("line {line}, `{f}`: {msg}"),
+                        (None, Some(t)) => format!("line {line}, in {t}: {msg}"),
+                        (None, None) => format!("line {line}: {msg}"),
                     }
                 }
                 None => msg,

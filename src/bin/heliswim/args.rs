@@ -1,15 +1,12 @@
-//! `heliswim` command-line tool: a thin front over [`heliswim::app`]. Each
-//! command parses its flags, calls one library function, and prints the
-//! report as a table or as JSON. Nothing here computes.
+//! Command-line arguments (clap) and their conversion into the library's
+//! inputs. No computation.
 
 use clap::{Args, Parser, Subcommand, ValueEnum};
-use heliswim::app::{self, BemOverrides, Loaded, Overrides, Progress, Source};
+use heliswim::app::{self, BemOverrides, Loaded, Overrides, Source};
 use heliswim::hydro::rft::CoefficientSet;
 use heliswim::swim::ActuationFrame;
 use heliswim::{Error, Result};
 use std::path::PathBuf;
-use std::process::ExitCode;
-use std::sync::Mutex;
 
 #[derive(Parser)]
 #[command(
@@ -17,13 +14,13 @@ use std::sync::Mutex;
     version,
     about = "Kinematics of two-link helical micro/nano-swimmers: RFT, improved RFT and a boundary-integral Stokes solver"
 )]
-struct Cli {
+pub(crate) struct Cli {
     #[command(subcommand)]
-    command: Command,
+    pub(crate) command: Command,
 }
 
 #[derive(Subcommand)]
-enum Command {
+pub(crate) enum Command {
     /// Period-averaged swimming velocities from resistive force theory.
     Rft {
         #[command(flatten)]
@@ -205,7 +202,7 @@ enum Command {
 }
 
 #[derive(Subcommand)]
-enum PresetAction {
+pub(crate) enum PresetAction {
     /// One line per preset.
     List {
         /// Print JSON.
@@ -220,7 +217,7 @@ enum PresetAction {
 }
 
 #[derive(Clone, Copy, ValueEnum, Debug)]
-enum SweepModel {
+pub(crate) enum SweepModel {
     /// Period averages from RFT.
     Rft,
     /// Period averages from the boundary-integral solver.
@@ -230,14 +227,14 @@ enum SweepModel {
 }
 
 #[derive(Clone, Copy, ValueEnum)]
-enum PartArg {
+pub(crate) enum PartArg {
     Body,
     Tail,
     Swimmer,
 }
 
 #[derive(Args)]
-struct BemArgs {
+pub(crate) struct BemArgs {
     /// Mesh refinement factor (overrides mesh.refine; 2 = panels half as large).
     #[arg(long)]
     mesh: Option<f64>,
@@ -253,7 +250,7 @@ struct BemArgs {
 }
 
 impl BemArgs {
-    fn overrides(&self) -> BemOverrides {
+    pub(crate) fn overrides(&self) -> BemOverrides {
         BemOverrides {
             mesh: self.mesh,
             channel_diameter: self.channel_diameter,
@@ -264,19 +261,19 @@ impl BemArgs {
 }
 
 #[derive(Clone, Copy, ValueEnum)]
-enum FrameArg {
+pub(crate) enum FrameArg {
     Lab,
     Body,
 }
 
 #[derive(Clone, Copy, ValueEnum)]
-enum CoeffArg {
+pub(crate) enum CoeffArg {
     Lighthill,
     GrayHancock,
 }
 
 #[derive(Args)]
-struct Input {
+pub(crate) struct Input {
     /// Use a built-in preset (see `heliswim presets list`).
     #[arg(long, conflicts_with = "config")]
     preset: Option<String>,
@@ -295,7 +292,7 @@ struct Input {
 }
 
 impl Input {
-    fn load(&self) -> Result<Loaded> {
+    pub(crate) fn load(&self) -> Result<Loaded> {
         let source = match (&self.preset, &self.config) {
             (Some(name), None) => Source::Preset(name.clone()),
             (None, Some(path)) => Source::File(path.clone()),
@@ -318,243 +315,5 @@ impl Input {
             }),
         };
         app::load(&source, &overrides)
-    }
-}
-
-/// Progress on stderr: a bar for counted work, a spinner for one long step
-/// (indicatif hides both when stderr is not a terminal).
-struct Bar(Mutex<Option<indicatif::ProgressBar>>);
-
-impl Bar {
-    fn new() -> Self {
-        Bar(Mutex::new(None))
-    }
-    fn with(&self, f: impl FnOnce(&indicatif::ProgressBar)) {
-        if let Ok(g) = self.0.lock()
-            && let Some(b) = g.as_ref()
-        {
-            f(b)
-        }
-    }
-}
-
-impl Progress for Bar {
-    fn begin(&self, total: u64, what: &str) {
-        let b = if total <= 1 {
-            let b = indicatif::ProgressBar::new_spinner();
-            b.enable_steady_tick(std::time::Duration::from_millis(120));
-            b
-        } else {
-            let b = indicatif::ProgressBar::new(total);
-            if let Ok(s) = indicatif::ProgressStyle::with_template(
-                "{msg} {bar:40} {pos}/{len} {elapsed} (eta {eta})",
-            ) {
-                b.set_style(s);
-            }
-            b
-        };
-        b.set_message(what.to_string());
-        if let Ok(mut g) = self.0.lock() {
-            *g = Some(b);
-        }
-    }
-    fn set(&self, done: u64) {
-        self.with(|b| b.set_position(done));
-    }
-    fn inc(&self) {
-        self.with(|b| b.inc(1));
-    }
-    fn finish(&self) {
-        self.with(|b| b.finish_and_clear());
-    }
-}
-
-/// Print a report as pretty JSON or as its human table.
-fn emit<T: serde::Serialize>(
-    report: &T,
-    json: bool,
-    human: impl FnOnce(&T) -> String,
-) -> Result<()> {
-    if json {
-        let s = serde_json::to_string_pretty(report).map_err(|e| Error::Output(e.to_string()))?;
-        println!("{s}");
-    } else {
-        print!("{}", human(report));
-    }
-    Ok(())
-}
-
-fn run(cmd: &Command) -> Result<()> {
-    let bar = Bar::new();
-    match cmd {
-        Command::Rft {
-            input,
-            phases,
-            json,
-        } => {
-            let l = input.load()?;
-            let r = app::rft::rft(&l, *phases)?;
-            emit(&r, *json, |r| r.human(l.preset.as_ref()))
-        }
-        Command::Trajectory {
-            input,
-            periods,
-            samples_per_period,
-            rtol,
-            atol,
-            out,
-            plot,
-            json,
-        } => {
-            let req = app::rft::TrajectoryRequest {
-                periods: *periods,
-                samples_per_period: *samples_per_period,
-                rtol: *rtol,
-                atol: *atol,
-                out: out.clone(),
-                plot: plot.clone(),
-            };
-            let r = app::rft::trajectory(&input.load()?, &req, &bar)?;
-            emit(&r, *json, |r| r.human())
-        }
-        Command::Calibrate {
-            input,
-            observed_speed,
-            observed_rotation_hz,
-            tol,
-            json,
-        } => {
-            let r =
-                app::rft::calibrate(&input.load()?, *observed_speed, *observed_rotation_hz, *tol)?;
-            emit(&r, *json, |r| r.human())
-        }
-        Command::Bem {
-            input,
-            bem,
-            phases,
-            out,
-            periods,
-            time_stepping,
-            rtol,
-            json,
-        } => {
-            let l = input.load()?;
-            let req = app::bem::BemRequest {
-                overrides: bem.overrides(),
-                phases: *phases,
-                out: out.clone(),
-                periods: *periods,
-                rtol: *rtol,
-            };
-            if *time_stepping {
-                let r = app::bem::bem_time_stepping(&l, &req, &bar)?;
-                emit(&r, *json, |r| r.human())
-            } else {
-                let r = app::bem::bem(&l, &req, &bar)?;
-                emit(&r, *json, |r| r.human(l.preset.as_ref()))
-            }
-        }
-        Command::Resistance {
-            input,
-            bem,
-            part,
-            json,
-        } => {
-            let part = match part {
-                PartArg::Body => app::bem::Part::Body,
-                PartArg::Tail => app::bem::Part::Tail,
-                PartArg::Swimmer => app::bem::Part::Swimmer,
-            };
-            let r = app::bem::resistance(&input.load()?, &bem.overrides(), part, &bar)?;
-            emit(&r, *json, |r| r.human())
-        }
-        Command::Hi {
-            input,
-            bem,
-            samples,
-            quick,
-            json,
-        } => {
-            let r = app::hi::hi(&input.load()?, &bem.overrides(), *samples, *quick, &bar)?;
-            emit(&r, *json, |r| r.human())
-        }
-        Command::HiStudy {
-            input,
-            bem,
-            out_dir,
-            format,
-            samples,
-            json,
-        } => {
-            let req = app::hi::HiStudyRequest {
-                overrides: bem.overrides(),
-                out_dir: out_dir.clone(),
-                format: format.clone(),
-                samples: *samples,
-            };
-            let r = app::hi::hi_study(&input.load()?, &req, &bar)?;
-            emit(&r, *json, |r| r.human())
-        }
-        Command::Sweep {
-            input,
-            vary,
-            model,
-            out,
-            journal,
-            max_cases,
-        } => {
-            let req = app::sweep::SweepRequest {
-                axes: vary
-                    .iter()
-                    .map(|v| heliswim::analysis::sweep::Axis::parse(v))
-                    .collect::<Result<_>>()?,
-                model: match model {
-                    SweepModel::Rft => app::sweep::SweepModel::Rft,
-                    SweepModel::Bem => app::sweep::SweepModel::Bem,
-                    SweepModel::Hi => app::sweep::SweepModel::Hi,
-                },
-                out: Some(out.clone()),
-                journal: journal.clone(),
-                max_cases: *max_cases,
-            };
-            let r = app::sweep::sweep(&input.load()?.config, &req, &bar)?;
-            print!("{}", r.human());
-            Ok(())
-        }
-        Command::Compare {
-            input,
-            periods,
-            plot,
-            json,
-        } => {
-            let r = app::compare::compare(&input.load()?, *periods, plot.clone(), &bar)?;
-            emit(&r, *json, |r| r.human())
-        }
-        Command::Validate { mesh, json } => {
-            let r = app::validate::validate(*mesh, &bar)?;
-            emit(&r, *json, |r| r.human())
-        }
-        Command::Presets { action } => match action {
-            PresetAction::List { json } => emit(&app::presets::list(), *json, |l| {
-                l.iter()
-                    .map(|p| format!("{:<22} {}\n", p.name, p.description))
-                    .collect()
-            }),
-            PresetAction::Show { name } => {
-                print!("{}", app::presets::show(name)?);
-                Ok(())
-            }
-        },
-    }
-}
-
-fn main() -> ExitCode {
-    let cli = Cli::parse();
-    match run(&cli.command) {
-        Ok(()) => ExitCode::SUCCESS,
-        Err(e) => {
-            eprintln!("error: {e}");
-            ExitCode::from(2)
-        }
     }
 }

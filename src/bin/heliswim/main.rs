@@ -1,0 +1,250 @@
+//! `heliswim` command-line tool: a thin front over [`heliswim::app`]. Each
+//! command parses its flags ([`args`]), calls one library function, and
+//! prints the report as a table or as JSON. Nothing here computes.
+
+mod args;
+
+use args::{Cli, Command, PartArg, PresetAction, SweepModel};
+use clap::Parser;
+use heliswim::app::{self, Progress};
+use heliswim::{Error, Result};
+use std::process::ExitCode;
+use std::sync::Mutex;
+
+/// Progress on stderr: a bar for counted work, a spinner for one long step
+/// (indicatif hides both when stderr is not a terminal).
+struct Bar(Mutex<Option<indicatif::ProgressBar>>);
+
+impl Bar {
+    fn new() -> Self {
+        Bar(Mutex::new(None))
+    }
+    fn with(&self, f: impl FnOnce(&indicatif::ProgressBar)) {
+        if let Ok(g) = self.0.lock()
+            && let Some(b) = g.as_ref()
+        {
+            f(b)
+        }
+    }
+}
+
+impl Progress for Bar {
+    fn begin(&self, total: u64, what: &str) {
+        let b = if total <= 1 {
+            let b = indicatif::ProgressBar::new_spinner();
+            b.enable_steady_tick(std::time::Duration::from_millis(120));
+            b
+        } else {
+            let b = indicatif::ProgressBar::new(total);
+            if let Ok(s) = indicatif::ProgressStyle::with_template(
+                "{msg} {bar:40} {pos}/{len} {elapsed} (eta {eta})",
+            ) {
+                b.set_style(s);
+            }
+            b
+        };
+        b.set_message(what.to_string());
+        if let Ok(mut g) = self.0.lock() {
+            *g = Some(b);
+        }
+    }
+    fn set(&self, done: u64) {
+        self.with(|b| b.set_position(done));
+    }
+    fn inc(&self) {
+        self.with(|b| b.inc(1));
+    }
+    fn finish(&self) {
+        self.with(|b| b.finish_and_clear());
+    }
+}
+
+/// Print a report as pretty JSON or as its human table.
+fn emit<T: serde::Serialize>(
+    report: &T,
+    json: bool,
+    human: impl FnOnce(&T) -> String,
+) -> Result<()> {
+    if json {
+        let s = serde_json::to_string_pretty(report).map_err(|e| Error::Output(e.to_string()))?;
+        println!("{s}");
+    } else {
+        print!("{}", human(report));
+    }
+    Ok(())
+}
+
+fn run(cmd: &Command) -> Result<()> {
+    let bar = Bar::new();
+    match cmd {
+        Command::Rft {
+            input,
+            phases,
+            json,
+        } => {
+            let l = input.load()?;
+            let r = app::rft::rft(&l, *phases)?;
+            emit(&r, *json, |r| r.human(l.preset.as_ref()))
+        }
+        Command::Trajectory {
+            input,
+            periods,
+            samples_per_period,
+            rtol,
+            atol,
+            out,
+            plot,
+            json,
+        } => {
+            let req = app::rft::TrajectoryRequest {
+                periods: *periods,
+                samples_per_period: *samples_per_period,
+                rtol: *rtol,
+                atol: *atol,
+                out: out.clone(),
+                plot: plot.clone(),
+            };
+            let r = app::rft::trajectory(&input.load()?, &req, &bar)?;
+            emit(&r, *json, |r| r.human())
+        }
+        Command::Calibrate {
+            input,
+            observed_speed,
+            observed_rotation_hz,
+            tol,
+            json,
+        } => {
+            let r =
+                app::rft::calibrate(&input.load()?, *observed_speed, *observed_rotation_hz, *tol)?;
+            emit(&r, *json, |r| r.human())
+        }
+        Command::Bem {
+            input,
+            bem,
+            phases,
+            out,
+            periods,
+            time_stepping,
+            rtol,
+            json,
+        } => {
+            let l = input.load()?;
+            let req = app::bem::BemRequest {
+                overrides: bem.overrides(),
+                phases: *phases,
+                out: out.clone(),
+                periods: *periods,
+                rtol: *rtol,
+            };
+            if *time_stepping {
+                let r = app::bem::bem_time_stepping(&l, &req, &bar)?;
+                emit(&r, *json, |r| r.human())
+            } else {
+                let r = app::bem::bem(&l, &req, &bar)?;
+                emit(&r, *json, |r| r.human(l.preset.as_ref()))
+            }
+        }
+        Command::Resistance {
+            input,
+            bem,
+            part,
+            json,
+        } => {
+            let part = match part {
+                PartArg::Body => app::bem::Part::Body,
+                PartArg::Tail => app::bem::Part::Tail,
+                PartArg::Swimmer => app::bem::Part::Swimmer,
+            };
+            let r = app::bem::resistance(&input.load()?, &bem.overrides(), part, &bar)?;
+            emit(&r, *json, |r| r.human())
+        }
+        Command::Hi {
+            input,
+            bem,
+            samples,
+            quick,
+            json,
+        } => {
+            let r = app::hi::hi(&input.load()?, &bem.overrides(), *samples, *quick, &bar)?;
+            emit(&r, *json, |r| r.human())
+        }
+        Command::HiStudy {
+            input,
+            bem,
+            out_dir,
+            format,
+            samples,
+            json,
+        } => {
+            let req = app::hi::HiStudyRequest {
+                overrides: bem.overrides(),
+                out_dir: out_dir.clone(),
+                format: format.clone(),
+                samples: *samples,
+            };
+            let r = app::hi::hi_study(&input.load()?, &req, &bar)?;
+            emit(&r, *json, |r| r.human())
+        }
+        Command::Sweep {
+            input,
+            vary,
+            model,
+            out,
+            journal,
+            max_cases,
+        } => {
+            let req = app::sweep::SweepRequest {
+                axes: vary
+                    .iter()
+                    .map(|v| heliswim::analysis::sweep::Axis::parse(v))
+                    .collect::<Result<_>>()?,
+                model: match model {
+                    SweepModel::Rft => app::sweep::SweepModel::Rft,
+                    SweepModel::Bem => app::sweep::SweepModel::Bem,
+                    SweepModel::Hi => app::sweep::SweepModel::Hi,
+                },
+                out: Some(out.clone()),
+                journal: journal.clone(),
+                max_cases: *max_cases,
+            };
+            let r = app::sweep::sweep(&input.load()?.config, &req, &bar)?;
+            print!("{}", r.human());
+            Ok(())
+        }
+        Command::Compare {
+            input,
+            periods,
+            plot,
+            json,
+        } => {
+            let r = app::compare::compare(&input.load()?, *periods, plot.clone(), &bar)?;
+            emit(&r, *json, |r| r.human())
+        }
+        Command::Validate { mesh, json } => {
+            let r = app::validate::validate(*mesh, &bar)?;
+            emit(&r, *json, |r| r.human())
+        }
+        Command::Presets { action } => match action {
+            PresetAction::List { json } => emit(&app::presets::list(), *json, |l| {
+                l.iter()
+                    .map(|p| format!("{:<22} {}\n", p.name, p.description))
+                    .collect()
+            }),
+            PresetAction::Show { name } => {
+                print!("{}", app::presets::show(name)?);
+                Ok(())
+            }
+        },
+    }
+}
+
+fn main() -> ExitCode {
+    let cli = Cli::parse();
+    match run(&cli.command) {
+        Ok(()) => ExitCode::SUCCESS,
+        Err(e) => {
+            eprintln!("error: {e}");
+            ExitCode::from(2)
+        }
+    }
+}
