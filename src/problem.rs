@@ -236,8 +236,14 @@ impl Problem {
             // Geometry checks of the channel (touching, fitting) without solving.
             crate::hydro::bem::swimmer::check_channel(&problem.swimmer, c)?;
         }
-        // Building the model checks the coefficient validity (e.g. log argument).
-        problem.rft_model()?;
+        // The local coefficients' validity (e.g. Lighthill's log argument),
+        // without building the body block: a capsule's needs a boundary-integral
+        // solve, which is never done inside validation.
+        crate::hydro::rft::LocalCoefficients::new(
+            problem.rft.coefficients,
+            &problem.swimmer.tail,
+            mu,
+        )?;
         Ok(problem)
     }
 }

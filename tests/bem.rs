@@ -4,10 +4,11 @@
 mod common;
 
 use heliswim::analysis::period_average;
+use heliswim::app::{self, Overrides, Silent, Source};
 use heliswim::geometry::Body;
 use heliswim::geometry::mesh::{CylinderPatch, DiskPatch, body_surface, panels};
 use heliswim::hydro::bem::swimmer::{BemModel, ChannelSpec, MeshOptions, surfaces};
-use heliswim::hydro::bem::{Surface, resistance};
+use heliswim::hydro::bem::{Role, Surface, resistance};
 use heliswim::hydro::body::body_resistance;
 use heliswim::hydro::{Configuration, Hydrodynamics};
 use std::f64::consts::PI;
@@ -15,11 +16,11 @@ use std::process::Command;
 
 fn body_errors(body: &Body, spacing: f64) -> [f64; 6] {
     let s = Surface {
-        name: "body".into(),
+        role: Role::Body,
         panels: body_surface(body, spacing),
     };
     let (r, _) = resistance(&[&s], &[0], 1.0).unwrap();
-    let ex = body_resistance(body, 1.0);
+    let ex = body_resistance(body, 1.0).unwrap();
     let mut e = [0.0; 6];
     for k in 0..6 {
         let exact = if k < 3 {
@@ -80,7 +81,7 @@ fn sphere_in_tube_matches_haberman_sayre() {
         let r = a / lam;
         let len = 8.0 * r;
         let sphere = Surface {
-            name: "sphere".into(),
+            role: Role::Body,
             panels: body_surface(&Body::sphere(1.0).unwrap(), 0.1),
         };
         // A sealed tube of 8 radii: end effects decay like exp(−4.2 x/R).
@@ -104,7 +105,7 @@ fn sphere_in_tube_matches_haberman_sayre() {
             ));
         }
         let wall = Surface {
-            name: "tube".into(),
+            role: Role::ChannelWall,
             panels: wall,
         };
         let (res, _) = resistance(&[&sphere, &wall], &[0], 1.0).unwrap();
@@ -225,7 +226,7 @@ fn bad_meshes_and_channels_are_clear_errors() {
     assert!(e.contains("channel.length"), "{e}");
     // Two coincident spheres: duplicated rows make the system singular.
     let s = Surface {
-        name: "a".into(),
+        role: Role::Body,
         panels: body_surface(&Body::sphere(1.0).unwrap(), 0.2),
     };
     let e = resistance(&[&s, &s.clone()], &[0], 1.0)
@@ -338,7 +339,7 @@ fn slender_rotating_helix_agrees_with_slender_body_theory() {
     // Four turns, r_t/λ = 0.01, B₀/λ = 0.2: thrust (F_x per Ω_x), drag and torque.
     let h = Helix::new(0.2, 1.0, 4.0, 0.01, Handedness::Left, 0.0, 0.0).unwrap();
     let s = Surface {
-        name: "tail".into(),
+        role: Role::Tail,
         panels: tail_surface(&h, 0.0, 2.0 * PI * 0.01 / 8.0, 4.0),
     };
     let (bem, _) = resistance(&[&s], &[0], 1.0).unwrap();
@@ -362,7 +363,7 @@ fn flow_around_translating_and_rotating_sphere_is_exact() {
     use nalgebra::Vector3;
     let a = 0.5;
     let s = Surface {
-        name: "sphere".into(),
+        role: Role::Body,
         panels: body_surface(&Body::sphere(1.0).unwrap(), 0.1),
     };
     let u = Vector3::new(0.3, -0.2, 1.0);
@@ -471,35 +472,31 @@ fn hi_coefficients_of_the_base_case() {
     );
     // Classic RFT's own series gives back the isolated body exactly.
     let rft = p.rft_model().unwrap();
-    let iso = heliswim::hydro::body::body_resistance(&p.swimmer.body, p.viscosity);
+    let iso = heliswim::hydro::body::body_resistance(&p.swimmer.body, p.viscosity).unwrap();
     let r = extract(&series(&rft, &p.actuation, &p.dofs, 32).unwrap(), &iso).unwrap();
     assert!((r.upsilon_t_x - 1.0).abs() < 1e-12 && (r.upsilon_t_lateral - 1.0).abs() < 1e-12);
     assert!((r.upsilon_r_x - 1.0).abs() < 1e-12);
     assert!(r.phase_angle.min(2.0 * PI - r.phase_angle) < 1e-12);
     // Table VI in the channel and in free space, each coefficient converged
     // under one refinement (bar 2 %; measured ≤ 0.73 %).
-    let out = Command::new(env!("CARGO_BIN_EXE_heliswim"))
-        .args(["hi", "--preset", "base-case", "--json"])
-        .output()
-        .unwrap();
-    assert!(
-        out.status.success(),
-        "{}",
-        String::from_utf8_lossy(&out.stderr)
-    );
-    let v: serde_json::Value = serde_json::from_slice(&out.stdout).unwrap();
-    for mc in [&v["mesh_change"], &v["free_space"]["mesh_change"]] {
-        for key in [
-            "upsilon_t_x",
-            "upsilon_t_lateral",
-            "upsilon_r_x",
-            "phase_angle",
+    let input = app::load(&Source::Preset("base-case".into()), &Overrides::default()).unwrap();
+    let report = app::hi::hi(&input, &Default::default(), 64, false, &Silent).unwrap();
+    let free = report
+        .free_space
+        .expect("free-space comparison of a channel case");
+    for mc in [report.mesh_change.expect("refined"), free.mesh_change] {
+        for (key, c) in [
+            ("upsilon_t_x", mc.upsilon_t_x),
+            ("upsilon_t_lateral", mc.upsilon_t_lateral),
+            ("upsilon_r_x", mc.upsilon_r_x),
+            ("phase_angle", mc.phase_angle),
         ] {
-            let c = mc[key].as_f64().unwrap();
             assert!(c < 0.02, "{key}: mesh change {c}");
         }
     }
-    assert_eq!(v["paper"]["phase_angle_over_pi"], 1.17);
+    assert_eq!(report.paper.map(|p| p.phase_angle_over_pi), Some(1.17));
+    // The main run is the one `hi_of_problem` gives (same mesh, same channel).
+    assert_eq!(report.main.hi.upsilon_t_x, h.upsilon_t_x);
     // CLI keys.
     let out = Command::new(env!("CARGO_BIN_EXE_heliswim"))
         .args(["hi", "--preset", "base-case", "--quick", "--json"])
@@ -525,26 +522,13 @@ fn hi_coefficients_of_the_base_case() {
 
 #[test]
 fn improved_rft_trajectory_is_closer_to_the_boundary_integral_than_classic() {
-    let out = Command::new(env!("CARGO_BIN_EXE_heliswim"))
-        .args([
-            "compare",
-            "--preset",
-            "base-case",
-            "--periods",
-            "3",
-            "--json",
-        ])
-        .output()
-        .unwrap();
-    assert!(
-        out.status.success(),
-        "{}",
-        String::from_utf8_lossy(&out.stderr)
-    );
-    let v: serde_json::Value = serde_json::from_slice(&out.stdout).unwrap();
-    let runs = v["runs"].as_array().unwrap();
-    let d = |i: usize| runs[i]["distance_from_boundary_integral"].as_f64().unwrap();
+    let input = app::load(&Source::Preset("base-case".into()), &Overrides::default()).unwrap();
+    let v = app::compare::compare(&input, 3, None, &Silent).unwrap();
+    let d = |i: usize| v.runs[i].distance_from_boundary_integral;
     // Measured over 3 periods: classic 0.087 D, improved 0.038 D from the BEM end point.
     assert!(d(1) < 0.6 * d(0), "improved {} vs classic {}", d(1), d(0));
     assert_eq!(d(2), 0.0);
+    // The three runs cover the same duration with the same sampling.
+    let n = v.runs[0].trajectory.samples.len();
+    assert!(v.runs.iter().all(|r| r.trajectory.samples.len() == n));
 }

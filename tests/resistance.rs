@@ -14,7 +14,7 @@ use std::f64::consts::PI;
 fn sphere_resistance_is_stokes() {
     let mu = 1.3e-3;
     let d = 0.82e-6;
-    let r = body_resistance(&Body::sphere(d).unwrap(), mu);
+    let r = body_resistance(&Body::sphere(d).unwrap(), mu).unwrap();
     for j in 0..3 {
         // Exact formula; only the rounding of a few products differs.
         assert!(common::rel(r.translation[j], 3.0 * PI * mu * d, 0.0) < 1e-14);
@@ -48,7 +48,7 @@ fn spheroid_resistance_equals_exact_formulas() {
         (5.0, 1.0),
         (50e-3, 18e-3),
     ] {
-        let r = body_resistance(&Body::spheroid(len, dia).unwrap(), mu);
+        let r = body_resistance(&Body::spheroid(len, dia).unwrap(), mu).unwrap();
         let (t, w) = spheroid_exact(len, dia, mu);
         for j in 0..3 {
             // The direct form loses ~log10(1/e²) digits to cancellation; these
@@ -69,10 +69,10 @@ fn spheroid_resistance_equals_exact_formulas() {
 fn spheroid_tends_to_sphere() {
     let mu = 2.0;
     let d = 1.0;
-    let s = body_resistance(&Body::sphere(d).unwrap(), mu);
+    let s = body_resistance(&Body::sphere(d).unwrap(), mu).unwrap();
     let mut prev = f64::INFINITY;
     for eps in [1e-1, 1e-2, 1e-3, 1e-4, 1e-6, 1e-8] {
-        let r = body_resistance(&Body::spheroid(d * (1.0 + eps), d).unwrap(), mu);
+        let r = body_resistance(&Body::spheroid(d * (1.0 + eps), d).unwrap(), mu).unwrap();
         let err = (0..3)
             .map(|j| {
                 common::rel(r.translation[j], s.translation[j], 0.0).max(common::rel(
@@ -88,7 +88,7 @@ fn spheroid_tends_to_sphere() {
         prev = err;
     }
     // Exactly equal length and diameter is the sphere to round-off.
-    let r = body_resistance(&Body::spheroid(d, d).unwrap(), mu);
+    let r = body_resistance(&Body::spheroid(d, d).unwrap(), mu).unwrap();
     for j in 0..3 {
         assert!(common::rel(r.translation[j], s.translation[j], 0.0) < 1e-14);
         assert!(common::rel(r.rotation[j], s.rotation[j], 0.0) < 1e-14);
@@ -99,7 +99,7 @@ fn spheroid_tends_to_sphere() {
 fn slender_spheroid_axial_rotation_limit() {
     // Slender limit of the axial torque: ∫ 4πμ b(x)² dx = (16/3)πμ a b².
     let (len, dia, mu) = (2000.0, 1.0, 1.0);
-    let r = body_resistance(&Body::spheroid(len, dia).unwrap(), mu);
+    let r = body_resistance(&Body::spheroid(len, dia).unwrap(), mu).unwrap();
     let slender = 16.0 / 3.0 * PI * mu * (len / 2.0) * (dia / 2.0).powi(2);
     // Correction is O(b²/a²) = 2.5e-7.
     assert!(common::rel(r.rotation[0], slender, 0.0) < 1e-5);

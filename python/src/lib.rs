@@ -201,7 +201,7 @@ fn dumps(cfg: &Bound<'_, PyAny>) -> PyResult<String> {
 #[pyo3(signature = (cfg, phases=64))]
 fn rft(py: Python<'_>, cfg: &Bound<'_, PyAny>, phases: usize) -> PyResult<Py<PyAny>> {
     let l = loaded(cfg)?;
-    let r = compute(py, || app::rft::rft(&l, phases))?;
+    let r = compute(py, || app::rft::rft(&l, phases, &Interrupt))?;
     to_dict(py, &r)
 }
 
@@ -261,7 +261,7 @@ fn calibrate(
 ) -> PyResult<Py<PyAny>> {
     let l = loaded(cfg)?;
     let r = compute(py, || {
-        app::rft::calibrate(&l, observed_speed, observed_rotation_hz, tol)
+        app::rft::calibrate(&l, observed_speed, observed_rotation_hz, tol, &Interrupt)
     })?;
     to_dict(py, &r)
 }

@@ -173,7 +173,7 @@ pub fn hi_of_problem(
     n: usize,
 ) -> Result<(HiCoefficients, usize, f64)> {
     let m = p.bem_model()?;
-    let iso = crate::hydro::body::body_resistance(&p.swimmer.body, p.viscosity);
+    let iso = crate::hydro::body::body_resistance(&p.swimmer.body, p.viscosity)?;
     let h = extract(&series(&m, &p.actuation, &p.dofs, n)?, &iso)?;
     Ok((h, m.unknowns, m.seconds))
 }

@@ -7,6 +7,7 @@ use super::rft::{check_phases, intervals, run_trajectory};
 use super::{BemOverrides, Loaded, Progress};
 use crate::analysis::{net_motion, period_average};
 use crate::error::{Error, Result, all_finite, positive};
+use crate::hydro::bem::Role;
 use crate::hydro::bem::stepping::ChannelStepper;
 use crate::hydro::bem::swimmer::{BemModel, ChannelSpec};
 use crate::hydro::{Configuration, Hydrodynamics};
@@ -263,12 +264,20 @@ pub fn resistance(
             d.copy_from(&m.r0);
             (d, m.unknowns)
         }),
-        Part::Body => {
-            BemModel::single_part(&p.swimmer, p.viscosity, &p.mesh, p.channel.as_ref(), 0)
-        }
-        Part::Tail => {
-            BemModel::single_part(&p.swimmer, p.viscosity, &p.mesh, p.channel.as_ref(), 1)
-        }
+        Part::Body => BemModel::single_part(
+            &p.swimmer,
+            p.viscosity,
+            &p.mesh,
+            p.channel.as_ref(),
+            Role::Body,
+        ),
+        Part::Tail => BemModel::single_part(
+            &p.swimmer,
+            p.viscosity,
+            &p.mesh,
+            p.channel.as_ref(),
+            Role::Tail,
+        ),
     };
     progress.finish();
     let (m, unknowns) = res?;

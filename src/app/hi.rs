@@ -139,6 +139,7 @@ pub fn hi(
     let mut config = input.config.clone();
     overrides.apply(&mut config)?;
     let p = super::problem(&config)?;
+    super::prepare(&p, progress)?;
     let solves = if quick {
         1
     } else if p.channel.is_some() {

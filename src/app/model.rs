@@ -35,6 +35,7 @@ impl ModelHandle {
             };
         }
         let problem = super::problem(&config)?;
+        super::prepare(&problem, &super::Silent)?;
         let model = problem.model(spec)?;
         Ok(ModelHandle {
             problem,

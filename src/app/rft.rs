@@ -35,9 +35,10 @@ pub fn check_phases(field: &str, phases: usize) -> Result<usize> {
 
 /// `heliswim rft`: period averages, net lab-frame motion and the same
 /// averages under the other actuation convention, from RFT.
-pub fn rft(input: &Loaded, phases: usize) -> Result<AverageReport> {
+pub fn rft(input: &Loaded, phases: usize, progress: &dyn Progress) -> Result<AverageReport> {
     check_phases("--phases", phases)?;
     let p = super::problem(&input.config)?;
+    super::prepare(&p, progress)?;
     let model = p.rft_model()?;
     let avg = period_average(&model, &p.actuation, &p.dofs, phases)?;
     let net = net_motion(
@@ -166,6 +167,7 @@ pub fn trajectory(
         crate::io::plot::check_format(path)?;
     }
     let p = super::problem(&input.config)?;
+    super::prepare(&p, progress)?;
     let model = p.rft_model()?;
     let avg = period_average(&model, &p.actuation, &p.dofs, 64)?;
     let opts = TrajectoryOptions {
@@ -208,9 +210,11 @@ pub fn calibrate(
     observed_speed: Option<f64>,
     observed_rotation_hz: Option<f64>,
     tol: f64,
+    progress: &dyn Progress,
 ) -> Result<CalibrationReport> {
     positive("--tol", tol)?;
     let p = super::problem(&input.config)?;
+    super::prepare(&p, progress)?;
     let t3 = input.preset.as_ref().and_then(|p| p.table3);
     let u = observed_speed
         .or(t3.map(|t| t.observed_speed))

@@ -23,6 +23,7 @@
 //!   `X^A = (4/3)/(1 + g(1+e²))`, `Y^A = (8/3)/(3 − g + 3e²g)`,
 //!   `X^C = (2/3)(1−e²)/(1 − g(1−e²))`, `Y^C = (2/3)(2−e²)/(1 + g(1+e²))`.
 
+use crate::error::Result;
 use crate::geometry::Body;
 use nalgebra::{Matrix3, Vector3};
 use std::f64::consts::PI;
@@ -75,61 +76,80 @@ pub fn spheroid_factors(e: f64) -> (f64, f64, f64, f64) {
     (xa, ya, xc, yc)
 }
 
+/// Capsule resistances already solved, by aspect ratio (bit pattern).
+fn capsule_cache() -> &'static std::sync::Mutex<std::collections::HashMap<u64, BodyResistance>> {
+    static CACHE: std::sync::OnceLock<
+        std::sync::Mutex<std::collections::HashMap<u64, BodyResistance>>,
+    > = std::sync::OnceLock::new();
+    CACHE.get_or_init(Default::default)
+}
+
 /// Resistance of an isolated capsule of unit diameter and length `aspect`
 /// in unit viscosity, by the boundary-integral solver (no closed form
-/// exists). Panels of 0.06 D: relative error ≲ 2e-4 (the solver's spheroid
-/// study, README). Cached per aspect ratio.
-fn capsule_unit(aspect: f64) -> BodyResistance {
-    use std::collections::HashMap;
-    use std::sync::{Mutex, OnceLock};
-    static CACHE: OnceLock<Mutex<HashMap<u64, BodyResistance>>> = OnceLock::new();
-    let cache = CACHE.get_or_init(|| Mutex::new(HashMap::new()));
-    if let Some(r) = cache
+/// exists): one dense solve of ~2,000 panels of 0.06 D (relative error ≲ 2e-4,
+/// the solver's spheroid study in the README). Solved once per aspect ratio
+/// and kept for the process.
+fn capsule_unit(aspect: f64) -> Result<BodyResistance> {
+    if let Some(r) = capsule_cache()
         .lock()
         .ok()
         .and_then(|c| c.get(&aspect.to_bits()).copied())
     {
-        return r;
+        return Ok(r);
     }
     let body = Body::Capsule {
         length: aspect,
         diameter: 1.0,
     };
-    let s = crate::hydro::bem::Surface {
-        name: "body".into(),
-        panels: crate::geometry::mesh::body_surface(&body, 0.06),
+    let s = crate::hydro::bem::Surface::new(
+        crate::hydro::bem::Role::Body,
+        crate::geometry::mesh::body_surface(&body, 0.06),
+    );
+    let (m, _) = crate::hydro::bem::resistance(&[&s], &[0], 1.0)?;
+    // Axisymmetry: the two lateral diagonal entries agree to discretisation
+    // accuracy; their mean is used.
+    let r = BodyResistance {
+        translation: Vector3::new(
+            m[(0, 0)],
+            0.5 * (m[(1, 1)] + m[(2, 2)]),
+            0.5 * (m[(1, 1)] + m[(2, 2)]),
+        ),
+        rotation: Vector3::new(
+            m[(3, 3)],
+            0.5 * (m[(4, 4)] + m[(5, 5)]),
+            0.5 * (m[(4, 4)] + m[(5, 5)]),
+        ),
     };
-    let r = match crate::hydro::bem::resistance(&[&s], &[0], 1.0) {
-        Ok((m, _)) => BodyResistance {
-            translation: Vector3::new(
-                m[(0, 0)],
-                0.5 * (m[(1, 1)] + m[(2, 2)]),
-                0.5 * (m[(1, 1)] + m[(2, 2)]),
-            ),
-            rotation: Vector3::new(
-                m[(3, 3)],
-                0.5 * (m[(4, 4)] + m[(5, 5)]),
-                0.5 * (m[(4, 4)] + m[(5, 5)]),
-            ),
-        },
-        // A capsule alone never overlaps itself; keep a finite fallback anyway.
-        Err(_) => BodyResistance {
-            translation: Vector3::repeat(f64::NAN),
-            rotation: Vector3::repeat(f64::NAN),
-        },
-    };
-    if let Ok(mut c) = cache.lock() {
+    crate::error::all_finite(
+        "capsule resistance",
+        &[r.translation.as_slice(), r.rotation.as_slice()].concat(),
+    )?;
+    if let Ok(mut c) = capsule_cache().lock() {
         c.insert(aspect.to_bits(), r);
     }
-    r
+    Ok(r)
+}
+
+/// Whether [`body_resistance`] of `body` needs a boundary-integral solve
+/// (a capsule whose aspect ratio has not been solved yet in this process).
+pub fn needs_solve(body: &Body) -> bool {
+    match *body {
+        Body::Capsule { length, diameter } => capsule_cache()
+            .lock()
+            .map(|c| !c.contains_key(&(length / diameter).to_bits()))
+            .unwrap_or(true),
+        _ => false,
+    }
 }
 
 /// Resistance of the isolated body in a fluid of viscosity `mu`: exact for
-/// the sphere and spheroid, boundary-integral for the capsule.
-pub fn body_resistance(body: &Body, mu: f64) -> BodyResistance {
-    match *body {
+/// the sphere (Stokes: `3πμD`, `πμD³`) and the prolate spheroid (Oberbeck,
+/// Edwardes; see [`spheroid_factors`]), boundary-integral for the capsule
+/// (see [`needs_solve`]).
+pub fn body_resistance(body: &Body, mu: f64) -> Result<BodyResistance> {
+    Ok(match *body {
         Body::Capsule { length, diameter } => {
-            let u = capsule_unit(length / diameter);
+            let u = capsule_unit(length / diameter)?;
             BodyResistance {
                 translation: u.translation * (mu * diameter),
                 rotation: u.rotation * (mu * diameter.powi(3)),
@@ -151,7 +171,7 @@ pub fn body_resistance(body: &Body, mu: f64) -> BodyResistance {
                 rotation: Vector3::new(r * xc, r * yc, r * yc),
             }
         }
-    }
+    })
 }
 
 #[cfg(test)]

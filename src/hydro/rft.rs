@@ -281,7 +281,7 @@ impl RftModel {
     pub fn new(swimmer: &Swimmer, mu: f64, options: RftOptions) -> Result<Self> {
         positive("fluid.viscosity", mu)?;
         options.validate()?;
-        let iso = body_resistance(&swimmer.body, mu);
+        let iso = body_resistance(&swimmer.body, mu)?;
         let coefficients = LocalCoefficients::new(options.coefficients, &swimmer.tail, mu)?;
         let tail_block0 = tail_resistance(&swimmer.tail, &coefficients, 0.0, &options.quadrature);
         let body_block = body_block(

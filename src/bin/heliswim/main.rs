@@ -83,7 +83,7 @@ fn run(cmd: &Command) -> Result<()> {
             json,
         } => {
             let l = input.load()?;
-            let r = app::rft::rft(&l, *phases)?;
+            let r = app::rft::rft(&l, *phases, &bar)?;
             emit(&r, *json, |r| r.human(l.preset.as_ref()))
         }
         Command::Trajectory {
@@ -114,8 +114,13 @@ fn run(cmd: &Command) -> Result<()> {
             tol,
             json,
         } => {
-            let r =
-                app::rft::calibrate(&input.load()?, *observed_speed, *observed_rotation_hz, *tol)?;
+            let r = app::rft::calibrate(
+                &input.load()?,
+                *observed_speed,
+                *observed_rotation_hz,
+                *tol,
+                &bar,
+            )?;
             emit(&r, *json, |r| r.human())
         }
         Command::Bem {

@@ -1,17 +1,54 @@
-//! The regularized Stokeslet (Cortez, Fauci & Medovikov, Phys. Fluids 17,
-//! 031504, 2005, eq. 10, with the blob `φ_ε = 15ε⁴ / (8π (r² + ε²)^{7/2})`):
+//! Green's functions of Stokes flow behind one trait, apart from assembly
+//! (after bempp's green-kernels): the assembly asks a [`Kernel`] for 3×3
+//! blocks and for the distance that sets the quadrature order; it knows
+//! nothing of walls or roles.
 //!
-//! ```text
-//! u(x) = 1/(8πμ) ∫ S_ε(x, y) f(y) dS_y,
-//! S_ε = [(r² + 2ε²) I + (x − y)(x − y)ᵀ] / (r² + ε²)^{3/2},   r = |x − y|,
-//! ```
-//! where `f` is the force per unit area the surface exerts on the fluid
-//! (so the fluid exerts `−f` on the surface). As `ε → 0`, `S_ε` tends to the
-//! Oseen tensor `I/r + (x−y)(x−y)ᵀ/r³`.
+//! * [`Oseen`]: the free-space Stokeslet (Oseen tensor), Pozrikidis 1992 eq. 2.2.8,
+//!   `G(x, y) = I/r + (x−y)(x−y)ᵀ/r³`, `r = |x − y|`; the velocity at `x` due to
+//!   a point force `F` at `y` is `G F / (8πμ)`.
+//! * A plane wall's image system (Blake 1971) fits the same trait: its image
+//!   part is smooth on the surface, and its [`Kernel::near_distance`] is the
+//!   distance to the source or to its image, whichever is smaller.
+//!
+//! [`stokeslet`] is also given regularized (Cortez, Fauci & Medovikov, Phys.
+//! Fluids 17, 031504, 2005, eq. 10, blob `φ_ε = 15ε⁴ / (8π (r² + ε²)^{7/2})`):
+//! `S_ε = [(r² + 2ε²) I + (x − y)(x − y)ᵀ] / (r² + ε²)^{3/2}`, which tends to
+//! the Oseen tensor as `ε → 0`.
 
 use nalgebra::{Matrix3, Vector3};
 
-/// `S_ε(x, y)` without the `1/(8πμ)` factor.
+/// A Green's function of Stokes flow (unit viscosity, without `1/(8π)`).
+pub trait Kernel: Sync {
+    /// `G(x, y)`: velocity at `x` (times `8πμ`) due to a unit point force at `y`.
+    fn green(&self, x: &Vector3<f64>, y: &Vector3<f64>) -> Matrix3<f64>;
+
+    /// Distance from `x` to the nearest singularity of `G(x, ·)` around a
+    /// source point `y`, used to choose the panel quadrature (the source itself
+    /// for free space; the source or its wall image for a wall).
+    fn near_distance(&self, x: &Vector3<f64>, y: &Vector3<f64>) -> f64 {
+        (x - y).norm()
+    }
+
+    /// Short name for messages and reports.
+    fn name(&self) -> &'static str;
+}
+
+/// The free-space Oseen tensor.
+#[derive(Debug, Clone, Copy, Default, PartialEq, Eq)]
+pub struct Oseen;
+
+impl Kernel for Oseen {
+    #[inline]
+    fn green(&self, x: &Vector3<f64>, y: &Vector3<f64>) -> Matrix3<f64> {
+        stokeslet(&(x - y), 0.0)
+    }
+
+    fn name(&self) -> &'static str {
+        "free-space Oseen tensor"
+    }
+}
+
+/// `S_ε(x, y)` of `d = x − y` without the `1/(8πμ)` factor (`eps2 = ε²`; 0: Oseen).
 #[inline]
 pub fn stokeslet(d: &Vector3<f64>, eps2: f64) -> Matrix3<f64> {
     let r2 = d.norm_squared();
@@ -37,5 +74,9 @@ mod tests {
         let s = stokeslet(&d, 1e-16);
         assert!((s - oseen).norm() < 1e-12 * oseen.norm());
         assert!((s - s.transpose()).norm() == 0.0);
+        let y = Vector3::new(0.1, 0.2, -0.3);
+        let g = Oseen.green(&(y + d), &y);
+        assert!((g - oseen).norm() < 1e-14 * oseen.norm());
+        assert_eq!(Oseen.near_distance(&(y + d), &y), r);
     }
 }

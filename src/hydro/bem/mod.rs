@@ -29,17 +29,132 @@ pub mod swimmer;
 use crate::error::{Error, Result};
 use crate::geometry::mesh::Panel;
 use faer::Mat;
+pub use kernel::{Kernel, Oseen};
 use nalgebra::Vector3;
 use rayon::prelude::*;
 use std::f64::consts::PI;
 
+/// What a surface is. Assembly ignores it; models read their results back
+/// by role (forces on the body, on the tail) and name surfaces in messages.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Hash)]
+pub enum Role {
+    /// The swimmer's body (moves with the body).
+    Body,
+    /// The swimmer's tail (moves with the tail).
+    Tail,
+    /// A channel's wall (fixed in the lab).
+    ChannelWall,
+    /// Any other fixed surface.
+    Obstacle,
+}
+
+impl Role {
+    /// Lower-case name for messages.
+    pub fn name(self) -> &'static str {
+        match self {
+            Role::Body => "body",
+            Role::Tail => "tail",
+            Role::ChannelWall => "channel",
+            Role::Obstacle => "obstacle",
+        }
+    }
+}
+
 /// One rigid surface.
 #[derive(Debug, Clone)]
 pub struct Surface {
-    /// Name (for messages).
-    pub name: String,
+    /// What it is.
+    pub role: Role,
     /// Panels.
     pub panels: Vec<Panel>,
+}
+
+impl Surface {
+    /// A surface of `role` made of `panels`.
+    pub fn new(role: Role, panels: Vec<Panel>) -> Self {
+        Surface { role, panels }
+    }
+}
+
+/// Rigid motion of a surface: translational velocity `U` and angular
+/// velocity `Ω` about the origin (the swimmer frame's body centre).
+pub type RigidMotion = (Vector3<f64>, Vector3<f64>);
+
+/// A symmetry of a scene that a model may exploit.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum Symmetry {
+    /// None declared.
+    None,
+    /// Turning the moving surfaces about the swimmer's `x` axis leaves the
+    /// fixed surfaces and the kernel unchanged (free space, or a coaxial
+    /// channel meshed as a surface of revolution), so the resistance at tail
+    /// phase `ψ` is that at 0 rotated: one solve serves a whole period.
+    AxialRotation,
+}
+
+/// A boundary-integral scene: surfaces tagged by role, the Green's function,
+/// and the symmetry the scene's builder declares.
+#[derive(Debug, Clone)]
+pub struct Scene<K: Kernel = Oseen> {
+    /// The surfaces.
+    pub surfaces: Vec<Surface>,
+    /// The Green's function.
+    pub kernel: K,
+    /// Declared symmetry.
+    pub symmetry: Symmetry,
+}
+
+impl<K: Kernel> Scene<K> {
+    /// The surface of `role`, if present.
+    pub fn surface(&self, role: Role) -> Option<&Surface> {
+        self.surfaces.iter().find(|s| s.role == role)
+    }
+
+    /// Panels on each surface, in order.
+    pub fn panel_counts(&self) -> Vec<usize> {
+        self.surfaces.iter().map(|s| s.panels.len()).collect()
+    }
+
+    fn index(&self, role: Role) -> Result<usize> {
+        self.surfaces
+            .iter()
+            .position(|s| s.role == role)
+            .ok_or_else(|| Error::Singular(format!("the scene has no {} surface", role.name())))
+    }
+
+    /// Resistance of the surfaces of roles `moving` (the others held fixed),
+    /// about the origin: `6m × 6m`, fluid wrench = `−R · motions`, and the unknown count.
+    pub fn resistance(&self, moving: &[Role], mu: f64) -> Result<(nalgebra::DMatrix<f64>, usize)> {
+        let refs: Vec<&Surface> = self.surfaces.iter().collect();
+        let idx: Vec<usize> = moving
+            .iter()
+            .map(|r| self.index(*r))
+            .collect::<Result<_>>()?;
+        resistance_with(&self.kernel, &refs, &idx, mu)
+    }
+
+    /// Force densities for rigid motions `(U, Ω)` of the listed roles (the
+    /// others held fixed).
+    pub fn densities(&self, motions: &[(Role, RigidMotion)], mu: f64) -> Result<Vec<Vector3<f64>>> {
+        let refs: Vec<&Surface> = self.surfaces.iter().collect();
+        let m: Vec<Option<RigidMotion>> = self
+            .surfaces
+            .iter()
+            .map(|s| motions.iter().find(|(r, _)| *r == s.role).map(|(_, m)| *m))
+            .collect();
+        densities_with(&self.kernel, &refs, &m, mu)
+    }
+
+    /// Fluid velocity at `points` from densities `f` (see [`velocity_at`]).
+    pub fn velocity_at(
+        &self,
+        f: &[Vector3<f64>],
+        mu: f64,
+        points: &[Vector3<f64>],
+    ) -> Vec<Vector3<f64>> {
+        let refs: Vec<&Surface> = self.surfaces.iter().collect();
+        velocity_at_with(&self.kernel, &refs, f, mu, points)
+    }
 }
 
 /// Distance-to-size ratios below which the 8×8, 4×4 and 2×2 Gauss rules are
@@ -50,11 +165,16 @@ pub struct Surface {
 pub const NEAR: [f64; 3] = [6.0, 12.0, 24.0];
 
 /// `∫_panel G(x, y) dS_y` with the rule appropriate to the distance.
-pub fn panel_integral(x: &Vector3<f64>, p: &Panel, is_self: bool) -> nalgebra::Matrix3<f64> {
+pub fn panel_integral<K: Kernel>(
+    kernel: &K,
+    x: &Vector3<f64>,
+    p: &Panel,
+    is_self: bool,
+) -> nalgebra::Matrix3<f64> {
     let rule: &[(Vector3<f64>, f64)] = if is_self {
         &p.singular
     } else {
-        let ratio = (x - p.point).norm() / p.size.max(1e-300);
+        let ratio = kernel.near_distance(x, &p.point) / p.size.max(1e-300);
         if ratio < NEAR[0] {
             &p.rules[2]
         } else if ratio < NEAR[1] {
@@ -62,12 +182,12 @@ pub fn panel_integral(x: &Vector3<f64>, p: &Panel, is_self: bool) -> nalgebra::M
         } else if ratio < NEAR[2] {
             &p.rules[0]
         } else {
-            return kernel::stokeslet(&(x - p.point), 0.0) * p.area;
+            return kernel.green(x, &p.point) * p.area;
         }
     };
     let mut m = nalgebra::Matrix3::zeros();
     for (y, w) in rule {
-        m += kernel::stokeslet(&(x - y), 0.0) * *w;
+        m += kernel.green(x, y) * *w;
     }
     m
 }
@@ -75,16 +195,21 @@ pub fn panel_integral(x: &Vector3<f64>, p: &Panel, is_self: bool) -> nalgebra::M
 /// Dense single-layer matrix (3N × 3N, unit viscosity): velocity at the
 /// collocation points of all `surfaces` due to unit densities on each panel.
 /// Column-major, filled in parallel three columns (one panel) at a time.
-pub fn assemble(surfaces: &[&Surface]) -> Mat<f64> {
+pub fn assemble<K: Kernel>(kernel: &K, surfaces: &[&Surface]) -> Mat<f64> {
     let panels: Vec<&Panel> = surfaces.iter().flat_map(|s| s.panels.iter()).collect();
-    assemble_block(&panels, &panels, true)
+    assemble_block(kernel, &panels, &panels, true)
 }
 
 /// Block of the single-layer matrix: velocity at the collocation points of
 /// `targets` due to unit densities on `sources` (unit viscosity). With
 /// `same = true` the two lists are the same panels and the diagonal uses the
 /// singular rule.
-pub fn assemble_block(targets: &[&Panel], sources: &[&Panel], same: bool) -> Mat<f64> {
+pub fn assemble_block<K: Kernel>(
+    kernel: &K,
+    targets: &[&Panel],
+    sources: &[&Panel],
+    same: bool,
+) -> Mat<f64> {
     let scale = 1.0 / (8.0 * PI);
     let mut a = Mat::<f64>::zeros(3 * targets.len(), 3 * sources.len());
     a.as_mut()
@@ -93,7 +218,7 @@ pub fn assemble_block(targets: &[&Panel], sources: &[&Panel], same: bool) -> Mat
         .for_each(|(j, mut cols)| {
             let p = sources[j];
             for (i, t) in targets.iter().enumerate() {
-                let k = panel_integral(&t.point, p, same && i == j) * scale;
+                let k = panel_integral(kernel, &t.point, p, same && i == j) * scale;
                 for r in 0..3 {
                     for c in 0..3 {
                         cols[(3 * i + r, c)] = k[(r, c)];
@@ -160,7 +285,7 @@ pub fn check_overlap(surfaces: &[&Surface]) -> Result<()> {
             .find_map(|(_, (kj, pj))| {
                 let d = (pi.point - pj.point).norm();
                 (d < if ki == kj { 1e-6 } else { 0.1 } * pi.size.min(pj.size))
-                    .then(|| (surfaces[*ki].name.clone(), surfaces[*kj].name.clone(), d))
+                    .then(|| (surfaces[*ki].role.name(), surfaces[*kj].role.name(), d))
             })
     });
     match bad {
@@ -179,15 +304,26 @@ pub fn unit_motion(k: usize, x: &Vector3<f64>) -> Vector3<f64> {
 }
 
 /// Resistance matrix of rigid `moving` surfaces among `surfaces` (the others
-/// held fixed), about the origin, in viscosity `mu`: `6m × 6m`, with
-/// "fluid wrench on the parts = −R · motions". Also returns the unknown count.
+/// held fixed) in free space ([`Oseen`]), about the origin, in viscosity
+/// `mu`: `6m × 6m`, with "fluid wrench on the parts = −R · motions". Also
+/// returns the unknown count.
 pub fn resistance(
     surfaces: &[&Surface],
     moving: &[usize],
     mu: f64,
 ) -> Result<(nalgebra::DMatrix<f64>, usize)> {
+    resistance_with(&Oseen, surfaces, moving, mu)
+}
+
+/// [`resistance`] with any kernel.
+pub fn resistance_with<K: Kernel>(
+    kernel: &K,
+    surfaces: &[&Surface],
+    moving: &[usize],
+    mu: f64,
+) -> Result<(nalgebra::DMatrix<f64>, usize)> {
     check_overlap(surfaces)?;
-    let mut a = assemble(surfaces);
+    let mut a = assemble(kernel, surfaces);
     let n3 = a.nrows();
     let m = moving.len();
     let mut offsets = vec![0];
@@ -234,14 +370,25 @@ pub fn resistance(
 }
 
 /// Force densities (per area, on the fluid) for prescribed rigid motions
-/// `(U, Ω)` about the origin of each surface (`None` = held fixed), viscosity `mu`.
+/// `(U, Ω)` about the origin of each surface (`None` = held fixed), viscosity
+/// `mu`, in free space ([`Oseen`]).
 pub fn densities(
     surfaces: &[&Surface],
     motions: &[Option<(Vector3<f64>, Vector3<f64>)>],
     mu: f64,
 ) -> Result<Vec<Vector3<f64>>> {
+    densities_with(&Oseen, surfaces, motions, mu)
+}
+
+/// [`densities`] with any kernel.
+pub fn densities_with<K: Kernel>(
+    kernel: &K,
+    surfaces: &[&Surface],
+    motions: &[Option<(Vector3<f64>, Vector3<f64>)>],
+    mu: f64,
+) -> Result<Vec<Vector3<f64>>> {
     check_overlap(surfaces)?;
-    let mut a = assemble(surfaces);
+    let mut a = assemble(kernel, surfaces);
     let n3 = a.nrows();
     let mut rhs = Mat::<f64>::zeros(n3, 1);
     let mut row = 0;
@@ -276,6 +423,17 @@ pub fn velocity_at(
     mu: f64,
     points: &[Vector3<f64>],
 ) -> Vec<Vector3<f64>> {
+    velocity_at_with(&Oseen, surfaces, f, mu, points)
+}
+
+/// [`velocity_at`] with any kernel.
+pub fn velocity_at_with<K: Kernel>(
+    kernel: &K,
+    surfaces: &[&Surface],
+    f: &[Vector3<f64>],
+    mu: f64,
+    points: &[Vector3<f64>],
+) -> Vec<Vector3<f64>> {
     let panels: Vec<&Panel> = surfaces.iter().flat_map(|s| s.panels.iter()).collect();
     let scale = 1.0 / (8.0 * PI * mu);
     points
@@ -284,7 +442,7 @@ pub fn velocity_at(
             panels
                 .iter()
                 .zip(f)
-                .map(|(p, fp)| panel_integral(x, p, false) * fp)
+                .map(|(p, fp)| panel_integral(kernel, x, p, false) * fp)
                 .sum::<Vector3<f64>>()
                 * scale
         })

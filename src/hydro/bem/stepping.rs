@@ -13,11 +13,11 @@
 //! so `A_ww` is assembled and LU-factored once, and each configuration costs
 //! the swimmer blocks, `n_w`-sized triangular solves and an `n_s` LU.
 
-use super::{Surface, assemble_block, unit_motion};
+use super::{Oseen, Role, assemble_block, unit_motion};
 use crate::error::{Error, Result};
 use crate::geometry::Swimmer;
 use crate::geometry::mesh::Panel;
-use crate::hydro::bem::swimmer::{ChannelSpec, MeshOptions, check_channel, surfaces};
+use crate::hydro::bem::swimmer::{ChannelSpec, MeshOptions, check_channel, scene};
 use crate::hydro::{Configuration, GrandResistance, Hydrodynamics, Matrix12, rot_x};
 use faer::Mat;
 use faer::dyn_stack::{MemBuffer, MemStack};
@@ -54,12 +54,11 @@ impl ChannelStepper {
     ) -> Result<Self> {
         let t = std::time::Instant::now();
         let g = check_channel(swimmer, channel)?;
-        let mut s = surfaces(swimmer, mesh, Some(channel), 0.0)?;
-        let wall = s.pop().map(|w: Surface| w.panels).unwrap_or_default();
-        let tail0 = s.pop().map(|w| w.panels).unwrap_or_default();
-        let body = s.pop().map(|w| w.panels).unwrap_or_default();
+        let s = scene(swimmer, mesh, Some(channel), 0.0)?;
+        let part = |r: Role| s.surface(r).map(|w| w.panels.clone()).unwrap_or_default();
+        let (body, tail0, wall) = (part(Role::Body), part(Role::Tail), part(Role::ChannelWall));
         let wrefs: Vec<&Panel> = wall.iter().collect();
-        let mut lu = assemble_block(&wrefs, &wrefs, true);
+        let mut lu = assemble_block(&Oseen, &wrefs, &wrefs, true);
         let n = lu.nrows();
         let par = faer::get_global_parallelism();
         let mut perm = vec![0usize; n];
@@ -141,9 +140,9 @@ impl Hydrodynamics for ChannelStepper {
             .collect();
         let sw: Vec<&Panel> = body.iter().chain(tail.iter()).collect();
         let wall: Vec<&Panel> = self.wall.iter().collect();
-        let mut s = assemble_block(&sw, &sw, true);
-        let a_sw = assemble_block(&sw, &wall, false);
-        let mut y = assemble_block(&wall, &sw, false);
+        let mut s = assemble_block(&Oseen, &sw, &sw, true);
+        let a_sw = assemble_block(&Oseen, &sw, &wall, false);
+        let mut y = assemble_block(&Oseen, &wall, &sw, false);
         self.wall_solve(&mut y);
         // Schur complement S = A_ss − A_sw A_ww⁻¹ A_ws.
         faer::linalg::matmul::matmul(

@@ -1,7 +1,7 @@
 //! The boundary-integral model of the two-link swimmer, free space or inside
 //! a cylindrical channel, behind the [`Hydrodynamics`] seam.
 
-use super::{Surface, resistance};
+use super::{Oseen, Role, Scene, Surface, Symmetry};
 use crate::error::{Error, Result, positive};
 use crate::geometry::Swimmer;
 use crate::geometry::mesh::{CylinderPatch, DiskPatch, body_surface, panels, tail_surface};
@@ -141,7 +141,31 @@ pub struct BemModel {
     pub channel: Option<ChannelSpec>,
 }
 
-/// Build the body, tail (at phase `psi`) and wall surfaces.
+/// The swimmer's scene: body, tail (at phase `psi`) and, with a channel, its
+/// wall, in free space (Oseen kernel). It declares the axial rotation
+/// symmetry when the fluid domain is invariant under turns about the
+/// swimmer's axis: free space, or a coaxial channel (a surface of
+/// revolution about `x`).
+pub fn scene(
+    swimmer: &Swimmer,
+    mesh: &MeshOptions,
+    channel: Option<&ChannelSpec>,
+    psi: f64,
+) -> Result<Scene> {
+    let surfaces = surfaces(swimmer, mesh, channel, psi)?;
+    let coaxial = channel.is_none_or(|c| c.offset == [0.0, 0.0]);
+    Ok(Scene {
+        surfaces,
+        kernel: Oseen,
+        symmetry: if coaxial {
+            Symmetry::AxialRotation
+        } else {
+            Symmetry::None
+        },
+    })
+}
+
+/// Build the body, tail (at phase `psi`) and wall surfaces, in that order.
 pub fn surfaces(
     swimmer: &Swimmer,
     mesh: &MeshOptions,
@@ -154,14 +178,8 @@ pub fn surfaces(
     let hb = mesh.body_spacing * body.equatorial_diameter() / mesh.refine;
     let ht = 2.0 * std::f64::consts::PI * tail.radius / (mesh.tail_around as f64 * mesh.refine);
     let mut out = vec![
-        Surface {
-            name: "body".into(),
-            panels: body_surface(body, hb),
-        },
-        Surface {
-            name: "tail".into(),
-            panels: tail_surface(tail, psi, ht, mesh.tail_aspect),
-        },
+        Surface::new(Role::Body, body_surface(body, hb)),
+        Surface::new(Role::Tail, tail_surface(tail, psi, ht, mesh.tail_aspect)),
     ];
     if let Some(c) = channel {
         let g = check_channel(swimmer, c)?;
@@ -193,10 +211,7 @@ pub fn surfaces(
                 ));
             }
         }
-        out.push(Surface {
-            name: "channel".into(),
-            panels: wall,
-        });
+        out.push(Surface::new(Role::ChannelWall, wall));
     }
     Ok(out)
 }
@@ -278,9 +293,15 @@ impl BemModel {
     ) -> Result<Self> {
         positive("fluid.viscosity", mu)?;
         let t = std::time::Instant::now();
-        let s = surfaces(swimmer, mesh, channel, 0.0)?;
-        let refs: Vec<&Surface> = s.iter().collect();
-        let (r, unknowns) = resistance(&refs, &[0, 1], mu)?;
+        let s = scene(swimmer, mesh, channel, 0.0)?;
+        // R(ψ) = Q R(0) Qᵀ below is exact only for a rotation-symmetric scene.
+        if s.symmetry != Symmetry::AxialRotation {
+            return Err(Error::input(
+                "channel.offset",
+                "the one-solve-per-period model needs a scene symmetric about the swimmer's axis (free space or a coaxial channel)",
+            ));
+        }
+        let (r, unknowns) = s.resistance(&[Role::Body, Role::Tail], mu)?;
         let mut r0 = Matrix12::zeros();
         for i in 0..12 {
             for j in 0..12 {
@@ -298,31 +319,27 @@ impl BemModel {
         Ok(BemModel {
             r0,
             unknowns,
-            panels: [
-                s[0].panels.len(),
-                s[1].panels.len(),
-                s.get(2).map_or(0, |w| w.panels.len()),
-            ],
+            panels: [Role::Body, Role::Tail, Role::ChannelWall]
+                .map(|r| s.surface(r).map_or(0, |w| w.panels.len())),
             seconds: t.elapsed().as_secs_f64(),
             channel: channel.copied(),
         })
     }
 
-    /// Resistance of the tail alone (no body) or the body alone, 6×6 about the origin.
+    /// Resistance of one part alone (`Role::Body` or `Role::Tail`, the other
+    /// part removed; the channel wall, if any, kept fixed), 6×6 about the origin.
     pub fn single_part(
         swimmer: &Swimmer,
         mu: f64,
         mesh: &MeshOptions,
         channel: Option<&ChannelSpec>,
-        part: usize,
+        part: Role,
     ) -> Result<(nalgebra::DMatrix<f64>, usize)> {
         positive("fluid.viscosity", mu)?;
-        let s = surfaces(swimmer, mesh, channel, 0.0)?;
-        let mut refs: Vec<&Surface> = vec![&s[part]];
-        if let Some(w) = s.get(2) {
-            refs.push(w);
-        }
-        resistance(&refs, &[0], mu)
+        let mut s = scene(swimmer, mesh, channel, 0.0)?;
+        s.surfaces
+            .retain(|x| x.role == part || x.role == Role::ChannelWall);
+        s.resistance(&[part], mu)
     }
 }
 
@@ -348,9 +365,7 @@ impl Hydrodynamics for BemModel {
     }
 }
 
-/// Rigid motion of a part: translational velocity `U` and angular velocity
-/// `Ω` about the swimmer-frame origin (swimmer frame).
-pub type RigidMotion = (nalgebra::Vector3<f64>, nalgebra::Vector3<f64>);
+pub use super::RigidMotion;
 
 /// Fluid velocity at `points` (swimmer frame) around the swimmer at tail
 /// phase `psi`, the body moving with `body` and the tail with `tail` (both
@@ -367,12 +382,7 @@ pub fn flow_field(
     tail: RigidMotion,
     points: &[nalgebra::Vector3<f64>],
 ) -> Result<Vec<nalgebra::Vector3<f64>>> {
-    let s = surfaces(swimmer, mesh, channel, psi)?;
-    let refs: Vec<&Surface> = s.iter().collect();
-    let mut motions = vec![Some(body), Some(tail)];
-    if refs.len() > 2 {
-        motions.push(None);
-    }
-    let f = super::densities(&refs, &motions, mu)?;
-    Ok(super::velocity_at(&refs, &f, mu, points))
+    let s = scene(swimmer, mesh, channel, psi)?;
+    let f = s.densities(&[(Role::Body, body), (Role::Tail, tail)], mu)?;
+    Ok(s.velocity_at(&f, mu, points))
 }
