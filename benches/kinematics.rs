@@ -2,6 +2,9 @@
 //!
 //! * `tail_resistance_and_solve`: one eq. (3) quadrature with the default
 //!   rule plus the 6-DOF force-free solve (E. coli minicell).
+//! * `model_velocity`: `heliswim.Model.velocity` without Python: the phase-0
+//!   solve rotated (axial symmetry); `model_velocity_direct`: the rotated
+//!   phase-0 tail block, the grand resistance and the solve at the phase.
 //! * `period_6dof_trajectory`: one whole period of a 6-DOF trajectory with
 //!   the default tolerances (rtol 1e-9), E. coli minicell.
 
@@ -31,6 +34,24 @@ fn benches(c: &mut Criterion) {
             let r = GrandResistance::uncoupled(&body, &bt);
             solve(&r, &p.actuation, &DofMask::ALL).unwrap()
         })
+    });
+    // What `heliswim.Model.velocity` does per call: the rotated phase-0 tail
+    // block, the uncoupled grand resistance and the force-free solve.
+    let handle = heliswim::app::model::ModelHandle::new(
+        &heliswim::app::load(
+            &heliswim::app::Source::Preset("e-coli-minicell".into()),
+            &Default::default(),
+        )
+        .unwrap(),
+        None,
+    )
+    .unwrap();
+    c.bench_function("model_velocity", |b| {
+        b.iter(|| handle.velocity(black_box(0.7)).unwrap())
+    });
+    // The same without the symmetry: rotated tail block + 6×6 solve.
+    c.bench_function("model_velocity_direct", |b| {
+        b.iter(|| handle.direct_velocity(black_box(0.7)).unwrap())
     });
     let avg = period_average(&model, &p.actuation, &DofMask::ALL, 16).unwrap();
     let opts = TrajectoryOptions {

@@ -90,16 +90,25 @@ def numpy_model(cfg):
     return velocity
 
 
-def per_call(f, n):
-    """Median seconds per call over 7 batches of n calls."""
-    phases = [0.001 * i for i in range(n)]
-    times = []
-    for _ in range(7):
-        t0 = time.perf_counter()
-        for psi in phases:
-            f(psi)
-        times.append((time.perf_counter() - t0) / n)
-    return float(np.median(times))
+def batch(f, phases):
+    """Seconds per call over one batch."""
+    t0 = time.perf_counter()
+    for psi in phases:
+        f(psi)
+    return (time.perf_counter() - t0) / len(phases)
+
+
+def side_by_side(f_hs, f_np, rounds=9):
+    """Median per-call times and median ratio over interleaved rounds (the
+    two see the same machine state in each round)."""
+    p_hs = [0.001 * i for i in range(20000)]
+    p_np = [0.001 * i for i in range(500)]
+    t_hs, t_np = [], []
+    for _ in range(rounds):
+        t_hs.append(batch(f_hs, p_hs))
+        t_np.append(batch(f_np, p_np))
+    ratios = [b / a for a, b in zip(t_hs, t_np)]
+    return float(np.median(t_hs)), float(np.median(t_np)), float(np.median(ratios))
 
 
 def main():
@@ -112,13 +121,12 @@ def main():
     npv = numpy_model(cfg)
     a, b = m.velocity(0.7), npv(0.7)
     agreement = float(np.max(np.abs(a - b)) / np.max(np.abs(a)))
-    t_hs = per_call(m.velocity, 20000)
-    t_np = per_call(npv, 1000)
+    t_hs, t_np, ratio = side_by_side(m.velocity, npv)
     out = {
         "preset": args.preset,
         "heliswim_us_per_call": t_hs * 1e6,
         "numpy_us_per_call": t_np * 1e6,
-        "ratio": t_np / t_hs,
+        "ratio": ratio,
         "max_relative_difference": agreement,
         "numpy": np.__version__,
         "python": platform.python_version(),
@@ -130,7 +138,7 @@ def main():
     else:
         print(
             f"{args.preset}: heliswim.Model.velocity {t_hs * 1e6:.2f} us/call, "
-            f"numpy RFT {t_np * 1e6:.1f} us/call: {t_np / t_hs:.0f}x faster "
+            f"numpy RFT {t_np * 1e6:.1f} us/call: {ratio:.0f}x faster (median of 9 interleaved rounds) "
             f"(results agree to {agreement:.1e} relative)"
         )
 

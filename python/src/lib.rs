@@ -38,12 +38,49 @@ fn input_err(field: &str, message: impl Into<String>) -> PyErr {
     to_py(heliswim::Error::input(field, message))
 }
 
-/// Run `f` without the GIL, turning a panic into a `RuntimeError`.
+/// Set when Ctrl-C arrives during a call; read by the library between solves.
+static STOP: std::sync::atomic::AtomicBool = std::sync::atomic::AtomicBool::new(false);
+
+/// Run `f` without the GIL on a worker thread while this (the interpreter's)
+/// thread waits and checks for Ctrl-C every 50 ms; on Ctrl-C the library is
+/// asked to stop at its next check (between solves, between sweep cases) and
+/// `KeyboardInterrupt` is raised. A panic becomes a `RuntimeError`.
 fn compute<T: Send>(py: Python<'_>, f: impl FnOnce() -> heliswim::Result<T> + Send) -> PyResult<T> {
-    let r = py.detach(|| std::panic::catch_unwind(std::panic::AssertUnwindSafe(f)));
-    match r {
-        Ok(v) => v.map_err(to_py),
-        Err(p) => {
+    use std::sync::atomic::Ordering;
+    use std::sync::mpsc;
+    STOP.store(false, Ordering::SeqCst);
+    let mut interrupted: Option<PyErr> = None;
+    let joined = py.detach(|| {
+        std::thread::scope(|scope| {
+            let (tx, rx) = mpsc::channel::<()>();
+            let worker = scope.spawn(move || {
+                let r = std::panic::catch_unwind(std::panic::AssertUnwindSafe(f));
+                let _ = tx.send(());
+                r
+            });
+            loop {
+                match rx.recv_timeout(std::time::Duration::from_millis(50)) {
+                    Ok(()) | Err(mpsc::RecvTimeoutError::Disconnected) => break,
+                    Err(mpsc::RecvTimeoutError::Timeout) => {
+                        if interrupted.is_none()
+                            && let Err(e) = Python::attach(|py| py.check_signals())
+                        {
+                            STOP.store(true, Ordering::SeqCst);
+                            interrupted = Some(e);
+                        }
+                    }
+                }
+            }
+            worker.join()
+        })
+    });
+    STOP.store(false, Ordering::SeqCst);
+    if let Some(e) = interrupted {
+        return Err(e);
+    }
+    match joined {
+        Ok(Ok(v)) => v.map_err(to_py),
+        Ok(Err(p)) | Err(p) => {
             let msg = p
                 .downcast_ref::<String>()
                 .cloned()
@@ -56,11 +93,11 @@ fn compute<T: Send>(py: Python<'_>, f: impl FnOnce() -> heliswim::Result<T> + Se
     }
 }
 
-/// Checks for Ctrl-C between solves (signals are handled on the main thread only).
+/// The library's view of Ctrl-C: stop when [`compute`] saw one.
 struct Interrupt;
 impl Progress for Interrupt {
     fn cancelled(&self) -> bool {
-        Python::attach(|py| py.check_signals().is_err())
+        STOP.load(std::sync::atomic::Ordering::SeqCst)
     }
 }
 

@@ -17,6 +17,9 @@ pub struct ModelHandle {
     pub spec: ModelSpec,
     /// The model.
     pub model: Box<dyn Hydrodynamics + Send + Sync>,
+    /// `[U; Ω]` at phase 0 when the model declares the axial rotation
+    /// symmetry and the DOF mask is invariant under it (see [`Self::velocity`]).
+    symmetric_q0: Option<[f64; 6]>,
 }
 
 impl ModelHandle {
@@ -37,11 +40,25 @@ impl ModelHandle {
         let problem = super::problem(&config)?;
         super::prepare(&problem, &super::Silent)?;
         let model = problem.model(spec)?;
-        Ok(ModelHandle {
+        let d = problem.dofs.0;
+        let invariant_dofs = d[1] == d[2] && d[4] == d[5];
+        let mut h = ModelHandle {
             problem,
             spec,
             model,
-        })
+            symmetric_q0: None,
+        };
+        if h.model.axial_symmetry() && invariant_dofs {
+            h.symmetric_q0 = Some(h.direct_velocity(0.0)?);
+        }
+        Ok(h)
+    }
+
+    /// [`Self::velocity`] by a force-free solve at `phase` (no symmetry used).
+    pub fn direct_velocity(&self, phase: f64) -> Result<[f64; 6]> {
+        let s = self.state(phase)?;
+        let (u, w) = (s.velocity, s.angular_velocity);
+        Ok([u.x, u.y, u.z, w.x, w.y, w.z])
     }
 
     /// Force-free solve at tail phase `phase` (rad), swimmer at the lab origin.
@@ -53,10 +70,31 @@ impl ModelHandle {
 
     /// `[U_x, U_y, U_z, Ω_x, Ω_y, Ω_z]` of the body at tail phase `phase`:
     /// swimmer frame, about the body centre (length/time, rad/time).
+    ///
+    /// With the axial rotation symmetry (`R(ψ) = Q R(0) Qᵀ`) and a DOF mask
+    /// invariant under it (`ty`, `tz` both free or both frozen; `ry`, `rz`
+    /// likewise), the force-free solve is equivariant: with the actuation
+    /// along `x`, `q(ψ) = diag(R_x(ψ), R_x(ψ)) q(0)`. The phase-0 solve is
+    /// then kept and rotated (exact; tested against [`Self::direct_velocity`]).
     pub fn velocity(&self, phase: f64) -> Result<[f64; 6]> {
-        let s = self.state(phase)?;
-        let (u, w) = (s.velocity, s.angular_velocity);
-        Ok([u.x, u.y, u.z, w.x, w.y, w.z])
+        let Some(q) = self.symmetric_q0 else {
+            return self.direct_velocity(phase);
+        };
+        crate::error::finite("phase", phase)?;
+        let (s, c) = phase.sin_cos();
+        Ok([
+            q[0],
+            c * q[1] - s * q[2],
+            s * q[1] + c * q[2],
+            q[3],
+            c * q[4] - s * q[5],
+            s * q[4] + c * q[5],
+        ])
+    }
+
+    /// Whether [`Self::velocity`] uses the symmetry shortcut.
+    pub fn uses_symmetry(&self) -> bool {
+        self.symmetric_q0.is_some()
     }
 
     /// The 12×12 grand resistance at tail phase `phase` (ordering

@@ -138,6 +138,28 @@ pub fn intervals(periods: usize, per_period: usize) -> Result<usize> {
         })
 }
 
+/// A model that stops (with [`crate::Error::Cancelled`]) at its next
+/// evaluation once the observer asks: long time stepping answers Ctrl-C
+/// between solves.
+struct Cancellable<'a> {
+    inner: &'a dyn Hydrodynamics,
+    progress: &'a dyn Progress,
+}
+
+impl Hydrodynamics for Cancellable<'_> {
+    fn resistance(
+        &self,
+        config: &crate::hydro::Configuration,
+    ) -> Result<crate::hydro::GrandResistance> {
+        super::check_cancel(self.progress)?;
+        self.inner.resistance(config)
+    }
+
+    fn name(&self) -> String {
+        self.inner.name()
+    }
+}
+
 /// Integrate a trajectory of `model`, reporting each output sample.
 pub fn run_trajectory(
     model: &dyn Hydrodynamics,
@@ -146,7 +168,11 @@ pub fn run_trajectory(
     progress: &dyn Progress,
 ) -> Result<crate::kinematics::Trajectory> {
     progress.begin(opts.intervals as u64, "samples");
-    let t = simulate(model, &p.actuation, &p.dofs, opts, &mut |i, _| {
+    let model = Cancellable {
+        inner: model,
+        progress,
+    };
+    let t = simulate(&model, &p.actuation, &p.dofs, opts, &mut |i, _| {
         progress.set(i as u64)
     });
     progress.finish();

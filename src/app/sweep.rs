@@ -167,7 +167,10 @@ pub fn sweep(base: &Config, req: &SweepRequest, progress: &dyn Progress) -> Resu
         journal.as_deref(),
         req.max_cases,
         &|c| super::problem(c).map(|_| ()),
-        &|c| case_result(model, c),
+        &|c| {
+            check_cancel(progress)?;
+            case_result(model, c)
+        },
         &|| {
             progress.inc();
             check_cancel(progress)

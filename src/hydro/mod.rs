@@ -75,6 +75,14 @@ pub trait Hydrodynamics {
 
     /// Short human-readable name ("rft", "improved-rft", ...).
     fn name(&self) -> String;
+
+    /// Whether the model declares the axial rotation symmetry
+    /// `R(ψ) = Q(ψ) R(0) Q(ψ)ᵀ`, `Q = diag(R_x(ψ) ×4)`, at the lab origin
+    /// (an axisymmetric body, and a fluid domain invariant under turns about
+    /// the swimmer's axis). Analyses may then solve once and rotate.
+    fn axial_symmetry(&self) -> bool {
+        false
+    }
 }
 
 /// Rotation by `psi` about `+x`.

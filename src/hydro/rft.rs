@@ -321,4 +321,12 @@ impl Hydrodynamics for RftModel {
             "rft".into()
         }
     }
+
+    /// The body is axisymmetric and the tail block rotates exactly; the body
+    /// block (eq. 7 or 19) commutes with turns about `x` when its lateral
+    /// corrections are equal (`Υ_y = Υ_z` for translation and rotation).
+    fn axial_symmetry(&self) -> bool {
+        let b = &self.body_block;
+        b[(1, 1)] == b[(2, 2)] && b[(1, 2)] == -b[(2, 1)] && b[(4, 4)] == b[(5, 5)]
+    }
 }

@@ -363,6 +363,11 @@ impl Hydrodynamics for BemModel {
     fn name(&self) -> String {
         "bem".into()
     }
+
+    /// Built only for scenes declaring [`Symmetry::AxialRotation`] (checked in [`BemModel::new`]).
+    fn axial_symmetry(&self) -> bool {
+        true
+    }
 }
 
 pub use super::RigidMotion;
