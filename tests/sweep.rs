@@ -176,3 +176,204 @@ fn sweep_killed_with_sigkill_resumes_to_identical_results() {
         std::fs::read_to_string(&fresh).unwrap()
     );
 }
+
+fn shard_sweep(out: &std::path::Path, shard: &str) -> std::process::Output {
+    sweep(out, &["--shard", shard])
+}
+
+#[test]
+fn four_shards_merge_to_the_one_machine_table_byte_for_byte() {
+    let d = dir().join("shards");
+    std::fs::create_dir_all(&d).unwrap();
+    let whole = d.join("whole.csv");
+    assert!(sweep(&whole, &[]).status.success());
+    let parts: Vec<PathBuf> = (0..4).map(|k| d.join(format!("part-{k}.csv"))).collect();
+    for (k, p) in parts.iter().enumerate() {
+        let o = shard_sweep(p, &format!("{k}/4"));
+        assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
+        // Each part holds its own cases only (12 cases: 3 per shard) and its header line.
+        let text = std::fs::read_to_string(p).unwrap();
+        assert!(text.starts_with(&format!("# heliswim sweep part {k}/4; fingerprint ")));
+        assert_eq!(text.lines().count(), 1 + 1 + 3);
+    }
+    let merged = d.join("merged.csv");
+    let mut args = vec!["sweep", "merge"];
+    let names: Vec<String> = parts
+        .iter()
+        .rev()
+        .map(|p| p.to_str().unwrap().to_string())
+        .collect();
+    args.extend(names.iter().map(String::as_str));
+    args.extend(["--out", merged.to_str().unwrap()]);
+    let o = heliswim(&args);
+    assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
+    assert_eq!(
+        std::fs::read(&whole).unwrap(),
+        std::fs::read(&merged).unwrap(),
+        "merged table differs from the one-machine table"
+    );
+    // Two of four parts: refused, naming the missing cases and shards.
+    let o = heliswim(&[
+        "sweep",
+        "merge",
+        parts[0].to_str().unwrap(),
+        parts[2].to_str().unwrap(),
+        "--out",
+        d.join("half.csv").to_str().unwrap(),
+    ]);
+    assert_eq!(o.status.code(), Some(2));
+    let e = String::from_utf8_lossy(&o.stderr);
+    assert!(
+        e.contains("6 of 12 cases missing: 1, 3, 5, 7, 9, 11 (shards 1, 3 of 4)"),
+        "{e}"
+    );
+    // The same part twice: duplicated cases, named.
+    let o = heliswim(&[
+        "sweep",
+        "merge",
+        parts[0].to_str().unwrap(),
+        parts[0].to_str().unwrap(),
+        "--out",
+        d.join("dup.csv").to_str().unwrap(),
+    ]);
+    assert_eq!(o.status.code(), Some(2));
+    assert!(String::from_utf8_lossy(&o.stderr).contains("case 0 is also in"));
+    // A part of another sweep (other preset): refused by its fingerprint.
+    let foreign = d.join("foreign.csv");
+    let o = heliswim(&[
+        "sweep",
+        "--preset",
+        "c-crescentus",
+        "--out",
+        foreign.to_str().unwrap(),
+        "--vary",
+        VARY[1],
+        "--vary",
+        VARY[3],
+        "--shard",
+        "1/4",
+    ]);
+    assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
+    let o = heliswim(&[
+        "sweep",
+        "merge",
+        parts[0].to_str().unwrap(),
+        foreign.to_str().unwrap(),
+        parts[2].to_str().unwrap(),
+        parts[3].to_str().unwrap(),
+        "--out",
+        d.join("mixed.csv").to_str().unwrap(),
+    ]);
+    assert_eq!(o.status.code(), Some(2));
+    assert!(String::from_utf8_lossy(&o.stderr).contains("different sweep"));
+    // Bad shard specifications.
+    for bad in ["4/4", "1/0", "x/2", "3"] {
+        let o = shard_sweep(&d.join("bad.csv"), bad);
+        assert_eq!(o.status.code(), Some(2), "{bad}");
+        assert!(String::from_utf8_lossy(&o.stderr).contains("--shard"));
+    }
+}
+
+#[test]
+fn failed_cases_are_recorded_and_survive_shards_and_merge() {
+    use heliswim::analysis::sweep::{
+        Axis, Shard, fingerprint, merge, run, write_part, write_table,
+    };
+    use heliswim::error::Error;
+    let d = dir().join("failures");
+    std::fs::create_dir_all(&d).unwrap();
+    let base = heliswim::io::presets::get("e-coli-minicell")
+        .unwrap()
+        .config;
+    let axes = vec![Axis::parse("tail.amplitude=1e-7,1.5e-7,2e-7,2.5e-7,3e-7").unwrap()];
+    // A computation that fails for one case, with a message holding a comma.
+    let compute = |c: &heliswim::io::config::Config| -> heliswim::Result<serde_json::Value> {
+        if c.tail.amplitude == 2e-7 {
+            return Err(Error::Singular("no unique solution, by design".into()));
+        }
+        Ok(serde_json::json!({"amplitude_twice": 2.0 * c.tail.amplitude}))
+    };
+    let ok = |_: &heliswim::io::config::Config| Ok(());
+    let tick = || Ok(());
+    let sig = "test-failures";
+    let journal = d.join("whole.journal");
+    let all = run(
+        &base,
+        &axes,
+        sig,
+        Some(&journal),
+        None,
+        None,
+        &ok,
+        &compute,
+        &tick,
+    )
+    .unwrap();
+    assert_eq!(all.len(), 5);
+    assert_eq!(
+        all[&2].as_ref().unwrap_err(),
+        "singular system: no unique solution, by design"
+    );
+    // Resumed from the journal, the failure is still there (not recomputed, not lost).
+    let again = run(
+        &base,
+        &axes,
+        sig,
+        Some(&journal),
+        None,
+        None,
+        &ok,
+        &|_| unreachable!(),
+        &tick,
+    )
+    .unwrap();
+    assert_eq!(again, all);
+    let whole = d.join("whole.csv");
+    write_table(&whole, &axes, &all).unwrap();
+    let text = std::fs::read_to_string(&whole).unwrap();
+    assert!(
+        text.contains("2,0.0000002,,failed,\"singular system: no unique solution, by design\"\n"),
+        "{text}"
+    );
+    let mut parts = Vec::new();
+    for k in 0..2 {
+        let shard = Shard { index: k, count: 2 };
+        let r = run(
+            &base,
+            &axes,
+            sig,
+            None,
+            Some(shard),
+            None,
+            &ok,
+            &compute,
+            &tick,
+        )
+        .unwrap();
+        let p = d.join(format!("part-{k}.csv"));
+        write_part(&p, &axes, &r, shard, &fingerprint(sig)).unwrap();
+        parts.push(p);
+    }
+    let merged = d.join("merged.csv");
+    let s = merge(&parts, &merged).unwrap();
+    assert_eq!((s.cases, s.failed), (5, 1));
+    assert_eq!(std::fs::read_to_string(&merged).unwrap(), text);
+    // An interruption is not a failure: it stops the run.
+    let stop = |_: &heliswim::io::config::Config| -> heliswim::Result<serde_json::Value> {
+        Err(Error::Cancelled)
+    };
+    assert!(matches!(
+        run(&base, &axes, sig, None, None, None, &ok, &stop, &tick),
+        Err(Error::Cancelled)
+    ));
+}
+
+#[test]
+fn slurm_script_is_valid_bash() {
+    let script = concat!(env!("CARGO_MANIFEST_DIR"), "/examples/slurm/sweep.sbatch");
+    let o = Command::new("bash").args(["-n", script]).output().unwrap();
+    assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
+    let text = std::fs::read_to_string(script).unwrap();
+    assert!(text.contains("#SBATCH --array=0-7") && text.contains("--shard \"$K/$N\""));
+    assert!(text.contains("heliswim sweep merge"));
+}

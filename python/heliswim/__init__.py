@@ -23,6 +23,7 @@ Bad input raises :class:`ConfigError` (a ``ValueError``) whose message names
 the field, exactly as the CLI prints it.
 """
 
+from . import _heliswim
 from ._heliswim import (
     ConfigError,
     Model,
@@ -38,9 +39,40 @@ from ._heliswim import (
     presets,
     resistance,
     rft,
-    sweep,
     trajectory,
 )
+
+
+def _run_case(case, model):
+    """One sweep case on a dask worker (the worker imports heliswim; the
+    case's config travels as a dict). Returns (True, result) or (False, message)."""
+    from . import _heliswim as native
+
+    return native.sweep_case(case, model)
+
+
+def sweep(cfg, vary, model="rft", client=None):
+    """A grid over dotted config keys (last key fastest).
+
+    Returns a dict of 1-D numpy arrays: the varied keys, the results (e.g.
+    ``mean_velocity_x``; NaN where a case failed), ``status`` ("ok" or
+    "failed") and ``error`` (the message of each failed case).
+
+    ``model``: "rft", "bem" or "hi". Without ``client`` the cases run in
+    parallel on this machine. With a ``dask.distributed.Client`` every case is
+    a task on the cluster's workers (each with one thread for its dense
+    algebra), gathered in grid order, with dask's progress bar; the result is
+    the same as the local sweep's, value for value.
+    """
+    if client is None:
+        return _heliswim.sweep(cfg, vary, model)
+    from dask.distributed import progress
+
+    cases = _heliswim.sweep_plan(cfg, vary, model)
+    futures = client.map(_run_case, cases, model=model, pure=False)
+    progress(futures)
+    outcomes = client.gather(futures)
+    return _heliswim.sweep_assemble(vary, [tuple(o) for o in outcomes])
 
 __all__ = [
     "ConfigError",

@@ -94,10 +94,16 @@ def compare(cfg: ConfigLike, periods: int = 10) -> Dict[str, Any]:
     6 DOF, free space: the dict of `heliswim compare --json`."""
 
 def sweep(
-    cfg: ConfigLike, vary: Mapping[str, Sequence[float]], model: str = "rft"
-) -> Dict[str, npt.NDArray[np.float64]]:
-    """Grid over dotted config keys (last key fastest): columns of the varied
-    keys then the results (e.g. ``mean_velocity_x``). ``model``: "rft", "bem" or "hi"."""
+    cfg: ConfigLike,
+    vary: Mapping[str, Sequence[float]],
+    model: str = "rft",
+    client: Optional[Any] = None,
+) -> Dict[str, npt.NDArray[Any]]:
+    """Grid over dotted config keys (last key fastest): float columns of the
+    varied keys then the results (e.g. ``mean_velocity_x``; NaN where a case
+    failed), and text columns ``status`` ("ok"/"failed") and ``error``.
+    ``model``: "rft", "bem" or "hi". With a ``dask.distributed.Client`` each
+    case is a task on the cluster; the result equals the local sweep's."""
 
 class Model:
     """A validated swimmer and its hydrodynamic model, built once.

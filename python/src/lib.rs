@@ -360,16 +360,7 @@ fn compare(py: Python<'_>, cfg: &Bound<'_, PyAny>, periods: usize) -> PyResult<P
     to_dict(py, &r)
 }
 
-/// A sweep over config keys: a dict of 1-D arrays (the varied keys, then the results).
-#[pyfunction]
-#[pyo3(signature = (cfg, vary, model="rft"))]
-fn sweep(
-    py: Python<'_>,
-    cfg: &Bound<'_, PyAny>,
-    vary: &Bound<'_, PyDict>,
-    model: &str,
-) -> PyResult<Py<PyAny>> {
-    let l = loaded(cfg)?;
+fn axes_of(vary: &Bound<'_, PyDict>) -> PyResult<Vec<heliswim::analysis::sweep::Axis>> {
     let mut axes = Vec::new();
     for (k, v) in vary.iter() {
         let key: String = k
@@ -380,19 +371,91 @@ fn sweep(
             .map_err(|_| input_err(&format!("vary[{key}]"), "give a list of numbers"))?;
         axes.push(heliswim::analysis::sweep::Axis::new(&key, values).map_err(to_py)?);
     }
+    Ok(axes)
+}
+
+/// Sweep columns as a dict of 1-D arrays: the varied keys, the results (NaN
+/// where a case failed), `status` ("ok"/"failed") and `error` (messages).
+fn columns_dict(py: Python<'_>, cols: heliswim::analysis::sweep::Columns) -> PyResult<Py<PyAny>> {
+    let (cols, status, errors) = cols;
+    let np = py.import("numpy")?;
+    let d = PyDict::new(py);
+    for (name, v) in cols {
+        d.set_item(name, PyArray1::from_vec(py, v))?;
+    }
+    d.set_item("status", np.call_method1("array", (status,))?)?;
+    d.set_item("error", np.call_method1("array", (errors,))?)?;
+    Ok(d.into_any().unbind())
+}
+
+/// A sweep over config keys on this machine (cases in parallel).
+#[pyfunction]
+#[pyo3(signature = (cfg, vary, model="rft"))]
+fn sweep(
+    py: Python<'_>,
+    cfg: &Bound<'_, PyAny>,
+    vary: &Bound<'_, PyDict>,
+    model: &str,
+) -> PyResult<Py<PyAny>> {
+    let l = loaded(cfg)?;
     let req = app::sweep::SweepRequest {
-        axes,
+        axes: axes_of(vary)?,
         model: app::sweep::SweepModel::parse("model", model).map_err(to_py)?,
         out: None,
         journal: None,
         max_cases: None,
+        shard: None,
     };
     let r = compute(py, || app::sweep::sweep(&l.config, &req, &Interrupt))?;
-    let d = PyDict::new(py);
-    for (name, v) in r.columns {
-        d.set_item(name, PyArray1::from_vec(py, v))?;
+    columns_dict(py, (r.columns, r.status, r.errors))
+}
+
+/// The grid's cases as config dicts, in case order (each validated; `model` checked).
+#[pyfunction]
+fn sweep_plan(
+    py: Python<'_>,
+    cfg: &Bound<'_, PyAny>,
+    vary: &Bound<'_, PyDict>,
+    model: &str,
+) -> PyResult<Py<PyAny>> {
+    app::sweep::SweepModel::parse("model", model).map_err(to_py)?;
+    let l = loaded(cfg)?;
+    let axes = axes_of(vary)?;
+    let plan = compute(py, || app::sweep::plan(&l.config, &axes))?;
+    to_dict(py, &plan)
+}
+
+/// One case on its own (a cluster task): `(True, result dict)` or `(False, message)`.
+#[pyfunction]
+fn sweep_case(py: Python<'_>, case: &Bound<'_, PyAny>, model: &str) -> PyResult<(bool, Py<PyAny>)> {
+    let c = config_of(case)?;
+    let m = app::sweep::SweepModel::parse("model", model).map_err(to_py)?;
+    match compute(py, || app::sweep::run_case(m, &c))? {
+        Ok(v) => Ok((true, to_dict(py, &v)?)),
+        Err(msg) => Ok((false, msg.into_pyobject(py)?.into_any().unbind())),
     }
-    Ok(d.into_any().unbind())
+}
+
+/// Columns of outcomes gathered elsewhere, in case order (as `sweep` returns them).
+#[pyfunction]
+fn sweep_assemble(
+    py: Python<'_>,
+    vary: &Bound<'_, PyDict>,
+    outcomes: Vec<(bool, Py<PyAny>)>,
+) -> PyResult<Py<PyAny>> {
+    let axes = axes_of(vary)?;
+    let json = py.import("json")?;
+    let mut out = Vec::with_capacity(outcomes.len());
+    for (ok, v) in outcomes {
+        let v = v.bind(py);
+        out.push(if ok {
+            let text: String = json.call_method1("dumps", (v,))?.extract()?;
+            Ok(serde_json::from_str(&text).map_err(|e| PyRuntimeError::new_err(e.to_string()))?)
+        } else {
+            Err(v.extract::<String>()?)
+        });
+    }
+    columns_dict(py, app::sweep::assemble(&axes, out).map_err(to_py)?)
 }
 
 /// A validated swimmer and its hydrodynamic model, built once.
@@ -455,5 +518,8 @@ fn _heliswim(m: &Bound<'_, PyModule>) -> PyResult<()> {
     m.add_function(wrap_pyfunction!(trajectory, m)?)?;
     m.add_function(wrap_pyfunction!(compare, m)?)?;
     m.add_function(wrap_pyfunction!(sweep, m)?)?;
+    m.add_function(wrap_pyfunction!(sweep_plan, m)?)?;
+    m.add_function(wrap_pyfunction!(sweep_case, m)?)?;
+    m.add_function(wrap_pyfunction!(sweep_assemble, m)?)?;
     Ok(())
 }

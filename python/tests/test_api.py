@@ -156,7 +156,12 @@ def test_sweep_equals_cli(tmp_path):
         rows = list(csv.DictReader(f))
     d = hs.sweep("e-coli-minicell", vary={"tail.amplitude": [1e-7, 1.5e-7, 2e-7], "actuation.frequency": [50, 100]})
     assert len(rows) == 6
+    assert list(d) == [k for k in rows[0] if k != "case"]
+    assert list(d["status"]) == [r["status"] for r in rows] == ["ok"] * 6
+    assert list(d["error"]) == [""] * 6
     for k, v in d.items():
+        if k in ("status", "error"):
+            continue
         assert v.shape == (6,) and v.dtype == np.float64
         want = np.array([float(r[k]) for r in rows])
         assert np.allclose(v, want, rtol=1e-12, atol=0), k

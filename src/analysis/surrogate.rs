@@ -59,9 +59,16 @@ impl HiTable {
         if keys.is_empty() || keys.len() > 2 {
             return Err(err("need one or two config-key axes".into()));
         }
+        let status = header.iter().position(|h| h == "status");
         let mut rows = Vec::new();
         for rec in rd.records() {
             let rec = rec.map_err(|e| err(e.to_string()))?;
+            // Cases the sweep recorded as failed carry no coefficients.
+            if let Some(k) = status
+                && rec.get(k) != Some("ok")
+            {
+                continue;
+            }
             let num = |i: usize| {
                 rec.get(i)
                     .and_then(|t| t.parse::<f64>().ok())

@@ -166,75 +166,117 @@ fn set_key(tree: &mut toml::Value, key: &str, value: toml::Value) -> Result<()> 
     }
 }
 
-/// Run the sweep, journaling to `journal`; `compute` maps a config to a JSON
-/// result. At most `max_new` new cases are computed (None: all). Returns the
-/// results by case index (complete or not).
+/// Outcome of one case: its result object, or the message of the error
+/// that stopped it (recorded, never dropped).
+pub type CaseResult = std::result::Result<serde_json::Value, String>;
+
+/// One of `count` disjoint parts of a grid: the cases `i` with
+/// `i mod count = index` (interleaved, so that costly regions of the grid
+/// are spread over the parts).
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub struct Shard {
+    /// `K`, from 0.
+    pub index: usize,
+    /// `N`.
+    pub count: usize,
+}
+
+impl Shard {
+    /// Parse `K/N` with `0 ≤ K < N`.
+    pub fn parse(s: &str) -> Result<Self> {
+        let bad = || Error::input("--shard", format!("`{s}`: expected K/N with 0 ≤ K < N"));
+        let (k, n) = s.split_once('/').ok_or_else(bad)?;
+        let (index, count): (usize, usize) = (
+            k.trim().parse().map_err(|_| bad())?,
+            n.trim().parse().map_err(|_| bad())?,
+        );
+        if count == 0 || index >= count {
+            return Err(bad());
+        }
+        Ok(Shard { index, count })
+    }
+
+    /// Whether case `i` belongs to this part.
+    pub fn contains(&self, i: usize) -> bool {
+        i % self.count == self.index
+    }
+}
+
+/// A stable fingerprint of a sweep's signature (config, grid, model):
+/// the first 16 hex digits of its SHA-256.
+pub fn fingerprint(signature: &str) -> String {
+    use sha2::{Digest, Sha256};
+    let d = Sha256::digest(signature.as_bytes());
+    d.iter().take(8).map(|b| format!("{b:02x}")).collect()
+}
+
+/// Run the sweep (or one shard of it), journaling to `journal`; `compute`
+/// maps a config to a JSON result. A case whose computation fails is
+/// recorded with its message (an interruption, [`Error::Cancelled`], is not
+/// a failure and stops the run). At most `max_new` new cases are computed
+/// (None: all). Returns the outcomes by case index (complete or not).
 #[allow(clippy::too_many_arguments)]
 pub fn run(
     base: &Config,
     axes: &[Axis],
     signature: &str,
     journal: Option<&Path>,
+    shard: Option<Shard>,
     max_new: Option<usize>,
     check: &(dyn Fn(&Config) -> Result<()> + Sync),
     compute: &(dyn Fn(&Config) -> Result<serde_json::Value> + Sync),
     progress: &(dyn Fn() -> Result<()> + Sync),
-) -> Result<BTreeMap<usize, serde_json::Value>> {
+) -> Result<BTreeMap<usize, CaseResult>> {
     let all = cases(axes);
+    let mine: Vec<usize> = (0..all.len())
+        .filter(|i| shard.is_none_or(|s| s.contains(*i)))
+        .collect();
     // Validate every case up front: a bad value fails before any work.
-    for c in &all {
-        check(&apply(base, axes, c)?)?;
+    for &i in &mine {
+        check(&apply(base, axes, &all[i])?)?;
     }
-    let Some(journal) = journal else {
-        return run_in_memory(base, axes, &all, compute, progress);
+    let mut done = match journal {
+        Some(j) => read_journal(j, signature)?,
+        None => BTreeMap::new(),
     };
-    let mut done = read_journal(journal, signature)?;
-    let todo: Vec<usize> = (0..all.len())
+    let todo: Vec<usize> = mine
+        .iter()
+        .copied()
         .filter(|i| !done.contains_key(i))
         .take(max_new.unwrap_or(usize::MAX))
         .collect();
-    let file = std::fs::OpenOptions::new()
-        .create(true)
-        .append(true)
-        .open(journal)
-        .map_err(|e| Error::Output(format!("{}: {e}", journal.display())))?;
-    // A line torn by a kill is closed off so that new lines start clean.
-    let torn = std::fs::read(journal)
-        .map(|b| !b.is_empty() && b.last() != Some(&b'\n'))
-        .unwrap_or(false);
-    if torn {
-        (&file)
-            .write_all(b"\n")
-            .map_err(|e| Error::Output(e.to_string()))?;
-    }
-    if done.is_empty() && file.metadata().map(|m| m.len()).unwrap_or(0) == 0 {
-        let mut f = &file;
-        let head = serde_json::json!({ "signature": signature });
-        f.write_all(format!("{head}\n").as_bytes())
-            .and_then(|_| f.sync_data())
-            .map_err(|e| Error::Output(e.to_string()))?;
-    }
-    let file = Mutex::new(file);
+    let file = match journal {
+        Some(j) => Some(Mutex::new(open_journal(j, signature, done.is_empty())?)),
+        None => None,
+    };
     let prev = faer::get_global_parallelism();
     faer::set_global_parallelism(faer::Par::Seq);
-    let results: Vec<Result<(usize, serde_json::Value)>> = todo
+    let results: Vec<Result<(usize, CaseResult)>> = todo
         .par_iter()
         .map(|&i| {
             let cfg = apply(base, axes, &all[i])?;
-            let result = compute(&cfg)?;
-            let line = serde_json::json!({"index": i, "values": all[i], "result": result});
-            let mut text =
-                serde_json::to_string(&line).map_err(|e| Error::Output(e.to_string()))?;
-            text.push('\n');
-            let mut f = file
-                .lock()
-                .map_err(|_| Error::Output("journal lock poisoned".into()))?;
-            f.write_all(text.as_bytes())
-                .and_then(|_| f.sync_data())
-                .map_err(|e| Error::Output(e.to_string()))?;
-            drop(f);
+            let outcome = match compute(&cfg) {
+                Ok(v) => Ok(v),
+                Err(Error::Cancelled) => return Err(Error::Cancelled),
+                Err(e) => Err(e.to_string()),
+            };
+            if let Some(file) = &file {
+                let line = match &outcome {
+                    Ok(v) => serde_json::json!({"index": i, "values": all[i], "result": v}),
+                    Err(m) => serde_json::json!({"index": i, "values": all[i], "error": m}),
+                };
+                let mut text =
+                    serde_json::to_string(&line).map_err(|e| Error::Output(e.to_string()))?;
+                text.push('\n');
+                let mut f = file
+                    .lock()
+                    .map_err(|_| Error::Output("journal lock poisoned".into()))?;
+                f.write_all(text.as_bytes())
+                    .and_then(|_| f.sync_data())
+                    .map_err(|e| Error::Output(e.to_string()))?;
+            }
             progress()?;
-            Ok((i, result))
+            Ok((i, outcome))
         })
         .collect();
     faer::set_global_parallelism(prev);
@@ -245,43 +287,50 @@ pub fn run(
     Ok(done)
 }
 
-/// All cases in parallel without a journal (the Python front's sweep).
-fn run_in_memory(
-    base: &Config,
-    axes: &[Axis],
-    all: &[Vec<f64>],
-    compute: &(dyn Fn(&Config) -> Result<serde_json::Value> + Sync),
-    progress: &(dyn Fn() -> Result<()> + Sync),
-) -> Result<BTreeMap<usize, serde_json::Value>> {
-    let prev = faer::get_global_parallelism();
-    faer::set_global_parallelism(faer::Par::Seq);
-    let results: Vec<Result<(usize, serde_json::Value)>> = (0..all.len())
-        .into_par_iter()
-        .map(|i| {
-            let result = compute(&apply(base, axes, &all[i])?)?;
-            progress()?;
-            Ok((i, result))
-        })
-        .collect();
-    faer::set_global_parallelism(prev);
-    results.into_iter().collect()
+/// Open a journal for appending: a line torn by a kill is closed off, and a
+/// new journal starts with the sweep's signature.
+fn open_journal(journal: &Path, signature: &str, empty: bool) -> Result<std::fs::File> {
+    let file = std::fs::OpenOptions::new()
+        .create(true)
+        .append(true)
+        .open(journal)
+        .map_err(|e| Error::Output(format!("{}: {e}", journal.display())))?;
+    let torn = std::fs::read(journal)
+        .map(|b| !b.is_empty() && b.last() != Some(&b'\n'))
+        .unwrap_or(false);
+    if torn {
+        (&file)
+            .write_all(b"\n")
+            .map_err(|e| Error::Output(e.to_string()))?;
+    }
+    if empty && file.metadata().map(|m| m.len()).unwrap_or(0) == 0 {
+        let mut f = &file;
+        let head = serde_json::json!({ "signature": signature });
+        f.write_all(format!("{head}\n").as_bytes())
+            .and_then(|_| f.sync_data())
+            .map_err(|e| Error::Output(e.to_string()))?;
+    }
+    Ok(file)
 }
 
-/// The table as numeric columns: the axis keys, then the flattened results
-/// (the same columns as [`write_table`]).
-pub fn columns(
-    axes: &[Axis],
-    results: &BTreeMap<usize, serde_json::Value>,
-) -> Result<Vec<(String, Vec<f64>)>> {
+/// A sweep table as columns: numeric columns by name, then the `status`
+/// and `error` text columns.
+pub type Columns = (Vec<(String, Vec<f64>)>, Vec<String>, Vec<String>);
+
+/// The table as columns, in case order: the axis keys and the numeric
+/// results (NaN for a failed case), then `status` (`ok`/`failed`) and
+/// `error` (the message, empty when ok) as text. The same columns as
+/// [`table_text`].
+pub fn columns(axes: &[Axis], results: &BTreeMap<usize, CaseResult>) -> Result<Columns> {
     let all = cases(axes);
-    let mut cols: Vec<(String, Vec<f64>)> =
-        axes.iter().map(|a| (a.key.clone(), Vec::new())).collect();
-    let names: Vec<String> = results
-        .values()
-        .next()
-        .map(|v| flatten(v).into_iter().map(|(k, _)| k).collect())
-        .unwrap_or_default();
-    cols.extend(names.iter().map(|n| (n.clone(), Vec::new())));
+    let names = result_columns(results);
+    let mut cols: Vec<(String, Vec<f64>)> = axes
+        .iter()
+        .map(|a| a.key.clone())
+        .chain(names.iter().cloned())
+        .map(|k| (k, Vec::new()))
+        .collect();
+    let (mut status, mut errors) = (Vec::new(), Vec::new());
     for (i, v) in results {
         let values = all
             .get(*i)
@@ -289,7 +338,12 @@ pub fn columns(
         for (k, x) in values.iter().enumerate() {
             cols[k].1.push(*x);
         }
-        let map: BTreeMap<String, String> = flatten(v).into_iter().collect();
+        let map: BTreeMap<String, String> = v
+            .as_ref()
+            .map(flatten)
+            .unwrap_or_default()
+            .into_iter()
+            .collect();
         for (k, n) in names.iter().enumerate() {
             let x = map
                 .get(n)
@@ -297,14 +351,16 @@ pub fn columns(
                 .unwrap_or(f64::NAN);
             cols[axes.len() + k].1.push(x);
         }
+        status.push(if v.is_ok() { "ok" } else { "failed" }.to_string());
+        errors.push(v.as_ref().err().cloned().unwrap_or_default());
     }
-    Ok(cols)
+    Ok((cols, status, errors))
 }
 
 /// Completed cases recorded in a journal (a torn last line is ignored). The
 /// journal's first line holds the sweep's signature (base config, axes,
 /// model); a journal of another sweep is an error, not silently reused.
-pub fn read_journal(journal: &Path, signature: &str) -> Result<BTreeMap<usize, serde_json::Value>> {
+pub fn read_journal(journal: &Path, signature: &str) -> Result<BTreeMap<usize, CaseResult>> {
     let mut done = BTreeMap::new();
     if let Ok(f) = std::fs::File::open(journal) {
         for (n, line) in std::io::BufReader::new(f).lines().enumerate() {
@@ -315,7 +371,7 @@ pub fn read_journal(journal: &Path, signature: &str) -> Result<BTreeMap<usize, s
                     return Err(Error::input(
                         "--journal",
                         format!(
-                            "{} belongs to a different sweep (other config, axes or model): remove it or choose another --journal",
+                            "{} belongs to a different sweep (other config, axes, model or shard): remove it or choose another --journal",
                             journal.display()
                         ),
                     ));
@@ -325,7 +381,11 @@ pub fn read_journal(journal: &Path, signature: &str) -> Result<BTreeMap<usize, s
             if let Ok(v) = serde_json::from_str::<serde_json::Value>(&line)
                 && let Some(i) = v["index"].as_u64()
             {
-                done.insert(i as usize, v["result"].clone());
+                let outcome = match v["error"].as_str() {
+                    Some(m) => Err(m.to_string()),
+                    None => Ok(v["result"].clone()),
+                };
+                done.insert(i as usize, outcome);
             }
         }
     }
@@ -354,37 +414,247 @@ pub fn flatten(v: &serde_json::Value) -> Vec<(String, String)> {
     out
 }
 
-/// Write the table (CSV) atomically: temporary file, then rename.
-pub fn write_table(
-    path: &Path,
-    axes: &[Axis],
-    results: &BTreeMap<usize, serde_json::Value>,
-) -> Result<()> {
+/// Result columns: those of the first successful case (every case of one
+/// model has the same keys).
+fn result_columns(results: &BTreeMap<usize, CaseResult>) -> Vec<String> {
+    results
+        .values()
+        .find_map(|v| v.as_ref().ok())
+        .map(|v| flatten(v).into_iter().map(|(k, _)| k).collect())
+        .unwrap_or_default()
+}
+
+/// CSV text of a header and rows (quoted where needed: error messages may
+/// hold commas). One writer for whole tables, parts and merges, so that a
+/// merge is byte-identical to the one-machine table.
+fn csv_text(header: &[String], rows: &[Vec<String>]) -> Result<String> {
+    let mut w = csv::Writer::from_writer(Vec::new());
+    let err = |e: csv::Error| Error::Output(e.to_string());
+    w.write_record(header).map_err(err)?;
+    for r in rows {
+        w.write_record(r).map_err(err)?;
+    }
+    let bytes = w.into_inner().map_err(|e| Error::Output(e.to_string()))?;
+    String::from_utf8(bytes).map_err(|e| Error::Output(e.to_string()))
+}
+
+/// The table (CSV text): `case`, the axis keys, the flattened results,
+/// `status`, `error`; one row per case in `results`, in case order.
+pub fn table_text(axes: &[Axis], results: &BTreeMap<usize, CaseResult>) -> Result<String> {
     let all = cases(axes);
-    let mut text = String::new();
+    let names = result_columns(results);
     let mut header: Vec<String> = vec!["case".into()];
     header.extend(axes.iter().map(|a| a.key.clone()));
-    let cols: Vec<String> = results
-        .values()
-        .next()
-        .map(|v| flatten(v).into_iter().map(|(k, _)| k).collect())
-        .unwrap_or_default();
-    header.extend(cols.iter().cloned());
-    text.push_str(&header.join(","));
-    text.push('\n');
+    header.extend(names.iter().cloned());
+    header.extend(["status".to_string(), "error".to_string()]);
+    let mut rows = Vec::new();
     for (i, v) in results {
         let mut row = vec![i.to_string()];
         let values = all
             .get(*i)
             .ok_or_else(|| Error::Output(format!("sweep result for unknown case {i}")))?;
         row.extend(values.iter().map(|x| x.to_string()));
-        let map: BTreeMap<String, String> = flatten(v).into_iter().collect();
-        row.extend(cols.iter().map(|c| map.get(c).cloned().unwrap_or_default()));
-        text.push_str(&row.join(","));
-        text.push('\n');
+        let map: BTreeMap<String, String> = v
+            .as_ref()
+            .map(flatten)
+            .unwrap_or_default()
+            .into_iter()
+            .collect();
+        row.extend(
+            names
+                .iter()
+                .map(|c| map.get(c).cloned().unwrap_or_default()),
+        );
+        match v {
+            Ok(_) => row.extend(["ok".to_string(), String::new()]),
+            Err(m) => row.extend(["failed".to_string(), m.replace(['\n', '\r'], " ")]),
+        }
+        rows.push(row);
     }
-    let tmp = path.with_extension("tmp");
+    csv_text(&header, &rows)
+}
+
+/// Write `text` atomically: a temporary file, then rename.
+fn write_atomic(path: &Path, text: &str) -> Result<()> {
+    let mut tmp = path.as_os_str().to_owned();
+    tmp.push(".tmp");
+    let tmp = std::path::PathBuf::from(tmp);
     std::fs::write(&tmp, text).map_err(|e| Error::Output(format!("{}: {e}", tmp.display())))?;
-    std::fs::rename(&tmp, path).map_err(|e| Error::Output(format!("{}: {e}", path.display())))?;
-    Ok(())
+    std::fs::rename(&tmp, path).map_err(|e| Error::Output(format!("{}: {e}", path.display())))
+}
+
+/// Write the table (CSV) atomically.
+pub fn write_table(
+    path: &Path,
+    axes: &[Axis],
+    results: &BTreeMap<usize, CaseResult>,
+) -> Result<()> {
+    write_atomic(path, &table_text(axes, results)?)
+}
+
+const PART_MARK: &str = "# heliswim sweep part";
+
+/// Write one shard's partial table: a first line recording the shard, the
+/// sweep's fingerprint and its case count, then the table of its cases.
+pub fn write_part(
+    path: &Path,
+    axes: &[Axis],
+    results: &BTreeMap<usize, CaseResult>,
+    shard: Shard,
+    fingerprint: &str,
+) -> Result<()> {
+    let total = cases(axes).len();
+    let text = format!(
+        "{PART_MARK} {}/{}; fingerprint {fingerprint}; cases {total}\n{}",
+        shard.index,
+        shard.count,
+        table_text(axes, results)?
+    );
+    write_atomic(path, &text)
+}
+
+/// Summary of a merge.
+#[derive(Debug, Clone, serde::Serialize)]
+pub struct MergeSummary {
+    /// Parts merged.
+    pub parts: usize,
+    /// Cases in the table.
+    pub cases: usize,
+    /// Cases recorded as failed.
+    pub failed: usize,
+    /// The sweep's fingerprint.
+    pub fingerprint: String,
+}
+
+/// `a, b-c, …` for sorted indices.
+fn ranges(v: &[usize]) -> String {
+    let mut out: Vec<String> = Vec::new();
+    let mut k = 0;
+    while k < v.len() {
+        let mut j = k;
+        while j + 1 < v.len() && v[j + 1] == v[j] + 1 {
+            j += 1;
+        }
+        out.push(if j > k {
+            format!("{}-{}", v[k], v[j])
+        } else {
+            v[k].to_string()
+        });
+        k = j + 1;
+    }
+    out.join(", ")
+}
+
+/// Merge shard tables into the one-machine table (byte-identical to it).
+/// Refuses parts of different sweeps, duplicated cases and missing cases,
+/// naming them.
+pub fn merge(parts: &[std::path::PathBuf], out: &Path) -> Result<MergeSummary> {
+    if parts.is_empty() {
+        return Err(Error::input("merge", "give the part tables to merge"));
+    }
+    let mut meta: Option<(String, usize, usize, std::path::PathBuf)> = None;
+    let mut header: Vec<String> = Vec::new();
+    let mut rows: BTreeMap<usize, (BTreeMap<String, String>, std::path::PathBuf)> = BTreeMap::new();
+    for path in parts {
+        let bad = |m: String| Error::input("merge", format!("{}: {m}", path.display()));
+        let text = std::fs::read_to_string(path).map_err(|e| bad(e.to_string()))?;
+        let (first, body) = text.split_once('\n').unwrap_or((&text, ""));
+        let rest = first.strip_prefix(PART_MARK).ok_or_else(|| {
+            bad("not a sweep part (made with `heliswim sweep --shard K/N`)".into())
+        })?;
+        let fields: Vec<&str> = rest.split(';').map(str::trim).collect();
+        let parse = || -> Option<(usize, String, usize)> {
+            let n = fields.first()?.split_once('/')?.1.parse().ok()?;
+            let fp = fields.get(1)?.strip_prefix("fingerprint ")?.to_string();
+            let total = fields.get(2)?.strip_prefix("cases ")?.parse().ok()?;
+            Some((n, fp, total))
+        };
+        let (n, fp, total) = parse().ok_or_else(|| bad("damaged part header".into()))?;
+        match &meta {
+            None => meta = Some((fp, n, total, path.clone())),
+            Some((f0, n0, t0, p0)) => {
+                if *f0 != fp || *n0 != n || *t0 != total {
+                    return Err(bad(format!(
+                        "belongs to a different sweep than {} (fingerprint {fp} vs {f0}, {n} vs {n0} shards)",
+                        p0.display()
+                    )));
+                }
+            }
+        }
+        let mut rd = csv::Reader::from_reader(body.as_bytes());
+        let h: Vec<String> = rd
+            .headers()
+            .map_err(|e| bad(e.to_string()))?
+            .iter()
+            .map(String::from)
+            .collect();
+        if h.len() > header.len() {
+            header = h.clone();
+        }
+        for rec in rd.records() {
+            let rec = rec.map_err(|e| bad(e.to_string()))?;
+            let map: BTreeMap<String, String> = h
+                .iter()
+                .cloned()
+                .zip(rec.iter().map(String::from))
+                .collect();
+            let i: usize = map
+                .get("case")
+                .and_then(|c| c.parse().ok())
+                .ok_or_else(|| bad("a row without a case index".into()))?;
+            if let Some((_, other)) = rows.get(&i) {
+                return Err(bad(format!(
+                    "case {i} is also in {} (duplicated cases)",
+                    other.display()
+                )));
+            }
+            rows.insert(i, (map, path.clone()));
+        }
+    }
+    let (fp, n, total, _) = meta.expect("at least one part");
+    let missing: Vec<usize> = (0..total).filter(|i| !rows.contains_key(i)).collect();
+    if !missing.is_empty() {
+        let mut shards: Vec<usize> = missing.iter().map(|i| i % n).collect();
+        shards.sort_unstable();
+        shards.dedup();
+        return Err(Error::input(
+            "merge",
+            format!(
+                "{} of {total} cases missing: {} (shards {} of {n})",
+                missing.len(),
+                ranges(&missing),
+                shards
+                    .iter()
+                    .map(|s| s.to_string())
+                    .collect::<Vec<_>>()
+                    .join(", ")
+            ),
+        ));
+    }
+    if let Some(&extra) = rows.keys().find(|&&i| i >= total) {
+        return Err(Error::input(
+            "merge",
+            format!("case {extra} is outside the grid of {total}"),
+        ));
+    }
+    let failed = rows
+        .values()
+        .filter(|(m, _)| m.get("status").map(String::as_str) == Some("failed"))
+        .count();
+    let table: Vec<Vec<String>> = rows
+        .values()
+        .map(|(m, _)| {
+            header
+                .iter()
+                .map(|c| m.get(c).cloned().unwrap_or_default())
+                .collect()
+        })
+        .collect();
+    write_atomic(out, &csv_text(&header, &table)?)?;
+    Ok(MergeSummary {
+        parts: parts.len(),
+        cases: total,
+        failed,
+        fingerprint: fp,
+    })
 }

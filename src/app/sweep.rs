@@ -4,7 +4,9 @@
 use super::{Progress, check_cancel};
 use crate::analysis::hi::hi_of_problem;
 use crate::analysis::period_average;
-use crate::analysis::sweep::{self, Axis, columns, read_journal, write_table};
+use crate::analysis::sweep::{
+    self, Axis, MergeSummary, Shard, columns, fingerprint, read_journal, write_part, write_table,
+};
 use crate::error::{Error, Result};
 use crate::io::config::Config;
 use serde::Serialize;
@@ -51,6 +53,9 @@ pub struct SweepRequest {
     pub journal: Option<PathBuf>,
     /// Compute at most this many new cases, then stop.
     pub max_cases: Option<usize>,
+    /// Compute only this part of the grid (a job-array task); `out` is then
+    /// a partial table for [`merge`].
+    pub shard: Option<Shard>,
 }
 
 /// The result of a sweep.
@@ -64,8 +69,22 @@ pub struct SweepReport {
     pub table: Option<PathBuf>,
     /// Journal used.
     pub journal: Option<PathBuf>,
-    /// The table as numeric columns, in case order: the axis keys, then the results.
+    /// Cases that failed (recorded with their messages).
+    pub failed: usize,
+    /// The sweep's fingerprint (config, grid and model).
+    pub fingerprint: String,
+    /// The shard computed, as `K/N`.
+    pub shard: Option<String>,
+    /// The table as numeric columns, in case order: the axis keys, then the
+    /// results (NaN where a case failed).
+    #[serde(skip)]
     pub columns: Vec<(String, Vec<f64>)>,
+    /// `ok` or `failed`, per case.
+    #[serde(skip)]
+    pub status: Vec<String>,
+    /// The error of each failed case (empty when ok).
+    #[serde(skip)]
+    pub errors: Vec<String>,
 }
 
 impl SweepReport {
@@ -76,13 +95,28 @@ impl SweepReport {
             .as_ref()
             .map(|j| j.display().to_string())
             .unwrap_or_else(|| "none".into());
+        let failed = if self.failed > 0 {
+            format!(
+                ", {} failed (see the table's status and error columns)",
+                self.failed
+            )
+        } else {
+            String::new()
+        };
         match (&self.table, self.done == self.cases) {
-            (Some(t), true) => format!(
-                "sweep complete: {} cases → {} (journal {journal})\n",
-                self.cases,
-                t.display()
-            ),
-            (None, true) => format!("sweep complete: {} cases\n", self.cases),
+            (Some(t), true) => match &self.shard {
+                Some(k) => format!(
+                    "sweep shard {k} complete: {} cases{failed} → {} (journal {journal}); merge the parts with `heliswim sweep merge`\n",
+                    self.cases,
+                    t.display()
+                ),
+                None => format!(
+                    "sweep complete: {} cases{failed} → {} (journal {journal})\n",
+                    self.cases,
+                    t.display()
+                ),
+            },
+            (None, true) => format!("sweep complete: {} cases{failed}\n", self.cases),
             _ => format!(
                 "sweep paused: {}/{} cases done (journal {journal}); run the same command again to continue\n",
                 self.done, self.cases
@@ -141,8 +175,9 @@ pub fn sweep(base: &Config, req: &SweepRequest, progress: &dyn Progress) -> Resu
             PathBuf::from(s)
         })
     });
-    // The same signature as earlier versions wrote, so their journals resume.
-    let signature = format!(
+    // The same signature as earlier versions wrote, so their journals resume;
+    // a shard's journal also records the shard.
+    let whole = format!(
         "{}|{:?}|{}",
         match req.model {
             SweepModel::Rft => "Rft",
@@ -152,7 +187,15 @@ pub fn sweep(base: &Config, req: &SweepRequest, progress: &dyn Progress) -> Resu
         req.axes,
         base.to_toml()
     );
-    let total = sweep::case_count(&req.axes)?;
+    let signature = match req.shard {
+        Some(k) => format!("{whole}|shard {}/{}", k.index, k.count),
+        None => whole.clone(),
+    };
+    let grid = sweep::case_count(&req.axes)?;
+    let total = match req.shard {
+        Some(k) => (0..grid).filter(|i| k.contains(*i)).count(),
+        None => grid,
+    };
     let already = match &journal {
         Some(j) => read_journal(j, &signature)?.len(),
         None => 0,
@@ -165,6 +208,7 @@ pub fn sweep(base: &Config, req: &SweepRequest, progress: &dyn Progress) -> Resu
         &req.axes,
         &signature,
         journal.as_deref(),
+        req.shard,
         req.max_cases,
         &|c| super::problem(c).map(|_| ()),
         &|c| {
@@ -179,18 +223,89 @@ pub fn sweep(base: &Config, req: &SweepRequest, progress: &dyn Progress) -> Resu
     progress.finish();
     let results = results?;
     let complete = results.len() == total;
+    let fp = fingerprint(&whole);
     let table = match (&req.out, complete) {
         (Some(out), true) => {
-            write_table(out, &req.axes, &results)?;
+            match req.shard {
+                Some(k) => write_part(out, &req.axes, &results, k, &fp)?,
+                None => write_table(out, &req.axes, &results)?,
+            }
             Some(out.clone())
         }
         _ => None,
     };
+    let (columns, status, errors) = columns(&req.axes, &results)?;
     Ok(SweepReport {
         cases: total,
         done: results.len(),
         table,
         journal,
-        columns: columns(&req.axes, &results)?,
+        failed: status.iter().filter(|s| *s == "failed").count(),
+        fingerprint: fp,
+        shard: req.shard.map(|k| format!("{}/{}", k.index, k.count)),
+        columns,
+        status,
+        errors,
     })
+}
+
+/// `heliswim sweep merge`: shard tables → the one-machine table.
+pub fn merge(parts: &[PathBuf], out: &std::path::Path) -> Result<MergeSummary> {
+    sweep::merge(parts, out)
+}
+
+impl MergeSummary {
+    /// One line for the terminal.
+    pub fn human(&self, out: &std::path::Path) -> String {
+        format!(
+            "merged {} parts: {} cases ({} failed) → {}\n",
+            self.parts,
+            self.cases,
+            self.failed,
+            out.display()
+        )
+    }
+}
+
+/// The grid's cases as configs, in case order (for running them elsewhere,
+/// e.g. one task per case on a dask cluster); each is validated.
+pub fn plan(base: &Config, axes: &[Axis]) -> Result<Vec<Config>> {
+    sweep::case_count(axes)?;
+    sweep::cases(axes)
+        .iter()
+        .map(|v| {
+            let c = sweep::apply(base, axes, v)?;
+            super::problem(&c)?;
+            Ok(c)
+        })
+        .collect()
+}
+
+/// One case computed on its own (a cluster task): its outcome, with the
+/// case's dense algebra on one thread so that workers do not oversubscribe cores.
+pub fn run_case(model: SweepModel, cfg: &Config) -> Result<sweep::CaseResult> {
+    let prev = faer::get_global_parallelism();
+    faer::set_global_parallelism(faer::Par::Seq);
+    let r = case_result(model, cfg);
+    faer::set_global_parallelism(prev);
+    match r {
+        Ok(v) => Ok(Ok(v)),
+        Err(crate::Error::Cancelled) => Err(crate::Error::Cancelled),
+        Err(e) => Ok(Err(e.to_string())),
+    }
+}
+
+/// Columns of outcomes gathered elsewhere (same layout as [`SweepReport::columns`]).
+pub fn assemble(axes: &[Axis], outcomes: Vec<sweep::CaseResult>) -> Result<sweep::Columns> {
+    if outcomes.len() != sweep::case_count(axes)? {
+        return Err(crate::Error::input(
+            "results",
+            format!(
+                "{} outcomes for a grid of {} cases",
+                outcomes.len(),
+                sweep::case_count(axes)?
+            ),
+        ));
+    }
+    columns(axes, &outcomes.into_iter().enumerate().collect())
 }

@@ -150,7 +150,11 @@ pub(crate) enum Command {
         json: bool,
     },
     /// Sweep any config keys (grid of --vary axes), cases in parallel, resumable.
+    #[command(args_conflicts_with_subcommands = true, subcommand_negates_reqs = true)]
     Sweep {
+        /// `merge`: join the shard tables of a job array.
+        #[command(subcommand)]
+        action: Option<SweepAction>,
         #[command(flatten)]
         input: Input,
         /// Axis `key=a:b:n` (n values from a to b) or `key=v1,v2,…`; repeat for a grid.
@@ -159,9 +163,10 @@ pub(crate) enum Command {
         /// What to compute per case.
         #[arg(long, value_enum, default_value_t = SweepModel::Rft)]
         model: SweepModel,
-        /// Result table (CSV), written atomically when the sweep completes.
-        #[arg(long)]
-        out: PathBuf,
+        /// Result table (CSV), written atomically when the sweep completes
+        /// (with --shard: the part's table, to merge).
+        #[arg(long, required = true)]
+        out: Option<PathBuf>,
         /// Journal of finished cases (default: OUT.journal.jsonl); a restarted
         /// sweep resumes from it.
         #[arg(long)]
@@ -169,6 +174,10 @@ pub(crate) enum Command {
         /// Compute at most this many new cases, then stop (run a sweep in chunks).
         #[arg(long)]
         max_cases: Option<usize>,
+        /// Compute only the K-th of N disjoint parts of the grid (0 ≤ K < N),
+        /// e.g. `--shard $SLURM_ARRAY_TASK_ID/N` in a job array.
+        #[arg(long)]
+        shard: Option<String>,
     },
     /// 6-DOF trajectories of classic RFT, improved RFT (HI coefficients from the
     /// boundary-integral solver) and the boundary-integral model, in free space.
@@ -213,6 +222,20 @@ pub(crate) enum PresetAction {
     Show {
         /// Preset name.
         name: String,
+    },
+}
+
+#[derive(Subcommand)]
+pub(crate) enum SweepAction {
+    /// Merge shard tables (`sweep --shard K/N --out part-K.csv`) into the
+    /// table one machine would write; refuses foreign, duplicated or missing parts.
+    Merge {
+        /// The part tables.
+        #[arg(required = true)]
+        parts: Vec<PathBuf>,
+        /// The merged table.
+        #[arg(long)]
+        out: PathBuf,
     },
 }
 

@@ -4,7 +4,7 @@
 
 mod args;
 
-use args::{Cli, Command, PartArg, PresetAction, SweepModel};
+use args::{Cli, Command, PartArg, PresetAction, SweepAction, SweepModel};
 use clap::Parser;
 use heliswim::app::{self, Progress};
 use heliswim::{Error, Result};
@@ -191,12 +191,21 @@ fn run(cmd: &Command) -> Result<()> {
             emit(&r, *json, |r| r.human())
         }
         Command::Sweep {
+            action: Some(SweepAction::Merge { parts, out }),
+            ..
+        } => {
+            print!("{}", app::sweep::merge(parts, out)?.human(out));
+            Ok(())
+        }
+        Command::Sweep {
+            action: None,
             input,
             vary,
             model,
             out,
             journal,
             max_cases,
+            shard,
         } => {
             let req = app::sweep::SweepRequest {
                 axes: vary
@@ -208,9 +217,13 @@ fn run(cmd: &Command) -> Result<()> {
                     SweepModel::Bem => app::sweep::SweepModel::Bem,
                     SweepModel::Hi => app::sweep::SweepModel::Hi,
                 },
-                out: Some(out.clone()),
+                out: out.clone(),
                 journal: journal.clone(),
                 max_cases: *max_cases,
+                shard: shard
+                    .as_deref()
+                    .map(heliswim::analysis::sweep::Shard::parse)
+                    .transpose()?,
             };
             let r = app::sweep::sweep(&input.load()?.config, &req, &bar)?;
             print!("{}", r.human());
