@@ -44,6 +44,9 @@ pub enum Error {
     /// Writing output failed.
     #[error("output: {0}")]
     Output(String),
+    /// A problem too large for the machine (memory estimate above the limit).
+    #[error("too large: {0}")]
+    TooLarge(String),
     /// The caller asked the work to stop (e.g. Ctrl-C).
     #[error("interrupted")]
     Cancelled,

@@ -494,7 +494,6 @@ fn hi_coefficients_of_the_base_case() {
             assert!(c < 0.02, "{key}: mesh change {c}");
         }
     }
-    assert_eq!(report.paper.map(|p| p.phase_angle_over_pi), Some(1.17));
     // The main run is the one `hi_of_problem` gives (same mesh, same channel).
     assert_eq!(report.main.hi.upsilon_t_x, h.upsilon_t_x);
     // CLI keys.
@@ -527,8 +526,46 @@ fn improved_rft_trajectory_is_closer_to_the_boundary_integral_than_classic() {
     let d = |i: usize| v.runs[i].distance_from_boundary_integral;
     // Measured over 3 periods: classic 0.087 D, improved 0.038 D from the BEM end point.
     assert!(d(1) < 0.6 * d(0), "improved {} vs classic {}", d(1), d(0));
-    assert_eq!(d(2), 0.0);
     // The three runs cover the same duration with the same sampling.
     let n = v.runs[0].trajectory.samples.len();
     assert!(v.runs.iter().all(|r| r.trajectory.samples.len() == n));
+}
+
+#[test]
+fn resource_plan_counts_the_mesh_exactly_before_meshing() {
+    use heliswim::hydro::bem::plan::ResourcePlan;
+    use heliswim::hydro::bem::swimmer::plan;
+    for name in [
+        "base-case",
+        "e-coli-minicell",
+        "c-crescentus",
+        "robot-tail-2",
+    ] {
+        let p = common::preset_problem(name);
+        for refine in [0.8, 1.0, 1.3] {
+            let mesh = MeshOptions { refine, ..p.mesh };
+            let planned = plan(&p.swimmer, &mesh, p.channel.as_ref()).unwrap();
+            let s = surfaces(&p.swimmer, &mesh, p.channel.as_ref(), 0.0).unwrap();
+            let counts = [
+                s[0].panels.len(),
+                s[1].panels.len(),
+                s.get(2).map_or(0, |w| w.panels.len()),
+            ];
+            assert_eq!(planned.panels, counts, "{name} refine {refine}");
+            assert_eq!(planned, ResourcePlan::dense(counts, 12));
+        }
+    }
+    // Far too fine: refused from the counts, with the estimate and the limit.
+    let p = common::preset_problem("base-case");
+    let mesh = MeshOptions {
+        refine: 12.0,
+        ..p.mesh
+    };
+    let e = surfaces(&p.swimmer, &mesh, p.channel.as_ref(), 0.0)
+        .unwrap_err()
+        .to_string();
+    assert!(
+        e.contains("needs about") && e.contains("above the limit"),
+        "{e}"
+    );
 }

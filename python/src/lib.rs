@@ -26,7 +26,7 @@ create_exception!(
 fn to_py(e: heliswim::Error) -> PyErr {
     use heliswim::Error as E;
     match e {
-        E::Input { .. } | E::ConfigFile { .. } | E::UnknownPreset { .. } => {
+        E::Input { .. } | E::ConfigFile { .. } | E::UnknownPreset { .. } | E::TooLarge(_) => {
             ConfigError::new_err(e.to_string())
         }
         E::Cancelled => PyKeyboardInterrupt::new_err("interrupted"),

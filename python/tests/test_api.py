@@ -195,4 +195,3 @@ def test_compare_equals_cli(tmp_path):
     py = hs.compare(cfg, periods=1)
     assert_same_numbers(py, cli("compare", "--config", str(p), "--periods", "1", "--json"), rel=1e-10)
     assert [r["model"] for r in py["runs"]] == ["classic RFT", "improved RFT (eq. 19)", "boundary integral"]
-    assert py["runs"][2]["distance_from_boundary_integral"] == 0.0

@@ -55,10 +55,13 @@ pub struct HiCoefficients {
     pub phase_angle_over_pi: f64,
     /// Relative RMS residual of the lateral fit, `‖−F⊥ − cV⊥‖ / ‖F⊥‖`.
     pub fit_residual: f64,
-    /// Eq. (15) lateral ratio `max|F_y| / (D_{T,y} max|V_y|)`.
-    pub upsilon_t_y_max: f64,
-    /// Eq. (15) lateral ratio for `z`.
-    pub upsilon_t_z_max: f64,
+    /// Eq. (15) lateral ratio `max|F_y| / (D_{T,y} max|V_y|)`; absent when
+    /// the lateral velocity vanishes (lateral translation frozen).
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub upsilon_t_y_max: Option<f64>,
+    /// Eq. (15) lateral ratio for `z` (absent likewise).
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub upsilon_t_z_max: Option<f64>,
     /// Relative L2 error of the lateral body force predicted by classic RFT
     /// (`−F = D V`, isolated body) against the series.
     pub lateral_force_error_classic: f64,
@@ -125,10 +128,14 @@ pub fn extract(s: &HiSeries, iso: &BodyResistance) -> Result<HiCoefficients> {
         phase_angle: phi,
         phase_angle_over_pi: phi / PI,
         fit_residual: (resid / fnorm).sqrt(),
-        upsilon_t_y_max: maxabs(&|x| x.y, &s.body_force)
-            / (iso.translation.y * maxabs(&|x| x.y, &s.velocity)),
-        upsilon_t_z_max: maxabs(&|x| x.z, &s.body_force)
-            / (iso.translation.z * maxabs(&|x| x.z, &s.velocity)),
+        upsilon_t_y_max: ratio(
+            maxabs(&|x| x.y, &s.body_force),
+            iso.translation.y * maxabs(&|x| x.y, &s.velocity),
+        ),
+        upsilon_t_z_max: ratio(
+            maxabs(&|x| x.z, &s.body_force),
+            iso.translation.z * maxabs(&|x| x.z, &s.velocity),
+        ),
         lateral_force_error_classic: (classic / fnorm).sqrt(),
         lateral_force_error_improved: (resid / fnorm).sqrt(),
     };
@@ -140,9 +147,18 @@ pub fn extract(s: &HiSeries, iso: &BodyResistance) -> Result<HiCoefficients> {
             out.upsilon_r_x,
             out.phase_angle,
             out.fit_residual,
+            out.lateral_force_error_classic,
+            out.lateral_force_error_improved,
+            out.upsilon_t_y_max.unwrap_or(0.0),
+            out.upsilon_t_z_max.unwrap_or(0.0),
         ],
     )?;
     Ok(out)
+}
+
+/// `a / b`, or `None` when `b` vanishes (the ratio is undefined).
+fn ratio(a: f64, b: f64) -> Option<f64> {
+    (b > 0.0).then(|| a / b)
 }
 
 /// One period of force-free swimming sampled at `n` uniform tail phases
@@ -218,7 +234,10 @@ mod tests {
             assert!(dphi.min(2.0 * PI - dphi) < 1e-12, "{h:?}");
             assert!(h.fit_residual < 1e-12);
             // Sampled maxima miss the true peak by at most 1 − cos(π/48) ≈ 2.1e-3.
-            assert!((h.upsilon_t_y_max / ups - 1.0).abs() < 2.2e-3, "{h:?}");
+            assert!(
+                (h.upsilon_t_y_max.unwrap() / ups - 1.0).abs() < 2.2e-3,
+                "{h:?}"
+            );
         }
     }
 }

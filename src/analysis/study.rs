@@ -40,6 +40,16 @@ pub fn paper_grid(param: StudyParameter) -> Vec<f64> {
     }
 }
 
+/// The config of one study case: `N_λ = v` at fixed tail length, or `B₀ = v`.
+pub fn case(base: &Config, param: StudyParameter, v: f64) -> Config {
+    let mut c = base.clone();
+    match param {
+        StudyParameter::Waves => c.tail.wavelength = c.tail.length / v,
+        StudyParameter::Amplitude => c.tail.amplitude = v,
+    }
+    c
+}
+
 /// Run a study on `base` (its channel and mesh), cases in parallel (each
 /// case's dense algebra sequential, so the cores are not oversubscribed).
 /// `progress` is called as cases finish.
@@ -55,12 +65,7 @@ pub fn run(
     let rows: Result<Vec<StudyRow>> = values
         .par_iter()
         .map(|&v| {
-            let mut c = base.clone();
-            match param {
-                StudyParameter::Waves => c.tail.wavelength = c.tail.length / v,
-                StudyParameter::Amplitude => c.tail.amplitude = v,
-            }
-            let p = c.problem()?;
+            let p = case(base, param, v).problem()?;
             let (hi, unknowns, _) = hi_of_problem(&p, samples)?;
             progress();
             Ok(StudyRow {

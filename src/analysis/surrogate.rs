@@ -51,7 +51,10 @@ impl HiTable {
             })
             .collect::<Result<_>>()?;
         let first = idx.iter().min().copied().unwrap_or(0);
-        let keys: Vec<String> = header[1..first]
+        // Axis keys sit between `case` and the first coefficient column.
+        let keys: Vec<String> = header
+            .get(1..first)
+            .unwrap_or(&[])
             .iter()
             .filter(|k| k.contains('.'))
             .cloned()

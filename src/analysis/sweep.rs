@@ -239,6 +239,15 @@ pub fn run(
         Some(j) => read_journal(j, signature)?,
         None => BTreeMap::new(),
     };
+    if let Some(&i) = done.keys().find(|&&i| i >= all.len()) {
+        return Err(Error::input(
+            "--journal",
+            format!(
+                "the journal records case {i}, outside this grid of {} cases: remove it or choose another --journal",
+                all.len()
+            ),
+        ));
+    }
     let todo: Vec<usize> = mine
         .iter()
         .copied()

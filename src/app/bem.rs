@@ -8,6 +8,7 @@ use super::{BemOverrides, Loaded, Progress};
 use crate::analysis::{net_motion, period_average};
 use crate::error::{Error, Result, all_finite, positive};
 use crate::hydro::bem::Role;
+use crate::hydro::bem::plan::{ResourcePlan, human_bytes};
 use crate::hydro::bem::stepping::ChannelStepper;
 use crate::hydro::bem::swimmer::{BemModel, ChannelSpec};
 use crate::hydro::{Configuration, Hydrodynamics};
@@ -80,6 +81,7 @@ pub fn bem(input: &Loaded, req: &BemRequest, progress: &dyn Progress) -> Result<
         seconds: model.seconds,
         panels: model.panels,
         channel: model.channel,
+        memory_bytes: model.memory_bytes,
     };
     let report = AverageReport::new(
         input.source.clone(),
@@ -213,6 +215,9 @@ pub struct ResistanceReport {
     pub seconds: f64,
     /// The channel, if any.
     pub channel: Option<ChannelSpec>,
+    /// Estimated memory of the boundary-integral solve (bytes; none for RFT).
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub memory_bytes: Option<u64>,
 }
 
 impl ResistanceReport {
@@ -282,6 +287,12 @@ pub fn resistance(
     progress.finish();
     let (m, unknowns) = res?;
     all_finite("resistance matrix", m.as_slice())?;
+    let full = crate::hydro::bem::swimmer::plan(&p.swimmer, &p.mesh, p.channel.as_ref())?;
+    let memory = match part {
+        Part::Swimmer => full.memory_bytes,
+        Part::Body => ResourcePlan::dense([full.panels[0], 0, full.panels[2]], 6).memory_bytes,
+        Part::Tail => ResourcePlan::dense([0, full.panels[1], full.panels[2]], 6).memory_bytes,
+    };
     Ok(ResistanceReport {
         source: input.source.clone(),
         part,
@@ -297,5 +308,74 @@ pub fn resistance(
         unknowns,
         seconds: t.elapsed().as_secs_f64(),
         channel: p.channel,
+        memory_bytes: Some(memory),
     })
+}
+
+/// The resource plan of a command's boundary-integral solve (`--dry-run`).
+#[derive(Debug, Clone, Serialize)]
+pub struct PlanReport {
+    /// Input source.
+    pub source: String,
+    /// The estimate.
+    #[serde(flatten)]
+    pub plan: ResourcePlan,
+    /// The memory limit (bytes).
+    pub limit_bytes: u64,
+    /// How the limit was chosen.
+    pub limit_source: &'static str,
+    /// Whether the solve fits under the limit.
+    pub fits: bool,
+}
+
+impl PlanReport {
+    /// Human-readable plan.
+    pub fn human(&self) -> String {
+        let p = &self.plan;
+        format!(
+            "heliswim resource plan — {}\n  panels: body {}, tail {}, wall {} → {} unknowns\n  memory: matrix {}, panels {}, right-hand sides {} → {} in all\n  limit: {} ({}) → {}\n",
+            self.source,
+            p.panels[0],
+            p.panels[1],
+            p.panels[2],
+            p.unknowns,
+            human_bytes(p.matrix_bytes),
+            human_bytes(p.panel_bytes),
+            human_bytes(p.rhs_bytes),
+            human_bytes(p.memory_bytes),
+            human_bytes(self.limit_bytes),
+            self.limit_source,
+            if self.fits {
+                "fits"
+            } else {
+                "would be refused"
+            }
+        )
+    }
+}
+
+/// The resource plan of the boundary-integral solve of `input` (with the
+/// overrides), without meshing or solving: `--dry-run`.
+pub fn plan_report(input: &Loaded, overrides: &BemOverrides) -> Result<PlanReport> {
+    let config = configured(input, overrides)?;
+    let p = super::problem(&config)?;
+    let plan = crate::hydro::bem::swimmer::plan(&p.swimmer, &p.mesh, p.channel.as_ref())?;
+    let (limit_bytes, limit_source) = crate::hydro::bem::plan::limit();
+    Ok(PlanReport {
+        source: input.source.clone(),
+        plan,
+        limit_bytes,
+        limit_source,
+        fits: plan.memory_bytes <= limit_bytes,
+    })
+}
+
+/// Set the memory limit of boundary-integral solves from `--max-memory`
+/// (`8G`, `500M`, `2GiB`, bytes); `None` restores the automatic limit.
+pub fn set_max_memory(spec: Option<&str>) -> Result<()> {
+    let b = spec
+        .map(|s| crate::hydro::bem::plan::parse_bytes("--max-memory", s))
+        .transpose()?;
+    crate::hydro::bem::plan::set_limit(b);
+    Ok(())
 }

@@ -103,6 +103,9 @@ pub struct HiReport {
     /// Coefficients at ramp fractions 0.05 and 0.2 (not with `quick`).
     #[serde(skip_serializing_if = "Option::is_none")]
     pub ramp_sensitivity: Option<BTreeMap<String, HiRun>>,
+    /// Estimated memory of the main run's solve (bytes); the ×1.5 refined
+    /// run needs about 1.5⁴ ≈ 5 times as much.
+    pub memory_bytes: u64,
     /// Mesh refinement factor of the main run.
     #[serde(skip)]
     pub refine: f64,
@@ -140,6 +143,8 @@ pub fn hi(
     overrides.apply(&mut config)?;
     let p = super::problem(&config)?;
     super::prepare(&p, progress)?;
+    let memory_bytes =
+        crate::hydro::bem::swimmer::plan(&p.swimmer, &p.mesh, p.channel.as_ref())?.memory_bytes;
     let solves = if quick {
         1
     } else if p.channel.is_some() {
@@ -168,6 +173,7 @@ pub fn hi(
         mesh_change: None,
         free_space: None,
         ramp_sensitivity: None,
+        memory_bytes,
         refine: p.mesh.refine,
     };
     if !quick {
@@ -365,8 +371,14 @@ pub fn hi_study(
         (StudyParameter::Amplitude, "amplitude", "B₀"),
     ] {
         let grid = paper_grid(param);
+        let configs: Vec<_> = grid
+            .iter()
+            .map(|v| study::case(&config, param, *v))
+            .collect();
+        let pool = super::pool_for(super::largest_plan(&configs)?)?;
         progress.begin(grid.len() as u64, name);
-        let rows = study::run(&config, param, &grid, req.samples, &|| progress.inc())?;
+        let rows =
+            pool.install(|| study::run(&config, param, &grid, req.samples, &|| progress.inc()))?;
         progress.finish();
         let csv = req.out_dir.join(format!("hi_{name}.csv"));
         std::fs::write(&csv, to_csv(name, &rows))

@@ -175,6 +175,38 @@ pub fn prepare(problem: &Problem, progress: &dyn Progress) -> Result<()> {
     Ok(())
 }
 
+/// A thread pool for cases run in parallel whose boundary-integral solves
+/// each need up to `per_case` bytes: as many threads as the machine has, but
+/// no more than fit under the memory limit together; a case that alone is
+/// above the limit is refused.
+pub fn pool_for(per_case: u64) -> Result<rayon::ThreadPool> {
+    let (limit, how) = crate::hydro::bem::plan::limit();
+    let fit = limit / per_case.max(1);
+    if fit == 0 {
+        return Err(Error::TooLarge(format!(
+            "one case needs about {}, above the limit of {} ({how}); coarsen the mesh or raise --max-memory",
+            crate::hydro::bem::plan::human_bytes(per_case),
+            crate::hydro::bem::plan::human_bytes(limit)
+        )));
+    }
+    let threads = rayon::current_num_threads().min(fit.min(usize::MAX as u64) as usize);
+    rayon::ThreadPoolBuilder::new()
+        .num_threads(threads.max(1))
+        .build()
+        .map_err(|e| Error::Output(format!("thread pool: {e}")))
+}
+
+/// The largest resource plan over `configs` (boundary-integral cases).
+pub fn largest_plan(configs: &[Config]) -> Result<u64> {
+    let mut most = 0u64;
+    for c in configs {
+        let p = problem(c)?;
+        let plan = crate::hydro::bem::swimmer::plan(&p.swimmer, &p.mesh, p.channel.as_ref())?;
+        most = most.max(plan.memory_bytes);
+    }
+    Ok(most)
+}
+
 /// Boundary-integral overrides of a configuration (`--mesh`,
 /// `--channel-diameter`, `--channel-length`, `--free-space`).
 #[derive(Debug, Clone, Copy, Default)]

@@ -141,5 +141,6 @@ pub fn resistance(
         unknowns: 0,
         seconds: t.elapsed().as_secs_f64(),
         channel: None,
+        memory_bytes: None,
     })
 }

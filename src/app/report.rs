@@ -111,6 +111,9 @@ pub struct AverageReport {
     /// The channel, if the model has one.
     #[serde(skip_serializing_if = "Option::is_none")]
     pub channel: Option<crate::hydro::bem::swimmer::ChannelSpec>,
+    /// Estimated memory of the boundary-integral solve (bytes).
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub memory_bytes: Option<u64>,
 }
 
 /// Boundary-integral details for a report.
@@ -124,6 +127,8 @@ pub struct BemInfo {
     pub panels: [usize; 3],
     /// Channel.
     pub channel: Option<crate::hydro::bem::swimmer::ChannelSpec>,
+    /// Estimated memory of the solve (bytes).
+    pub memory_bytes: u64,
 }
 
 /// Result under the other actuation convention.
@@ -242,6 +247,7 @@ impl AverageReport {
             seconds: bem.map(|b| b.seconds),
             panels: bem.map(|b| b.panels),
             channel: bem.and_then(|b| b.channel),
+            memory_bytes: bem.map(|b| b.memory_bytes),
         };
         let json = serde_json::to_value(&r).map_err(|e| Error::Output(e.to_string()))?;
         check_json_finite(&json)?;

@@ -203,23 +203,42 @@ pub fn sweep(base: &Config, req: &SweepRequest, progress: &dyn Progress) -> Resu
     progress.begin(total as u64, "cases");
     progress.set(already as u64);
     let model = req.model;
-    let results = sweep::run(
-        base,
-        &req.axes,
-        &signature,
-        journal.as_deref(),
-        req.shard,
-        req.max_cases,
-        &|c| super::problem(c).map(|_| ()),
-        &|c| {
-            check_cancel(progress)?;
-            case_result(model, c)
-        },
-        &|| {
-            progress.inc();
-            check_cancel(progress)
-        },
-    );
+    // Boundary-integral cases in flight together must fit in memory.
+    let pool = match model {
+        SweepModel::Rft => None,
+        SweepModel::Bem | SweepModel::Hi => {
+            let configs: Vec<Config> = sweep::cases(&req.axes)
+                .iter()
+                .enumerate()
+                .filter(|(i, _)| req.shard.is_none_or(|k| k.contains(*i)))
+                .map(|(_, v)| sweep::apply(base, &req.axes, v))
+                .collect::<Result<_>>()?;
+            Some(super::pool_for(super::largest_plan(&configs)?)?)
+        }
+    };
+    let run = || {
+        sweep::run(
+            base,
+            &req.axes,
+            &signature,
+            journal.as_deref(),
+            req.shard,
+            req.max_cases,
+            &|c| super::problem(c).map(|_| ()),
+            &|c| {
+                check_cancel(progress)?;
+                case_result(model, c)
+            },
+            &|| {
+                progress.inc();
+                check_cancel(progress)
+            },
+        )
+    };
+    let results = match &pool {
+        Some(p) => p.install(run),
+        None => run(),
+    };
     progress.finish();
     let results = results?;
     let complete = results.len() == total;

@@ -125,8 +125,8 @@ fn duffy_rule(p: &dyn Patch, cell: (f64, f64, f64, f64), n: usize) -> Vec<(Vecto
     out
 }
 
-/// Ring edges in `u`, spaced `h × grading` in arc length.
-fn ring_edges(p: &dyn Patch, h: f64) -> Vec<f64> {
+/// Cumulative ring count along `u` (2000 samples) for spacing `h × grading`.
+fn ring_density(p: &dyn Patch, h: f64) -> Vec<f64> {
     let (u0, u1) = p.u_range();
     let len = p.u_length();
     let fine = 2000;
@@ -137,6 +137,15 @@ fn ring_edges(p: &dyn Patch, h: f64) -> Vec<f64> {
         let g = p.grading(u).max(1e-6);
         cum.push(cum[i] + len / fine as f64 / (h * g * p.aspect(u)));
     }
+    cum
+}
+
+/// Ring edges in `u`, spaced `h × grading` in arc length.
+fn ring_edges(p: &dyn Patch, h: f64) -> Vec<f64> {
+    let (u0, u1) = p.u_range();
+    let fine = 2000;
+    let du = (u1 - u0) / fine as f64;
+    let cum = ring_density(p, h);
     let total = cum[fine];
     let n = total.ceil().max(1.0) as usize;
     let mut edges = Vec::with_capacity(n + 1);
@@ -159,6 +168,39 @@ fn ring_edges(p: &dyn Patch, h: f64) -> Vec<f64> {
     edges
 }
 
+/// Panels around the ring `[a, b]` in `u`.
+fn ring_panels(p: &dyn Patch, h: f64, a: f64, b: f64) -> usize {
+    let u = 0.5 * (a + b);
+    ((p.circumference(u) / (h * p.grading(u))).round() as usize).max(3)
+}
+
+/// Bytes one panel holds: its fields and its quadrature points (2², 4² and
+/// 8² tensor rules and the 4 × 8² Duffy rule).
+pub const PANEL_BYTES: usize =
+    std::mem::size_of::<Panel>() + (4 + 16 + 64 + 256) * std::mem::size_of::<(Vector3<f64>, f64)>();
+
+/// The number of panels [`panels`] would cut `p` into at spacing `h`,
+/// computed from the ring layout alone (nothing meshed); `None` when it would
+/// exceed `max` (or `h` is not a usable spacing).
+pub fn panel_count(p: &dyn Patch, h: f64, max: usize) -> Option<usize> {
+    if !(h.is_finite() && h > 0.0) {
+        return None;
+    }
+    let total = *ring_density(p, h).last()?;
+    if !total.is_finite() || total.ceil() > max as f64 {
+        return None;
+    }
+    let edges = ring_edges(p, h);
+    let mut n = 0usize;
+    for k in 0..edges.len() - 1 {
+        n = n.checked_add(ring_panels(p, h, edges[k], edges[k + 1]))?;
+        if n > max {
+            return None;
+        }
+    }
+    Some(n)
+}
+
 /// Cut a patch into curved panels of size about `h` (times the patch's grading).
 pub fn panels(p: &dyn Patch, h: f64) -> Vec<Panel> {
     use rayon::prelude::*;
@@ -166,8 +208,7 @@ pub fn panels(p: &dyn Patch, h: f64) -> Vec<Panel> {
     let mut cells = Vec::new();
     for k in 0..edges.len() - 1 {
         let (a, b) = (edges[k], edges[k + 1]);
-        let u = 0.5 * (a + b);
-        let nv = ((p.circumference(u) / (h * p.grading(u))).round() as usize).max(3);
+        let nv = ring_panels(p, h, a, b);
         let dv = 2.0 * PI / nv as f64;
         let offset = if k % 2 == 1 { 0.5 * dv } else { 0.0 };
         for j in 0..nv {
@@ -355,37 +396,71 @@ impl Patch for CapPatch<'_> {
 /// Panels on the closed tube (two caps and the tube, split at the ramp's end);
 /// `spacing` around the tube, `aspect × spacing` along it.
 pub fn tail_surface(h: &crate::geometry::Helix, psi: f64, spacing: f64, aspect: f64) -> Vec<Panel> {
-    let mut out = panels(
-        &CapPatch {
-            helix: h,
-            psi,
-            at_end: false,
-        },
-        spacing,
-    );
+    tail_patches(h, psi, aspect)
+        .iter()
+        .flat_map(|p| panels(p.as_ref(), spacing))
+        .collect()
+}
+
+/// The patches of the closed tube, in [`tail_surface`]'s order.
+fn tail_patches<'a>(
+    h: &'a crate::geometry::Helix,
+    psi: f64,
+    aspect: f64,
+) -> Vec<Box<dyn Patch + 'a>> {
+    let mut out: Vec<Box<dyn Patch + 'a>> = vec![Box::new(CapPatch {
+        helix: h,
+        psi,
+        at_end: false,
+    })];
     let sr = h.ramp_length();
     for range in [(0.0, sr), (sr, h.length)] {
         if range.1 > range.0 {
-            out.extend(panels(
-                &TubePatch {
-                    helix: h,
-                    psi,
-                    range,
-                    aspect,
-                },
-                spacing,
-            ));
+            out.push(Box::new(TubePatch {
+                helix: h,
+                psi,
+                range,
+                aspect,
+            }));
         }
     }
-    out.extend(panels(
-        &CapPatch {
-            helix: h,
-            psi,
-            at_end: true,
+    out.push(Box::new(CapPatch {
+        helix: h,
+        psi,
+        at_end: true,
+    }));
+    out
+}
+
+/// Panels [`tail_surface`] would make (nothing meshed); `None` above `max`.
+pub fn tail_panel_count(
+    h: &crate::geometry::Helix,
+    spacing: f64,
+    aspect: f64,
+    max: usize,
+) -> Option<usize> {
+    tail_patches(h, 0.0, aspect)
+        .iter()
+        .try_fold(0usize, |n, p| {
+            n.checked_add(panel_count(p.as_ref(), spacing, max)?)
+        })
+        .filter(|n| *n <= max)
+}
+
+/// Panels [`body_surface`] would make (nothing meshed); `None` above `max`.
+pub fn body_panel_count(body: &crate::geometry::Body, spacing: f64, max: usize) -> Option<usize> {
+    let b = *body;
+    let f = move |t: f64| b.profile(t);
+    let length = meridian_length(&f, 0.0, PI);
+    panel_count(
+        &Revolved {
+            meridian: f,
+            range: (0.0, PI),
+            length,
         },
         spacing,
-    ));
-    out
+        max,
+    )
 }
 
 /// Panels on an axisymmetric body centred at the origin.

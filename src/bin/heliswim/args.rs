@@ -178,6 +178,10 @@ pub(crate) enum Command {
         /// e.g. `--shard $SLURM_ARRAY_TASK_ID/N` in a job array.
         #[arg(long)]
         shard: Option<String>,
+        /// Memory limit of the cases in flight together, e.g. 8G (default: 80 %
+        /// of the available memory); fewer cases run at once to stay under it.
+        #[arg(long)]
+        max_memory: Option<String>,
     },
     /// 6-DOF trajectories of classic RFT, improved RFT (HI coefficients from the
     /// boundary-integral solver) and the boundary-integral model, in free space.
@@ -270,6 +274,12 @@ pub(crate) struct BemArgs {
     /// Ignore any [channel]: unbounded fluid.
     #[arg(long, conflicts_with_all = ["channel_diameter", "channel_length"])]
     free_space: bool,
+    /// Print the resource plan (panels, unknowns, memory) and stop.
+    #[arg(long)]
+    pub(crate) dry_run: bool,
+    /// Memory limit of a solve, e.g. 8G, 500M, 2GiB (default: 80 % of the available memory).
+    #[arg(long)]
+    pub(crate) max_memory: Option<String>,
 }
 
 impl BemArgs {
@@ -338,5 +348,50 @@ impl Input {
             }),
         };
         app::load(&source, &overrides)
+    }
+}
+
+impl Command {
+    /// The boundary-integral options of the commands that have them.
+    pub(crate) fn bem_args(&self) -> Option<&BemArgs> {
+        match self {
+            Command::Bem { bem, .. }
+            | Command::Resistance { bem, .. }
+            | Command::Hi { bem, .. }
+            | Command::HiStudy { bem, .. } => Some(bem),
+            _ => None,
+        }
+    }
+
+    /// The input of the commands that take one.
+    pub(crate) fn input(&self) -> Option<&Input> {
+        match self {
+            Command::Rft { input, .. }
+            | Command::Trajectory { input, .. }
+            | Command::Calibrate { input, .. }
+            | Command::Bem { input, .. }
+            | Command::Resistance { input, .. }
+            | Command::Hi { input, .. }
+            | Command::HiStudy { input, .. }
+            | Command::Sweep { input, .. }
+            | Command::Compare { input, .. } => Some(input),
+            _ => None,
+        }
+    }
+
+    /// Whether `--json` was given.
+    pub(crate) fn json(&self) -> bool {
+        match self {
+            Command::Rft { json, .. }
+            | Command::Trajectory { json, .. }
+            | Command::Calibrate { json, .. }
+            | Command::Bem { json, .. }
+            | Command::Resistance { json, .. }
+            | Command::Hi { json, .. }
+            | Command::HiStudy { json, .. }
+            | Command::Compare { json, .. }
+            | Command::Validate { json, .. } => *json,
+            _ => false,
+        }
     }
 }

@@ -76,6 +76,14 @@ fn emit<T: serde::Serialize>(
 
 fn run(cmd: &Command) -> Result<()> {
     let bar = Bar::new();
+    if let Some(b) = cmd.bem_args() {
+        app::bem::set_max_memory(b.max_memory.as_deref())?;
+        if b.dry_run {
+            let input = cmd.input().expect("BEM commands have an input");
+            let r = app::bem::plan_report(&input.load()?, &b.overrides())?;
+            return emit(&r, cmd.json(), |r| r.human());
+        }
+    }
     match cmd {
         Command::Rft {
             input,
@@ -206,7 +214,9 @@ fn run(cmd: &Command) -> Result<()> {
             journal,
             max_cases,
             shard,
+            max_memory,
         } => {
+            app::bem::set_max_memory(max_memory.as_deref())?;
             let req = app::sweep::SweepRequest {
                 axes: vary
                     .iter()

@@ -23,6 +23,7 @@
 //! (fluid wrench = `−R · motion`) is `R = [∫ f; ∫ y × f]` per unit motion.
 
 pub mod kernel;
+pub mod plan;
 pub mod stepping;
 pub mod swimmer;
 
@@ -322,6 +323,8 @@ pub fn resistance_with<K: Kernel>(
     moving: &[usize],
     mu: f64,
 ) -> Result<(nalgebra::DMatrix<f64>, usize)> {
+    let n: usize = surfaces.iter().map(|s| s.panels.len()).sum();
+    plan::ResourcePlan::dense([n, 0, 0], 6 * moving.len()).check()?;
     check_overlap(surfaces)?;
     let mut a = assemble(kernel, surfaces);
     let n3 = a.nrows();
@@ -387,6 +390,8 @@ pub fn densities_with<K: Kernel>(
     motions: &[Option<(Vector3<f64>, Vector3<f64>)>],
     mu: f64,
 ) -> Result<Vec<Vector3<f64>>> {
+    let n: usize = surfaces.iter().map(|s| s.panels.len()).sum();
+    plan::ResourcePlan::dense([n, 0, 0], 1).check()?;
     check_overlap(surfaces)?;
     let mut a = assemble(kernel, surfaces);
     let n3 = a.nrows();

@@ -1,10 +1,14 @@
 //! The boundary-integral model of the two-link swimmer, free space or inside
 //! a cylindrical channel, behind the [`Hydrodynamics`] seam.
 
+use super::plan::{MAX_PANELS, ResourcePlan};
 use super::{Oseen, Role, Scene, Surface, Symmetry};
 use crate::error::{Error, Result, positive};
 use crate::geometry::Swimmer;
-use crate::geometry::mesh::{CylinderPatch, DiskPatch, body_surface, panels, tail_surface};
+use crate::geometry::mesh::{
+    CylinderPatch, DiskPatch, body_panel_count, body_surface, panel_count, panels,
+    tail_panel_count, tail_surface,
+};
 use crate::hydro::{Configuration, GrandResistance, Hydrodynamics, Matrix12, rot_x};
 use nalgebra::Matrix3;
 use serde::{Deserialize, Serialize};
@@ -139,6 +143,8 @@ pub struct BemModel {
     pub seconds: f64,
     /// Channel, if any.
     pub channel: Option<ChannelSpec>,
+    /// Estimated memory of the solve ([`plan`]).
+    pub memory_bytes: u64,
 }
 
 /// The swimmer's scene: body, tail (at phase `psi`) and, with a channel, its
@@ -165,51 +171,114 @@ pub fn scene(
     })
 }
 
-/// Build the body, tail (at phase `psi`) and wall surfaces, in that order.
+/// Panel spacings and wall patches of a swimmer's scene: one layout for
+/// meshing ([`surfaces`]) and for the resource plan ([`plan`]).
+struct Layout {
+    /// Body panel size.
+    hb: f64,
+    /// Tail panel width (around the tube).
+    ht: f64,
+    /// The channel's cylinder and disks with their spacings.
+    wall: Option<WallLayout>,
+}
+
+/// The channel wall: its cylinder, the cylinder's spacing, end disks with theirs.
+type WallLayout = (CylinderPatch, f64, Vec<(DiskPatch, f64)>);
+
+fn layout(swimmer: &Swimmer, mesh: &MeshOptions, channel: Option<&ChannelSpec>) -> Result<Layout> {
+    mesh.validate()?;
+    let body = &swimmer.body;
+    let tail = &swimmer.tail;
+    let hb = mesh.body_spacing * body.equatorial_diameter() / mesh.refine;
+    let ht = 2.0 * std::f64::consts::PI * tail.radius / (mesh.tail_around as f64 * mesh.refine);
+    let wall = match channel {
+        None => None,
+        Some(c) => {
+            let g = check_channel(swimmer, c)?;
+            let (x0, x1) = swimmer.axial_extent();
+            let (a, b, r, clearance) = (g.start, g.end, g.radius, g.clearance);
+            let hw = mesh.wall_spacing * r / mesh.refine;
+            // Wall panels must stay small compared with the gap to the swimmer.
+            let hw = hw.min(clearance);
+            let cyl = CylinderPatch {
+                radius: r,
+                offset: (c.offset[0], c.offset[1]),
+                range: (a, b),
+                focus: (x0.max(a), x1.min(b)),
+                growth: mesh.wall_growth,
+                max_grading: 2.0,
+            };
+            let mut disks = Vec::new();
+            if c.capped {
+                let far =
+                    hw * (1.0 + mesh.wall_growth * (a - x0).abs().max((b - x1).abs()) / r).min(2.0);
+                for x in [a, b] {
+                    disks.push((
+                        DiskPatch {
+                            x,
+                            radius: r,
+                            offset: (c.offset[0], c.offset[1]),
+                        },
+                        far.min(r / 3.0),
+                    ));
+                }
+            }
+            Some((cyl, hw, disks))
+        }
+    };
+    Ok(Layout { hb, ht, wall })
+}
+
+/// The resource plan of the swimmer's dense solve (12 right-hand sides),
+/// from the panel counts of its mesh, without meshing.
+pub fn plan(
+    swimmer: &Swimmer,
+    mesh: &MeshOptions,
+    channel: Option<&ChannelSpec>,
+) -> Result<ResourcePlan> {
+    let l = layout(swimmer, mesh, channel)?;
+    let max = MAX_PANELS;
+    let body =
+        body_panel_count(&swimmer.body, l.hb, max).ok_or_else(|| ResourcePlan::too_many("body"))?;
+    let tail = tail_panel_count(&swimmer.tail, l.ht, mesh.tail_aspect, max)
+        .ok_or_else(|| ResourcePlan::too_many("tail"))?;
+    let wall = match &l.wall {
+        None => 0,
+        Some((cyl, hw, disks)) => {
+            let mut n =
+                panel_count(cyl, *hw, max).ok_or_else(|| ResourcePlan::too_many("channel"))?;
+            for (d, h) in disks {
+                n = n.saturating_add(
+                    panel_count(d, *h, max).ok_or_else(|| ResourcePlan::too_many("channel"))?,
+                );
+            }
+            n
+        }
+    };
+    Ok(ResourcePlan::dense([body, tail, wall], 12))
+}
+
+/// Build the body, tail (at phase `psi`) and wall surfaces, in that order,
+/// after checking the resource plan.
 pub fn surfaces(
     swimmer: &Swimmer,
     mesh: &MeshOptions,
     channel: Option<&ChannelSpec>,
     psi: f64,
 ) -> Result<Vec<Surface>> {
-    mesh.validate()?;
-    let body = &swimmer.body;
-    let tail = &swimmer.tail;
-    let hb = mesh.body_spacing * body.equatorial_diameter() / mesh.refine;
-    let ht = 2.0 * std::f64::consts::PI * tail.radius / (mesh.tail_around as f64 * mesh.refine);
+    plan(swimmer, mesh, channel)?.check()?;
+    let l = layout(swimmer, mesh, channel)?;
     let mut out = vec![
-        Surface::new(Role::Body, body_surface(body, hb)),
-        Surface::new(Role::Tail, tail_surface(tail, psi, ht, mesh.tail_aspect)),
+        Surface::new(Role::Body, body_surface(&swimmer.body, l.hb)),
+        Surface::new(
+            Role::Tail,
+            tail_surface(&swimmer.tail, psi, l.ht, mesh.tail_aspect),
+        ),
     ];
-    if let Some(c) = channel {
-        let g = check_channel(swimmer, c)?;
-        let (x0, x1) = swimmer.axial_extent();
-        let (a, b, r, clearance) = (g.start, g.end, g.radius, g.clearance);
-        let hw = mesh.wall_spacing * r / mesh.refine;
-        // Wall panels must stay small compared with the gap to the swimmer.
-        let hw = hw.min(clearance);
-        let cyl = CylinderPatch {
-            radius: r,
-            offset: (c.offset[0], c.offset[1]),
-            range: (a, b),
-            focus: (x0.max(a), x1.min(b)),
-            growth: mesh.wall_growth,
-            max_grading: 2.0,
-        };
-        let mut wall = panels(&cyl, hw);
-        if c.capped {
-            let far =
-                hw * (1.0 + mesh.wall_growth * (a - x0).abs().max((b - x1).abs()) / r).min(2.0);
-            for x in [a, b] {
-                wall.extend(panels(
-                    &DiskPatch {
-                        x,
-                        radius: r,
-                        offset: (c.offset[0], c.offset[1]),
-                    },
-                    far.min(r / 3.0),
-                ));
-            }
+    if let Some((cyl, hw, disks)) = &l.wall {
+        let mut wall = panels(cyl, *hw);
+        for (d, h) in disks {
+            wall.extend(panels(d, *h));
         }
         out.push(Surface::new(Role::ChannelWall, wall));
     }
@@ -323,6 +392,7 @@ impl BemModel {
                 .map(|r| s.surface(r).map_or(0, |w| w.panels.len())),
             seconds: t.elapsed().as_secs_f64(),
             channel: channel.copied(),
+            memory_bytes: plan(swimmer, mesh, channel)?.memory_bytes,
         })
     }
 

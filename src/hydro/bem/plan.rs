@@ -1,0 +1,174 @@
+//! Resource plans: the memory a boundary-integral solve will need, worked
+//! out from the panel counts before anything is meshed or allocated, and
+//! checked against a limit (by default 80 % of the memory the machine has
+//! available), so that a problem too large for the machine is refused with
+//! its estimate instead of dying in the allocator.
+//!
+//! The estimate counts what dominates: the dense `3N × 3N` collocation
+//! matrix (factored in place by LU, 8 bytes per entry), the panels'
+//! quadrature data ([`PANEL_BYTES`] each), and the right-hand sides (12
+//! columns: unit motions of body and tail).
+
+use crate::error::{Error, Result};
+use crate::geometry::mesh::PANEL_BYTES;
+use serde::Serialize;
+use std::sync::atomic::{AtomicU64, Ordering};
+
+/// Most panels a plan accepts at all (beyond, the counts are not even formed).
+pub const MAX_PANELS: usize = 2_000_000;
+
+/// Memory limit in bytes; 0 = automatic (see [`limit`]).
+static LIMIT: AtomicU64 = AtomicU64::new(0);
+
+/// Set the memory limit for boundary-integral solves (`None`: automatic).
+pub fn set_limit(bytes: Option<u64>) {
+    LIMIT.store(bytes.unwrap_or(0), Ordering::SeqCst);
+}
+
+/// Memory the machine has available (Linux `MemAvailable`), if known.
+pub fn available_memory() -> Option<u64> {
+    let text = std::fs::read_to_string("/proc/meminfo").ok()?;
+    let line = text.lines().find(|l| l.starts_with("MemAvailable:"))?;
+    let kb: u64 = line.split_whitespace().nth(1)?.parse().ok()?;
+    kb.checked_mul(1024)
+}
+
+/// The memory limit and how it was chosen.
+pub fn limit() -> (u64, &'static str) {
+    match LIMIT.load(Ordering::SeqCst) {
+        0 => match available_memory() {
+            Some(a) => (a / 5 * 4, "80 % of the memory available"),
+            None => (8 << 30, "8 GiB (available memory unknown)"),
+        },
+        b => (b, "--max-memory"),
+    }
+}
+
+/// `12.3 GB` style (decimal units).
+pub fn human_bytes(b: u64) -> String {
+    let b = b as f64;
+    if b >= 1e9 {
+        format!("{:.1} GB", b / 1e9)
+    } else if b >= 1e6 {
+        format!("{:.0} MB", b / 1e6)
+    } else {
+        format!("{:.0} kB", b / 1e3)
+    }
+}
+
+/// Parse a byte count: `4000000000`, `4G`, `500M`, `1.5GB`, `2GiB` (decimal
+/// G/M/k; GiB/MiB/KiB binary).
+pub fn parse_bytes(field: &str, s: &str) -> Result<u64> {
+    let t = s.trim();
+    let bad = || {
+        Error::input(
+            field,
+            format!("`{s}`: expected a size such as 8G, 500M or 2GiB"),
+        )
+    };
+    let split = t
+        .find(|c: char| !(c.is_ascii_digit() || c == '.'))
+        .unwrap_or(t.len());
+    let (num, unit) = t.split_at(split);
+    let x: f64 = num.parse().map_err(|_| bad())?;
+    let mult = match unit.trim().to_ascii_lowercase().as_str() {
+        "" | "b" => 1.0,
+        "k" | "kb" => 1e3,
+        "m" | "mb" => 1e6,
+        "g" | "gb" => 1e9,
+        "t" | "tb" => 1e12,
+        "kib" => 1024.0,
+        "mib" => 1024.0 * 1024.0,
+        "gib" => 1024.0 * 1024.0 * 1024.0,
+        _ => return Err(bad()),
+    };
+    let b = x * mult;
+    if !b.is_finite() || b < 1.0 || b > u64::MAX as f64 {
+        return Err(bad());
+    }
+    Ok(b as u64)
+}
+
+/// The resources of one dense boundary-integral solve.
+#[derive(Debug, Clone, Copy, PartialEq, Serialize)]
+pub struct ResourcePlan {
+    /// Panels on body, tail and wall.
+    pub panels: [usize; 3],
+    /// Unknowns, `3 × panels`.
+    pub unknowns: usize,
+    /// The dense matrix (factored in place).
+    pub matrix_bytes: u64,
+    /// Quadrature data of the panels.
+    pub panel_bytes: u64,
+    /// Right-hand sides and solutions.
+    pub rhs_bytes: u64,
+    /// The total estimate.
+    pub memory_bytes: u64,
+}
+
+impl ResourcePlan {
+    /// The plan of one dense solve of `panels` (body, tail, wall) with `rhs` right-hand sides.
+    pub fn dense(panels: [usize; 3], rhs: usize) -> Self {
+        let n = panels.iter().fold(0u64, |a, p| a.saturating_add(*p as u64));
+        let unknowns = n.saturating_mul(3);
+        let matrix_bytes = unknowns.saturating_mul(unknowns).saturating_mul(8);
+        let panel_bytes = n.saturating_mul(PANEL_BYTES as u64);
+        let rhs_bytes = unknowns.saturating_mul(rhs as u64 + 2).saturating_mul(8);
+        ResourcePlan {
+            panels,
+            unknowns: unknowns.min(usize::MAX as u64) as usize,
+            matrix_bytes,
+            panel_bytes,
+            rhs_bytes,
+            memory_bytes: matrix_bytes
+                .saturating_add(panel_bytes)
+                .saturating_add(rhs_bytes),
+        }
+    }
+
+    /// Refuse a plan above the memory limit, naming the estimate and the limit.
+    pub fn check(&self) -> Result<()> {
+        let (lim, how) = limit();
+        if self.memory_bytes > lim {
+            return Err(Error::TooLarge(format!(
+                "the boundary-integral problem needs about {} ({} unknowns: matrix {}, panels {}), above the limit of {} ({how}); coarsen the mesh (mesh.refine) or raise --max-memory",
+                human_bytes(self.memory_bytes),
+                self.unknowns,
+                human_bytes(self.matrix_bytes),
+                human_bytes(self.panel_bytes),
+                human_bytes(lim)
+            )));
+        }
+        Ok(())
+    }
+
+    /// A plan with too many panels to even count.
+    pub fn too_many(what: &str) -> Error {
+        Error::TooLarge(format!(
+            "the {what} mesh would have more than {MAX_PANELS} panels; coarsen the mesh (mesh.refine)"
+        ))
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn sizes_parse_and_plans_add_up() {
+        assert_eq!(parse_bytes("x", "4G").unwrap(), 4_000_000_000);
+        assert_eq!(parse_bytes("x", "2GiB").unwrap(), 2 << 30);
+        assert_eq!(parse_bytes("x", "1.5 GB").unwrap(), 1_500_000_000);
+        assert_eq!(parse_bytes("x", "123").unwrap(), 123);
+        for bad in ["", "G", "-1G", "nanG", "4Q", "1e400"] {
+            assert!(parse_bytes("--max-memory", bad).is_err(), "{bad}");
+        }
+        let p = ResourcePlan::dense([100, 200, 0], 12);
+        assert_eq!(p.unknowns, 900);
+        assert_eq!(p.matrix_bytes, 900 * 900 * 8);
+        assert_eq!(p.memory_bytes, p.matrix_bytes + p.panel_bytes + p.rhs_bytes);
+        // Saturates instead of overflowing.
+        let huge = ResourcePlan::dense([usize::MAX, usize::MAX, 1], 12);
+        assert_eq!(huge.memory_bytes, u64::MAX);
+    }
+}

@@ -1,0 +1,142 @@
+//! Inputs that once crashed heliswim (panics, aborts, silent garbage): each
+//! is now one clear message naming the field and exit code 2.
+
+use std::process::Command;
+
+fn run(args: &[&str]) -> (Option<i32>, String) {
+    let o = Command::new(env!("CARGO_BIN_EXE_heliswim"))
+        .args(args)
+        .output()
+        .unwrap();
+    (
+        o.status.code(),
+        String::from_utf8_lossy(&o.stderr).to_string(),
+    )
+}
+
+fn tmp(name: &str) -> std::path::PathBuf {
+    let d = std::env::temp_dir().join(format!("heliswim-crashes-{}", std::process::id()));
+    std::fs::create_dir_all(&d).unwrap();
+    d.join(name)
+}
+
+/// Exit 2 and one stderr line (no panic message, no backtrace) naming `field`.
+fn refused(args: &[&str], field: &str) {
+    let (code, err) = run(args);
+    assert_eq!(code, Some(2), "{args:?}: {err}");
+    assert_eq!(err.trim_end().lines().count(), 1, "{args:?}: {err}");
+    assert!(
+        err.starts_with("error: ") && err.contains(field),
+        "{args:?}: {err}"
+    );
+    assert!(!err.contains("panicked"), "{err}");
+}
+
+#[test]
+fn counts_and_sizes() {
+    refused(
+        &[
+            "rft",
+            "--preset",
+            "base-case",
+            "--phases",
+            "1000000000000000000",
+        ],
+        "--phases",
+    );
+    refused(
+        &["rft", "--preset", "base-case", "--phases", "0"],
+        "--phases",
+    );
+    refused(
+        &[
+            "trajectory",
+            "--preset",
+            "base-case",
+            "--periods",
+            "1000000000",
+            "--samples-per-period",
+            "1000000000",
+        ],
+        "--periods",
+    );
+    // Refused from the panel counts, before any meshing (the estimate and the limit named).
+    refused(
+        &["bem", "--preset", "base-case", "--mesh", "12"],
+        "above the limit",
+    );
+    refused(&["bem", "--preset", "base-case", "--mesh", "1e9"], "panels");
+    refused(
+        &["bem", "--preset", "base-case", "--max-memory", "lots"],
+        "--max-memory",
+    );
+    refused(
+        &[
+            "sweep",
+            "--preset",
+            "base-case",
+            "--vary",
+            "tail.amplitude=0:1:99999999999",
+            "--out",
+            "x.csv",
+        ],
+        "--vary",
+    );
+}
+
+#[test]
+fn not_a_number_is_not_a_marker() {
+    refused(
+        &[
+            "bem",
+            "--preset",
+            "e-coli-minicell",
+            "--channel-diameter",
+            "nan",
+        ],
+        "channel.diameter",
+    );
+    refused(
+        &["bem", "--preset", "e-coli-minicell", "--mesh", "nan"],
+        "mesh.refine",
+    );
+}
+
+#[test]
+fn damaged_tables_and_journals() {
+    // An HI table whose first column is a coefficient.
+    let table = tmp("bad-hi.csv");
+    std::fs::write(
+        &table,
+        "upsilon_t_x,upsilon_t_lateral,upsilon_r_x,phase_angle\n1,2,3,4\n1,2,3,4\n",
+    )
+    .unwrap();
+    let cfg = tmp("with-table.toml");
+    let mut c = heliswim::io::presets::get("base-case").unwrap().config;
+    c.model.kind = heliswim::io::config::ModelKind::ImprovedRft;
+    c.model.hi_table = Some(table.to_str().unwrap().into());
+    std::fs::write(&cfg, c.to_toml()).unwrap();
+    refused(
+        &["rft", "--config", cfg.to_str().unwrap()],
+        "model.hi_table",
+    );
+    // A journal naming a case outside the grid.
+    let out = tmp("journal.csv");
+    let journal = tmp("journal.csv.journal.jsonl");
+    let args = [
+        "sweep",
+        "--preset",
+        "e-coli-minicell",
+        "--vary",
+        "tail.amplitude=1e-7,2e-7",
+        "--out",
+    ];
+    let mut a: Vec<&str> = args.to_vec();
+    a.push(out.to_str().unwrap());
+    let (code, err) = run(&a);
+    assert_eq!(code, Some(0), "{err}");
+    let mut text = std::fs::read_to_string(&journal).unwrap();
+    text.push_str("{\"index\":999,\"values\":[1.0],\"result\":{\"x\":1}}\n");
+    std::fs::write(&journal, text).unwrap();
+    refused(&a, "case 999");
+}
