@@ -140,3 +140,86 @@ fn damaged_tables_and_journals() {
     std::fs::write(&journal, text).unwrap();
     refused(&a, "case 999");
 }
+
+#[test]
+fn absurd_flags_give_one_line_and_exit_2() {
+    let cases: &[&[&str]] = &[
+        &["rft", "--preset", "base-case", "--phases", "-1"],
+        &["rft", "--preset", "base-case", "--phases", "abc"],
+        &["rft", "--preset", "base-case", "--bogus"],
+        &["rft", "--preset", "base-case", "--frame", "sideways"],
+        &["rft", "--preset", "base-case", "--dofs", ",,,"],
+        &["rft", "--preset", "base-case", "--coefficients", "magic"],
+        &["rft", "--preset", "base-case", "--config", "x.toml"],
+        &["rft"],
+        &["trajectory", "--preset", "base-case", "--rtol", "nan"],
+        &["trajectory", "--preset", "base-case", "--atol", "-1"],
+        &["trajectory", "--preset", "base-case", "--periods", "1e400"],
+        &["trajectory", "--preset", "base-case", "--plot", "x.gif"],
+        &[
+            "calibrate",
+            "--preset",
+            "base-case",
+            "--observed-speed",
+            "inf",
+            "--observed-rotation-hz",
+            "1",
+        ],
+        &["bem", "--preset", "base-case", "--mesh", "-0"],
+        &["bem", "--preset", "base-case", "--channel-diameter", "inf"],
+        &["bem", "--preset", "base-case", "--channel-diameter", "0.01"],
+        &[
+            "bem",
+            "--preset",
+            "base-case",
+            "--free-space",
+            "--channel-diameter",
+            "3",
+        ],
+        &[
+            "bem",
+            "--preset",
+            "base-case",
+            "--periods",
+            "0",
+            "--time-stepping",
+        ],
+        &["resistance", "--preset", "base-case", "--part", "wing"],
+        &["hi", "--preset", "base-case", "--samples", "3"],
+        &["hi-study", "--preset", "base-case", "--format", "gif"],
+        &[
+            "sweep",
+            "--preset",
+            "base-case",
+            "--vary",
+            "tail.amplitude",
+            "--out",
+            "x.csv",
+        ],
+        &[
+            "sweep",
+            "--preset",
+            "base-case",
+            "--vary",
+            "a=1",
+            "--out",
+            "x.csv",
+            "--shard",
+            "9/3",
+        ],
+        &["sweep", "merge", "--out", "x.csv"],
+        &["sweep", "merge", "/nonexistent/part.csv", "--out", "x.csv"],
+        &["compare", "--preset", "base-case", "--periods", "0"],
+        &["validate", "--mesh", "nan"],
+        &["presets", "show", "nope"],
+    ];
+    for args in cases {
+        let (code, err) = run(args);
+        assert_eq!(code, Some(2), "{args:?}: {err}");
+        assert_eq!(err.trim_end().lines().count(), 1, "{args:?}: {err}");
+        assert!(
+            err.starts_with("error: ") && !err.contains("panicked"),
+            "{args:?}: {err}"
+        );
+    }
+}

@@ -48,6 +48,10 @@ impl Handedness {
     }
 }
 
+/// Most helical turns (`L/λ`) a tail may have: quadrature and meshes grow
+/// with the turns, and no swimmer tail comes near.
+pub const MAX_WAVES: f64 = 10_000.0;
+
 /// Geometry of a helical tail with a linear amplitude ramp at its start.
 #[derive(Debug, Clone, PartialEq)]
 pub struct Helix {
@@ -114,6 +118,15 @@ impl Helix {
             return Err(Error::input(
                 "tail.gap",
                 "tail start position is not finite",
+            ));
+        }
+        if length / wavelength > MAX_WAVES {
+            return Err(Error::input(
+                "tail.wavelength",
+                format!(
+                    "the tail would have {:.3e} turns (length/wavelength); at most {MAX_WAVES} are supported (bacterial flagella and microrobot tails have a few to tens)",
+                    length / wavelength
+                ),
             ));
         }
         Ok(Helix {

@@ -252,6 +252,14 @@ impl RftOptions {
                 "node and panel counts must be positive",
             ));
         }
+        // The rule is spectrally accurate: 8 × 4 reaches 1e-13; far larger
+        // counts only cost time and memory.
+        if self.quadrature.nodes_per_panel > 64 || self.quadrature.panels_per_wavelength > 1024 {
+            return Err(Error::input(
+                "model.quadrature",
+                "at most 64 nodes per panel and 1024 panels per wavelength (the default 8 × 4 is converged to 1e-13)",
+            ));
+        }
         Ok(())
     }
 }

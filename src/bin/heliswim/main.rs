@@ -267,7 +267,25 @@ fn run(cmd: &Command) -> Result<()> {
 }
 
 fn main() -> ExitCode {
-    let cli = Cli::parse();
+    // Argument errors in one line (clap's first line, without the usage block).
+    let cli = match Cli::try_parse() {
+        Ok(c) => c,
+        Err(e) => {
+            use clap::error::ErrorKind::{
+                DisplayHelp, DisplayHelpOnMissingArgumentOrSubcommand, DisplayVersion,
+            };
+            if matches!(
+                e.kind(),
+                DisplayHelp | DisplayVersion | DisplayHelpOnMissingArgumentOrSubcommand
+            ) {
+                e.exit();
+            }
+            let text = e.to_string();
+            let first = text.lines().next().unwrap_or("invalid arguments");
+            eprintln!("{} (see heliswim --help)", first.trim_end());
+            return ExitCode::from(2);
+        }
+    };
     match run(&cli.command) {
         Ok(()) => ExitCode::SUCCESS,
         Err(e) => {
