@@ -96,6 +96,14 @@ impl Problem {
         )
     }
 
+    /// Reynolds number `ρ U L / μ` at speed `speed`, with `L` the swimmer's
+    /// axial length (body and tail); `None` without a density.
+    pub fn reynolds_number(&self, speed: f64) -> Option<f64> {
+        let (x0, x1) = self.swimmer.axial_extent();
+        self.density
+            .map(|rho| rho * speed.abs() * (x1 - x0) / self.viscosity)
+    }
+
     /// Build a model (the factory). The boundary-integral model assembles and
     /// solves (seconds for thousands of panels).
     pub fn model(&self, spec: ModelSpec) -> Result<Box<dyn Hydrodynamics + Send + Sync>> {

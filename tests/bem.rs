@@ -35,7 +35,7 @@ fn body_errors(body: &Body, spacing: f64) -> [f64; 6] {
 
 #[test]
 fn sphere_translation_and_rotation() {
-    // Default body mesh (spacing 0.1 D, 320 panels). The bar is 0.5 %;
+    // Default body mesh (spacing 0.1 D, 320 panels). The bar is 0.2 %;
     // measured 3e-4 for rotation and 1e-6 for translation.
     let e = body_errors(&Body::sphere(1.0).unwrap(), 0.1);
     for (k, v) in e.iter().enumerate() {
@@ -47,7 +47,7 @@ fn sphere_translation_and_rotation() {
 fn prolate_spheroids_match_exact_coefficients() {
     for ar in [2.0, 5.0] {
         let e = body_errors(&Body::spheroid(ar, 1.0).unwrap(), 0.1);
-        // Bar 1 %; measured < 2e-4.
+        // Bar 0.2 %; measured < 2e-4.
         for (k, v) in e.iter().enumerate() {
             assert!(*v < 2e-3, "AR {ar} component {k}: {v}");
         }
@@ -111,7 +111,7 @@ fn sphere_in_tube_matches_haberman_sayre() {
         let (res, _) = resistance(&[&sphere, &wall], &[0], 1.0).unwrap();
         let k = res[(0, 0)] / (3.0 * PI);
         let err = (k - haberman(lam)).abs() / haberman(lam);
-        // Bar 2 %; measured 0.12 %, 0.31 %, 0.55 %.
+        // Bar 1 %; measured 0.12 %, 0.31 %, 0.55 %.
         assert!(
             err < 0.01,
             "λ = {lam}: K = {k}, Haberman–Sayre {}",
@@ -150,6 +150,7 @@ fn grand_resistance_is_symmetric_positive_definite_and_rotates() {
 }
 
 #[test]
+#[ignore = "slow tier (scripts/test-all runs it): heavy boundary-integral work"]
 fn e_coli_minicell_matches_paper_cfd() {
     // Table IV: the paper's CFD gives V_x = 0.194 D f, Ω_x = 0.3647 f in a
     // channel ten body diameters wide. Measured: 0.1922 and 0.3691.
@@ -453,6 +454,7 @@ fn channel_time_stepping_reuses_the_wall_and_matches_the_rotation_model() {
 }
 
 #[test]
+#[ignore = "slow tier (scripts/test-all runs it): heavy boundary-integral work"]
 fn hi_coefficients_of_the_base_case() {
     use heliswim::analysis::hi::{extract, hi_of_problem, series};
     let p = common::preset_problem("base-case");
@@ -568,4 +570,53 @@ fn resource_plan_counts_the_mesh_exactly_before_meshing() {
         e.contains("needs about") && e.contains("above the limit"),
         "{e}"
     );
+}
+
+#[test]
+fn swimmer_flow_field_is_rigid_inside_the_body_and_force_free_far_away() {
+    use heliswim::hydro::bem::swimmer::flow_field;
+    use nalgebra::Vector3;
+    let p = common::preset_problem("e-coli-minicell");
+    let mesh = MeshOptions {
+        refine: 0.75,
+        ..p.mesh
+    };
+    let m = BemModel::new(&p.swimmer, p.viscosity, &mesh, None).unwrap();
+    let st = heliswim::swim::solve(
+        &m.resistance(&Configuration::at_phase(0.0)).unwrap(),
+        &p.actuation,
+        &p.dofs,
+    )
+    .unwrap();
+    let l = p.swimmer.body.axial_length();
+    let far = 40.0 * (p.swimmer.axial_extent().1 - p.swimmer.axial_extent().0);
+    let pts = vec![
+        Vector3::zeros(),
+        Vector3::new(0.2 * l, 0.1 * l, 0.0),
+        Vector3::new(0.0, far, 0.0),
+        Vector3::new(0.0, 2.0 * far, 0.0),
+    ];
+    let u = flow_field(
+        &p.swimmer,
+        p.viscosity,
+        &mesh,
+        None,
+        0.0,
+        (st.velocity, st.angular_velocity),
+        (st.velocity, st.tail_angular_velocity),
+        &pts,
+    )
+    .unwrap();
+    // Inside the rigid body the single-layer flow is the body's rigid motion
+    // U + Ω × x (exact for the continuous problem; the panel discretisation
+    // is second order, ~1e-3 at this mesh: bar 1 %).
+    for (x, v) in pts.iter().zip(&u).take(2) {
+        let rigid = st.velocity + st.angular_velocity.cross(x);
+        let err = (v - rigid).norm() / st.velocity.norm();
+        assert!(err < 0.01, "at {x:?}: {v:?} vs rigid {rigid:?} ({err:.2e})");
+    }
+    // Force-free swimming: no Stokeslet far away, the flow decays like a
+    // force dipole (1/r², ratio 1/4 per doubling; a net force would give 1/2).
+    let ratio = u[3].norm() / u[2].norm();
+    assert!(ratio < 0.3, "decay ratio {ratio}");
 }

@@ -5,6 +5,7 @@ use heliswim::analysis::study::{StudyParameter, paper_grid, run};
 use heliswim::io::presets;
 
 #[test]
+#[ignore = "slow tier (scripts/test-all runs it): heavy boundary-integral work"]
 fn qualitative_findings_of_figs_8_to_10() {
     let base = presets::get("base-case").unwrap().config;
     let waves = run(

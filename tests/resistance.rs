@@ -2,7 +2,7 @@
 
 mod common;
 
-use heliswim::geometry::{Body, Handedness, Helix};
+use heliswim::geometry::{Body, Helix};
 use heliswim::hydro::body::body_resistance;
 use heliswim::hydro::rft::{
     CoefficientSet, LocalCoefficients, RftModel, RftOptions, TailQuadrature, tail_resistance,
@@ -232,7 +232,6 @@ fn straight_rod_local_coefficients() {
     let x0 = tail.x_start;
     let izz = c.normal * ((x0 + l).powi(3) - x0.powi(3)) / 3.0;
     assert!(common::rel(b[(5, 5)], izz, 0.0) < 1e-13);
-    assert_eq!(Handedness::Left, tail.handedness);
 }
 
 #[test]

@@ -46,9 +46,11 @@ fn surrogate_beats_classic_rft_on_held_out_amplitudes() {
         let classic = speed(app::rft::rft(&loaded(&geo), 64, &Silent).unwrap());
         let surrogate = speed(app::rft::rft(&loaded(&with_table(&geo)), 64, &Silent).unwrap());
         let bem = speed(app::bem::bem(&loaded(&geo), &Default::default(), &Silent).unwrap());
-        // Measured (B₀ = 0.0875): classic −0.0541, surrogate −0.0389, BEM −0.0286.
+        // The surrogate at least halves classic RFT's speed error (README).
+        // Measured: B₀ = 0.0875 classic −0.0541, surrogate −0.0389, BEM −0.0286
+        // (ratio 0.40); B₀ = 0.1625 ratio 0.46.
         assert!(
-            (surrogate - bem).abs() < 0.7 * (classic - bem).abs(),
+            (surrogate - bem).abs() < 0.5 * (classic - bem).abs(),
             "B0 {b0}: {classic} {surrogate} {bem}"
         );
         // Lateral-force phase: the surrogate's φ against the BEM's own; classic RFT has φ = 0.

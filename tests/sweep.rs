@@ -116,6 +116,7 @@ fn bad_sweep_axes_are_clear_errors() {
 }
 
 #[test]
+#[ignore = "slow tier (scripts/test-all runs it): heavy boundary-integral work"]
 fn sweep_killed_with_sigkill_resumes_to_identical_results() {
     // A real kill: a boundary-integral sweep (about 0.3 s per case) is killed
     // once its journal holds two cases, then restarted.

@@ -83,7 +83,7 @@ pub fn bem(input: &Loaded, req: &BemRequest, progress: &dyn Progress) -> Result<
         channel: model.channel,
         memory_bytes: model.memory_bytes,
     };
-    let report = AverageReport::new(
+    let mut report = AverageReport::new(
         input.source.clone(),
         Conventions::of(&p, &model.name(), &input.units),
         &avg,
@@ -93,6 +93,7 @@ pub fn bem(input: &Loaded, req: &BemRequest, progress: &dyn Progress) -> Result<
         None,
         Some(info),
     )?;
+    report.reynolds_number = p.reynolds_number(avg.velocity.norm());
     if let (Some(path), Some(n)) = (&req.out, n) {
         let opts = TrajectoryOptions {
             duration: avg.period * req.periods as f64,

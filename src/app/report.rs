@@ -114,6 +114,11 @@ pub struct AverageReport {
     /// Estimated memory of the boundary-integral solve (bytes).
     #[serde(skip_serializing_if = "Option::is_none")]
     pub memory_bytes: Option<u64>,
+    /// Reynolds number `ρ |U| L / μ` with `|U|` the mean speed and `L` the
+    /// swimmer's axial length (body and tail), when `fluid.density` is given:
+    /// how well the Stokes (zero-inertia) assumption holds (≪ 1).
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub reynolds_number: Option<f64>,
 }
 
 /// Boundary-integral details for a report.
@@ -248,6 +253,7 @@ impl AverageReport {
             panels: bem.map(|b| b.panels),
             channel: bem.and_then(|b| b.channel),
             memory_bytes: bem.map(|b| b.memory_bytes),
+            reynolds_number: None,
         };
         let json = serde_json::to_value(&r).map_err(|e| Error::Output(e.to_string()))?;
         check_json_finite(&json)?;
@@ -318,6 +324,12 @@ impl AverageReport {
             "  motor torque, power              {:>13.6e} {:>13.6e}",
             self.motor_torque_mean, self.motor_power_mean
         );
+        if let Some(re) = self.reynolds_number {
+            let _ = writeln!(
+                s,
+                "  Reynolds number ρ|U|L/μ          {re:>13.3e} (Stokes flow assumed: ≪ 1)"
+            );
+        }
         let _ = writeln!(
             s,
             "  tail: arc length {:.6e}, α = {:.6}, N_λ = {:.4}",

@@ -63,7 +63,7 @@ pub fn rft(input: &Loaded, phases: usize, progress: &dyn Progress) -> Result<Ave
         phases,
     )?;
     let v = |x: nalgebra::Vector3<f64>| [x.x, x.y, x.z];
-    AverageReport::new(
+    let mut r = AverageReport::new(
         input.source.clone(),
         Conventions::of(&p, &model.name(), &input.units),
         &avg,
@@ -76,7 +76,9 @@ pub fn rft(input: &Loaded, phases: usize, progress: &dyn Progress) -> Result<Ave
             mean_angular_velocity: v(other_avg.angular_velocity),
         }),
         None,
-    )
+    )?;
+    r.reynolds_number = p.reynolds_number(avg.velocity.norm());
+    Ok(r)
 }
 
 /// Options of the `trajectory` command.

@@ -96,20 +96,6 @@ impl Body {
         }
     }
 
-    /// Smooth pieces of the meridian as parameter ranges of [`Body::profile`]
-    /// (the capsule's curvature jumps where caps meet the cylinder).
-    pub fn profile_pieces(&self) -> Vec<(f64, f64)> {
-        let pi = std::f64::consts::PI;
-        match self {
-            Body::Capsule { .. } => vec![
-                (0.0, pi / 3.0),
-                (pi / 3.0, 2.0 * pi / 3.0),
-                (2.0 * pi / 3.0, pi),
-            ],
-            _ => vec![(0.0, pi)],
-        }
-    }
-
     /// Equatorial diameter `D_{y,z}`.
     pub fn equatorial_diameter(&self) -> f64 {
         match *self {

@@ -9,11 +9,6 @@
 //! * A plane wall's image system (Blake 1971) fits the same trait: its image
 //!   part is smooth on the surface, and its [`Kernel::near_distance`] is the
 //!   distance to the source or to its image, whichever is smaller.
-//!
-//! [`stokeslet`] is also given regularized (Cortez, Fauci & Medovikov, Phys.
-//! Fluids 17, 031504, 2005, eq. 10, blob `φ_ε = 15ε⁴ / (8π (r² + ε²)^{7/2})`):
-//! `S_ε = [(r² + 2ε²) I + (x − y)(x − y)ᵀ] / (r² + ε²)^{3/2}`, which tends to
-//! the Oseen tensor as `ε → 0`.
 
 use nalgebra::{Matrix3, Vector3};
 
@@ -40,7 +35,7 @@ pub struct Oseen;
 impl Kernel for Oseen {
     #[inline]
     fn green(&self, x: &Vector3<f64>, y: &Vector3<f64>) -> Matrix3<f64> {
-        stokeslet(&(x - y), 0.0)
+        stokeslet(&(x - y))
     }
 
     fn name(&self) -> &'static str {
@@ -48,13 +43,12 @@ impl Kernel for Oseen {
     }
 }
 
-/// `S_ε(x, y)` of `d = x − y` without the `1/(8πμ)` factor (`eps2 = ε²`; 0: Oseen).
+/// The Oseen tensor `I/r + d dᵀ/r³` of `d = x − y` (without `1/(8πμ)`).
 #[inline]
-pub fn stokeslet(d: &Vector3<f64>, eps2: f64) -> Matrix3<f64> {
+pub fn stokeslet(d: &Vector3<f64>) -> Matrix3<f64> {
     let r2 = d.norm_squared();
-    let s = r2 + eps2;
-    let inv = 1.0 / (s * s.sqrt());
-    let a = (r2 + 2.0 * eps2) * inv;
+    let inv = 1.0 / (r2 * r2.sqrt());
+    let a = r2 * inv;
     let mut m = d * d.transpose() * inv;
     m[(0, 0)] += a;
     m[(1, 1)] += a;
@@ -67,12 +61,12 @@ mod tests {
     use super::*;
 
     #[test]
-    fn tends_to_oseen_tensor() {
+    fn is_the_oseen_tensor() {
         let d: Vector3<f64> = Vector3::new(0.3, -0.4, 1.2);
         let r: f64 = d.norm();
         let oseen = Matrix3::identity() / r + d * d.transpose() / r.powi(3);
-        let s = stokeslet(&d, 1e-16);
-        assert!((s - oseen).norm() < 1e-12 * oseen.norm());
+        let s = stokeslet(&d);
+        assert!((s - oseen).norm() < 1e-14 * oseen.norm());
         assert!((s - s.transpose()).norm() == 0.0);
         let y = Vector3::new(0.1, 0.2, -0.3);
         let g = Oseen.green(&(y + d), &y);
