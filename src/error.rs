@@ -44,6 +44,10 @@ pub enum Error {
     /// Writing output failed.
     #[error("output: {0}")]
     Output(String),
+    /// The swimmer reached an impossible configuration during a run (it
+    /// touched a wall, left the channel): a genuine stop, not a bad input.
+    #[error("contact: {0}")]
+    Contact(String),
     /// A problem too large for the machine (memory estimate above the limit).
     #[error("too large: {0}")]
     TooLarge(String),

@@ -450,7 +450,7 @@ fn channel_time_stepping_reuses_the_wall_and_matches_the_rotation_model() {
         orientation: UnitQuaternion::identity(),
     };
     let e = stepper.resistance(&cfg).unwrap_err().to_string();
-    assert!(e.contains("touched the channel wall"), "{e}");
+    assert!(e.contains("contact") && e.contains("channel wall"), "{e}");
 }
 
 #[test]
@@ -619,4 +619,45 @@ fn swimmer_flow_field_is_rigid_inside_the_body_and_force_free_far_away() {
     // force dipole (1/r², ratio 1/4 per doubling; a net force would give 1/2).
     let ratio = u[3].norm() / u[2].norm();
     assert!(ratio < 0.3, "decay ratio {ratio}");
+}
+
+#[test]
+#[ignore = "slow tier (scripts/test-all runs it): channel time stepping, ~35 s"]
+fn time_stepping_stops_at_the_channel_end_and_keeps_what_it_computed() {
+    use heliswim::geometry::mesh::body_surface;
+    // The base case swims body-first (−x) at about 0.034 D per period; put
+    // the channel's −x end just ahead of the body's clearance margin.
+    let mut config = heliswim::io::presets::get("base-case").unwrap().config;
+    let p = config.problem().unwrap();
+    let ch = p.channel.unwrap();
+    let probe =
+        heliswim::hydro::bem::stepping::ChannelStepper::new(&p.swimmer, p.viscosity, &p.mesh, &ch)
+            .unwrap();
+    let hb = p.mesh.body_spacing * p.swimmer.body.equatorial_diameter() / p.mesh.refine;
+    let lo = body_surface(&p.swimmer.body, hb)
+        .iter()
+        .map(|q| q.point.x - q.size)
+        .fold(f64::INFINITY, f64::min);
+    let a = lo - probe.min_clearance - 0.005;
+    config.channel.as_mut().unwrap().center = Some(a + 0.5 * ch.length);
+    let input = app::load(
+        &Source::Config(Box::new(config), "test".into()),
+        &Overrides::default(),
+    )
+    .unwrap();
+    let out = std::env::temp_dir().join(format!("heliswim-stop-{}.csv", std::process::id()));
+    let req = app::bem::BemRequest {
+        periods: 1,
+        out: Some(out.clone()),
+        ..Default::default()
+    };
+    let r = app::bem::bem_time_stepping(&input, &req, &Silent).unwrap();
+    let why = r.stopped.clone().expect("the run stops at the end");
+    assert!(why.contains("−x end"), "{why}");
+    // What was computed is kept: a few samples, moving toward −x, in the CSV too.
+    let n = r.trajectory.samples.len();
+    assert!((2..17).contains(&n), "{n} samples");
+    assert!(r.final_position[0] < 0.0);
+    let rows = std::fs::read_to_string(&out).unwrap().lines().count();
+    assert_eq!(rows, n + 1);
 }

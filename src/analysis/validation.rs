@@ -103,3 +103,60 @@ pub fn run(
 fn tidy(x: f64) -> String {
     format!("{}", format!("{x:.9e}").parse::<f64>().unwrap_or(x))
 }
+
+/// One row of the boundary-integral refinement study: an isolated body's
+/// diagonal resistances against the exact formulas (sphere: Stokes;
+/// spheroid: Oberbeck/Edwardes, [`crate::hydro::body::body_resistance`]).
+#[derive(Debug, Clone, Serialize)]
+pub struct RefinementRow {
+    /// `sphere`, `spheroid 2:1`, `spheroid 5:1`.
+    pub body: String,
+    /// Panel spacing / equatorial diameter.
+    pub spacing: f64,
+    /// Unknowns, `3 × panels`.
+    pub unknowns: usize,
+    /// Relative errors of `F_x`, `F_y` (translation) and `T_x`, `T_y` (rotation).
+    pub errors: [f64; 4],
+    /// Seconds of the solve.
+    pub seconds: f64,
+}
+
+/// The refinement study: sphere and prolate spheroids (2:1, 5:1) of unit
+/// diameter at spacings 0.2, 0.1 (the default) and 0.05; `progress(i, n)`
+/// before each case.
+pub fn refinement(progress: &mut dyn FnMut(usize, usize)) -> Result<Vec<RefinementRow>> {
+    use crate::geometry::Body;
+    let bodies = [
+        ("sphere", Body::sphere(1.0)?),
+        ("spheroid 2:1", Body::spheroid(2.0, 1.0)?),
+        ("spheroid 5:1", Body::spheroid(5.0, 1.0)?),
+    ];
+    let spacings = [0.2, 0.1, 0.05];
+    let mut rows = Vec::new();
+    for (b, (name, body)) in bodies.iter().enumerate() {
+        for (k, &h) in spacings.iter().enumerate() {
+            progress(3 * b + k, 9);
+            let t = std::time::Instant::now();
+            let s = crate::hydro::bem::Surface::new(
+                crate::hydro::bem::Role::Body,
+                crate::geometry::mesh::body_surface(body, h),
+            );
+            let (r, unknowns) = crate::hydro::bem::resistance(&[&s], &[0], 1.0)?;
+            let ex = crate::hydro::body::body_resistance(body, 1.0)?;
+            let e = |i: usize, exact: f64| (r[(i, i)] - exact).abs() / exact;
+            rows.push(RefinementRow {
+                body: name.to_string(),
+                spacing: h,
+                unknowns,
+                errors: [
+                    e(0, ex.translation.x),
+                    e(1, ex.translation.y),
+                    e(3, ex.rotation.x),
+                    e(4, ex.rotation.y),
+                ],
+                seconds: t.elapsed().as_secs_f64(),
+            });
+        }
+    }
+    Ok(rows)
+}

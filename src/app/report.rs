@@ -596,6 +596,10 @@ pub struct TrajectoryReport {
     /// Wall-clock seconds (boundary-integral runs).
     #[serde(skip_serializing_if = "Option::is_none")]
     pub seconds: Option<f64>,
+    /// Why the run stopped before its end (a contact), if it did: the
+    /// numbers above and the CSV cover the computed part.
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub stopped: Option<String>,
     /// The time series itself (not in the JSON summary; see the CSV).
     #[serde(skip)]
     pub trajectory: Trajectory,
@@ -615,6 +619,12 @@ impl TrajectoryReport {
     ) -> Result<Self> {
         let s = &traj.samples;
         let n = s.len();
+        if n < 2 {
+            return Err(match &traj.stopped {
+                Some(m) => Error::Contact(format!("{m}, before the first output sample")),
+                None => Error::Output("a trajectory needs at least two samples".into()),
+            });
+        }
         let dur = s[n - 1].time - s[0].time;
         let trap3 = |f: &dyn Fn(usize) -> Vector3<f64>| -> Vector3<f64> {
             let mut acc = Vector3::zeros();
@@ -646,6 +656,7 @@ impl TrajectoryReport {
             tail_force_mean: v3(&ft),
             unknowns: None,
             seconds: None,
+            stopped: traj.stopped.clone(),
             trajectory: traj,
             written: [None, None],
         };
@@ -698,6 +709,9 @@ impl TrajectoryReport {
                 s,
                 "  boundary integral with the swimmer moving in the channel: {n} unknowns, {t:.1} s"
             );
+        }
+        if let Some(m) = &self.stopped {
+            let _ = writeln!(s, "  stopped early: {m}");
         }
         let [csv, plot] = &self.written;
         if let Some(p) = csv {

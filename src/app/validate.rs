@@ -67,3 +67,45 @@ impl ValidationReport {
         s
     }
 }
+
+/// The refinement study's report (JSON: the array of rows).
+#[derive(Debug, Clone, Serialize)]
+#[serde(transparent)]
+pub struct RefinementReport {
+    /// One row per body and spacing.
+    pub rows: Vec<validation::RefinementRow>,
+}
+
+/// `heliswim validate --refinement`: the boundary-integral refinement study
+/// on isolated bodies with exact resistances (the README's table).
+pub fn refinement(progress: &dyn Progress) -> Result<RefinementReport> {
+    progress.begin(9, "refinement study");
+    let rows = validation::refinement(&mut |i, _| progress.set(i as u64));
+    progress.finish();
+    Ok(RefinementReport { rows: rows? })
+}
+
+impl RefinementReport {
+    /// The table as the README shows it.
+    pub fn human(&self) -> String {
+        let mut s = String::new();
+        let _ = writeln!(
+            s,
+            "| body | spacing / D | unknowns | F_x | F_y | T_x | T_y | s |"
+        );
+        let _ = writeln!(s, "|---|---|---|---|---|---|---|---|");
+        for r in &self.rows {
+            let spacing = if r.spacing == 0.1 {
+                "0.1 (default)".to_string()
+            } else {
+                format!("{}", r.spacing)
+            };
+            let _ = writeln!(
+                s,
+                "| {} | {spacing} | {} | {:.1e} | {:.1e} | {:.1e} | {:.1e} | {:.2} |",
+                r.body, r.unknowns, r.errors[0], r.errors[1], r.errors[2], r.errors[3], r.seconds
+            );
+        }
+        s
+    }
+}

@@ -157,6 +157,12 @@ impl<const N: usize> DormandPrince<N> {
             if hits_end {
                 h = t1 - t;
             }
+            // A trial stage that reaches an impossible configuration (a
+            // contact: `Error::Contact`) rejects the step and retries with a
+            // quarter of it; once the step is below 10⁻³ of the interval the
+            // contact is genuine (the state itself is at the wall), and it is
+            // returned instead of creeping toward the wall.
+            let mut contact = None;
             for s in 1..7 {
                 let mut ys = *y;
                 for (j, kj) in k.iter().enumerate().take(s) {
@@ -165,7 +171,23 @@ impl<const N: usize> DormandPrince<N> {
                     }
                 }
                 self.stats.evaluations += 1;
-                k[s] = f(t + C[s] * h, &ys)?;
+                match f(t + C[s] * h, &ys) {
+                    Ok(v) => k[s] = v,
+                    Err(e @ Error::Contact(_)) => {
+                        contact = Some(e);
+                        break;
+                    }
+                    Err(e) => return Err(e),
+                }
+            }
+            if let Some(e) = contact {
+                self.stats.rejected += 1;
+                if h <= 1e-3 * span {
+                    return Err(e);
+                }
+                self.h = h * 0.25;
+                last_rejected = true;
+                continue;
             }
             let mut ynew = *y;
             for (j, kj) in k.iter().enumerate().take(6) {

@@ -48,6 +48,9 @@ pub struct Trajectory {
     pub samples: Vec<Sample>,
     /// Integrator counters.
     pub stats: Stats,
+    /// Why the run stopped before its end (a contact), if it did; the
+    /// samples are those computed up to then.
+    pub stopped: Option<String>,
 }
 
 fn unpack(y: &State) -> (Vector3<f64>, UnitQuaternion<f64>, f64) {
@@ -154,13 +157,27 @@ pub fn simulate(
         } else {
             dt * i as f64
         };
-        dp.integrate(&mut f, t0, &mut y, t1, &mut project)?;
-        all_finite("trajectory state", y.as_slice())?;
-        samples.push(sample(model, act, dofs, t1, &y)?);
+        // A genuine contact ends the run with what it computed so far.
+        let step = dp
+            .integrate(&mut f, t0, &mut y, t1, &mut project)
+            .and_then(|_| all_finite("trajectory state", y.as_slice()))
+            .and_then(|_| sample(model, act, dofs, t1, &y));
+        match step {
+            Ok(s) => samples.push(s),
+            Err(Error::Contact(m)) => {
+                return Ok(Trajectory {
+                    samples,
+                    stats: dp.stats,
+                    stopped: Some(format!("{m} (between t = {t0:.6e} and {t1:.6e})")),
+                });
+            }
+            Err(e) => return Err(e),
+        }
         progress(i, opts.intervals);
     }
     Ok(Trajectory {
         samples,
         stats: dp.stats,
+        stopped: None,
     })
 }

@@ -203,6 +203,9 @@ pub(crate) enum Command {
         /// Mesh refinement factor.
         #[arg(long, default_value_t = 1.0)]
         mesh: f64,
+        /// Instead: the refinement study on isolated bodies with exact resistances.
+        #[arg(long)]
+        refinement: bool,
         /// Print JSON instead of a table.
         #[arg(long)]
         json: bool,

@@ -248,7 +248,15 @@ fn run(cmd: &Command) -> Result<()> {
             let r = app::compare::compare(&input.load()?, *periods, plot.clone(), &bar)?;
             emit(&r, *json, |r| r.human())
         }
-        Command::Validate { mesh, json } => {
+        Command::Validate {
+            refinement: true,
+            json,
+            ..
+        } => {
+            let r = app::validate::refinement(&bar)?;
+            emit(&r, *json, |r| r.human())
+        }
+        Command::Validate { mesh, json, .. } => {
             let r = app::validate::validate(*mesh, &bar)?;
             emit(&r, *json, |r| r.human())
         }

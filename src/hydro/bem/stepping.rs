@@ -37,7 +37,12 @@ pub struct ChannelStepper {
     mu: f64,
     radius: f64,
     axis: (f64, f64),
-    reach: f64,
+    /// Axial range of the channel (lab frame).
+    ends: (f64, f64),
+    /// Smallest gap allowed between a swimmer panel and the wall (or an open
+    /// end): half the wall's panel size, where the near-field quadrature
+    /// still resolves the gap.
+    pub min_clearance: f64,
     /// Unknowns of the full system.
     pub unknowns: usize,
     /// Seconds spent factoring the wall.
@@ -77,10 +82,8 @@ impl ChannelStepper {
             MemStack::new(&mut mem),
             Default::default(),
         );
-        let reach = (0.5 * swimmer.body.equatorial_diameter())
-            .max(swimmer.tail.amplitude + swimmer.tail.radius);
+        let min_clearance = 0.5 * wall.iter().map(|p| p.size).fold(f64::INFINITY, f64::min);
         let unknowns = 3 * (body.len() + tail0.len() + wall.len());
-        debug_assert!(g.radius > 0.0);
         Ok(ChannelStepper {
             body,
             tail0,
@@ -91,10 +94,42 @@ impl ChannelStepper {
             mu,
             radius: 0.5 * channel.diameter,
             axis: (channel.offset[0], channel.offset[1]),
-            reach,
+            ends: (g.start, g.end),
+            min_clearance,
             unknowns,
             setup_seconds: t.elapsed().as_secs_f64(),
         })
+    }
+
+    /// The moved swimmer (body and tail panels, any tilt) must keep
+    /// [`Self::min_clearance`] from the wall and stay inside the channel's
+    /// length; otherwise the configuration is a contact ([`Error::Contact`]).
+    fn check_clearance(&self, sw: &[&Panel]) -> Result<()> {
+        let (mut gap, mut lo, mut hi) = (f64::INFINITY, f64::INFINITY, f64::NEG_INFINITY);
+        for p in sw {
+            let off = (p.point.y - self.axis.0).hypot(p.point.z - self.axis.1);
+            gap = gap.min(self.radius - off - p.size);
+            lo = lo.min(p.point.x - p.size);
+            hi = hi.max(p.point.x + p.size);
+        }
+        if gap.is_nan() || gap < self.min_clearance {
+            return Err(Error::Contact(format!(
+                "the swimmer came within {gap:.4e} of the channel wall (minimum clearance {:.4e}, half the wall's panel size)",
+                self.min_clearance
+            )));
+        }
+        let (a, b) = self.ends;
+        if lo < a + self.min_clearance || hi > b - self.min_clearance {
+            let (side, x, end) = if lo < a + self.min_clearance {
+                ("−x", lo, a)
+            } else {
+                ("+x", hi, b)
+            };
+            return Err(Error::Contact(format!(
+                "the swimmer reached the channel's {side} end (x = {x:.4e}, end at {end:.4e}): lengthen the channel or run fewer periods"
+            )));
+        }
+        Ok(())
     }
 
     fn wall_solve(&self, rhs: &mut Mat<f64>) {
@@ -123,14 +158,6 @@ impl Hydrodynamics for ChannelStepper {
     fn resistance(&self, config: &Configuration) -> Result<GrandResistance> {
         let q: Matrix3<f64> = config.orientation.to_rotation_matrix().into_inner();
         let r = config.position;
-        // Contact check: the swimmer's axis must stay clear of the wall (4-DOF runs keep it parallel).
-        let off = ((r.y - self.axis.0).powi(2) + (r.z - self.axis.1).powi(2)).sqrt();
-        if off + self.reach >= self.radius {
-            return Err(Error::NoConvergence(format!(
-                "the swimmer touched the channel wall (axis offset {off:.4e} + reach {:.4e} ≥ radius {:.4e})",
-                self.reach, self.radius
-            )));
-        }
         let tail_rot = q * rot_x(config.tail_phase);
         let body: Vec<Panel> = self.body.iter().map(|p| p.transformed(&q, &r)).collect();
         let tail: Vec<Panel> = self
@@ -139,6 +166,7 @@ impl Hydrodynamics for ChannelStepper {
             .map(|p| p.transformed(&tail_rot, &r))
             .collect();
         let sw: Vec<&Panel> = body.iter().chain(tail.iter()).collect();
+        self.check_clearance(&sw)?;
         let wall: Vec<&Panel> = self.wall.iter().collect();
         let mut s = assemble_block(&Oseen, &sw, &sw, true);
         let a_sw = assemble_block(&Oseen, &sw, &wall, false);
