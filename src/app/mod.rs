@@ -15,6 +15,7 @@
 //! | `sweep` | [`sweep::sweep`] | [`sweep::SweepReport`] |
 //! | `compare` | [`compare::compare`] | [`compare::CompareReport`] |
 //! | `validate` | [`validate::validate`] | [`validate::ValidationReport`] |
+//! | `table3` | [`table3::table3`] | [`table3::Table3Report`] |
 //! | `presets` | [`presets::list`], [`presets::show`] | [`presets::PresetInfo`] |
 //!
 //! Long work reports to a [`Progress`] observer, which may also cancel it
@@ -28,6 +29,7 @@ pub mod presets;
 pub mod report;
 pub mod rft;
 pub mod sweep;
+pub mod table3;
 pub mod validate;
 
 pub use report::{AverageReport, CalibrationReport, Conventions, TrajectoryReport};

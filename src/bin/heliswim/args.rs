@@ -210,6 +210,19 @@ pub(crate) enum Command {
         #[arg(long)]
         json: bool,
     },
+    /// Table III: the three bacteria observed, the paper's RFT, heliswim's RFT
+    /// and the boundary-integral prediction without fitted factors.
+    Table3 {
+        /// Species (presets) to compute (default: all three).
+        #[arg(long)]
+        species: Vec<String>,
+        /// Skip the mesh-refinement check (one boundary-integral solve per species).
+        #[arg(long)]
+        quick: bool,
+        /// Print JSON instead of a table.
+        #[arg(long)]
+        json: bool,
+    },
     /// List or show the presets (every case of the paper).
     Presets {
         #[command(subcommand)]
@@ -393,7 +406,8 @@ impl Command {
             | Command::Hi { json, .. }
             | Command::HiStudy { json, .. }
             | Command::Compare { json, .. }
-            | Command::Validate { json, .. } => *json,
+            | Command::Validate { json, .. }
+            | Command::Table3 { json, .. } => *json,
             _ => false,
         }
     }

@@ -260,6 +260,19 @@ fn run(cmd: &Command) -> Result<()> {
             let r = app::validate::validate(*mesh, &bar)?;
             emit(&r, *json, |r| r.human())
         }
+        Command::Table3 {
+            species,
+            quick,
+            json,
+        } => {
+            let names: Vec<&str> = if species.is_empty() {
+                app::table3::SPECIES.to_vec()
+            } else {
+                species.iter().map(String::as_str).collect()
+            };
+            let r = app::table3::table3(&names, !quick, &bar)?;
+            emit(&r, *json, |r| r.human())
+        }
         Command::Presets { action } => match action {
             PresetAction::List { json } => emit(&app::presets::list(), *json, |l| {
                 l.iter()
