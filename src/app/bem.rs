@@ -5,7 +5,6 @@ use super::report::reference_json;
 use super::report::{AverageReport, BemInfo, Conventions, TailReport, TrajectoryReport};
 use super::rft::{check_phases, intervals, run_trajectory};
 use super::{BemOverrides, Loaded, Progress};
-use crate::analysis::{net_motion, period_average};
 use crate::error::{Error, Result, all_finite, positive};
 use crate::hydro::bem::Role;
 use crate::hydro::bem::plan::{ResourcePlan, human_bytes};
@@ -67,15 +66,7 @@ pub fn bem(input: &Loaded, req: &BemRequest, progress: &dyn Progress) -> Result<
     let model = p.bem_model();
     progress.finish();
     let model = model?;
-    let avg = period_average(&model, &p.actuation, &p.dofs, req.phases)?;
-    let net = net_motion(
-        &model,
-        &p.actuation,
-        &p.dofs,
-        avg.period,
-        Tolerances::default(),
-        p.swimmer.body.axial_length(),
-    )?;
+    let (avg, net) = super::rft::averages(&model, &p, req.phases)?;
     let info = BemInfo {
         unknowns: model.unknowns,
         seconds: model.seconds,

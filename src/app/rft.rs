@@ -33,6 +33,25 @@ pub fn check_phases(field: &str, phases: usize) -> Result<usize> {
     )
 }
 
+/// Period averages over `phases` samples and the long-time lab-frame motion
+/// (screw axis) of `model` for problem `p`: the two halves of an [`AverageReport`].
+pub fn averages(
+    model: &dyn Hydrodynamics,
+    p: &Problem,
+    phases: usize,
+) -> Result<(crate::analysis::PeriodAverage, crate::analysis::NetMotion)> {
+    let avg = period_average(model, &p.actuation, &p.dofs, phases)?;
+    let net = net_motion(
+        model,
+        &p.actuation,
+        &p.dofs,
+        avg.period,
+        Tolerances::default(),
+        p.swimmer.body.axial_length(),
+    )?;
+    Ok((avg, net))
+}
+
 /// `heliswim rft`: period averages, net lab-frame motion and the same
 /// averages under the other actuation convention, from RFT.
 pub fn rft(input: &Loaded, phases: usize, progress: &dyn Progress) -> Result<AverageReport> {
@@ -40,15 +59,7 @@ pub fn rft(input: &Loaded, phases: usize, progress: &dyn Progress) -> Result<Ave
     let p = super::problem(&input.config)?;
     super::prepare(&p, progress)?;
     let model = p.rft_model()?;
-    let avg = period_average(&model, &p.actuation, &p.dofs, phases)?;
-    let net = net_motion(
-        &model,
-        &p.actuation,
-        &p.dofs,
-        avg.period,
-        Tolerances::default(),
-        p.swimmer.body.axial_length(),
-    )?;
+    let (avg, net) = averages(&model, &p, phases)?;
     let other = match p.actuation.frame {
         ActuationFrame::Lab => ActuationFrame::Body,
         ActuationFrame::Body => ActuationFrame::Lab,
