@@ -341,18 +341,10 @@ pub fn columns(axes: &[Axis], results: &BTreeMap<usize, CaseResult>) -> Result<C
         .collect();
     let (mut status, mut errors) = (Vec::new(), Vec::new());
     for (i, v) in results {
-        let values = all
-            .get(*i)
-            .ok_or_else(|| Error::Output(format!("sweep result for unknown case {i}")))?;
+        let (values, map) = case_cells(&all, *i, v)?;
         for (k, x) in values.iter().enumerate() {
             cols[k].1.push(*x);
         }
-        let map: BTreeMap<String, String> = v
-            .as_ref()
-            .map(flatten)
-            .unwrap_or_default()
-            .into_iter()
-            .collect();
         for (k, n) in names.iter().enumerate() {
             let x = map
                 .get(n)
@@ -423,6 +415,24 @@ pub fn flatten(v: &serde_json::Value) -> Vec<(String, String)> {
     out
 }
 
+/// The axis values of case `i` and its flattened result (empty when it failed).
+fn case_cells<'a>(
+    all: &'a [Vec<f64>],
+    i: usize,
+    v: &CaseResult,
+) -> Result<(&'a [f64], BTreeMap<String, String>)> {
+    let values = all
+        .get(i)
+        .ok_or_else(|| Error::Output(format!("sweep result for unknown case {i}")))?;
+    let map = v
+        .as_ref()
+        .map(flatten)
+        .unwrap_or_default()
+        .into_iter()
+        .collect();
+    Ok((values, map))
+}
+
 /// Result columns: those of the first successful case (every case of one
 /// model has the same keys).
 fn result_columns(results: &BTreeMap<usize, CaseResult>) -> Vec<String> {
@@ -459,16 +469,8 @@ pub fn table_text(axes: &[Axis], results: &BTreeMap<usize, CaseResult>) -> Resul
     let mut rows = Vec::new();
     for (i, v) in results {
         let mut row = vec![i.to_string()];
-        let values = all
-            .get(*i)
-            .ok_or_else(|| Error::Output(format!("sweep result for unknown case {i}")))?;
+        let (values, map) = case_cells(&all, *i, v)?;
         row.extend(values.iter().map(|x| x.to_string()));
-        let map: BTreeMap<String, String> = v
-            .as_ref()
-            .map(flatten)
-            .unwrap_or_default()
-            .into_iter()
-            .collect();
         row.extend(
             names
                 .iter()
