@@ -170,6 +170,36 @@ fn e_coli_minicell_matches_paper_cfd() {
 }
 
 #[test]
+#[ignore = "slow tier (scripts/test-all runs it): dense reference of 12,636 unknowns, ~25 s, 1.3 GB"]
+fn fast_solve_of_the_minicell_in_its_channel_matches_the_dense_lu() {
+    // Issue #11 target 2: the E. coli minicell of Table IV in its channel
+    // (12,636 unknowns) by the H-matrix + GMRES solve that `mesh.solver =
+    // "auto"` picks, against the dense LU: V_x and Ω_x within 0.3 %
+    // (measured 1.8e-4 and 8e-6 relative), the stored matrices under a
+    // third of the dense matrix (measured 24 %).
+    use heliswim::hydro::bem::fast::Solver;
+    let mut p = common::preset_problem("e-coli-minicell-cfd");
+    let fast = p.bem_model().unwrap();
+    let st = fast
+        .fast
+        .expect("auto picks the fast solve above 6,000 unknowns");
+    p.mesh.solver = Solver::Dense;
+    let dense = p.bem_model().unwrap();
+    assert!(dense.fast.is_none());
+    let avg = |m: &BemModel| period_average(m, &p.actuation, &p.dofs, 32).unwrap();
+    let (a, b) = (avg(&fast), avg(&dense));
+    let dv = (a.velocity.x / b.velocity.x - 1.0).abs();
+    let dw = (a.angular_velocity.x / b.angular_velocity.x - 1.0).abs();
+    assert!(dv < 3e-3 && dw < 3e-3, "V_x {dv:e}, Ω_x {dw:e} ({st:?})");
+    assert!(
+        (fast.memory_bytes as f64) < (dense.memory_bytes as f64) / 3.0,
+        "{} vs {}",
+        fast.memory_bytes,
+        dense.memory_bytes
+    );
+}
+
+#[test]
 fn bad_meshes_and_channels_are_clear_errors() {
     let p = common::preset_problem("base-case");
     let coarse = MeshOptions {
@@ -554,22 +584,44 @@ fn resource_plan_counts_the_mesh_exactly_before_meshing() {
                 s.get(2).map_or(0, |w| w.panels.len()),
             ];
             assert_eq!(planned.panels, counts, "{name} refine {refine}");
-            assert_eq!(planned, ResourcePlan::dense(counts, 12));
+            // The solver `mesh.solver = "auto"` picks: the fast one for the
+            // large bacteria meshes.
+            let fast = mesh.solver.is_fast(3 * counts.iter().sum::<usize>());
+            assert_eq!(
+                planned,
+                if fast {
+                    ResourcePlan::hierarchical(counts, 12)
+                } else {
+                    ResourcePlan::dense(counts, 12)
+                }
+            );
         }
     }
-    // Far too fine: refused from the counts, with the estimate and the limit.
+    // Far too fine: refused from the counts, with the estimate, the solver
+    // and the limit — for the dense LU and for the fast solve (whose
+    // memory grows like N, so it needs a far finer mesh to be refused).
     let p = common::preset_problem("base-case");
-    let mesh = MeshOptions {
-        refine: 12.0,
-        ..p.mesh
-    };
-    let e = surfaces(&p.swimmer, &mesh, p.channel.as_ref(), 0.0)
-        .unwrap_err()
-        .to_string();
-    assert!(
-        e.contains("needs about") && e.contains("above the limit"),
-        "{e}"
-    );
+    for (refine, solver, name) in [
+        (12.0, heliswim::hydro::bem::fast::Solver::Dense, "dense LU"),
+        (
+            45.0,
+            heliswim::hydro::bem::fast::Solver::Auto,
+            "H-matrix + GMRES",
+        ),
+    ] {
+        let mesh = MeshOptions {
+            refine,
+            solver,
+            ..p.mesh
+        };
+        let e = surfaces(&p.swimmer, &mesh, p.channel.as_ref(), 0.0)
+            .unwrap_err()
+            .to_string();
+        assert!(
+            e.contains("needs about") && e.contains("above the limit") && e.contains(name),
+            "{e}"
+        );
+    }
 }
 
 #[test]

@@ -99,6 +99,7 @@ pub fn bem(input: &Loaded, req: &BemRequest, progress: &dyn Progress) -> Result<
         panels: model.panels,
         channel: model.channel,
         memory_bytes: model.memory_bytes,
+        fast: model.fast,
     };
     let mut report = AverageReport::new(
         input.source.clone(),
@@ -410,12 +411,13 @@ impl PlanReport {
     pub fn human(&self) -> String {
         let p = &self.plan;
         format!(
-            "heliswim resource plan — {}\n  panels: body {}, tail {}, wall {} → {} unknowns\n  memory: matrix {}, panels {}, right-hand sides {} → {} in all\n  limit: {} ({}) → {}\n",
+            "heliswim resource plan — {}\n  panels: body {}, tail {}, wall {} → {} unknowns, {}\n  memory: matrix {}, panels {}, right-hand sides {} → {} in all\n  limit: {} ({}) → {}\n",
             self.source,
             p.panels[0],
             p.panels[1],
             p.panels[2],
             p.unknowns,
+            p.solver,
             human_bytes(p.matrix_bytes),
             human_bytes(p.panel_bytes),
             human_bytes(p.rhs_bytes),

@@ -111,9 +111,16 @@ pub struct AverageReport {
     /// The channel, if the model has one.
     #[serde(skip_serializing_if = "Option::is_none")]
     pub channel: Option<crate::hydro::bem::swimmer::ChannelSpec>,
-    /// Estimated memory of the boundary-integral solve (bytes).
+    /// Memory of the boundary-integral solve (bytes): the dense plan's
+    /// estimate, or what the fast solve stored.
     #[serde(skip_serializing_if = "Option::is_none")]
     pub memory_bytes: Option<u64>,
+    /// Linear solver of the boundary-integral system (`dense LU` or `H-matrix + GMRES`).
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub solver: Option<&'static str>,
+    /// What the fast solve did (H-matrix sizes, GMRES iterations, seconds per stage).
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub fast_solve: Option<crate::hydro::bem::fast::FastStats>,
     /// Reynolds number `ρ |U| L / μ` with `|U|` the mean speed and `L` the
     /// swimmer's axial length (body and tail), when `fluid.density` is given:
     /// how well the Stokes (zero-inertia) assumption holds (≪ 1).
@@ -132,8 +139,10 @@ pub struct BemInfo {
     pub panels: [usize; 3],
     /// Channel.
     pub channel: Option<crate::hydro::bem::swimmer::ChannelSpec>,
-    /// Estimated memory of the solve (bytes).
+    /// Memory of the solve (bytes).
     pub memory_bytes: u64,
+    /// What the fast solve did, if it was used.
+    pub fast: Option<crate::hydro::bem::fast::FastStats>,
 }
 
 /// Result under the other actuation convention.
@@ -253,6 +262,14 @@ impl AverageReport {
             panels: bem.map(|b| b.panels),
             channel: bem.and_then(|b| b.channel),
             memory_bytes: bem.map(|b| b.memory_bytes),
+            solver: bem.map(|b| {
+                if b.fast.is_some() {
+                    "H-matrix + GMRES"
+                } else {
+                    "dense LU"
+                }
+            }),
+            fast_solve: bem.and_then(|b| b.fast),
             reynolds_number: None,
         };
         let json = serde_json::to_value(&r).map_err(|e| Error::Output(e.to_string()))?;
@@ -341,8 +358,22 @@ impl AverageReport {
         if let (Some(n), Some(t), Some(p)) = (self.unknowns, self.seconds, self.panels) {
             let _ = writeln!(
                 s,
-                "  boundary integral: {n} unknowns ({} body, {} tail, {} wall panels), {t:.2} s",
-                p[0], p[1], p[2]
+                "  boundary integral: {n} unknowns ({} body, {} tail, {} wall panels), {}, {t:.2} s",
+                p[0],
+                p[1],
+                p[2],
+                match (&self.fast_solve, self.memory_bytes) {
+                    (Some(f), Some(m)) => format!(
+                        "H-matrix ({:.0} % of the dense entries) + GMRES ({} iterations, residual {:.1e}), {}",
+                        100.0 * f.hmatrix.compression,
+                        f.gmres.iterations,
+                        f.gmres.residual,
+                        crate::hydro::bem::plan::human_bytes(m)
+                    ),
+                    (_, Some(m)) =>
+                        format!("dense LU, {}", crate::hydro::bem::plan::human_bytes(m)),
+                    _ => "dense LU".into(),
+                }
             );
             match &self.channel {
                 Some(c) => {

@@ -22,6 +22,10 @@
 //! The fluid exerts `−∫ f dS` on each surface, so the resistance matrix
 //! (fluid wrench = `−R · motion`) is `R = [∫ f; ∫ y × f]` per unit motion.
 
+pub mod cluster;
+pub mod fast;
+pub mod gmres;
+pub mod hmatrix;
 pub mod kernel;
 pub mod plan;
 pub mod stepping;
@@ -103,6 +107,10 @@ pub struct Scene<K: Kernel = Oseen> {
     pub kernel: K,
     /// Declared symmetry.
     pub symmetry: Symmetry,
+    /// Linear solver.
+    pub solver: fast::Solver,
+    /// Settings of the fast solver, when it is used.
+    pub fast: fast::FastOptions,
 }
 
 impl<K: Kernel> Scene<K> {
@@ -126,12 +134,21 @@ impl<K: Kernel> Scene<K> {
     /// Resistance of the surfaces of roles `moving` (the others held fixed),
     /// about the origin: `6m × 6m`, fluid wrench = `−R · motions`, and the unknown count.
     pub fn resistance(&self, moving: &[Role], mu: f64) -> Result<(nalgebra::DMatrix<f64>, usize)> {
+        self.resistance_stats(moving, mu).map(|r| (r.0, r.1))
+    }
+
+    /// [`Scene::resistance`] with what the fast solver did, if it was used.
+    pub fn resistance_stats(
+        &self,
+        moving: &[Role],
+        mu: f64,
+    ) -> Result<(nalgebra::DMatrix<f64>, usize, Option<fast::FastStats>)> {
         let refs: Vec<&Surface> = self.surfaces.iter().collect();
         let idx: Vec<usize> = moving
             .iter()
             .map(|r| self.index(*r))
             .collect::<Result<_>>()?;
-        resistance_with(&self.kernel, &refs, &idx, mu)
+        resistance_solved(&self.kernel, &refs, &idx, mu, self.solver, &self.fast)
     }
 
     /// Force densities for rigid motions `(U, Ω)` of the listed roles (the
@@ -316,18 +333,42 @@ pub fn resistance(
     resistance_with(&Oseen, surfaces, moving, mu)
 }
 
-/// [`resistance`] with any kernel.
+/// [`resistance`] with any kernel, by the dense LU (the reference: the
+/// validation studies use it; swimmer scenes choose with `mesh.solver`).
 pub fn resistance_with<K: Kernel>(
     kernel: &K,
     surfaces: &[&Surface],
     moving: &[usize],
     mu: f64,
 ) -> Result<(nalgebra::DMatrix<f64>, usize)> {
+    resistance_solved(
+        kernel,
+        surfaces,
+        moving,
+        mu,
+        fast::Solver::Dense,
+        &fast::FastOptions::default(),
+    )
+    .map(|r| (r.0, r.1))
+}
+
+/// [`resistance_with`] by the given solver; also returns what the fast
+/// solve did, when it was used.
+pub fn resistance_solved<K: Kernel>(
+    kernel: &K,
+    surfaces: &[&Surface],
+    moving: &[usize],
+    mu: f64,
+    solver: fast::Solver,
+    options: &fast::FastOptions,
+) -> Result<(nalgebra::DMatrix<f64>, usize, Option<fast::FastStats>)> {
     let n: usize = surfaces.iter().map(|s| s.panels.len()).sum();
-    plan::ResourcePlan::dense([n, 0, 0], 6 * moving.len()).check()?;
+    let n3 = 3 * n;
+    let is_fast = solver.is_fast(n3);
+    if !is_fast {
+        plan::ResourcePlan::dense([n, 0, 0], 6 * moving.len()).check()?;
+    }
     check_overlap(surfaces)?;
-    let mut a = assemble(kernel, surfaces);
-    let n3 = a.nrows();
     let m = moving.len();
     let mut offsets = vec![0];
     for s in surfaces {
@@ -344,9 +385,16 @@ pub fn resistance_with<K: Kernel>(
             }
         }
     }
-    solve_in_place(&mut a, &mut rhs)?;
-    drop(a);
-    let sol = rhs;
+    let (sol, stats) = if is_fast {
+        let panels: Vec<&Panel> = surfaces.iter().flat_map(|s| s.panels.iter()).collect();
+        let (x, st) = fast::solve(kernel, &panels, rhs.as_ref(), options, plan::limit().0)?;
+        (x, Some(st))
+    } else {
+        let mut a = assemble(kernel, surfaces);
+        solve_in_place(&mut a, &mut rhs)?;
+        drop(a);
+        (rhs, None)
+    };
     let mut r = nalgebra::DMatrix::zeros(6 * m, 6 * m);
     for (pi, &p) in moving.iter().enumerate() {
         for col in 0..6 * m {
@@ -369,7 +417,7 @@ pub fn resistance_with<K: Kernel>(
             "boundary-integral system is singular (overlapping or degenerate surfaces?)".into(),
         ));
     }
-    Ok((r, n3))
+    Ok((r, n3, stats))
 }
 
 /// Force densities (per area, on the fluid) for prescribed rigid motions

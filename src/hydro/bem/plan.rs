@@ -4,10 +4,14 @@
 //! available), so that a problem too large for the machine is refused with
 //! its estimate instead of dying in the allocator.
 //!
-//! The estimate counts what dominates: the dense `3N × 3N` collocation
-//! matrix (factored in place by LU, 8 bytes per entry), the panels'
+//! The estimate counts what dominates. For the dense LU: the `3N × 3N`
+//! collocation matrix (factored in place, 8 bytes per entry), the panels'
 //! quadrature data ([`PANEL_BYTES`] each), and the right-hand sides (12
-//! columns: unit motions of body and tail).
+//! columns: unit motions of body and tail). For the fast solve
+//! ([`super::fast`]), memory grows with the panel count `N`, not its
+//! square: the H-matrix's near field and the Schwarz blocks hold a fixed
+//! number of neighbours per panel, the compressed far field grows like
+//! `N log N`, the Krylov basis like `N` ([`ResourcePlan::hierarchical`]).
 
 use crate::error::{Error, Result};
 use crate::geometry::mesh::PANEL_BYTES;
@@ -104,7 +108,22 @@ pub struct ResourcePlan {
     pub rhs_bytes: u64,
     /// The total estimate.
     pub memory_bytes: u64,
+    /// The linear solver the plan is for: `dense LU` or `H-matrix + GMRES`.
+    pub solver: &'static str,
 }
+
+/// Bytes per panel of the fast solve's H-matrix near field, its far field
+/// (at 4,212 panels; times `log₂(N/32)/log₂(4212/32)` for `N` panels), and
+/// its Schwarz blocks, in single precision: rounded up from the largest
+/// measured on the presets of Tables III–IV (E. coli minicell in its
+/// channel, 4,212 panels: 12.3 kB near, 30.0 kB far, 30.1 kB Schwarz;
+/// C. crescentus, 5,547 panels: 5.6, 12.4, 11.3 kB).
+pub const FAST_BYTES_PER_PANEL: [u64; 3] = [14_000, 34_000, 32_000];
+
+/// Krylov vectors the fast solve's GMRES keeps per right-hand side and
+/// unknown at most (basis, preconditioned basis and work vectors at its
+/// restart length).
+pub const FAST_KRYLOV_VECTORS: u64 = 2 * 60 + 6;
 
 impl ResourcePlan {
     /// The plan of one dense solve of `panels` (body, tail, wall) with `rhs` right-hand sides.
@@ -123,6 +142,37 @@ impl ResourcePlan {
             memory_bytes: matrix_bytes
                 .saturating_add(panel_bytes)
                 .saturating_add(rhs_bytes),
+            solver: "dense LU",
+        }
+    }
+
+    /// The plan of the fast solve ([`super::fast`]) of `panels` with `rhs`
+    /// right-hand sides: `matrix_bytes` is the H-matrix and the Schwarz
+    /// blocks ([`FAST_BYTES_PER_PANEL`]), `rhs_bytes` the right-hand sides
+    /// and the Krylov basis at its largest ([`FAST_KRYLOV_VECTORS`]). An
+    /// estimate: the build counts what it stores and stops at the limit.
+    pub fn hierarchical(panels: [usize; 3], rhs: usize) -> Self {
+        let n = panels.iter().fold(0u64, |a, p| a.saturating_add(*p as u64));
+        let unknowns = n.saturating_mul(3);
+        let [near, far, schwarz] = FAST_BYTES_PER_PANEL;
+        let growth = ((n.max(64) as f64 / 32.0).log2() / (4212.0f64 / 32.0).log2()).max(1.0);
+        let per = near as f64 + far as f64 * growth + schwarz as f64;
+        let matrix_bytes = (n as f64 * per).min(u64::MAX as f64) as u64;
+        let panel_bytes = n.saturating_mul(PANEL_BYTES as u64);
+        let rhs_bytes = unknowns
+            .saturating_mul(rhs as u64)
+            .saturating_mul(FAST_KRYLOV_VECTORS)
+            .saturating_mul(8);
+        ResourcePlan {
+            panels,
+            unknowns: unknowns.min(usize::MAX as u64) as usize,
+            matrix_bytes,
+            panel_bytes,
+            rhs_bytes,
+            memory_bytes: matrix_bytes
+                .saturating_add(panel_bytes)
+                .saturating_add(rhs_bytes),
+            solver: "H-matrix + GMRES",
         }
     }
 
@@ -131,9 +181,10 @@ impl ResourcePlan {
         let (lim, how) = limit();
         if self.memory_bytes > lim {
             return Err(Error::TooLarge(format!(
-                "the boundary-integral problem needs about {} ({} unknowns: matrix {}, panels {}), above the limit of {} ({how}); coarsen the mesh (mesh.refine) or raise --max-memory",
+                "the boundary-integral problem needs about {} ({} unknowns, {}: matrix {}, panels {}), above the limit of {} ({how}); coarsen the mesh (mesh.refine) or raise --max-memory",
                 human_bytes(self.memory_bytes),
                 self.unknowns,
+                self.solver,
                 human_bytes(self.matrix_bytes),
                 human_bytes(self.panel_bytes),
                 human_bytes(lim)
@@ -170,5 +221,14 @@ mod tests {
         // Saturates instead of overflowing.
         let huge = ResourcePlan::dense([usize::MAX, usize::MAX, 1], 12);
         assert_eq!(huge.memory_bytes, u64::MAX);
+        let huge = ResourcePlan::hierarchical([usize::MAX, usize::MAX, 1], 12);
+        assert_eq!(huge.memory_bytes, u64::MAX);
+        // The fast plan grows like N (log N), the dense one like N².
+        let (a, b) = (
+            ResourcePlan::hierarchical([1000, 3000, 200], 12),
+            ResourcePlan::hierarchical([2000, 6000, 400], 12),
+        );
+        let ratio = b.matrix_bytes as f64 / a.matrix_bytes as f64;
+        assert!(ratio > 2.0 && ratio < 2.3, "{ratio}");
     }
 }

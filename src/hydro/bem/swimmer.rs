@@ -53,6 +53,11 @@ pub struct MeshOptions {
     /// (default 0: uniform; coarse far panels let flux leak through the wall).
     #[serde(default)]
     pub wall_growth: f64,
+    /// Linear solver: `"auto"` (default: dense LU up to
+    /// [`super::fast::AUTO_THRESHOLD`] unknowns, the fast H-matrix solve
+    /// above), `"dense"` or `"hmatrix"`.
+    #[serde(default)]
+    pub solver: super::fast::Solver,
 }
 
 impl Default for MeshOptions {
@@ -64,6 +69,7 @@ impl Default for MeshOptions {
             tail_aspect: tail_aspect(),
             wall_spacing: wall_spacing(),
             wall_growth: 0.0,
+            solver: Default::default(),
         }
     }
 }
@@ -194,8 +200,11 @@ pub struct BemModel {
     pub seconds: f64,
     /// Channel, if any.
     pub channel: Option<ChannelSpec>,
-    /// Estimated memory of the solve ([`plan`]).
+    /// Memory of the solve: the dense plan's estimate ([`plan`]), or what
+    /// the fast solve stored (H-matrix and preconditioner).
     pub memory_bytes: u64,
+    /// What the fast solve did, when it was used ([`super::fast`]).
+    pub fast: Option<super::fast::FastStats>,
 }
 
 /// The swimmer's scene: body, tail (at phase `psi`) and, with a channel, its
@@ -219,6 +228,8 @@ pub fn scene(
         } else {
             Symmetry::None
         },
+        solver: mesh.solver,
+        fast: Default::default(),
     })
 }
 
@@ -280,8 +291,9 @@ fn layout(swimmer: &Swimmer, mesh: &MeshOptions, channel: Option<&ChannelSpec>) 
     Ok(Layout { hb, ht, wall })
 }
 
-/// The resource plan of the swimmer's dense solve (12 right-hand sides),
-/// from the panel counts of its mesh, without meshing.
+/// The resource plan of the swimmer's solve (12 right-hand sides) by the
+/// solver `mesh.solver` picks, from the panel counts of its mesh, without
+/// meshing.
 pub fn plan(
     swimmer: &Swimmer,
     mesh: &MeshOptions,
@@ -306,7 +318,13 @@ pub fn plan(
             n
         }
     };
-    Ok(ResourcePlan::dense([body, tail, wall], 12))
+    let counts = [body, tail, wall];
+    let n3 = 3 * (body.saturating_add(tail).saturating_add(wall));
+    Ok(if mesh.solver.is_fast(n3) {
+        ResourcePlan::hierarchical(counts, 12)
+    } else {
+        ResourcePlan::dense(counts, 12)
+    })
 }
 
 /// Build the body, tail (at phase `psi`) and wall surfaces, in that order,
@@ -421,7 +439,7 @@ impl BemModel {
                 "the one-solve-per-period model needs a scene symmetric about the swimmer's axis (free space or a coaxial channel)",
             ));
         }
-        let (r, unknowns) = s.resistance(&[Role::Body, Role::Tail], mu)?;
+        let (r, unknowns, fast) = s.resistance_stats(&[Role::Body, Role::Tail], mu)?;
         let mut r0 = Matrix12::zeros();
         for i in 0..12 {
             for j in 0..12 {
@@ -443,7 +461,11 @@ impl BemModel {
                 .map(|r| s.surface(r).map_or(0, |w| w.panels.len())),
             seconds: t.elapsed().as_secs_f64(),
             channel: channel.copied(),
-            memory_bytes: plan(swimmer, mesh, channel)?.memory_bytes,
+            memory_bytes: match &fast {
+                Some(f) => f.hmatrix.bytes + f.schwarz_bytes,
+                None => plan(swimmer, mesh, channel)?.memory_bytes,
+            },
+            fast,
         })
     }
 
@@ -482,6 +504,8 @@ pub fn wall_resistance(
         surfaces,
         kernel,
         symmetry: Symmetry::None,
+        solver: mesh.solver,
+        fast: Default::default(),
     };
     scene.resistance(moving, mu)
 }

@@ -1,0 +1,366 @@
+//! The fast solve of a large boundary-integral system: the single-layer
+//! matrix as an H-matrix ([`super::hmatrix`]), GMRES ([`super::gmres`]) and a
+//! restricted additive Schwarz preconditioner (Cai & Sarkis, *SIAM J. Sci.
+//! Comput.* 21, 792, 1999) whose blocks are clusters of panels grown by an
+//! overlap of a few panel sizes.
+//!
+//! Why overlap: a first-kind single-layer system couples each panel most
+//! strongly to its neighbours, and a cluster's edge panels feel the panels
+//! across the edge as much as their own cluster. Measured on the E. coli
+//! minicell in its channel (12,636 unknowns, GMRES to 1e-5): block-Jacobi on
+//! disjoint clusters needs 97 iterations, a two-level (coarse constant
+//! densities) variant barely fewer; overlapping by 4 panel sizes, 20–23.
+//!
+//! Memory grows like the near field (a fixed number of neighbours per
+//! panel) plus the compressed far field (`N log N`), instead of `N²`; time
+//! likewise, instead of `N³`. The dense LU ([`super::solve_in_place`])
+//! stays the reference and the default below [`AUTO_THRESHOLD`] unknowns,
+//! where it is faster.
+
+use super::Kernel;
+use super::cluster::ClusterTree;
+use super::gmres::{GmresOptions, GmresStats, Preconditioner, gmres};
+use super::hmatrix::{HMatrix, HOptions, HStats};
+use super::plan::human_bytes;
+use crate::error::{Error, Result};
+use crate::geometry::mesh::Panel;
+use faer::{Mat, MatMut, MatRef};
+use rayon::prelude::*;
+use serde::{Deserialize, Serialize};
+
+/// Linear solver of the boundary-integral system (`mesh.solver`).
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Default, Serialize, Deserialize)]
+#[serde(rename_all = "lowercase")]
+pub enum Solver {
+    /// Dense LU up to [`AUTO_THRESHOLD`] unknowns, the fast solve above.
+    #[default]
+    Auto,
+    /// Dense LU (the reference).
+    Dense,
+    /// H-matrix, GMRES and overlapping Schwarz ([`solve`]).
+    Hmatrix,
+}
+
+/// Unknowns above which [`Solver::Auto`] uses the fast solve. Below it
+/// the dense LU is faster on 2 cores (base case in its channel, 2,916
+/// unknowns: dense 0.33 s; the fast solve's fixed costs do not pay).
+pub const AUTO_THRESHOLD: usize = 6000;
+
+impl Solver {
+    /// Whether a system of `unknowns` is solved the fast way.
+    pub fn is_fast(self, unknowns: usize) -> bool {
+        match self {
+            Solver::Auto => unknowns > AUTO_THRESHOLD,
+            Solver::Dense => false,
+            Solver::Hmatrix => true,
+        }
+    }
+}
+
+/// Settings of the fast solve.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct FastOptions {
+    /// The H-matrix.
+    pub h: HOptions,
+    /// GMRES.
+    pub gmres: GmresOptions,
+    /// Panels per Schwarz cluster before the overlap is added.
+    pub schwarz_leaf: usize,
+    /// Overlap: a panel joins a cluster's block if it lies within this
+    /// many panel sizes (of the cluster's panel) of one of its panels.
+    pub overlap: f64,
+}
+
+impl Default for FastOptions {
+    fn default() -> Self {
+        FastOptions {
+            h: HOptions {
+                leaf: 32,
+                eta: 2.0,
+                tol: 1e-4,
+                single: true,
+                recompress: false,
+            },
+            gmres: GmresOptions {
+                tol: 1e-5,
+                restart: 60,
+                max_iterations: 600,
+            },
+            schwarz_leaf: 256,
+            overlap: 4.0,
+        }
+    }
+}
+
+/// What the fast solve did.
+#[derive(Debug, Clone, Copy, PartialEq, Serialize)]
+pub struct FastStats {
+    /// The H-matrix.
+    pub hmatrix: HStats,
+    /// GMRES.
+    pub gmres: GmresStats,
+    /// Schwarz blocks.
+    pub schwarz_blocks: usize,
+    /// Bytes of their LU factors (single precision).
+    pub schwarz_bytes: u64,
+    /// Seconds building the H-matrix.
+    pub seconds_hmatrix: f64,
+    /// Seconds assembling and factoring the Schwarz blocks.
+    pub seconds_preconditioner: f64,
+    /// Seconds in GMRES.
+    pub seconds_gmres: f64,
+}
+
+/// Restricted additive Schwarz: each block is a cluster of panels and its
+/// overlap, its matrix taken from the H-matrix and LU-factored in place in
+/// single precision (a preconditioner needs no more; flexible GMRES keeps
+/// the solution's accuracy), of which only the cluster's own unknowns are
+/// written back.
+pub struct Schwarz {
+    blocks: Vec<LocalBlock>,
+}
+
+struct LocalBlock {
+    /// Scalar indices, owned first.
+    idx: Vec<usize>,
+    /// How many of them are owned.
+    own: usize,
+    /// LU factors (in place) and the row permutation.
+    lu: Mat<f32>,
+    perm: Vec<usize>,
+    perm_inv: Vec<usize>,
+}
+
+impl Schwarz {
+    /// Blocks of `panels`: clusters of at most `leaf` panels, each grown by
+    /// the panels within `overlap` panel sizes of one of its panels, with
+    /// their entries from `h`.
+    pub fn new(h: &HMatrix, panels: &[&Panel], leaf: usize, overlap: f64) -> Self {
+        use faer::dyn_stack::{MemBuffer, MemStack};
+        use faer::linalg::lu::partial_pivoting::factor;
+        let points: Vec<_> = panels.iter().map(|p| p.point).collect();
+        let tree = ClusterTree::new(&points, leaf);
+        let blocks = tree
+            .leaves()
+            .par_iter()
+            .map(|&l| {
+                let c = &tree.nodes[l];
+                let own = &tree.perm[c.start..c.end];
+                let reach = overlap * own.iter().map(|&i| panels[i].size).fold(0.0, f64::max);
+                let mut set: Vec<usize> = own.to_vec();
+                let mine: std::collections::HashSet<usize> = own.iter().copied().collect();
+                for (j, q) in points.iter().enumerate() {
+                    if mine.contains(&j)
+                        || (0..3).any(|k| q[k] < c.lo[k] - reach || q[k] > c.hi[k] + reach)
+                    {
+                        continue;
+                    }
+                    if own
+                        .iter()
+                        .any(|&i| (points[i] - q).norm() <= overlap * panels[i].size)
+                    {
+                        set.push(j);
+                    }
+                }
+                let mut lu = h.submatrix(&set);
+                let n = lu.nrows();
+                let (mut perm, mut perm_inv) = (vec![0usize; n], vec![0usize; n]);
+                let mut mem = MemBuffer::new(factor::lu_in_place_scratch::<usize, f32>(
+                    n,
+                    n,
+                    faer::Par::Seq,
+                    Default::default(),
+                ));
+                factor::lu_in_place(
+                    lu.as_mut(),
+                    &mut perm,
+                    &mut perm_inv,
+                    faer::Par::Seq,
+                    MemStack::new(&mut mem),
+                    Default::default(),
+                );
+                LocalBlock {
+                    idx: set
+                        .iter()
+                        .flat_map(|&i| [3 * i, 3 * i + 1, 3 * i + 2])
+                        .collect(),
+                    own: 3 * own.len(),
+                    lu,
+                    perm,
+                    perm_inv,
+                }
+            })
+            .collect();
+        Schwarz { blocks }
+    }
+
+    /// Blocks and the bytes of their factors.
+    pub fn size(&self) -> (usize, u64) {
+        let b = self
+            .blocks
+            .iter()
+            .map(|b| 4 * (b.idx.len() as u64) * b.idx.len() as u64)
+            .sum();
+        (self.blocks.len(), b)
+    }
+}
+
+impl Preconditioner for Schwarz {
+    fn solve(&self, mut x: MatMut<'_, f64>) {
+        use faer::dyn_stack::{MemBuffer, MemStack};
+        use faer::linalg::lu::partial_pivoting::solve;
+        let k = x.ncols();
+        let xr = x.as_ref();
+        let parts: Vec<Mat<f32>> = self
+            .blocks
+            .par_iter()
+            .map(|b| {
+                let n = b.idx.len();
+                let mut r = Mat::from_fn(n, k, |i, c| xr[(b.idx[i], c)] as f32);
+                let mut mem = MemBuffer::new(solve::solve_in_place_scratch::<usize, f32>(
+                    n,
+                    k,
+                    faer::Par::Seq,
+                ));
+                let p = faer::perm::PermRef::new_checked(&b.perm, &b.perm_inv, n);
+                solve::solve_in_place_with_conj(
+                    b.lu.as_ref(),
+                    b.lu.as_ref(),
+                    p,
+                    faer::Conj::No,
+                    r.as_mut(),
+                    faer::Par::Seq,
+                    MemStack::new(&mut mem),
+                );
+                r
+            })
+            .collect();
+        for (b, r) in self.blocks.iter().zip(parts) {
+            for c in 0..k {
+                for (i, &row) in b.idx.iter().enumerate().take(b.own) {
+                    x[(row, c)] = r[(i, c)] as f64;
+                }
+            }
+        }
+    }
+}
+
+/// Solve `A X = B` for the single-layer matrix `A` of `panels` (unit
+/// viscosity, the dense assembly's entries) the fast way, within `budget`
+/// bytes for the H-matrix and the preconditioner.
+pub fn solve<K: Kernel>(
+    kernel: &K,
+    panels: &[&Panel],
+    b: MatRef<'_, f64>,
+    opts: &FastOptions,
+    budget: u64,
+) -> Result<(Mat<f64>, FastStats)> {
+    // The work is parallel over blocks (rayon); faer's own kernels inside
+    // run sequentially, restored on every return.
+    struct Restore(faer::Par);
+    impl Drop for Restore {
+        fn drop(&mut self) {
+            faer::set_global_parallelism(self.0);
+        }
+    }
+    let _restore = Restore(faer::get_global_parallelism());
+    faer::set_global_parallelism(faer::Par::Seq);
+    let t = std::time::Instant::now();
+    let h = HMatrix::with_budget(kernel, panels, &opts.h, budget)?;
+    let seconds_hmatrix = t.elapsed().as_secs_f64();
+    let t = std::time::Instant::now();
+    let pre = Schwarz::new(&h, panels, opts.schwarz_leaf, opts.overlap);
+    let (schwarz_blocks, schwarz_bytes) = pre.size();
+    let hb = h.stats().bytes;
+    if hb.saturating_add(schwarz_bytes) > budget {
+        return Err(Error::TooLarge(format!(
+            "the fast boundary-integral solve needs {} (H-matrix {}, preconditioner {}), above the limit of {}",
+            human_bytes(hb + schwarz_bytes),
+            human_bytes(hb),
+            human_bytes(schwarz_bytes),
+            human_bytes(budget)
+        )));
+    }
+    let seconds_preconditioner = t.elapsed().as_secs_f64();
+    let t = std::time::Instant::now();
+    let mut x = Mat::<f64>::zeros(b.nrows(), b.ncols());
+    let st = gmres(&h, &pre, b, x.as_mut(), &opts.gmres)?;
+    if (0..x.ncols()).any(|c| (0..x.nrows()).any(|i| !x[(i, c)].is_finite())) {
+        return Err(Error::NonFinite("fast boundary-integral solve".into()));
+    }
+    Ok((
+        x,
+        FastStats {
+            hmatrix: h.stats(),
+            gmres: st,
+            schwarz_blocks,
+            schwarz_bytes,
+            seconds_hmatrix,
+            seconds_preconditioner,
+            seconds_gmres: t.elapsed().as_secs_f64(),
+        },
+    ))
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::hydro::bem::{Role, swimmer};
+    use crate::io::presets;
+
+    fn base_case_scene() -> (crate::problem::Problem, crate::hydro::bem::Scene) {
+        let p = presets::get("base-case").unwrap().config.problem().unwrap();
+        let s = swimmer::scene(&p.swimmer, &p.mesh, p.channel.as_ref(), 0.4).unwrap();
+        (p, s)
+    }
+
+    /// With tight tolerances (H-matrix blocks to 1e-12 in double
+    /// precision, GMRES to 1e-12) the fast solve is the dense LU: the 12×12
+    /// grand resistance of the base case in its channel (2,916 unknowns)
+    /// agrees to 1e-8 relative (measured 1.2e-13). The H-matrix is then
+    /// barely compressed; what is tested is that nothing else (clustering,
+    /// permutations, Schwarz blocks, GMRES) changes the answer.
+    #[test]
+    fn fast_solve_equals_the_dense_lu_at_tight_tolerances() {
+        let (p, mut s) = base_case_scene();
+        let parts = [Role::Body, Role::Tail];
+        s.solver = Solver::Dense;
+        let (dense, n, none) = s.resistance_stats(&parts, p.viscosity).unwrap();
+        assert!(none.is_none());
+        s.solver = Solver::Hmatrix;
+        s.fast.h.tol = 1e-12;
+        s.fast.h.single = false;
+        s.fast.gmres.tol = 1e-12;
+        let (fast, n2, st) = s.resistance_stats(&parts, p.viscosity).unwrap();
+        assert_eq!(n, n2);
+        let st = st.expect("the fast solve ran");
+        let err = (&fast - &dense).norm() / dense.norm();
+        assert!(err < 1e-8, "relative difference {err:e} ({st:?})");
+        assert!(st.gmres.residual <= 1e-12);
+    }
+
+    /// At the default settings (H-matrix blocks to 1e-4 in single
+    /// precision, GMRES to 1e-5) the grand resistance of the same case is
+    /// within 1e-4 of the dense one (measured 4.8e-6), and the H-matrix
+    /// stores fewer numbers than the dense matrix.
+    #[test]
+    fn default_fast_solve_is_close_to_the_dense_lu() {
+        let (p, mut s) = base_case_scene();
+        let parts = [Role::Body, Role::Tail];
+        s.solver = Solver::Dense;
+        let (dense, _, _) = s.resistance_stats(&parts, p.viscosity).unwrap();
+        s.solver = Solver::Hmatrix;
+        let (fast, _, st) = s.resistance_stats(&parts, p.viscosity).unwrap();
+        let st = st.unwrap();
+        let err = (&fast - &dense).norm() / dense.norm();
+        assert!(err < 1e-4, "relative difference {err:e} ({st:?})");
+        assert!(st.hmatrix.compression < 1.0, "{st:?}");
+    }
+
+    #[test]
+    fn auto_picks_the_dense_lu_for_small_systems() {
+        assert!(!Solver::Auto.is_fast(AUTO_THRESHOLD));
+        assert!(Solver::Auto.is_fast(AUTO_THRESHOLD + 3));
+        assert!(Solver::Hmatrix.is_fast(30) && !Solver::Dense.is_fast(1 << 30));
+    }
+}

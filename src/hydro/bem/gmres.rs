@@ -1,0 +1,319 @@
+//! Restarted, right-preconditioned GMRES (Saad & Schultz 1986; Saad,
+//! *Iterative Methods for Sparse Linear Systems*, 2003, Alg. 9.5) for several
+//! right-hand sides at once: every column has its own Krylov space,
+//! Hessenberg matrix and Givens rotations, but the operator and the
+//! preconditioner are applied to all columns together (one pass over the
+//! matrix serves the 12 unit motions of body and tail).
+//!
+//! Right preconditioning keeps the monitored residual the true one,
+//! `‖b − A x‖ / ‖b‖`, which is what the stopping test uses. The
+//! preconditioned vectors `z_j = M⁻¹ v_j` are kept and the update is
+//! `x += Σ y_j z_j` (flexible GMRES, Saad, *SIAM J. Sci. Comput.* 14, 461,
+//! 1993), so a preconditioner applied in single precision, or not exactly
+//! linear, does not limit the accuracy reached.
+//!
+//! Hand-written: no maintained Rust crate offers GMRES on faer matrices with
+//! batched right-hand sides and a user operator (argmin minimises, it does
+//! not solve linear systems).
+
+use crate::error::{Error, Result};
+use faer::{Mat, MatMut, MatRef};
+
+/// A linear operator applied to blocks of vectors.
+pub trait Operator: Sync {
+    /// Dimension `n` (square).
+    fn dim(&self) -> usize;
+    /// `y = A x` for every column.
+    fn apply(&self, x: MatRef<'_, f64>, y: MatMut<'_, f64>);
+}
+
+/// A preconditioner `M ≈ A`.
+pub trait Preconditioner: Sync {
+    /// `x ← M⁻¹ x` for every column.
+    fn solve(&self, x: MatMut<'_, f64>);
+}
+
+/// No preconditioning.
+pub struct Identity;
+
+impl Preconditioner for Identity {
+    fn solve(&self, _x: MatMut<'_, f64>) {}
+}
+
+impl Operator for Mat<f64> {
+    fn dim(&self) -> usize {
+        self.nrows()
+    }
+    fn apply(&self, x: MatRef<'_, f64>, mut y: MatMut<'_, f64>) {
+        faer::linalg::matmul::matmul(
+            y.as_mut(),
+            faer::Accum::Replace,
+            self.as_ref(),
+            x,
+            1.0,
+            faer::get_global_parallelism(),
+        );
+    }
+}
+
+/// Stopping rule.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct GmresOptions {
+    /// Relative residual `‖b − A x‖/‖b‖` to reach in every column.
+    pub tol: f64,
+    /// Krylov vectors kept before a restart.
+    pub restart: usize,
+    /// Largest number of Arnoldi steps in all.
+    pub max_iterations: usize,
+}
+
+impl Default for GmresOptions {
+    fn default() -> Self {
+        GmresOptions {
+            tol: 1e-10,
+            restart: 80,
+            max_iterations: 2000,
+        }
+    }
+}
+
+/// What a solve took.
+#[derive(Debug, Clone, Copy, PartialEq, serde::Serialize)]
+pub struct GmresStats {
+    /// Arnoldi steps (each one operator and one preconditioner application).
+    pub iterations: usize,
+    /// Largest relative residual over the columns at the end (recomputed, not estimated).
+    pub residual: f64,
+}
+
+fn dot(a: &[f64], b: &[f64]) -> f64 {
+    a.iter().zip(b).map(|(x, y)| x * y).sum()
+}
+
+fn col(m: &Mat<f64>, c: usize) -> &[f64] {
+    m.col_as_slice(c)
+}
+
+/// Solve `A X = B` to [`GmresOptions::tol`]; `x` holds the initial guess
+/// on entry (zeros are fine) and the solution on return.
+pub fn gmres(
+    op: &dyn Operator,
+    pre: &dyn Preconditioner,
+    b: MatRef<'_, f64>,
+    mut x: MatMut<'_, f64>,
+    opts: &GmresOptions,
+) -> Result<GmresStats> {
+    let n = op.dim();
+    let k = b.ncols();
+    let m = opts.restart.max(1);
+    let bnorm: Vec<f64> = (0..k)
+        .map(|c| b.col(c).norm_l2())
+        .map(|v| if v > 0.0 { v } else { 1.0 })
+        .collect();
+    let mut iterations = 0;
+    let mut r = Mat::<f64>::zeros(n, k);
+    loop {
+        // True residual r = b − A x.
+        op.apply(x.as_ref(), r.as_mut());
+        for c in 0..k {
+            for i in 0..n {
+                r[(i, c)] = b[(i, c)] - r[(i, c)];
+            }
+        }
+        let beta: Vec<f64> = (0..k)
+            .map(|c| col(&r, c).iter().map(|v| v * v).sum::<f64>().sqrt())
+            .collect();
+        let worst = (0..k).map(|c| beta[c] / bnorm[c]).fold(0.0, f64::max);
+        if !worst.is_finite() {
+            return Err(Error::NonFinite("GMRES residual".into()));
+        }
+        if worst <= opts.tol {
+            return Ok(GmresStats {
+                iterations,
+                residual: worst,
+            });
+        }
+        if iterations >= opts.max_iterations {
+            return Err(Error::NoConvergence(format!(
+                "GMRES reached relative residual {worst:.2e} (target {:.1e}) after {iterations} iterations",
+                opts.tol
+            )));
+        }
+        // Per-column Arnoldi state.
+        let mut active: Vec<bool> = (0..k).map(|c| beta[c] > opts.tol * bnorm[c]).collect();
+        let mut steps = vec![0usize; k];
+        let mut h: Vec<Vec<Vec<f64>>> = vec![Vec::with_capacity(m); k];
+        let mut rot: Vec<Vec<(f64, f64)>> = vec![Vec::with_capacity(m); k];
+        let mut g: Vec<Vec<f64>> = (0..k).map(|c| vec![beta[c]]).collect();
+        let mut v0 = r.clone();
+        for c in 0..k {
+            let s = if active[c] { 1.0 / beta[c] } else { 0.0 };
+            for i in 0..n {
+                v0[(i, c)] *= s;
+            }
+        }
+        let mut basis = vec![v0];
+        let mut zs: Vec<Mat<f64>> = Vec::with_capacity(m);
+        let mut w = Mat::<f64>::zeros(n, k);
+        for j in 0..m {
+            if !active.iter().any(|a| *a) || iterations >= opts.max_iterations {
+                break;
+            }
+            iterations += 1;
+            let mut z = basis[j].clone();
+            pre.solve(z.as_mut());
+            op.apply(z.as_ref(), w.as_mut());
+            zs.push(z);
+            for c in 0..k {
+                if !active[c] {
+                    for i in 0..n {
+                        w[(i, c)] = 0.0;
+                    }
+                    continue;
+                }
+                // Modified Gram–Schmidt, then a second pass (keeps the basis
+                // orthogonal to round-off on ill-conditioned first-kind systems).
+                let mut hc = vec![0.0; j + 2];
+                for _pass in 0..2 {
+                    for (i, v) in basis.iter().enumerate() {
+                        let d = dot(w.col_as_slice(c), col(v, c));
+                        hc[i] += d;
+                        let vi = col(v, c);
+                        let wc = w.col_as_slice_mut(c);
+                        for (a, b) in wc.iter_mut().zip(vi) {
+                            *a -= d * b;
+                        }
+                    }
+                }
+                let hn = w.col_as_slice(c).iter().map(|v| v * v).sum::<f64>().sqrt();
+                hc[j + 1] = hn;
+                let s = if hn > 0.0 { 1.0 / hn } else { 0.0 };
+                for a in w.col_as_slice_mut(c) {
+                    *a *= s;
+                }
+                // Previous rotations, then a new one annihilating hc[j+1].
+                for (i, (cs, sn)) in rot[c].iter().enumerate() {
+                    let (a, b) = (hc[i], hc[i + 1]);
+                    hc[i] = cs * a + sn * b;
+                    hc[i + 1] = -sn * a + cs * b;
+                }
+                let (a, b) = (hc[j], hc[j + 1]);
+                let d = a.hypot(b);
+                let (cs, sn) = if d > 0.0 { (a / d, b / d) } else { (1.0, 0.0) };
+                hc[j] = d;
+                hc[j + 1] = 0.0;
+                rot[c].push((cs, sn));
+                let gj = g[c][j];
+                g[c][j] = cs * gj;
+                g[c].push(-sn * gj);
+                h[c].push(hc);
+                steps[c] = j + 1;
+                if g[c][j + 1].abs() <= 0.5 * opts.tol * bnorm[c] || hn == 0.0 {
+                    active[c] = false;
+                }
+            }
+            basis.push(w.clone());
+        }
+        // x += Z y, y from the triangular systems.
+        for c in 0..k {
+            let s = steps[c];
+            let mut y = vec![0.0; s];
+            for i in (0..s).rev() {
+                let mut acc = g[c][i];
+                for (l, yl) in y.iter().enumerate().take(s).skip(i + 1) {
+                    acc -= h[c][l][i] * yl;
+                }
+                y[i] = acc / h[c][i][i];
+            }
+            let mut dx = vec![0.0; n];
+            for (i, yi) in y.iter().enumerate() {
+                for (a, b) in dx.iter_mut().zip(col(&zs[i], c)) {
+                    *a += yi * b;
+                }
+            }
+            for (i, d) in dx.iter().enumerate() {
+                x[(i, c)] += d;
+            }
+        }
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// A well-conditioned non-symmetric test matrix (diagonally dominant).
+    fn matrix(n: usize) -> Mat<f64> {
+        Mat::from_fn(n, n, |i, j| {
+            let d = i as f64 - j as f64;
+            if i == j {
+                4.0 + (i as f64 * 0.3).sin()
+            } else {
+                (0.7 * d).cos() / (1.0 + d * d)
+            }
+        })
+    }
+
+    #[test]
+    fn solves_several_right_hand_sides_to_the_tolerance() {
+        let n = 200;
+        let a = matrix(n);
+        let xs = Mat::from_fn(n, 3, |i, c| ((i * (c + 1)) as f64 * 0.1).cos());
+        let b = &a * &xs;
+        let mut x = Mat::<f64>::zeros(n, 3);
+        // Restart 10 forces several cycles.
+        let opts = GmresOptions {
+            tol: 1e-12,
+            restart: 10,
+            max_iterations: 500,
+        };
+        let st = gmres(&a, &Identity, b.as_ref(), x.as_mut(), &opts).unwrap();
+        assert!(st.residual <= 1e-12);
+        // Error ≤ cond(A) × residual; cond ≈ 3 for this matrix.
+        let err = (&x - &xs).norm_l2() / xs.norm_l2();
+        assert!(err < 1e-11, "error {err:e}");
+    }
+
+    #[test]
+    fn an_exact_preconditioner_converges_in_one_step() {
+        struct Exact(Mat<f64>);
+        impl Preconditioner for Exact {
+            fn solve(&self, mut x: MatMut<'_, f64>) {
+                let y = &self.0 * x.as_ref();
+                x.copy_from(&y);
+            }
+        }
+        let n = 60;
+        let a = matrix(n);
+        let inv = {
+            use faer::linalg::solvers::DenseSolveCore;
+            a.partial_piv_lu().inverse()
+        };
+        let b = Mat::from_fn(n, 2, |i, c| (i + c) as f64);
+        let mut x = Mat::<f64>::zeros(n, 2);
+        let st = gmres(
+            &a,
+            &Exact(inv),
+            b.as_ref(),
+            x.as_mut(),
+            &GmresOptions::default(),
+        )
+        .unwrap();
+        assert_eq!(st.iterations, 1);
+    }
+
+    #[test]
+    fn reports_no_convergence_instead_of_a_wrong_answer() {
+        let n = 100;
+        let a = matrix(n);
+        let b = Mat::from_fn(n, 1, |i, _| i as f64);
+        let mut x = Mat::<f64>::zeros(n, 1);
+        let opts = GmresOptions {
+            tol: 1e-14,
+            restart: 2,
+            max_iterations: 3,
+        };
+        let e = gmres(&a, &Identity, b.as_ref(), x.as_mut(), &opts).unwrap_err();
+        assert!(e.to_string().contains("GMRES"), "{e}");
+    }
+}

@@ -1,0 +1,713 @@
+//! Hierarchical (H-) matrix of the single-layer operator: the blocks between
+//! well-separated clusters of panels are stored as low-rank products
+//! `U Vᵀ` found by adaptive cross approximation, the others densely
+//! (Bebendorf, *Numer. Math.* 86, 565, 2000; Hackbusch, *Hierarchical
+//! Matrices*, 2015, ch. 5 and 9). Memory and assembly grow like
+//! `N log N` instead of `N²`; the matrix is applied, not factored, inside
+//! GMRES ([`super::gmres`]).
+//!
+//! * Clusters: [`ClusterTree`] on the collocation points.
+//! * Admissibility: `min(diam t, diam s) ≤ η dist(t, s)` (standard, η = 1).
+//! * Entries: exactly those of the dense assembly ([`super::panel_integral`],
+//!   the same distance-adapted quadrature and singular rule, `1/(8π)`
+//!   included), so that with a tight tolerance the H-matrix reproduces the
+//!   dense one (tested to 1e-10).
+//! * Cross approximation in 3×3 panel blocks: each step takes the three
+//!   rows of a pivot panel and the three columns of the panel where their
+//!   residual is largest, and adds their cross `C P⁺ R` (rank ≤ 3, the 3×3
+//!   pivot block `P` pseudo-inverted by SVD); it stops when the new term's
+//!   Frobenius norm falls below `tol` times the running estimate of the
+//!   block's norm (Bebendorf's stopping rule). A block whose rank would
+//!   make it dearer than dense is assembled densely instead.
+//!
+//! Hand-written: no Rust crate provides H-matrices for a user kernel.
+
+use super::cluster::ClusterTree;
+use super::plan::human_bytes;
+use super::{Kernel, panel_integral};
+use crate::error::{Error, Result};
+use crate::geometry::mesh::Panel;
+use faer::{Mat, MatMut, MatRef};
+use nalgebra::{Matrix3, Vector3};
+use rayon::prelude::*;
+use std::f64::consts::PI;
+use std::sync::atomic::{AtomicU64, Ordering};
+
+/// How the H-matrix is built.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct HOptions {
+    /// Panels per leaf cluster.
+    pub leaf: usize,
+    /// Admissibility parameter η.
+    pub eta: f64,
+    /// Relative accuracy of each low-rank block.
+    pub tol: f64,
+    /// Store in single precision (half the memory and memory traffic; its
+    /// rounding, 6e-8 relative, is far below a `tol` of 1e-4 or more).
+    pub single: bool,
+    /// Recompress each cross approximation by QR and SVD to its minimal
+    /// rank at `tol` (E. coli minicell at tol 1e-4: 37 % less memory for
+    /// the H-matrix, 0.5 s more to build it on 2 cores).
+    pub recompress: bool,
+}
+
+impl Default for HOptions {
+    fn default() -> Self {
+        HOptions {
+            leaf: 32,
+            eta: 1.0,
+            tol: 1e-6,
+            single: false,
+            recompress: false,
+        }
+    }
+}
+
+/// A stored matrix, in double or single precision.
+enum Store {
+    F64(Mat<f64>),
+    F32(Mat<f32>),
+}
+
+impl Store {
+    fn new(a: Mat<f64>, single: bool) -> Self {
+        if single {
+            Store::F32(Mat::from_fn(a.nrows(), a.ncols(), |i, j| a[(i, j)] as f32))
+        } else {
+            Store::F64(a)
+        }
+    }
+    fn len(&self) -> usize {
+        match self {
+            Store::F64(a) => a.nrows() * a.ncols(),
+            Store::F32(a) => a.nrows() * a.ncols(),
+        }
+    }
+    fn bytes(&self) -> u64 {
+        match self {
+            Store::F64(_) => 8 * self.len() as u64,
+            Store::F32(_) => 4 * self.len() as u64,
+        }
+    }
+    fn ncols(&self) -> usize {
+        match self {
+            Store::F64(a) => a.ncols(),
+            Store::F32(a) => a.ncols(),
+        }
+    }
+}
+
+enum Data {
+    Dense(Store),
+    LowRank { u: Store, v: Store },
+}
+
+impl Data {
+    fn len(&self) -> usize {
+        match self {
+            Data::Dense(a) => a.len(),
+            Data::LowRank { u, v } => u.len() + v.len(),
+        }
+    }
+    fn bytes(&self) -> u64 {
+        match self {
+            Data::Dense(a) => a.bytes(),
+            Data::LowRank { u, v } => u.bytes() + v.bytes(),
+        }
+    }
+    /// `out += A x` (`x32`: `x` rounded to single precision, for single blocks).
+    fn mul_add(&self, out: MatMut<'_, f64>, x: MatRef<'_, f64>, x32: MatRef<'_, f32>) {
+        use faer::linalg::matmul::matmul;
+        use faer::{Accum, Par};
+        // Single-precision blocks: the block's product in single
+        // precision (faer), added to the double-precision accumulator.
+        let add32 = |mut out: MatMut<'_, f64>, t: Mat<f32>| {
+            for c in 0..t.ncols() {
+                let o = out
+                    .as_mut()
+                    .col_mut(c)
+                    .try_as_col_major_mut()
+                    .expect("accumulator columns are contiguous")
+                    .as_slice_mut();
+                for (a, b) in o.iter_mut().zip(t.col_as_slice(c)) {
+                    *a += *b as f64;
+                }
+            }
+        };
+        match self {
+            Data::Dense(Store::F64(a)) => matmul(out, Accum::Add, a.as_ref(), x, 1.0, Par::Seq),
+            Data::Dense(Store::F32(a)) => add32(out, a * x32),
+            Data::LowRank {
+                u: Store::F64(u),
+                v: Store::F64(v),
+            } => {
+                let t = v.transpose() * x;
+                matmul(out, Accum::Add, u.as_ref(), t.as_ref(), 1.0, Par::Seq);
+            }
+            Data::LowRank {
+                u: Store::F32(u),
+                v: Store::F32(v),
+            } => add32(out, u * (v.transpose() * x32)),
+            Data::LowRank { .. } => unreachable!("both factors share a precision"),
+        }
+    }
+}
+
+struct Block {
+    /// Panel positions (in tree order) of the rows.
+    rows: (usize, usize),
+    /// Panel positions of the columns.
+    cols: (usize, usize),
+    admissible: bool,
+    data: Data,
+}
+
+/// The H-matrix, in the original panel order for its users.
+pub struct HMatrix {
+    n: usize,
+    /// `perm[k]` = original panel index at tree position `k`.
+    perm: Vec<usize>,
+    /// Inverse of `perm`.
+    pos: Vec<usize>,
+    blocks: Vec<Block>,
+}
+
+/// Sizes of an H-matrix.
+#[derive(Debug, Clone, Copy, PartialEq, serde::Serialize)]
+pub struct HStats {
+    /// Scalar unknowns.
+    pub unknowns: usize,
+    /// Stored numbers (dense entries plus low-rank factors).
+    pub stored: usize,
+    /// Of which in dense blocks.
+    pub dense: usize,
+    /// Low-rank blocks.
+    pub low_rank_blocks: usize,
+    /// Admissible blocks (low-rank, or dense where that was cheaper).
+    pub admissible_blocks: usize,
+    /// Numbers stored in the admissible blocks.
+    pub admissible_stored: usize,
+    /// Largest rank found.
+    pub max_rank: usize,
+    /// Bytes of the stored numbers.
+    pub bytes: u64,
+    /// Stored numbers / `unknowns²`.
+    pub compression: f64,
+}
+
+const SCALE: f64 = 1.0 / (8.0 * PI);
+
+/// One 3×3 entry block: velocity at target panel `ti` due to source panel `sj`.
+pub(super) fn entry<K: Kernel>(k: &K, panels: &[&Panel], ti: usize, sj: usize) -> Matrix3<f64> {
+    panel_integral(k, &panels[ti].point, panels[sj], ti == sj) * SCALE
+}
+
+fn dense_block<K: Kernel>(
+    k: &K,
+    panels: &[&Panel],
+    perm: &[usize],
+    rows: (usize, usize),
+    cols: (usize, usize),
+) -> Mat<f64> {
+    let (m, n) = (rows.1 - rows.0, cols.1 - cols.0);
+    let mut a = Mat::<f64>::zeros(3 * m, 3 * n);
+    for j in 0..n {
+        for i in 0..m {
+            let e = entry(k, panels, perm[rows.0 + i], perm[cols.0 + j]);
+            for r in 0..3 {
+                for c in 0..3 {
+                    a[(3 * i + r, 3 * j + c)] = e[(r, c)];
+                }
+            }
+        }
+    }
+    a
+}
+
+/// Cross approximation of one admissible block; `None` when it would not
+/// pay (dense is then cheaper).
+fn aca<K: Kernel>(
+    k: &K,
+    panels: &[&Panel],
+    perm: &[usize],
+    rows: (usize, usize),
+    cols: (usize, usize),
+    tol: f64,
+    recompress_ranks: bool,
+) -> Option<(Mat<f64>, Mat<f64>)> {
+    let (m, n) = (rows.1 - rows.0, cols.1 - cols.0);
+    let (mr, nc) = (3 * m, 3 * n);
+    // Dearer than dense beyond this rank.
+    let max_rank = (mr * nc) / (mr + nc);
+    let mut us: Vec<Vec<f64>> = Vec::new(); // columns of U (length mr)
+    let mut vs: Vec<Vec<f64>> = Vec::new(); // columns of V (length nc)
+    let mut used = vec![false; m];
+    let mut norm2 = 0.0f64;
+    let mut pivot = 0usize;
+    loop {
+        used[pivot] = true;
+        // Residual rows of the pivot panel: 3 × nc.
+        let ti = perm[rows.0 + pivot];
+        let mut r = vec![[0.0f64; 3]; nc];
+        for j in 0..n {
+            let e = entry(k, panels, ti, perm[cols.0 + j]);
+            for c in 0..3 {
+                r[3 * j + c] = [e[(0, c)], e[(1, c)], e[(2, c)]];
+            }
+        }
+        for (u, v) in us.iter().zip(&vs) {
+            for (col, rv) in r.iter_mut().enumerate() {
+                for a in 0..3 {
+                    rv[a] -= u[3 * pivot + a] * v[col];
+                }
+            }
+        }
+        // Source panel where the residual rows are largest.
+        let (jbest, best) = (0..n)
+            .map(|j| {
+                let s: f64 = (0..3)
+                    .map(|c| r[3 * j + c].iter().map(|x| x * x).sum::<f64>())
+                    .sum();
+                (j, s)
+            })
+            .fold((0, -1.0), |a, b| if b.1 > a.1 { b } else { a });
+        let next_unused = |used: &[bool]| used.iter().position(|u| !u);
+        if best <= 0.0 || !best.is_finite() {
+            // These rows are already reproduced; try a row not yet seen.
+            match next_unused(&used) {
+                Some(p) if us.len() < max_rank => {
+                    pivot = p;
+                    continue;
+                }
+                _ => break,
+            }
+        }
+        // Residual columns of that panel: mr × 3.
+        let sj = perm[cols.0 + jbest];
+        let mut cmat = vec![[0.0f64; 3]; mr];
+        for i in 0..m {
+            let e = entry(k, panels, perm[rows.0 + i], sj);
+            for a in 0..3 {
+                cmat[3 * i + a] = [e[(a, 0)], e[(a, 1)], e[(a, 2)]];
+            }
+        }
+        for (u, v) in us.iter().zip(&vs) {
+            for (row, cv) in cmat.iter_mut().enumerate() {
+                for c in 0..3 {
+                    cv[c] -= u[row] * v[3 * jbest + c];
+                }
+            }
+        }
+        // Pivot block P = R[:, jbest] (3×3), P = W Σ Zᵀ.
+        let mut p = Matrix3::zeros();
+        for a in 0..3 {
+            for c in 0..3 {
+                p[(a, c)] = r[3 * jbest + c][a];
+            }
+        }
+        let svd = p.svd(true, true);
+        let (w, zt) = (svd.u.unwrap(), svd.v_t.unwrap());
+        let smax = svd.singular_values.max();
+        let mut added = 0;
+        let mut term2 = 0.0;
+        let first = us.len();
+        for q in 0..3 {
+            let s = svd.singular_values[q];
+            if s <= 1e-12 * smax || s <= 0.0 {
+                continue;
+            }
+            // u = C z_q / s, v = Rᵀ w_q.
+            let u: Vec<f64> = cmat
+                .iter()
+                .map(|cv| (0..3).map(|c| cv[c] * zt[(q, c)]).sum::<f64>() / s)
+                .collect();
+            let v: Vec<f64> = r
+                .iter()
+                .map(|rv| (0..3).map(|a| rv[a] * w[(a, q)]).sum::<f64>())
+                .collect();
+            let (nu, nv) = (
+                u.iter().map(|x| x * x).sum::<f64>(),
+                v.iter().map(|x| x * x).sum::<f64>(),
+            );
+            // ‖S + u vᵀ‖² = ‖S‖² + 2 Σ (uᵢᵀu)(vᵢᵀv) + ‖u‖²‖v‖².
+            let cross: f64 = us
+                .iter()
+                .zip(&vs)
+                .map(|(ui, vi)| {
+                    let a: f64 = ui.iter().zip(&u).map(|(x, y)| x * y).sum();
+                    let b: f64 = vi.iter().zip(&v).map(|(x, y)| x * y).sum();
+                    a * b
+                })
+                .sum();
+            norm2 += 2.0 * cross + nu * nv;
+            term2 += nu * nv;
+            us.push(u);
+            vs.push(v);
+            added += 1;
+        }
+        if us.len() > max_rank {
+            return None;
+        }
+        if added == 0 || term2.sqrt() <= tol * norm2.max(0.0).sqrt() {
+            break;
+        }
+        // Next pivot: the unused panel row where the new columns are largest.
+        let next = (0..m)
+            .filter(|i| !used[*i])
+            .map(|i| {
+                let s: f64 = us[first..]
+                    .iter()
+                    .map(|u| (0..3).map(|a| u[3 * i + a] * u[3 * i + a]).sum::<f64>())
+                    .sum();
+                (i, s)
+            })
+            .fold((usize::MAX, -1.0), |a, b| if b.1 > a.1 { b } else { a });
+        if next.0 == usize::MAX {
+            break;
+        }
+        pivot = next.0;
+    }
+    let rank = us.len();
+    let u = Mat::from_fn(mr, rank, |i, q| us[q][i]);
+    let v = Mat::from_fn(nc, rank, |j, q| vs[q][j]);
+    Some(if recompress_ranks {
+        recompress(u, v, tol)
+    } else {
+        (u, v)
+    })
+}
+
+/// The cross approximation's rank is not minimal (its terms are not
+/// orthogonal): `U = Q_u R_u`, `V = Q_v R_v`, SVD of the small core
+/// `R_u R_vᵀ`, and truncation where the dropped singular values' root sum of
+/// squares falls below `tol` times the whole (Bebendorf 2008, §2.6).
+fn recompress(u: Mat<f64>, v: Mat<f64>, tol: f64) -> (Mat<f64>, Mat<f64>) {
+    let k = u.ncols();
+    if k <= 3 || u.nrows() < k || v.nrows() < k {
+        return (u, v);
+    }
+    let (qu, qv) = (u.qr(), v.qr());
+    let core = qu.thin_R() * qv.thin_R().transpose();
+    let Ok(svd) = core.thin_svd() else {
+        return (u, v);
+    };
+    let s = svd.S().column_vector();
+    let total: f64 = (0..k).map(|i| s[i] * s[i]).sum();
+    let mut tail = 0.0;
+    let mut r = k;
+    while r > 1 {
+        let t = tail + s[r - 1] * s[r - 1];
+        if t > tol * tol * total {
+            break;
+        }
+        tail = t;
+        r -= 1;
+    }
+    let w = svd.U().subcols(0, r);
+    let z = svd.V().subcols(0, r);
+    let mut ws = w.to_owned();
+    for q in 0..r {
+        for i in 0..k {
+            ws[(i, q)] *= s[q];
+        }
+    }
+    (qu.compute_thin_Q() * ws, qv.compute_thin_Q() * z)
+}
+
+fn admissible(t: &super::cluster::Cluster, s: &super::cluster::Cluster, eta: f64) -> bool {
+    let d = t.distance(s);
+    d > 0.0 && t.diameter().min(s.diameter()) <= eta * d
+}
+
+impl HMatrix {
+    /// Build the H-matrix of `panels` (all surfaces, in the dense
+    /// assembly's order) for `kernel`, with no memory limit.
+    pub fn new<K: Kernel>(kernel: &K, panels: &[&Panel], opts: &HOptions) -> Self {
+        Self::with_budget(kernel, panels, opts, u64::MAX).expect("no memory limit")
+    }
+
+    /// [`HMatrix::new`] within `budget` bytes of stored numbers: the dense
+    /// near field is known from the block tree and checked before any entry
+    /// is computed; the low-rank blocks are counted as they are made and the
+    /// build stops with [`Error::TooLarge`] once they would exceed it.
+    pub fn with_budget<K: Kernel>(
+        kernel: &K,
+        panels: &[&Panel],
+        opts: &HOptions,
+        budget: u64,
+    ) -> Result<Self> {
+        let points: Vec<Vector3<f64>> = panels.iter().map(|p| p.point).collect();
+        let tree = ClusterTree::new(&points, opts.leaf);
+        // Block tree: (row node, column node, admissible?).
+        let mut todo = vec![(0usize, 0usize)];
+        let mut leaves = Vec::new();
+        while let Some((t, s)) = todo.pop() {
+            let (ct, cs) = (&tree.nodes[t], &tree.nodes[s]);
+            if admissible(ct, cs, opts.eta) {
+                leaves.push((t, s, true));
+                continue;
+            }
+            match (ct.children, cs.children) {
+                (Some([a, b]), Some([c, d])) => {
+                    todo.extend([(a, c), (a, d), (b, c), (b, d)]);
+                }
+                (Some([a, b]), None) => todo.extend([(a, s), (b, s)]),
+                (None, Some([c, d])) => todo.extend([(t, c), (t, d)]),
+                (None, None) => leaves.push((t, s, false)),
+            }
+        }
+        let perm = &tree.perm;
+        let per = if opts.single { 36 } else { 72 };
+        let bytes =
+            |t: usize, s: usize| per * (tree.nodes[t].len() as u64) * tree.nodes[s].len() as u64;
+        let near: u64 = leaves
+            .iter()
+            .filter(|l| !l.2)
+            .map(|&(t, s, _)| bytes(t, s))
+            .sum();
+        let too_large = |what: &str, b: u64| {
+            Error::TooLarge(format!(
+                "the hierarchical matrix needs more than {} ({what}), above the limit of {}; coarsen the mesh (mesh.refine) or raise --max-memory",
+                human_bytes(b),
+                human_bytes(budget)
+            ))
+        };
+        if near > budget {
+            return Err(too_large("its dense near field", near));
+        }
+        let used = AtomicU64::new(near);
+        let blocks: Vec<Block> = leaves
+            .par_iter()
+            .map(|&(t, s, adm)| {
+                let rows = (tree.nodes[t].start, tree.nodes[t].end);
+                let cols = (tree.nodes[s].start, tree.nodes[s].end);
+                if used.load(Ordering::Relaxed) > budget {
+                    return Err(too_large("so far", used.load(Ordering::Relaxed)));
+                }
+                let st = |a: Mat<f64>| Store::new(a, opts.single);
+                let data = if adm {
+                    let d = match aca(kernel, panels, perm, rows, cols, opts.tol, opts.recompress) {
+                        Some((u, v)) => Data::LowRank { u: st(u), v: st(v) },
+                        None => Data::Dense(st(dense_block(kernel, panels, perm, rows, cols))),
+                    };
+                    used.fetch_add(d.bytes(), Ordering::Relaxed);
+                    d
+                } else {
+                    Data::Dense(st(dense_block(kernel, panels, perm, rows, cols)))
+                };
+                Ok(Block {
+                    rows,
+                    cols,
+                    admissible: adm,
+                    data,
+                })
+            })
+            .collect::<Result<_>>()?;
+        let total = used.load(Ordering::Relaxed);
+        if total > budget {
+            return Err(too_large("in all", total));
+        }
+        let mut pos = vec![0; panels.len()];
+        for (k, &i) in tree.perm.iter().enumerate() {
+            pos[i] = k;
+        }
+        Ok(HMatrix {
+            n: 3 * panels.len(),
+            perm: tree.perm.clone(),
+            pos,
+            blocks,
+        })
+    }
+
+    /// Its sizes.
+    pub fn stats(&self) -> HStats {
+        let (mut stored, mut dense, mut lr, mut max_rank) = (0usize, 0usize, 0usize, 0usize);
+        let (mut adm, mut adm_stored, mut bytes) = (0usize, 0usize, 0u64);
+        for b in &self.blocks {
+            if b.admissible {
+                adm += 1;
+                adm_stored += b.data.len();
+            }
+            stored += b.data.len();
+            bytes += b.data.bytes();
+            match &b.data {
+                Data::Dense(a) => dense += a.len(),
+                Data::LowRank { u, .. } => {
+                    lr += 1;
+                    max_rank = max_rank.max(u.ncols());
+                }
+            }
+        }
+        HStats {
+            unknowns: self.n,
+            stored,
+            dense,
+            low_rank_blocks: lr,
+            admissible_blocks: adm,
+            admissible_stored: adm_stored,
+            max_rank,
+            bytes,
+            compression: stored as f64 / (self.n as f64 * self.n as f64),
+        }
+    }
+
+    /// The entries `A[set, set]` (3×3 per panel pair, `set` in original
+    /// panel indices, in its order), in single precision, from the stored
+    /// blocks (low-rank ones to their tolerance): a preconditioner's local
+    /// matrices without integrating again.
+    pub fn submatrix(&self, set: &[usize]) -> Mat<f32> {
+        let m = set.len();
+        let mut out = Mat::<f32>::zeros(3 * m, 3 * m);
+        // (tree position, local index), by position.
+        let mut at: Vec<(usize, usize)> = set
+            .iter()
+            .enumerate()
+            .map(|(l, &i)| (self.pos[i], l))
+            .collect();
+        at.sort_unstable();
+        let within = |r: (usize, usize)| {
+            let a = at.partition_point(|x| x.0 < r.0);
+            let b = at.partition_point(|x| x.0 < r.1);
+            &at[a..b]
+        };
+        for b in &self.blocks {
+            let (rs, cs) = (within(b.rows), within(b.cols));
+            if rs.is_empty() || cs.is_empty() {
+                continue;
+            }
+            // The block's rows and columns that are in the set, as a dense sub-block.
+            let sub: Mat<f32> = match &b.data {
+                Data::Dense(a) => Mat::from_fn(3 * rs.len(), 3 * cs.len(), |i, j| {
+                    let (p, q) = (rs[i / 3].0 - b.rows.0, cs[j / 3].0 - b.cols.0);
+                    let (i, j) = (3 * p + i % 3, 3 * q + j % 3);
+                    match a {
+                        Store::F64(a) => a[(i, j)] as f32,
+                        Store::F32(a) => a[(i, j)],
+                    }
+                }),
+                Data::LowRank { u, v } => {
+                    let pick = |m: &Store, sel: &[(usize, usize)], o: usize| {
+                        Mat::from_fn(3 * sel.len(), m.ncols(), |i, q| {
+                            let i = 3 * (sel[i / 3].0 - o) + i % 3;
+                            match m {
+                                Store::F64(m) => m[(i, q)] as f32,
+                                Store::F32(m) => m[(i, q)],
+                            }
+                        })
+                    };
+                    pick(u, rs, b.rows.0) * pick(v, cs, b.cols.0).transpose()
+                }
+            };
+            for (jc, &(_, lc)) in cs.iter().enumerate() {
+                for (ir, &(_, lr)) in rs.iter().enumerate() {
+                    for r in 0..3 {
+                        for c in 0..3 {
+                            out[(3 * lr + r, 3 * lc + c)] = sub[(3 * ir + r, 3 * jc + c)];
+                        }
+                    }
+                }
+            }
+        }
+        out
+    }
+
+    /// Scalar index (original order) of tree-order scalar position `k`.
+    fn original(&self, k: usize) -> usize {
+        3 * self.perm[k / 3] + k % 3
+    }
+}
+
+impl super::gmres::Operator for HMatrix {
+    fn dim(&self) -> usize {
+        self.n
+    }
+
+    fn apply(&self, x: MatRef<'_, f64>, mut y: MatMut<'_, f64>) {
+        let k = x.ncols();
+        let n = self.n;
+        // To tree order.
+        let xp = Mat::from_fn(n, k, |i, c| x[(self.original(i), c)]);
+        let xp32 = Mat::from_fn(n, k, |i, c| xp[(i, c)] as f32);
+        // A few accumulators (not one per rayon split): chunks of blocks.
+        let chunk = self
+            .blocks
+            .len()
+            .div_ceil(4 * rayon::current_num_threads())
+            .max(1);
+        let yp = self
+            .blocks
+            .par_chunks(chunk)
+            .map(|bs| {
+                let mut acc = Mat::<f64>::zeros(n, k);
+                for b in bs {
+                    let (r0, r1) = (3 * b.rows.0, 3 * b.rows.1);
+                    let (c0, c1) = (3 * b.cols.0, 3 * b.cols.1);
+                    b.data.mul_add(
+                        acc.as_mut().subrows_mut(r0, r1 - r0),
+                        xp.as_ref().subrows(c0, c1 - c0),
+                        xp32.as_ref().subrows(c0, c1 - c0),
+                    );
+                }
+                acc
+            })
+            .reduce(|| Mat::<f64>::zeros(n, k), |a, b| a + b);
+        for i in 0..n {
+            let o = self.original(i);
+            for c in 0..k {
+                y[(o, c)] = yp[(i, c)];
+            }
+        }
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::hydro::bem::gmres::Operator;
+    use crate::hydro::bem::{Oseen, assemble, swimmer};
+    use crate::io::presets;
+
+    /// The H-matrix applied to vectors equals the dense matrix to its
+    /// tolerance (each block is within `tol` of its own norm, so the whole
+    /// is too; measured 0.38, 0.10 and 0.10 × tol at 1e-4, 1e-8, 1e-11, the
+    /// same in single precision at 1e-4), and compresses (18 % of the
+    /// dense entries at 1e-4 for this 6,786-unknown swimmer).
+    #[test]
+    fn reproduces_the_dense_operator_to_its_tolerance() {
+        // The E. coli minicell (a long tail: a well-compressible scene) in
+        // free space on a coarse mesh.
+        let p = presets::get("e-coli-minicell-cfd")
+            .unwrap()
+            .config
+            .problem()
+            .unwrap();
+        let mut mesh = p.mesh;
+        mesh.refine = 0.75;
+        let s = swimmer::scene(&p.swimmer, &mesh, None, 0.3).unwrap();
+        let refs: Vec<_> = s.surfaces.iter().collect();
+        let panels: Vec<&Panel> = s.surfaces.iter().flat_map(|x| x.panels.iter()).collect();
+        let a = assemble(&Oseen, &refs);
+        let n = a.nrows();
+        let x = Mat::from_fn(n, 3, |i, c| ((i * 7 + c * 13) as f64 * 0.61).sin());
+        let yd = &a * &x;
+        for (tol, single) in [(1e-4, true), (1e-4, false), (1e-8, false), (1e-11, false)] {
+            let h = HMatrix::new(
+                &Oseen,
+                &panels,
+                &HOptions {
+                    tol,
+                    single,
+                    ..HOptions::default()
+                },
+            );
+            let mut y = Mat::<f64>::zeros(n, 3);
+            h.apply(x.as_ref(), y.as_mut());
+            let err = (&y - &yd).norm_l2() / yd.norm_l2();
+            let st = h.stats();
+            assert!(err < tol, "tol {tol:e}: error {err:e} ({st:?})");
+            if tol >= 1e-4 {
+                assert!(st.compression < 0.5, "{st:?}");
+            }
+        }
+    }
+}
