@@ -5,6 +5,10 @@
 //!   mesh, assembly, in-place LU, 12 right-hand sides, plus the period average.
 //! * `base_case_channel_refined`: the same at mesh refinement 1.5.
 //! * `hi_studies_figs_8_to_10`: the N_λ and B₀ HI studies (23 cases).
+//! * `e_coli_minicell_channel`: Table IV's minicell in its 10-diameter
+//!   channel (12,636 unknowns) by the solver `mesh.solver = "auto"` picks
+//!   (H-matrix + GMRES), plus the period average; `..._dense`: the same by
+//!   the dense LU (before the fast solve existed).
 
 use criterion::{Criterion, criterion_group, criterion_main};
 use heliswim::analysis::period_average;
@@ -37,6 +41,29 @@ fn benches(c: &mut Criterion) {
             }
         })
     });
+    for (name, solver) in [
+        (
+            "e_coli_minicell_channel",
+            heliswim::hydro::bem::fast::Solver::Auto,
+        ),
+        (
+            "e_coli_minicell_channel_dense",
+            heliswim::hydro::bem::fast::Solver::Dense,
+        ),
+    ] {
+        let mut p = presets::get("e-coli-minicell-cfd")
+            .unwrap()
+            .config
+            .problem()
+            .unwrap();
+        p.mesh.solver = solver;
+        g.bench_function(name, |b| {
+            b.iter(|| {
+                let m = p.bem_model().unwrap();
+                period_average(&m, &p.actuation, &p.dofs, black_box(32)).unwrap()
+            })
+        });
+    }
     g.finish();
 }
 

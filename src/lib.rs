@@ -73,3 +73,22 @@ pub mod quadrature;
 pub mod swim;
 
 pub use error::{Error, Result};
+
+/// Clear the upper halves of the vector registers (`vzeroupper`) if the
+/// CPU has AVX. heliswim is compiled for baseline x86-64 (SSE); on a thread
+/// where faer's AVX-512 kernels left the upper register state dirty, SSE
+/// code runs several times slower (measured: meshing the E. coli minicell
+/// after a solve took 1.4 s instead of 0.2 s). Called at the start of the
+/// parallel tasks of meshing, assembly and the fast solve.
+#[doc(hidden)]
+#[inline]
+pub fn zeroupper() {
+    #[cfg(target_arch = "x86_64")]
+    {
+        if std::arch::is_x86_feature_detected!("avx") {
+            // SAFETY: the instruction exists (AVX detected) and only clears
+            // register state that no live value occupies here.
+            unsafe { std::arch::x86_64::_mm256_zeroupper() }
+        }
+    }
+}

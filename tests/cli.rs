@@ -221,6 +221,36 @@ fn expect_error(args_before: &[&str], toml: &str, field: &str) {
 }
 
 #[test]
+fn bem_solver_choice_and_its_errors() {
+    // `--solver hmatrix` on the base case in its channel (2,916 unknowns)
+    // agrees with the dense LU to 1e-3 (measured 3e-5 on V_x);
+    // the JSON names the solver.
+    let run = |s: &str| {
+        json(&heliswim(&[
+            "bem",
+            "--preset",
+            "base-case",
+            "--solver",
+            s,
+            "--json",
+        ]))
+    };
+    let (d, h) = (run("dense"), run("hmatrix"));
+    assert_eq!(d["solver"], "dense LU");
+    assert_eq!(h["solver"], "H-matrix + GMRES");
+    assert!(h["fast_solve"]["gmres"]["iterations"].as_u64().unwrap() > 0);
+    let v = |j: &serde_json::Value| j["mean_velocity"][0].as_f64().unwrap();
+    assert!((v(&h) / v(&d) - 1.0).abs() < 1e-3, "{} vs {}", v(&h), v(&d));
+    let out = heliswim(&["bem", "--preset", "base-case", "--solver", "magic"]);
+    assert_eq!(out.status.code(), Some(2));
+    expect_error(
+        &["bem"],
+        &format!("{CONTRACT}\n[mesh]\nsolver = \"magic\"\n"),
+        "mesh.solver",
+    );
+}
+
+#[test]
 fn bad_input_gives_one_clear_message() {
     let rft = ["rft"];
     let sub = |from: &str, to: &str| -> String {

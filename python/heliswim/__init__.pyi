@@ -48,8 +48,12 @@ def bem(
     time_stepping: bool = False,
     periods: int = 1,
     compare_free_space: bool = False,
+    solver: Optional[str] = None,
 ) -> Dict[str, Any]:
     """Boundary-integral swimming: the dict of `heliswim bem --json`.
+
+    ``solver`` overrides ``mesh.solver``: ``"auto"`` (dense LU up to 6,000
+    unknowns, H-matrix + GMRES above), ``"dense"`` or ``"hmatrix"``.
 
     ``mesh`` refines the panels (2 = half as large); ``time_stepping`` moves the
     swimmer over ``periods`` relative to free space, its channel or a plane

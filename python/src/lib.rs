@@ -246,7 +246,7 @@ fn rft(py: Python<'_>, cfg: &Bound<'_, PyAny>, phases: usize) -> PyResult<Py<PyA
 /// moved in time relative to free space, its channel or a plane wall (the
 /// dict of `heliswim bem --json`).
 #[pyfunction]
-#[pyo3(signature = (cfg, mesh=None, free_space=false, channel_diameter=None, time_stepping=false, periods=1, compare_free_space=false))]
+#[pyo3(signature = (cfg, mesh=None, free_space=false, channel_diameter=None, time_stepping=false, periods=1, compare_free_space=false, solver=None))]
 #[allow(clippy::too_many_arguments)]
 fn bem(
     py: Python<'_>,
@@ -257,14 +257,20 @@ fn bem(
     time_stepping: bool,
     periods: usize,
     compare_free_space: bool,
+    solver: Option<&str>,
 ) -> PyResult<Py<PyAny>> {
     let l = loaded(cfg)?;
+    let solver = solver
+        .map(|s| heliswim::hydro::bem::fast::Solver::parse("solver", s))
+        .transpose()
+        .map_err(to_py)?;
     let req = app::bem::BemRequest {
         overrides: BemOverrides {
             mesh,
             channel_diameter,
             channel_length: None,
             free_space,
+            solver,
         },
         periods,
         free_space_reference: compare_free_space,

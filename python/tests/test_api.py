@@ -187,6 +187,16 @@ def test_bem_and_hi_equal_cli(tmp_path):
     assert h["channel"] is None and h["unknowns"] == b["unknowns"]
 
 
+def test_bem_solver_choice():
+    """The fast solve (H-matrix + GMRES) against the dense LU on the base
+    case in its channel: V_x within 1e-3 (measured 3e-5)."""
+    d = hs.bem("base-case", solver="dense")
+    h = hs.bem("base-case", solver="hmatrix")
+    assert d["solver"] == "dense LU" and h["solver"] == "H-matrix + GMRES"
+    assert "fast_solve" not in d and h["fast_solve"]["gmres"]["iterations"] > 0
+    assert h["mean_velocity"][0] == pytest.approx(d["mean_velocity"][0], rel=1e-3)
+
+
 def test_compare_equals_cli(tmp_path):
     cfg = hs.preset("e-coli-minicell")
     cfg["mesh"] = {"refine": 0.75}

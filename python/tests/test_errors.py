@@ -65,6 +65,7 @@ def test_same_message_as_cli(tmp_path):
         (lambda: hs.sweep("e-coli-minicell", vary={"tail.nonsense": [1.0]}), "nonsense"),
         (lambda: hs.loads("[fluid]\nviscosity = 'x'"), "viscosity"),
         (lambda: hs.bem("e-coli-minicell", mesh=-1.0), "mesh.refine"),
+        (lambda: hs.bem("base-case", solver="magic"), "solver"),
         (lambda: hs.calibrate(hs.preset("base-case")), "--observed-speed"),
     ],
 )

@@ -221,6 +221,8 @@ pub struct BemOverrides {
     pub channel_length: Option<f64>,
     /// Drop any channel: unbounded fluid.
     pub free_space: bool,
+    /// `mesh.solver`.
+    pub solver: Option<crate::hydro::bem::fast::Solver>,
 }
 
 impl BemOverrides {
@@ -235,6 +237,11 @@ impl BemOverrides {
         if let Some(r) = self.mesh {
             let mut m = config.mesh.unwrap_or_default();
             m.refine = r;
+            config.mesh = Some(m);
+        }
+        if let Some(s) = self.solver {
+            let mut m = config.mesh.unwrap_or_default();
+            m.solver = s;
             config.mesh = Some(m);
         }
         if self.free_space {

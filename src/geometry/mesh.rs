@@ -219,6 +219,7 @@ pub fn panels(p: &dyn Patch, h: f64) -> Vec<Panel> {
     cells
         .par_iter()
         .map(|&cell| {
+            crate::zeroupper();
             let (ua, ub, va, vb) = cell;
             let point = p.point(0.5 * (ua + ub), 0.5 * (va + vb));
             let rules = [

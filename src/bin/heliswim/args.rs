@@ -290,6 +290,9 @@ pub(crate) struct BemArgs {
     /// Mesh refinement factor (overrides mesh.refine; 2 = panels half as large).
     #[arg(long)]
     mesh: Option<f64>,
+    /// Linear solver (overrides mesh.solver): auto (dense LU up to 6,000 unknowns, H-matrix + GMRES above), dense, hmatrix.
+    #[arg(long, value_enum)]
+    solver: Option<SolverArg>,
     /// Put the swimmer in a coaxial channel of this diameter (overrides [channel]).
     #[arg(long)]
     channel_diameter: Option<f64>,
@@ -314,8 +317,20 @@ impl BemArgs {
             channel_diameter: self.channel_diameter,
             channel_length: self.channel_length,
             free_space: self.free_space,
+            solver: self.solver.map(|s| match s {
+                SolverArg::Auto => heliswim::hydro::bem::fast::Solver::Auto,
+                SolverArg::Dense => heliswim::hydro::bem::fast::Solver::Dense,
+                SolverArg::Hmatrix => heliswim::hydro::bem::fast::Solver::Hmatrix,
+            }),
         }
     }
+}
+
+#[derive(Clone, Copy, ValueEnum)]
+pub(crate) enum SolverArg {
+    Auto,
+    Dense,
+    Hmatrix,
 }
 
 #[derive(Clone, Copy, ValueEnum)]

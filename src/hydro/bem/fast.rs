@@ -47,6 +47,19 @@ pub enum Solver {
 pub const AUTO_THRESHOLD: usize = 6000;
 
 impl Solver {
+    /// Parse `auto`, `dense` or `hmatrix` (the field is named in the error).
+    pub fn parse(field: &str, s: &str) -> Result<Self> {
+        match s {
+            "auto" => Ok(Solver::Auto),
+            "dense" => Ok(Solver::Dense),
+            "hmatrix" => Ok(Solver::Hmatrix),
+            _ => Err(Error::input(
+                field,
+                format!("`{s}`: expected auto, dense or hmatrix"),
+            )),
+        }
+    }
+
     /// Whether a system of `unknowns` is solved the fast way.
     pub fn is_fast(self, unknowns: usize) -> bool {
         match self {
@@ -144,6 +157,7 @@ impl Schwarz {
             .leaves()
             .par_iter()
             .map(|&l| {
+                crate::zeroupper();
                 let c = &tree.nodes[l];
                 let own = &tree.perm[c.start..c.end];
                 let reach = overlap * own.iter().map(|&i| panels[i].size).fold(0.0, f64::max);
@@ -232,9 +246,11 @@ impl Preconditioner for Schwarz {
                     faer::Par::Seq,
                     MemStack::new(&mut mem),
                 );
+                crate::zeroupper();
                 r
             })
             .collect();
+        crate::zeroupper();
         for (b, r) in self.blocks.iter().zip(parts) {
             for c in 0..k {
                 for (i, &row) in b.idx.iter().enumerate().take(b.own) {

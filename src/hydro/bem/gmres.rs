@@ -115,6 +115,7 @@ pub fn gmres(
     loop {
         // True residual r = b − A x.
         op.apply(x.as_ref(), r.as_mut());
+        crate::zeroupper();
         for c in 0..k {
             for i in 0..n {
                 r[(i, c)] = b[(i, c)] - r[(i, c)];
@@ -163,6 +164,7 @@ pub fn gmres(
             let mut z = basis[j].clone();
             pre.solve(z.as_mut());
             op.apply(z.as_ref(), w.as_mut());
+            crate::zeroupper();
             zs.push(z);
             for c in 0..k {
                 if !active[c] {

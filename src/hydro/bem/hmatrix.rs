@@ -122,6 +122,7 @@ impl Data {
         // Single-precision blocks: the block's product in single
         // precision (faer), added to the double-precision accumulator.
         let add32 = |mut out: MatMut<'_, f64>, t: Mat<f32>| {
+            crate::zeroupper();
             for c in 0..t.ncols() {
                 let o = out
                     .as_mut()
@@ -479,6 +480,7 @@ impl HMatrix {
         let blocks: Vec<Block> = leaves
             .par_iter()
             .map(|&(t, s, adm)| {
+                crate::zeroupper();
                 let rows = (tree.nodes[t].start, tree.nodes[t].end);
                 let cols = (tree.nodes[s].start, tree.nodes[s].end);
                 if used.load(Ordering::Relaxed) > budget {
@@ -640,6 +642,7 @@ impl super::gmres::Operator for HMatrix {
             .map(|bs| {
                 let mut acc = Mat::<f64>::zeros(n, k);
                 for b in bs {
+                    crate::zeroupper();
                     let (r0, r1) = (3 * b.rows.0, 3 * b.rows.1);
                     let (c0, c1) = (3 * b.cols.0, 3 * b.cols.1);
                     b.data.mul_add(
@@ -650,7 +653,11 @@ impl super::gmres::Operator for HMatrix {
                 }
                 acc
             })
-            .reduce(|| Mat::<f64>::zeros(n, k), |a, b| a + b);
+            .collect::<Vec<_>>()
+            // Summed in a fixed order: the same input gives the same output
+            // to the last bit, whatever the scheduling.
+            .into_iter()
+            .fold(Mat::<f64>::zeros(n, k), |a, b| a + b);
         for i in 0..n {
             let o = self.original(i);
             for c in 0..k {

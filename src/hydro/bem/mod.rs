@@ -234,6 +234,7 @@ pub fn assemble_block<K: Kernel>(
         .par_col_chunks_mut(3)
         .enumerate()
         .for_each(|(j, mut cols)| {
+            crate::zeroupper();
             let p = sources[j];
             for (i, t) in targets.iter().enumerate() {
                 let k = panel_integral(kernel, &t.point, p, same && i == j) * scale;
@@ -283,6 +284,7 @@ pub fn solve_in_place(a: &mut Mat<f64>, b: &mut Mat<f64>) -> Result<()> {
     }
     let lu = a.as_ref();
     solve::solve_in_place_with_conj(lu, lu, p, faer::Conj::No, b.as_mut(), par, stack);
+    crate::zeroupper();
     Ok(())
 }
 
@@ -492,6 +494,7 @@ pub fn velocity_at_with<K: Kernel>(
     points
         .par_iter()
         .map(|x| {
+            crate::zeroupper();
             panels
                 .iter()
                 .zip(f)

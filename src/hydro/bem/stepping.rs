@@ -277,6 +277,7 @@ impl ChannelWall {
 
 impl Hydrodynamics for Stepper {
     fn resistance(&self, config: &Configuration) -> Result<GrandResistance> {
+        crate::zeroupper();
         let q: Matrix3<f64> = config.orientation.to_rotation_matrix().into_inner();
         let r = config.position;
         let tail_rot = q * rot_x(config.tail_phase);
