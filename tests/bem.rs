@@ -586,7 +586,7 @@ fn resource_plan_counts_the_mesh_exactly_before_meshing() {
             assert_eq!(planned.panels, counts, "{name} refine {refine}");
             // The solver `mesh.solver = "auto"` picks: the fast one for the
             // large bacteria meshes.
-            let fast = mesh.solver.is_fast(3 * counts.iter().sum::<usize>());
+            let fast = mesh.solver.is_fast(counts.iter().sum::<usize>(), counts[2]);
             assert_eq!(
                 planned,
                 if fast {

@@ -32,7 +32,9 @@ use serde::{Deserialize, Serialize};
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Default, Serialize, Deserialize)]
 #[serde(rename_all = "lowercase")]
 pub enum Solver {
-    /// Dense LU up to [`AUTO_THRESHOLD`] unknowns, the fast solve above.
+    /// The fast solve above [`AUTO_THRESHOLD`] unknowns when the channel
+    /// wall holds at most [`AUTO_WALL_SHARE`] of the panels; the dense LU
+    /// otherwise.
     #[default]
     Auto,
     /// Dense LU (the reference).
@@ -45,6 +47,15 @@ pub enum Solver {
 /// the dense LU is faster on 2 cores (base case in its channel, 2,916
 /// unknowns: dense 0.33 s; the fast solve's fixed costs do not pay).
 pub const AUTO_THRESHOLD: usize = 6000;
+
+/// Largest share of the panels on a channel wall for which [`Solver::Auto`]
+/// uses the fast solve. A swimmer in a tight channel whose wall dominates
+/// the mesh preconditions badly: the robot tails of section III.B in their
+/// 35 mm channel (40 % of the panels on the wall) needed 155 GMRES
+/// iterations and their V_x came within 0.4 % of the dense LU's, against
+/// 20 iterations and 2e-4 for the E. coli minicell (5 % on the wall) and the
+/// base case refined ×1.5 (22 %).
+pub const AUTO_WALL_SHARE: f64 = 0.25;
 
 impl Solver {
     /// Parse `auto`, `dense` or `hmatrix` (the field is named in the error).
@@ -60,10 +71,14 @@ impl Solver {
         }
     }
 
-    /// Whether a system of `unknowns` is solved the fast way.
-    pub fn is_fast(self, unknowns: usize) -> bool {
+    /// Whether a scene of `panels` panels, `wall` of them on a channel
+    /// wall, is solved the fast way.
+    pub fn is_fast(self, panels: usize, wall: usize) -> bool {
         match self {
-            Solver::Auto => unknowns > AUTO_THRESHOLD,
+            Solver::Auto => {
+                panels.saturating_mul(3) > AUTO_THRESHOLD
+                    && (wall as f64) <= AUTO_WALL_SHARE * panels as f64
+            }
             Solver::Dense => false,
             Solver::Hmatrix => true,
         }
@@ -97,7 +112,7 @@ impl Default for FastOptions {
             gmres: GmresOptions {
                 tol: 1e-5,
                 restart: 60,
-                max_iterations: 600,
+                max_iterations: 300,
             },
             schwarz_leaf: 256,
             overlap: 4.0,
@@ -300,7 +315,12 @@ pub fn solve<K: Kernel>(
     let seconds_preconditioner = t.elapsed().as_secs_f64();
     let t = std::time::Instant::now();
     let mut x = Mat::<f64>::zeros(b.nrows(), b.ncols());
-    let st = gmres(&h, &pre, b, x.as_mut(), &opts.gmres)?;
+    let st = gmres(&h, &pre, b, x.as_mut(), &opts.gmres).map_err(|e| match e {
+        Error::NoConvergence(m) => Error::NoConvergence(format!(
+            "{m} in the fast boundary-integral solve; use the dense LU (--solver dense, mesh.solver = \"dense\")"
+        )),
+        e => e,
+    })?;
     if (0..x.ncols()).any(|c| (0..x.nrows()).any(|i| !x[(i, c)].is_finite())) {
         return Err(Error::NonFinite("fast boundary-integral solve".into()));
     }
@@ -375,8 +395,10 @@ mod tests {
 
     #[test]
     fn auto_picks_the_dense_lu_for_small_systems() {
-        assert!(!Solver::Auto.is_fast(AUTO_THRESHOLD));
-        assert!(Solver::Auto.is_fast(AUTO_THRESHOLD + 3));
-        assert!(Solver::Hmatrix.is_fast(30) && !Solver::Dense.is_fast(1 << 30));
+        let n = AUTO_THRESHOLD / 3;
+        assert!(!Solver::Auto.is_fast(n, 0));
+        assert!(Solver::Auto.is_fast(n + 1, 0));
+        assert!(Solver::Auto.is_fast(4 * n, n) && !Solver::Auto.is_fast(4 * n, n + 1));
+        assert!(Solver::Hmatrix.is_fast(30, 30) && !Solver::Dense.is_fast(1 << 30, 0));
     }
 }

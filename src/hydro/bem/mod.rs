@@ -366,7 +366,12 @@ pub fn resistance_solved<K: Kernel>(
 ) -> Result<(nalgebra::DMatrix<f64>, usize, Option<fast::FastStats>)> {
     let n: usize = surfaces.iter().map(|s| s.panels.len()).sum();
     let n3 = 3 * n;
-    let is_fast = solver.is_fast(n3);
+    let wall: usize = surfaces
+        .iter()
+        .filter(|s| s.role == Role::ChannelWall)
+        .map(|s| s.panels.len())
+        .sum();
+    let is_fast = solver.is_fast(n, wall);
     if !is_fast {
         plan::ResourcePlan::dense([n, 0, 0], 6 * moving.len()).check()?;
     }

@@ -53,9 +53,10 @@ pub struct MeshOptions {
     /// (default 0: uniform; coarse far panels let flux leak through the wall).
     #[serde(default)]
     pub wall_growth: f64,
-    /// Linear solver: `"auto"` (default: dense LU up to
-    /// [`super::fast::AUTO_THRESHOLD`] unknowns, the fast H-matrix solve
-    /// above), `"dense"` or `"hmatrix"`.
+    /// Linear solver: `"auto"` (default: the fast H-matrix solve above
+    /// [`super::fast::AUTO_THRESHOLD`] unknowns unless a channel wall holds
+    /// more than [`super::fast::AUTO_WALL_SHARE`] of the panels, the dense
+    /// LU otherwise), `"dense"` or `"hmatrix"`.
     #[serde(default)]
     pub solver: super::fast::Solver,
 }
@@ -319,8 +320,8 @@ pub fn plan(
         }
     };
     let counts = [body, tail, wall];
-    let n3 = 3 * (body.saturating_add(tail).saturating_add(wall));
-    Ok(if mesh.solver.is_fast(n3) {
+    let total = body.saturating_add(tail).saturating_add(wall);
+    Ok(if mesh.solver.is_fast(total, wall) {
         ResourcePlan::hierarchical(counts, 12)
     } else {
         ResourcePlan::dense(counts, 12)
