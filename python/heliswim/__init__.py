@@ -43,6 +43,35 @@ from ._heliswim import (
 )
 
 
+def flow(cfg, points, tail_rotating=True, phase=0.0, frame="lab", mesh=None, free_space=False, solver=None):
+    """Fluid velocity around the swimmer at ``points`` (swimmer frame, an
+    ``(n, 3)`` array; origin at the body centre), the swimmer at tail phase
+    ``phase`` with its force-free velocities from the boundary-integral model.
+
+    Returns the dict of ``heliswim flow --json`` with ``points`` and
+    ``velocity`` as ``(n, 3)`` numpy arrays (NaN rows for points inside the
+    body or the tail; ``inside`` names the part). ``tail_rotating=False``
+    drags the swimmer with its swimming velocities and the tail not spinning
+    (the paper's Fig. 5(a)); ``frame="swimmer"`` subtracts the body's
+    translation.
+    """
+    import numpy as np
+
+    d = _heliswim.flow_dict(
+        cfg,
+        np.ascontiguousarray(points, dtype=float).reshape(-1, 3) if np.ndim(points) == 1 else np.ascontiguousarray(points, dtype=float),
+        tail_rotating=tail_rotating,
+        phase=phase,
+        frame=frame,
+        mesh=mesh,
+        free_space=free_space,
+        solver=solver,
+    )
+    d["points"] = np.asarray(d["points"], dtype=float).reshape(-1, 3)
+    d["velocity"] = np.array([v if v is not None else [np.nan] * 3 for v in d["velocity"]], dtype=float).reshape(-1, 3)
+    return d
+
+
 def _run_case(case, model):
     """One sweep case on a dask worker (the worker imports heliswim; the
     case's config travels as a dict). Returns (True, result) or (False, message)."""
@@ -82,6 +111,7 @@ __all__ = [
     "calibrate",
     "compare",
     "dumps",
+    "flow",
     "hi",
     "load",
     "loads",

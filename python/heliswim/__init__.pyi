@@ -40,6 +40,23 @@ def rft(cfg: ConfigLike, phases: int = 64) -> Dict[str, Any]:
     ``motor_power_mean`` and ``net_velocity_lab`` (lab frame, screw axis).
     """
 
+def flow(
+    cfg: ConfigLike,
+    points: Any,
+    tail_rotating: bool = True,
+    phase: float = 0.0,
+    frame: str = "lab",
+    mesh: Optional[float] = None,
+    free_space: bool = False,
+    solver: Optional[str] = None,
+) -> Dict[str, Any]:
+    """Fluid velocity at ``points`` ((n, 3), swimmer frame) around the swimmer
+    at tail phase ``phase``: the dict of `heliswim flow --json` with
+    ``points`` and ``velocity`` as (n, 3) arrays (NaN rows inside a part;
+    ``inside`` names it). ``tail_rotating=False`` drags the swimmer (Fig. 5(a));
+    ``frame="swimmer"`` subtracts the body's translation."""
+    ...
+
 def bem(
     cfg: ConfigLike,
     mesh: Optional[float] = None,

@@ -285,6 +285,63 @@ fn bem(
     }
 }
 
+/// The fluid velocity at `points` (an `(n, 3)` float array, swimmer frame)
+/// around the swimmer at tail phase `phase` (the dict of `heliswim flow
+/// --json`; `heliswim.flow` turns it into arrays).
+#[pyfunction]
+#[pyo3(signature = (cfg, points, tail_rotating=true, phase=0.0, frame="lab", mesh=None, free_space=false, solver=None))]
+#[allow(clippy::too_many_arguments)]
+fn flow_dict(
+    py: Python<'_>,
+    cfg: &Bound<'_, PyAny>,
+    points: numpy::PyReadonlyArray2<'_, f64>,
+    tail_rotating: bool,
+    phase: f64,
+    frame: &str,
+    mesh: Option<f64>,
+    free_space: bool,
+    solver: Option<&str>,
+) -> PyResult<Py<PyAny>> {
+    let l = loaded(cfg)?;
+    let a = points.as_array();
+    if a.ncols() != 3 {
+        return Err(input_err(
+            "points",
+            format!("expected an (n, 3) array, got {} columns", a.ncols()),
+        ));
+    }
+    let pts: Vec<[f64; 3]> = a.rows().into_iter().map(|r| [r[0], r[1], r[2]]).collect();
+    let frame = match frame {
+        "lab" => app::flow::FlowFrame::Lab,
+        "swimmer" => app::flow::FlowFrame::Swimmer,
+        other => {
+            return Err(input_err(
+                "frame",
+                format!("`{other}`: expected lab or swimmer"),
+            ));
+        }
+    };
+    let solver = solver
+        .map(|s| heliswim::hydro::bem::fast::Solver::parse("solver", s))
+        .transpose()
+        .map_err(to_py)?;
+    let req = app::flow::FlowRequest {
+        points: pts,
+        tail_not_rotating: !tail_rotating,
+        phase,
+        frame,
+        overrides: BemOverrides {
+            mesh,
+            channel_diameter: None,
+            channel_length: None,
+            free_space,
+            solver,
+        },
+    };
+    let r = compute(py, || app::flow::flow(&l, &req, &Interrupt))?;
+    to_dict(py, &r)
+}
+
 /// HI coefficients (the dict of `heliswim hi --json`).
 #[pyfunction]
 #[pyo3(signature = (cfg, quick=false, samples=64))]
@@ -516,6 +573,7 @@ fn _heliswim(m: &Bound<'_, PyModule>) -> PyResult<()> {
     m.add("ConfigError", m.py().get_type::<ConfigError>())?;
     m.add_class::<Model>()?;
     m.add_function(wrap_pyfunction!(presets, m)?)?;
+    m.add_function(wrap_pyfunction!(flow_dict, m)?)?;
     m.add_function(wrap_pyfunction!(preset, m)?)?;
     m.add_function(wrap_pyfunction!(loads, m)?)?;
     m.add_function(wrap_pyfunction!(load, m)?)?;

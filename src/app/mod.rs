@@ -23,6 +23,7 @@
 
 pub mod bem;
 pub mod compare;
+pub mod flow;
 pub mod hi;
 pub mod model;
 pub mod presets;

@@ -123,6 +123,28 @@ pub(crate) enum Command {
         #[arg(long)]
         json: bool,
     },
+    /// Fluid velocity around the swimmer at given points (boundary-integral solver).
+    Flow {
+        #[command(flatten)]
+        input: Input,
+        #[command(flatten)]
+        bem: BemArgs,
+        /// CSV file with header `x,y,z`: points in the swimmer frame (origin at the body centre).
+        #[arg(long)]
+        points: std::path::PathBuf,
+        /// Whether the tail spins (false: swimming velocities imposed with the tail not rotating, a dragged swimmer as in the paper's Fig. 5(a)).
+        #[arg(long, default_value_t = true, action = clap::ArgAction::Set)]
+        tail_rotating: bool,
+        /// Tail phase ψ (rad).
+        #[arg(long, default_value_t = 0.0, allow_negative_numbers = true)]
+        phase: f64,
+        /// Frame of the velocities: lab (the fluid's) or swimmer (the body's translation subtracted). Named so because `--frame` sets the actuation frame.
+        #[arg(long, value_enum, default_value_t = FlowFrameArg::Lab)]
+        flow_frame: FlowFrameArg,
+        /// Print JSON instead of a table.
+        #[arg(long)]
+        json: bool,
+    },
     /// Hydrodynamic-interaction coefficients (eqs. 15–19, Table VI) from the boundary-integral solver.
     Hi {
         #[command(flatten)]
@@ -327,6 +349,12 @@ impl BemArgs {
 }
 
 #[derive(Clone, Copy, ValueEnum)]
+pub(crate) enum FlowFrameArg {
+    Lab,
+    Swimmer,
+}
+
+#[derive(Clone, Copy, ValueEnum)]
 pub(crate) enum SolverArg {
     Auto,
     Dense,
@@ -397,6 +425,7 @@ impl Command {
         match self {
             Command::Bem { bem, .. }
             | Command::Resistance { bem, .. }
+            | Command::Flow { bem, .. }
             | Command::Hi { bem, .. }
             | Command::HiStudy { bem, .. } => Some(bem),
             _ => None,
@@ -411,6 +440,7 @@ impl Command {
             | Command::Calibrate { input, .. }
             | Command::Bem { input, .. }
             | Command::Resistance { input, .. }
+            | Command::Flow { input, .. }
             | Command::Hi { input, .. }
             | Command::HiStudy { input, .. }
             | Command::Sweep { input, .. }
@@ -427,6 +457,7 @@ impl Command {
             | Command::Calibrate { json, .. }
             | Command::Bem { json, .. }
             | Command::Resistance { json, .. }
+            | Command::Flow { json, .. }
             | Command::Hi { json, .. }
             | Command::HiStudy { json, .. }
             | Command::Compare { json, .. }

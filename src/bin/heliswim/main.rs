@@ -4,7 +4,7 @@
 
 mod args;
 
-use args::{Cli, Command, PartArg, PresetAction, SweepAction, SweepModel};
+use args::{Cli, Command, FlowFrameArg, PartArg, PresetAction, SweepAction, SweepModel};
 use clap::Parser;
 use heliswim::app::{self, Progress};
 use heliswim::{Error, Result};
@@ -173,6 +173,28 @@ fn run(cmd: &Command) -> Result<()> {
                 PartArg::Swimmer => app::bem::Part::Swimmer,
             };
             let r = app::bem::resistance(&input.load()?, &bem.overrides(), part, &bar)?;
+            emit(&r, *json, |r| r.human())
+        }
+        Command::Flow {
+            input,
+            bem,
+            points,
+            tail_rotating,
+            phase,
+            flow_frame,
+            json,
+        } => {
+            let req = app::flow::FlowRequest {
+                points: app::flow::read_points(points)?,
+                tail_not_rotating: !*tail_rotating,
+                phase: *phase,
+                frame: match flow_frame {
+                    FlowFrameArg::Lab => app::flow::FlowFrame::Lab,
+                    FlowFrameArg::Swimmer => app::flow::FlowFrame::Swimmer,
+                },
+                overrides: bem.overrides(),
+            };
+            let r = app::flow::flow(&input.load()?, &req, &bar)?;
             emit(&r, *json, |r| r.human())
         }
         Command::Hi {

@@ -1,0 +1,135 @@
+//! `heliswim flow`: the fluid velocity around the swimmer — far-field decay
+//! of the free and the dragged swimmer, no-slip on the body, points inside
+//! the parts, frames, bad input.
+
+use heliswim::app::flow::{FlowFrame, FlowReport, FlowRequest, flow, read_points};
+use heliswim::app::{self, BemOverrides, Overrides, Silent, Source};
+
+fn run(points: Vec<[f64; 3]>, tail_not_rotating: bool, frame: FlowFrame) -> FlowReport {
+    let l = app::load(&Source::Preset("base-case".into()), &Overrides::default()).unwrap();
+    let req = FlowRequest {
+        points,
+        tail_not_rotating,
+        phase: 0.3,
+        frame,
+        overrides: BemOverrides {
+            free_space: true,
+            ..Default::default()
+        },
+    };
+    flow(&l, &req, &Silent).unwrap()
+}
+
+fn norm(v: &[f64; 3]) -> f64 {
+    (v[0] * v[0] + v[1] * v[1] + v[2] * v[2]).sqrt()
+}
+
+#[test]
+fn far_field_decays_like_a_force_dipole_when_free_and_a_stokeslet_when_dragged() {
+    // The base case in free space. A force-free
+    // swimmer's far field is a force dipole, |u| ∝ r⁻²; a dragged one
+    // (tail not rotating, net force ≠ 0) is a Stokeslet, |u| ∝ r⁻¹. The
+    // exponent from r = 200 and 400 body diameters (far beyond the swimmer) along
+    // three directions;
+    // the next terms are r⁻³ and r⁻², so the exponents are
+    // within a few hundredths of the leading ones (measured: −1.991, −2.010,
+    // −2.022 and −1.003, −1.005, −1.003).
+    let dirs = [[0.0, 1.0, 0.0], [0.0, 0.0, 1.0], [0.577, 0.577, 0.577]];
+    let r = [200.0, 400.0];
+    let pts: Vec<[f64; 3]> = r
+        .iter()
+        .flat_map(|r| dirs.iter().map(move |d| [d[0] * r, d[1] * r, d[2] * r]))
+        .collect();
+    for (dragged, expected) in [(false, -2.0), (true, -1.0)] {
+        let f = run(pts.clone(), dragged, FlowFrame::Lab);
+        let nf = norm(&f.net_force);
+        if dragged {
+            assert!(nf > 1e-3, "the dragged swimmer carries a force: {nf}");
+        } else {
+            assert!(nf < 1e-9, "the free swimmer is force-free: {nf}");
+        }
+        for k in 0..dirs.len() {
+            let (a, b) = (
+                norm(&f.velocity[k].unwrap()),
+                norm(&f.velocity[k + dirs.len()].unwrap()),
+            );
+            let exponent = (b / a).ln() / (r[1] / r[0]).ln();
+            assert!(
+                (exponent - expected).abs() < 0.05,
+                "dragged {dragged}, direction {k}: exponent {exponent}"
+            );
+        }
+    }
+}
+
+#[test]
+fn flow_meets_the_body_without_slip() {
+    // Approaching the body's surface from the fluid the velocity tends to
+    // the body's rigid motion U + Ω × x_s at the surface point; the
+    // difference falls like the distance δ (the shear across the gap; the
+    // quadrature stays accurate down to an eighth of a panel). Measured at
+    // δ = 0.1, 0.05, 0.025, 0.0125 D: 0.32, 0.18, 0.096, 0.050 of |U + Ω × x_s|.
+    let deltas = [0.1, 0.05, 0.025, 0.0125];
+    let pts: Vec<[f64; 3]> = deltas.iter().map(|d| [0.0, 0.5 + d, 0.0]).collect();
+    let f = run(pts, false, FlowFrame::Lab);
+    let (u, w) = (f.body_velocity, f.body_angular_velocity);
+    let xs = [0.0, 0.5, 0.0];
+    let rigid = [
+        u[0] + w[1] * xs[2] - w[2] * xs[1],
+        u[1] + w[2] * xs[0] - w[0] * xs[2],
+        u[2] + w[0] * xs[1] - w[1] * xs[0],
+    ];
+    let errs: Vec<f64> = f
+        .velocity
+        .iter()
+        .map(|v| {
+            let v = v.unwrap();
+            norm(&[v[0] - rigid[0], v[1] - rigid[1], v[2] - rigid[2]]) / norm(&rigid)
+        })
+        .collect();
+    for k in 1..errs.len() {
+        let ratio = errs[k - 1] / errs[k];
+        assert!(ratio > 1.6 && ratio < 2.2, "errors {errs:?}");
+    }
+    assert!(errs[3] < 0.06, "errors {errs:?}");
+}
+
+#[test]
+fn points_inside_the_parts_are_reported_not_computed_and_frames_differ_by_u() {
+    let pts = vec![[0.0, 0.0, 0.0], [0.6, 0.0, 0.0], [0.0, 3.0, 0.0]];
+    let lab = run(pts.clone(), false, FlowFrame::Lab);
+    assert_eq!(lab.inside, vec![Some("body"), Some("tail"), None]);
+    assert!(lab.velocity[0].is_none() && lab.velocity[1].is_none());
+    let sw = run(pts, false, FlowFrame::Swimmer);
+    let (a, b) = (lab.velocity[2].unwrap(), sw.velocity[2].unwrap());
+    for k in 0..3 {
+        assert!((a[k] - b[k] - lab.body_velocity[k]).abs() < 1e-15);
+    }
+}
+
+#[test]
+fn bad_points_are_clear_errors() {
+    let dir = std::env::temp_dir().join(format!("heliswim-flow-{}", std::process::id()));
+    std::fs::create_dir_all(&dir).unwrap();
+    for (text, needle) in [
+        ("a,b,c\n1,2,3\n", "header must be `x,y,z`"),
+        ("x,y,z\n1,two,3\n", "row 2"),
+    ] {
+        let p = dir.join("p.csv");
+        std::fs::write(&p, text).unwrap();
+        let e = read_points(&p).unwrap_err().to_string();
+        assert!(e.contains("--points") && e.contains(needle), "{e}");
+    }
+    let l = app::load(&Source::Preset("base-case".into()), &Overrides::default()).unwrap();
+    for (pts, field) in [
+        (vec![], "--points"),
+        (vec![[0.0, f64::NAN, 0.0]], "--points (row 1)"),
+    ] {
+        let req = FlowRequest {
+            points: pts,
+            ..Default::default()
+        };
+        let e = flow(&l, &req, &Silent).unwrap_err().to_string();
+        assert!(e.contains(field), "{e}");
+    }
+}
