@@ -128,22 +128,10 @@ pub const FAST_KRYLOV_VECTORS: u64 = 2 * 60 + 6;
 impl ResourcePlan {
     /// The plan of one dense solve of `panels` (body, tail, wall) with `rhs` right-hand sides.
     pub fn dense(panels: [usize; 3], rhs: usize) -> Self {
-        let n = panels.iter().fold(0u64, |a, p| a.saturating_add(*p as u64));
-        let unknowns = n.saturating_mul(3);
+        let unknowns = Self::unknowns_of(&panels);
         let matrix_bytes = unknowns.saturating_mul(unknowns).saturating_mul(8);
-        let panel_bytes = n.saturating_mul(PANEL_BYTES as u64);
         let rhs_bytes = unknowns.saturating_mul(rhs as u64 + 2).saturating_mul(8);
-        ResourcePlan {
-            panels,
-            unknowns: unknowns.min(usize::MAX as u64) as usize,
-            matrix_bytes,
-            panel_bytes,
-            rhs_bytes,
-            memory_bytes: matrix_bytes
-                .saturating_add(panel_bytes)
-                .saturating_add(rhs_bytes),
-            solver: "dense LU",
-        }
+        Self::with(panels, matrix_bytes, rhs_bytes, "dense LU")
     }
 
     /// The plan of the fast solve ([`super::fast`]) of `panels` with `rhs`
@@ -152,17 +140,31 @@ impl ResourcePlan {
     /// and the Krylov basis at its largest ([`FAST_KRYLOV_VECTORS`]). An
     /// estimate: the build counts what it stores and stops at the limit.
     pub fn hierarchical(panels: [usize; 3], rhs: usize) -> Self {
-        let n = panels.iter().fold(0u64, |a, p| a.saturating_add(*p as u64));
-        let unknowns = n.saturating_mul(3);
+        let unknowns = Self::unknowns_of(&panels);
+        let n = unknowns / 3;
         let [near, far, schwarz] = FAST_BYTES_PER_PANEL;
         let growth = ((n.max(64) as f64 / 32.0).log2() / (4212.0f64 / 32.0).log2()).max(1.0);
         let per = near as f64 + far as f64 * growth + schwarz as f64;
         let matrix_bytes = (n as f64 * per).min(u64::MAX as f64) as u64;
-        let panel_bytes = n.saturating_mul(PANEL_BYTES as u64);
         let rhs_bytes = unknowns
             .saturating_mul(rhs as u64)
             .saturating_mul(FAST_KRYLOV_VECTORS)
             .saturating_mul(8);
+        Self::with(panels, matrix_bytes, rhs_bytes, "H-matrix + GMRES")
+    }
+
+    /// `3 × Σ panels`, saturating.
+    fn unknowns_of(panels: &[usize; 3]) -> u64 {
+        panels
+            .iter()
+            .fold(0u64, |a, p| a.saturating_add(*p as u64))
+            .saturating_mul(3)
+    }
+
+    /// A plan from its matrix and right-hand-side bytes (panels counted here).
+    fn with(panels: [usize; 3], matrix_bytes: u64, rhs_bytes: u64, solver: &'static str) -> Self {
+        let unknowns = Self::unknowns_of(&panels);
+        let panel_bytes = (unknowns / 3).saturating_mul(PANEL_BYTES as u64);
         ResourcePlan {
             panels,
             unknowns: unknowns.min(usize::MAX as u64) as usize,
@@ -172,7 +174,7 @@ impl ResourcePlan {
             memory_bytes: matrix_bytes
                 .saturating_add(panel_bytes)
                 .saturating_add(rhs_bytes),
-            solver: "H-matrix + GMRES",
+            solver,
         }
     }
 
