@@ -362,18 +362,7 @@ impl AverageReport {
                 p[0],
                 p[1],
                 p[2],
-                match (&self.fast_solve, self.memory_bytes) {
-                    (Some(f), Some(m)) => format!(
-                        "H-matrix ({:.0} % of the dense entries) + GMRES ({} iterations, residual {:.1e}), {}",
-                        100.0 * f.hmatrix.compression,
-                        f.gmres.iterations,
-                        f.gmres.residual,
-                        crate::hydro::bem::plan::human_bytes(m)
-                    ),
-                    (_, Some(m)) =>
-                        format!("dense LU, {}", crate::hydro::bem::plan::human_bytes(m)),
-                    _ => "dense LU".into(),
-                }
+                crate::hydro::bem::fast::describe(self.fast_solve.as_ref(), self.memory_bytes)
             );
             match &self.channel {
                 Some(c) => {

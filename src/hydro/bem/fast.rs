@@ -139,6 +139,24 @@ pub struct FastStats {
     pub seconds_gmres: f64,
 }
 
+/// One line on how a system was solved: the fast solve's compression,
+/// iterations and residual, or the dense LU; with the memory, if known.
+pub fn describe(fast: Option<&FastStats>, memory_bytes: Option<u64>) -> String {
+    let solver = match fast {
+        Some(f) => format!(
+            "H-matrix ({:.0} % of the dense entries) + GMRES ({} iterations, residual {:.1e})",
+            100.0 * f.hmatrix.compression,
+            f.gmres.iterations,
+            f.gmres.residual
+        ),
+        None => "dense LU".into(),
+    };
+    match memory_bytes {
+        Some(m) => format!("{solver}, {}", human_bytes(m)),
+        None => solver,
+    }
+}
+
 /// Restricted additive Schwarz: each block is a cluster of panels and its
 /// overlap, its matrix taken from the H-matrix and LU-factored in place in
 /// single precision (a preconditioner needs no more; flexible GMRES keeps
