@@ -28,6 +28,7 @@ pub mod gmres;
 pub mod hmatrix;
 pub mod kernel;
 pub mod lowrank;
+pub mod mixed;
 pub mod plan;
 pub mod stepping;
 pub mod swimmer;

@@ -18,7 +18,17 @@
 //! ```
 //! so `A_ww` is assembled and LU-factored once, and each configuration costs
 //! the swimmer blocks, `n_w`-sized triangular solves and an `n_s` LU.
+//!
+//! How each configuration's system is solved ([`StepSolve`]): by default the
+//! Schur complement is formed and LU-factored in single precision and used
+//! as the preconditioner of GMRES on the double-precision operator
+//! ([`super::mixed`]): half the floating-point cost, the double-precision
+//! answer to [`MIXED_TOL`]. If that factorisation is refused or GMRES does
+//! not converge in [`MIXED_MAX_ITERATIONS`], the configuration is solved by
+//! the double-precision LU (`StepSolve::Double`, the reference).
 
+use super::gmres::{GmresOptions, Operator, gmres};
+use super::mixed::{Lu32, to_f32};
 use super::{Oseen, PlaneWall, Role, assemble_block, unit_motion};
 use crate::error::{Error, Result};
 use crate::geometry::Swimmer;
@@ -31,10 +41,51 @@ use faer::Mat;
 use faer::dyn_stack::{MemBuffer, MemStack};
 use faer::linalg::lu::partial_pivoting::{factor, solve};
 use nalgebra::{Matrix3, Vector3};
+use rayon::prelude::*;
+use std::sync::Mutex;
+use std::sync::atomic::{AtomicUsize, Ordering};
+
+/// A channel's swimmer–wall blocks `(A_sw, A_ws)`.
+type Coupling = (Mat<f64>, Mat<f64>);
+
+/// How each configuration's linear system is solved.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Default)]
+pub enum StepSolve {
+    /// Single-precision LU of the (Schur-complemented) system as the
+    /// preconditioner of double-precision GMRES, falling back to
+    /// [`StepSolve::Double`] when it fails (default).
+    #[default]
+    Mixed,
+    /// Double-precision LU (the reference).
+    Double,
+}
+
+/// Relative residual `‖b − A x‖/‖b‖` the mixed-precision solve reaches in
+/// every column. The double-precision LU's own residual is ~1e-15; at 1e-11
+/// the resistance differs from it by ≲ κ·1e-11 ≈ 1e-8 relative (κ ≈ 10³ for
+/// these single-layer systems), far below the integrator's tolerance.
+pub const MIXED_TOL: f64 = 1e-11;
+
+/// GMRES steps allowed before the mixed solve gives up and the
+/// double-precision LU is used (3–5 are typical: each step gains κ·u₃₂ ≈ 1e-4).
+pub const MIXED_MAX_ITERATIONS: usize = 15;
+
+/// Counters of the stepper's solves (shared across threads).
+#[derive(Debug, Default)]
+pub struct SolveCounters {
+    /// Configurations solved.
+    pub solves: AtomicUsize,
+    /// GMRES steps of the mixed-precision solves, summed.
+    pub iterations: AtomicUsize,
+    /// Configurations that fell back to the double-precision LU.
+    pub fallbacks: AtomicUsize,
+}
 
 /// A channel's wall, assembled and factored once.
 struct ChannelWall {
     panels: Vec<Panel>,
+    /// The LU factors rounded to single precision (same permutation).
+    lu32: Lu32,
     lu: Mat<f64>,
     perm: Vec<usize>,
     perm_inv: Vec<usize>,
@@ -57,6 +108,12 @@ enum Surroundings {
 pub struct Stepper {
     body: Vec<Panel>,
     tail0: Vec<Panel>,
+    /// The body's and the tail's own single-layer blocks at the reference
+    /// placement (free space and channels: the Oseen kernel is invariant
+    /// under rigid motions, `G(Qd) = Q G(d) Qᵀ`, so a part's own block in
+    /// any placement is this one turned block by block). `None` above a
+    /// plane wall, whose image makes them depend on the placement.
+    own: Option<[Mat<f64>; 2]>,
     surroundings: Surroundings,
     mu: f64,
     /// Smallest gap allowed between the swimmer and a wall (or a channel's
@@ -68,7 +125,20 @@ pub struct Stepper {
     pub unknowns: usize,
     /// Seconds spent meshing (and factoring a channel's wall).
     pub setup_seconds: f64,
+    /// How each configuration is solved (default [`StepSolve::Mixed`]).
+    pub solve: StepSolve,
+    /// What the solves took.
+    pub counters: SolveCounters,
+    /// The last configuration solved and its resistance: the integrator's
+    /// last stage of a step and the sample taken there are the same
+    /// configuration (up to the quaternion's renormalisation), solved once.
+    last: Mutex<Option<(Configuration, GrandResistance)>>,
 }
+
+/// Two configurations closer than this (position relative to the swimmer's
+/// reference size, quaternion components, phase in rad) are the same: the
+/// resistance is smooth in them, so the cached one differs by ~1e-14.
+const SAME_CONFIGURATION: f64 = 1e-13;
 
 /// The former name of [`Stepper`], when only channels were stepped.
 pub type ChannelStepper = Stepper;
@@ -131,9 +201,11 @@ impl Stepper {
                     Default::default(),
                 );
                 let min_clearance = 0.5 * wall.iter().map(|p| p.size).fold(f64::INFINITY, f64::min);
+                let lu32 = Lu32::from_factors(to_f32(lu.as_ref()), perm.clone(), perm_inv.clone());
                 (
                     Surroundings::Channel(Box::new(ChannelWall {
                         panels: wall,
+                        lu32,
                         lu,
                         perm,
                         perm_inv,
@@ -155,14 +227,29 @@ impl Stepper {
             }
             (None, None) => (Surroundings::Free, 0.0),
         };
+        let own = match surroundings {
+            Surroundings::Wall(_) => None,
+            _ => {
+                let b: Vec<&Panel> = body.iter().collect();
+                let t: Vec<&Panel> = tail0.iter().collect();
+                Some([
+                    assemble_block(&Oseen, &b, &b, true),
+                    assemble_block(&Oseen, &t, &t, true),
+                ])
+            }
+        };
         Ok(Stepper {
             body,
             tail0,
+            own,
             surroundings,
             mu,
             min_clearance,
             unknowns,
             setup_seconds: t.elapsed().as_secs_f64(),
+            solve: StepSolve::default(),
+            counters: SolveCounters::default(),
+            last: Mutex::new(None),
         })
     }
 
@@ -226,29 +313,265 @@ impl Stepper {
         }
     }
 
-    /// The swimmer's (Schur-complemented, with a channel) single-layer matrix.
-    fn swimmer_matrix(&self, sw: &[&Panel]) -> Mat<f64> {
+    /// The swimmer's single-layer blocks: `A_ss` with the surroundings'
+    /// kernel and, with a channel, `A_sw` and `A_ws` (Oseen). `nb` body
+    /// panels come first in `sw`; `q` and `qt` turn the body and the tail
+    /// from their reference placement.
+    fn blocks(
+        &self,
+        sw: &[&Panel],
+        nb: usize,
+        q: &Matrix3<f64>,
+        qt: &Matrix3<f64>,
+    ) -> (Mat<f64>, Option<Coupling>) {
+        let ss = match (&self.surroundings, &self.own) {
+            (Surroundings::Wall(w), _) => assemble_block(w, sw, sw, true),
+            (_, None) => assemble_block(&Oseen, sw, sw, true),
+            (_, Some([b0, t0])) => {
+                let (b, t) = sw.split_at(nb);
+                let (nb3, n) = (3 * nb, 3 * sw.len());
+                let mut ss = Mat::<f64>::zeros(n, n);
+                turned_into(ss.as_mut().submatrix_mut(0, 0, nb3, nb3), b0, q);
+                turned_into(
+                    ss.as_mut().submatrix_mut(nb3, nb3, n - nb3, n - nb3),
+                    t0,
+                    qt,
+                );
+                ss.as_mut()
+                    .submatrix_mut(0, nb3, nb3, n - nb3)
+                    .copy_from(assemble_block(&Oseen, b, t, false));
+                ss.as_mut()
+                    .submatrix_mut(nb3, 0, n - nb3, nb3)
+                    .copy_from(assemble_block(&Oseen, t, b, false));
+                ss
+            }
+        };
         match &self.surroundings {
-            Surroundings::Free => assemble_block(&Oseen, sw, sw, true),
-            Surroundings::Wall(w) => assemble_block(w, sw, sw, true),
             Surroundings::Channel(c) => {
                 let wall: Vec<&Panel> = c.panels.iter().collect();
-                let mut s = assemble_block(&Oseen, sw, sw, true);
-                let a_sw = assemble_block(&Oseen, sw, &wall, false);
-                let mut y = assemble_block(&Oseen, &wall, sw, false);
-                c.wall_solve(&mut y);
-                // Schur complement S = A_ss − A_sw A_ww⁻¹ A_ws.
-                faer::linalg::matmul::matmul(
-                    s.as_mut(),
-                    faer::Accum::Add,
-                    a_sw.as_ref(),
-                    y.as_ref(),
-                    -1.0,
-                    faer::get_global_parallelism(),
-                );
-                s
+                (
+                    ss,
+                    Some((
+                        assemble_block(&Oseen, sw, &wall, false),
+                        assemble_block(&Oseen, &wall, sw, false),
+                    )),
+                )
+            }
+            _ => (ss, None),
+        }
+    }
+
+    /// Solve the swimmer's (Schur-complemented, with a channel) system for
+    /// the columns of `rhs` in place, by [`Self::solve`].
+    fn solve_system(
+        &self,
+        sw: &[&Panel],
+        nb: usize,
+        q: &Matrix3<f64>,
+        qt: &Matrix3<f64>,
+        rhs: &mut Mat<f64>,
+    ) -> Result<()> {
+        let (mut s, coupling) = self.blocks(sw, nb, q, qt);
+        self.counters.solves.fetch_add(1, Ordering::Relaxed);
+        if self.solve == StepSolve::Mixed {
+            match self.solve_mixed(&s, coupling.as_ref(), rhs) {
+                Ok(x) => {
+                    *rhs = x;
+                    return Ok(());
+                }
+                Err(Error::Singular(_) | Error::NoConvergence(_)) => {
+                    self.counters.fallbacks.fetch_add(1, Ordering::Relaxed);
+                }
+                Err(e) => return Err(e),
             }
         }
+        if let (Surroundings::Channel(c), Some((a_sw, a_ws))) = (&self.surroundings, coupling) {
+            // Schur complement S = A_ss − A_sw A_ww⁻¹ A_ws.
+            let mut y = a_ws;
+            c.wall_solve(&mut y);
+            faer::linalg::matmul::matmul(
+                s.as_mut(),
+                faer::Accum::Add,
+                a_sw.as_ref(),
+                y.as_ref(),
+                -1.0,
+                faer::get_global_parallelism(),
+            );
+        }
+        super::solve_in_place(&mut s, rhs)
+    }
+
+    /// The mixed-precision solve ([`super::mixed`]): the Schur complement
+    /// formed and factored in `f32`, GMRES on the `f64` operator.
+    fn solve_mixed(
+        &self,
+        s: &Mat<f64>,
+        coupling: Option<&Coupling>,
+        rhs: &Mat<f64>,
+    ) -> Result<Mat<f64>> {
+        let par = faer::get_global_parallelism();
+        let mut s32 = to_f32(s.as_ref());
+        let wall = match (&self.surroundings, coupling) {
+            (Surroundings::Channel(c), Some((a_sw, a_ws))) => {
+                let a_sw32 = to_f32(a_sw.as_ref());
+                match low_rank_rows(a_ws, WALL_RANK, WALL_RANK_TOL) {
+                    // S −= (A_sw A_ww⁻¹ Q) P with A_ws ≈ Q P.
+                    Some((mut q, p)) => {
+                        c.lu32.solve_f32(q.as_mut());
+                        let u = &a_sw32 * &q;
+                        faer::linalg::matmul::matmul(
+                            s32.as_mut(),
+                            faer::Accum::Add,
+                            u.as_ref(),
+                            p.as_ref(),
+                            -1.0f32,
+                            par,
+                        );
+                    }
+                    None => {
+                        let mut y = to_f32(a_ws.as_ref());
+                        c.lu32.solve_f32(y.as_mut());
+                        faer::linalg::matmul::matmul(
+                            s32.as_mut(),
+                            faer::Accum::Add,
+                            a_sw32.as_ref(),
+                            y.as_ref(),
+                            -1.0f32,
+                            par,
+                        );
+                    }
+                }
+                crate::zeroupper();
+                Some((&**c, a_sw, a_ws))
+            }
+            _ => None,
+        };
+        let pre = Lu32::factor(s32)?;
+        let op = SchurOperator { s, wall };
+        // Start from the single-precision solution: GMRES then only refines.
+        let mut x = rhs.clone();
+        super::gmres::Preconditioner::solve(&pre, x.as_mut());
+        let st = gmres(
+            &op,
+            &pre,
+            rhs.as_ref(),
+            x.as_mut(),
+            &GmresOptions {
+                tol: MIXED_TOL,
+                restart: MIXED_MAX_ITERATIONS,
+                max_iterations: MIXED_MAX_ITERATIONS,
+            },
+        )?;
+        self.counters
+            .iterations
+            .fetch_add(st.iterations, Ordering::Relaxed);
+        Ok(x)
+    }
+}
+
+/// Rank of the wall coupling kept in the single-precision preconditioner
+/// (the channel wall is far from the swimmer, so `A_ws` is numerically low
+/// rank: for the base case in its 10 × 10 channel, 101 singular values above
+/// 1e-6 of the largest among 600).
+const WALL_RANK: usize = 160;
+
+/// Relative Frobenius error of the low-rank `A_ws` accepted in the
+/// preconditioner: comparable with the single-precision LU's own error
+/// (κ·u₃₂ ≈ 1e-5), so GMRES still refines in one or two steps.
+const WALL_RANK_TOL: f64 = 1e-6;
+
+/// `a ≈ Q P` with orthonormal `Q` (`m × k`) by a randomised range finder
+/// (Halko, Martinsson & Tropp, *SIAM Rev.* 53, 217, 2011, Alg. 4.1), in
+/// double precision (in single precision the directions below ~1e-4 of the
+/// largest were lost: measured 2.4e-4 against 2e-7 here), returned rounded
+/// to single precision. The error is estimated from [`PROBES`] further
+/// random vectors (ibid. §4.3: `‖(I − QQᵀ) a ω‖ / ‖a ω‖`); `None` when `k`
+/// is not well below the matrix's size or the estimate exceeds `tol`. The
+/// test matrix has a fixed seed, so runs repeat exactly.
+fn low_rank_rows(a: &Mat<f64>, k: usize, tol: f64) -> Option<(Mat<f32>, Mat<f32>)> {
+    let (m, n) = (a.nrows(), a.ncols());
+    if k >= m.min(n) / 2 {
+        return None;
+    }
+    // xorshift64* uniform in [−1, 1): a test matrix of independent entries.
+    let mut state = 0x9e37_79b9_7f4a_7c15u64;
+    let omega = Mat::<f64>::from_fn(n, k + PROBES, |_, _| {
+        state ^= state >> 12;
+        state ^= state << 25;
+        state ^= state >> 27;
+        let v = state.wrapping_mul(0x2545_f491_4f6c_dd1d) >> 11;
+        v as f64 / (1u64 << 52) as f64 - 1.0
+    });
+    let z = a * &omega;
+    let q = z.as_ref().subcols(0, k).qr().compute_thin_Q();
+    let probes = z.as_ref().subcols(k, PROBES);
+    let rest = probes - &q * (q.transpose() * probes);
+    crate::zeroupper();
+    let err = rest.norm_l2() / probes.norm_l2();
+    if !(err.is_finite() && err <= tol) {
+        return None;
+    }
+    let p = q.transpose() * a;
+    Some((to_f32(q.as_ref()), to_f32(p.as_ref())))
+}
+
+/// Random vectors that estimate the error of [`low_rank_rows`].
+const PROBES: usize = 8;
+
+/// `dst[i, j] = Q src[i, j] Qᵀ` for every 3×3 block (a part's own block
+/// moved rigidly by the rotation `Q`), in parallel by block columns.
+fn turned_into(dst: faer::MatMut<'_, f64>, src: &Mat<f64>, q: &Matrix3<f64>) {
+    let n = src.nrows() / 3;
+    dst.par_col_chunks_mut(3)
+        .enumerate()
+        .for_each(|(j, mut cols)| {
+            crate::zeroupper();
+            for i in 0..n {
+                let m = Matrix3::from_fn(|r, c| src[(3 * i + r, 3 * j + c)]);
+                let t = q * m * q.transpose();
+                for r in 0..3 {
+                    for c in 0..3 {
+                        cols[(3 * i + r, c)] = t[(r, c)];
+                    }
+                }
+            }
+        });
+}
+
+/// `x ↦ A_ss x − A_sw A_ww⁻¹ A_ws x` in double precision, never formed (the
+/// wall part is two thin products and the wall's triangular solves).
+struct SchurOperator<'a> {
+    s: &'a Mat<f64>,
+    wall: Option<(&'a ChannelWall, &'a Mat<f64>, &'a Mat<f64>)>,
+}
+
+impl Operator for SchurOperator<'_> {
+    fn dim(&self) -> usize {
+        self.s.nrows()
+    }
+    fn apply(&self, x: faer::MatRef<'_, f64>, mut y: faer::MatMut<'_, f64>) {
+        let par = faer::get_global_parallelism();
+        faer::linalg::matmul::matmul(
+            y.as_mut(),
+            faer::Accum::Replace,
+            self.s.as_ref(),
+            x,
+            1.0,
+            par,
+        );
+        if let Some((c, a_sw, a_ws)) = self.wall {
+            let mut t = a_ws * x;
+            c.wall_solve(&mut t);
+            faer::linalg::matmul::matmul(
+                y.as_mut(),
+                faer::Accum::Add,
+                a_sw.as_ref(),
+                t.as_ref(),
+                -1.0,
+                par,
+            );
+        }
+        crate::zeroupper();
     }
 }
 
@@ -277,6 +600,42 @@ impl ChannelWall {
 
 impl Hydrodynamics for Stepper {
     fn resistance(&self, config: &Configuration) -> Result<GrandResistance> {
+        let cached = self.last.lock().ok().and_then(|l| {
+            l.as_ref()
+                .filter(|(c, _)| self.same(c, config))
+                .map(|(_, r)| *r)
+        });
+        if let Some(r) = cached {
+            return Ok(r);
+        }
+        let r = self.solve_configuration(config)?;
+        if let Ok(mut l) = self.last.lock() {
+            *l = Some((*config, r));
+        }
+        Ok(r)
+    }
+
+    fn name(&self) -> String {
+        "bem-time-stepping".into()
+    }
+}
+
+impl Stepper {
+    /// Whether two configurations are the same to [`SAME_CONFIGURATION`].
+    fn same(&self, a: &Configuration, b: &Configuration) -> bool {
+        let scale = self
+            .body
+            .iter()
+            .map(|p| p.point.norm())
+            .fold(1e-300, f64::max);
+        (a.position - b.position).norm() <= SAME_CONFIGURATION * scale
+            && (a.orientation.coords - b.orientation.coords).norm() <= SAME_CONFIGURATION
+            && (a.tail_phase - b.tail_phase).abs() <= SAME_CONFIGURATION
+    }
+
+    /// Place the panels, check the clearance, solve the 12 unit motions and
+    /// sum the forces and torques: the swimmer-frame grand resistance.
+    fn solve_configuration(&self, config: &Configuration) -> Result<GrandResistance> {
         crate::zeroupper();
         let q: Matrix3<f64> = config.orientation.to_rotation_matrix().into_inner();
         let r = config.position;
@@ -289,7 +648,6 @@ impl Hydrodynamics for Stepper {
             .collect();
         let sw: Vec<&Panel> = body.iter().chain(tail.iter()).collect();
         self.check_clearance(&sw)?;
-        let mut s = self.swimmer_matrix(&sw);
         let ns = sw.len();
         let nb = body.len();
         let mut rhs = Mat::<f64>::zeros(3 * ns, 12);
@@ -302,7 +660,7 @@ impl Hydrodynamics for Stepper {
                 }
             }
         }
-        super::solve_in_place(&mut s, &mut rhs)?;
+        self.solve_system(&sw, nb, &q, &tail_rot, &mut rhs)?;
         let mut lab = Matrix12::zeros();
         for (j, p) in sw.iter().enumerate() {
             let part = if j < nb { 0 } else { 1 };
@@ -330,9 +688,5 @@ impl Hydrodynamics for Stepper {
             big.fixed_view_mut::<3, 3>(3 * k, 3 * k).copy_from(&q);
         }
         Ok(GrandResistance(big.transpose() * lab * big))
-    }
-
-    fn name(&self) -> String {
-        "bem-time-stepping".into()
     }
 }

@@ -1,0 +1,165 @@
+//! The time stepper's mixed-precision solve (single-precision LU of the
+//! Schur complement as the preconditioner of double-precision GMRES) against
+//! the double-precision LU it replaced: the same resistance at arbitrary
+//! placements in a channel, in free space and above a plane wall, and the
+//! same trajectory over a period.
+
+mod common;
+
+use heliswim::hydro::bem::stepping::{StepSolve, Stepper};
+use heliswim::hydro::{Configuration, Hydrodynamics};
+use heliswim::kinematics::integrator::Tolerances;
+use heliswim::kinematics::trajectory::{TrajectoryOptions, simulate};
+use heliswim::problem::Problem;
+use nalgebra::{UnitQuaternion, Vector3};
+use std::sync::atomic::Ordering;
+
+fn stepper(p: &Problem) -> Stepper {
+    Stepper::with(
+        &p.swimmer,
+        p.viscosity,
+        &p.mesh,
+        p.channel.as_ref(),
+        p.wall.as_ref(),
+    )
+    .unwrap()
+}
+
+/// Placements away from the reference one: every part of the assembly
+/// (turned own blocks, body–tail and swimmer–wall couplings) is exercised.
+fn placements() -> Vec<Configuration> {
+    vec![
+        Configuration {
+            tail_phase: 2.0,
+            position: Vector3::new(-0.01, 0.001, 0.0005),
+            orientation: UnitQuaternion::from_euler_angles(0.3, 0.02, -0.01),
+        },
+        Configuration {
+            tail_phase: -4.3,
+            position: Vector3::new(0.05, -0.002, 0.003),
+            orientation: UnitQuaternion::from_euler_angles(-1.1, -0.03, 0.015),
+        },
+    ]
+}
+
+/// The two solves give the same 12×12 resistance: the mixed one stops at a
+/// relative residual of 1e-11 (`MIXED_TOL`), so with κ ≈ 10³ the resistance
+/// may differ by ~1e-8; measured 1.3e-13–1.7e-13 on the base case in its
+/// channel. Bar 1e-9.
+fn same_resistance(p: &Problem, what: &str) {
+    // Two steppers: each keeps its last configuration's answer.
+    let mut d = stepper(p);
+    d.solve = StepSolve::Double;
+    let s = stepper(p);
+    assert_eq!(s.solve, StepSolve::Mixed, "the default");
+    for cfg in placements() {
+        let dense = d.resistance(&cfg).unwrap().0;
+        let mixed = s.resistance(&cfg).unwrap().0;
+        let d = (mixed - dense).norm() / dense.norm();
+        eprintln!("{what}: mixed vs double {d:.2e}");
+        assert!(d < 1e-9, "{what}: mixed vs double {d:e}");
+    }
+    // Both mixed solves converged without falling back, in a few steps.
+    let c = &s.counters;
+    assert_eq!(c.fallbacks.load(Ordering::Relaxed), 0, "{what}");
+    let it = c.iterations.load(Ordering::Relaxed);
+    assert!(
+        (1..=8).contains(&it),
+        "{what}: {it} GMRES steps for 2 solves"
+    );
+}
+
+#[test]
+fn mixed_precision_resistance_equals_the_double_precision_lu_in_a_channel() {
+    let p = common::preset_problem("base-case");
+    assert!(p.channel.is_some());
+    same_resistance(&p, "channel");
+}
+
+#[test]
+fn mixed_precision_resistance_equals_the_double_precision_lu_in_free_space_and_above_a_wall() {
+    let mut p = common::preset_problem("base-case");
+    p.channel = None;
+    same_resistance(&p, "free space");
+    let p = common::preset_problem("base-case-near-wall");
+    assert!(p.wall.is_some());
+    same_resistance(&p, "plane wall");
+}
+
+#[test]
+fn a_repeated_configuration_is_solved_once() {
+    let mut p = common::preset_problem("base-case");
+    p.channel = None;
+    let s = stepper(&p);
+    let cfg = placements()[0];
+    let a = s.resistance(&cfg).unwrap().0;
+    // The same placement up to a renormalised quaternion (1e-16 changes).
+    let mut again = cfg;
+    again.orientation = UnitQuaternion::new_normalize(*cfg.orientation.quaternion() * 1.0);
+    let b = s.resistance(&again).unwrap().0;
+    assert_eq!(a, b);
+    assert_eq!(s.counters.solves.load(Ordering::Relaxed), 1);
+    // A different phase is a new solve.
+    let mut other = cfg;
+    other.tail_phase += 1e-6;
+    s.resistance(&other).unwrap();
+    assert_eq!(s.counters.solves.load(Ordering::Relaxed), 2);
+}
+
+/// Coarse mesh: the equality of the two linear solves does not depend on
+/// the resolution, and a period of channel stepping then takes seconds.
+fn coarse_channel_case() -> Problem {
+    let mut config = heliswim::io::presets::get("base-case").unwrap().config;
+    let mesh = config.mesh.get_or_insert_with(Default::default);
+    mesh.body_spacing = 0.2;
+    mesh.tail_around = 6;
+    mesh.tail_aspect = 3.0;
+    mesh.wall_spacing = 0.5;
+    config.problem().unwrap()
+}
+
+#[test]
+fn mixed_precision_stepping_follows_the_same_trajectory_over_a_period() {
+    let p = coarse_channel_case();
+    let mut d = stepper(&p);
+    d.solve = StepSolve::Double;
+    let s = stepper(&p);
+    // One period of the relative rotation (the base case turns its tail at
+    // about 1.07 f relative to the body; 0.93 time units).
+    let opts = TrajectoryOptions {
+        duration: 0.9321523039471663,
+        intervals: 8,
+        tolerances: Tolerances {
+            rtol: 1e-5,
+            atol: 1e-8,
+        },
+        length_scale: p.swimmer.body.axial_length(),
+    };
+    let run = |s: &Stepper| simulate(s, &p.actuation, &p.dofs, &opts, &mut |_, _| {}).unwrap();
+    let dense = run(&d);
+    let mixed = run(&s);
+    assert!(s.counters.solves.load(Ordering::Relaxed) > 20);
+    assert!(s.counters.iterations.load(Ordering::Relaxed) > 0);
+    assert_eq!(s.counters.fallbacks.load(Ordering::Relaxed), 0);
+    assert_eq!(dense.samples.len(), mixed.samples.len());
+    assert_eq!(
+        dense.stats, mixed.stats,
+        "the integrator took the same steps"
+    );
+    // The bar: the same trajectory to 1e-6 relative (positions
+    // relative to the body length, orientation and phase absolute).
+    let l = opts.length_scale;
+    let mut worst: f64 = 0.0;
+    for (a, b) in dense.samples.iter().zip(&mixed.samples) {
+        worst = worst
+            .max((a.position - b.position).norm() / l)
+            .max(a.orientation.angle_to(&b.orientation))
+            .max((a.tail_phase - b.tail_phase).abs())
+            .max((a.state.velocity - b.state.velocity).norm() / a.state.velocity.norm());
+    }
+    eprintln!("trajectory: largest relative difference {worst:.2e}");
+    assert!(worst < 1e-6, "largest relative difference {worst:e}");
+    // The swimmer did move: the comparison is not between two rest states.
+    let end = mixed.samples.last().unwrap();
+    assert!(end.position.norm() > 0.01 * l, "{}", end.position);
+}
