@@ -140,6 +140,9 @@ fn mixed_precision_stepping_follows_the_same_trajectory_over_a_period() {
     let mixed = run(&s);
     assert!(s.counters.solves.load(Ordering::Relaxed) > 20);
     assert!(s.counters.iterations.load(Ordering::Relaxed) > 0);
+    // Stages close in phase reuse a kept preconditioner, turned.
+    assert!(s.counters.reused.load(Ordering::Relaxed) > 0);
+    assert!(s.counters.built.load(Ordering::Relaxed) < s.counters.solves.load(Ordering::Relaxed));
     assert_eq!(s.counters.fallbacks.load(Ordering::Relaxed), 0);
     assert_eq!(dense.samples.len(), mixed.samples.len());
     assert_eq!(

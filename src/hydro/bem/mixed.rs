@@ -15,12 +15,19 @@
 //! A single-precision factorisation with a tiny pivot (relative to the
 //! largest, [`PIVOT_RATIO`]) is refused ([`Error::Singular`]) so that the
 //! caller can fall back to the double-precision LU.
+//!
+//! Two helpers for preconditioners that need not be exact: a randomised
+//! low-rank factorisation with a computed error estimate
+//! ([`low_rank_rows`]), and a factorisation built for one placement of two
+//! rigid parts applied at another, the parts' densities turned
+//! ([`Turned`]).
 
 use super::gmres::Preconditioner;
 use crate::error::{Error, Result};
 use faer::dyn_stack::{MemBuffer, MemStack};
 use faer::linalg::lu::partial_pivoting::{factor, solve};
 use faer::{Mat, MatMut, MatRef};
+use nalgebra::{Matrix3, Vector3};
 use rayon::prelude::*;
 
 /// Smallest `|u_ii| / max |u_jj|` accepted in a single-precision LU: below
@@ -128,6 +135,82 @@ impl Preconditioner for Lu32 {
     }
 }
 
+/// `a ≈ Q P` with orthonormal `Q` (`m × k`) by a randomised range finder
+/// (Halko, Martinsson & Tropp, *SIAM Rev.* 53, 217, 2011, Alg. 4.1), in
+/// double precision (in single precision the directions below ~1e-4 of the
+/// largest were lost: measured 2.4e-4 against 2e-7 here), returned rounded
+/// to single precision. The error is estimated from [`PROBES`] further
+/// random vectors (ibid. §4.3: `‖(I − QQᵀ) a ω‖ / ‖a ω‖`); `None` when `k`
+/// is not well below the matrix's size or the estimate exceeds `tol`. The
+/// test matrix has a fixed seed, so runs repeat exactly.
+pub fn low_rank_rows(a: &Mat<f64>, k: usize, tol: f64) -> Option<(Mat<f32>, Mat<f32>)> {
+    let (m, n) = (a.nrows(), a.ncols());
+    if k >= m.min(n) / 2 {
+        return None;
+    }
+    // xorshift64* uniform in [−1, 1): a test matrix of independent entries.
+    let mut state = 0x9e37_79b9_7f4a_7c15u64;
+    let omega = Mat::<f64>::from_fn(n, k + PROBES, |_, _| {
+        state ^= state >> 12;
+        state ^= state << 25;
+        state ^= state >> 27;
+        let v = state.wrapping_mul(0x2545_f491_4f6c_dd1d) >> 11;
+        v as f64 / (1u64 << 52) as f64 - 1.0
+    });
+    let z = a * &omega;
+    let q = z.as_ref().subcols(0, k).qr().compute_thin_Q();
+    let probes = z.as_ref().subcols(k, PROBES);
+    let rest = probes - &q * (q.transpose() * probes);
+    crate::zeroupper();
+    let err = rest.norm_l2() / probes.norm_l2();
+    if !(err.is_finite() && err <= tol) {
+        return None;
+    }
+    let p = q.transpose() * a;
+    Some((to_f32(q.as_ref()), to_f32(p.as_ref())))
+}
+
+/// Random vectors that estimate the error of [`low_rank_rows`].
+pub const PROBES: usize = 8;
+
+/// A single-precision LU built at another placement, turned to this one:
+/// `M⁻¹ = R A₀⁻¹ Rᵀ` with `R` the rotation of each part (body panels first,
+/// `nb` of them, then the tail's) from that placement to this one.
+pub struct Turned<'a> {
+    /// The factorisation at the other placement.
+    pub lu: &'a Lu32,
+    /// Panels of the first part (3 unknowns each); the rest are the second's.
+    pub nb: usize,
+    /// Rotation of the first part from that placement to this one.
+    pub body: Matrix3<f64>,
+    /// Rotation of the second part.
+    pub tail: Matrix3<f64>,
+}
+
+impl Turned<'_> {
+    fn turn(&self, mut x: faer::MatMut<'_, f64>, transpose: bool) {
+        let ns = x.nrows() / 3;
+        for c in 0..x.ncols() {
+            for i in 0..ns {
+                let r = if i < self.nb { &self.body } else { &self.tail };
+                let v = Vector3::new(x[(3 * i, c)], x[(3 * i + 1, c)], x[(3 * i + 2, c)]);
+                let w = if transpose { r.tr_mul(&v) } else { r * v };
+                for k in 0..3 {
+                    x[(3 * i + k, c)] = w[k];
+                }
+            }
+        }
+    }
+}
+
+impl Preconditioner for Turned<'_> {
+    fn solve(&self, mut x: faer::MatMut<'_, f64>) {
+        self.turn(x.as_mut(), true);
+        Preconditioner::solve(self.lu, x.as_mut());
+        self.turn(x.as_mut(), false);
+    }
+}
+
 #[cfg(test)]
 mod tests {
     use super::super::gmres::{GmresOptions, gmres};
@@ -184,5 +267,59 @@ mod tests {
             Lu32::factor(to_f32(a.as_ref())),
             Err(Error::Singular(_))
         ));
+    }
+
+    #[test]
+    fn low_rank_rows_finds_an_exact_low_rank_and_refuses_too_small_a_rank() {
+        // Rank 7 exactly: (40 × 7)(7 × 90).
+        let u = Mat::from_fn(40, 7, |i, j| ((i * (j + 3)) as f64 * 0.13).sin());
+        let v = Mat::from_fn(7, 90, |i, j| ((j * (i + 1)) as f64 * 0.07).cos());
+        let a = &u * &v;
+        let (q, p) = low_rank_rows(&a, 12, 1e-6).expect("rank 7 within 12");
+        let back = Mat::from_fn(40, 90, |i, j| {
+            (0..12)
+                .map(|k| q[(i, k)] as f64 * p[(k, j)] as f64)
+                .sum::<f64>()
+        });
+        // Rounded to f32 on return: 1e-6 relative is the rounding's scale.
+        let err = (&back - &a).norm_l2() / a.norm_l2();
+        assert!(err < 1e-6, "{err:e}");
+        // Rank 4 cannot hold a rank-7 matrix to 1e-6.
+        assert!(low_rank_rows(&a, 4, 1e-6).is_none());
+        // A rank at half the size or more is no saving: refused.
+        assert!(low_rank_rows(&a, 20, 1e-6).is_none());
+    }
+
+    #[test]
+    fn a_turned_factorisation_inverts_the_turned_system() {
+        // Two parts of 5 and 4 panels; the new system is the old one with
+        // each part's densities and velocities turned: A₁ = R A₀ Rᵀ.
+        let (nb, n) = (5, 9);
+        let a0 = matrix(3 * n);
+        let rb = *nalgebra::Rotation3::from_euler_angles(0.3, -0.2, 1.1).matrix();
+        let rt = *nalgebra::Rotation3::from_euler_angles(-0.7, 0.4, 0.2).matrix();
+        let rot = |i: usize| if i < nb { rb } else { rt };
+        let a1 = Mat::from_fn(3 * n, 3 * n, |i, j| {
+            let (pi, pj) = (i / 3, j / 3);
+            let block = Matrix3::from_fn(|r, c| a0[(3 * pi + r, 3 * pj + c)]);
+            (rot(pi) * block * rot(pj).transpose())[(i % 3, j % 3)]
+        });
+        let lu = Lu32::factor(to_f32(a0.as_ref())).unwrap();
+        let m = Turned {
+            lu: &lu,
+            nb,
+            body: rb,
+            tail: rt,
+        };
+        let xs = Mat::from_fn(3 * n, 2, |i, c| ((i + 5 * c) as f64 * 0.3).cos());
+        let mut x = &a1 * &xs;
+        m.solve(x.as_mut());
+        // Exact up to the single-precision LU (κ of this matrix is O(10)).
+        let err = (&x - &xs).norm_l2() / xs.norm_l2();
+        assert!(err < 1e-5, "{err:e}");
+        // Not turned, the same factorisation is a poor inverse of A₁.
+        let mut y = &a1 * &xs;
+        lu.solve(y.as_mut());
+        assert!((&y - &xs).norm_l2() / xs.norm_l2() > 1e-2);
     }
 }

@@ -28,7 +28,7 @@
 //! the double-precision LU (`StepSolve::Double`, the reference).
 
 use super::gmres::{GmresOptions, Operator, gmres};
-use super::mixed::{Lu32, to_f32};
+use super::mixed::{Lu32, Turned, low_rank_rows, to_f32};
 use super::{Oseen, PlaneWall, Role, assemble_block, unit_motion};
 use crate::error::{Error, Result};
 use crate::geometry::Swimmer;
@@ -79,6 +79,10 @@ pub struct SolveCounters {
     pub iterations: AtomicUsize,
     /// Configurations that fell back to the double-precision LU.
     pub fallbacks: AtomicUsize,
+    /// Single-precision preconditioners built.
+    pub built: AtomicUsize,
+    /// Configurations solved with a kept preconditioner.
+    pub reused: AtomicUsize,
 }
 
 /// A channel's wall, assembled and factored once.
@@ -133,6 +137,8 @@ pub struct Stepper {
     /// last stage of a step and the sample taken there are the same
     /// configuration (up to the quaternion's renormalisation), solved once.
     last: Mutex<Option<(Configuration, GrandResistance)>>,
+    /// The last single-precision preconditioner built ([`Kept`]).
+    preconditioner: Mutex<Option<Kept>>,
 }
 
 /// Two configurations closer than this (position relative to the swimmer's
@@ -250,6 +256,7 @@ impl Stepper {
             solve: StepSolve::default(),
             counters: SolveCounters::default(),
             last: Mutex::new(None),
+            preconditioner: Mutex::new(None),
         })
     }
 
@@ -374,7 +381,7 @@ impl Stepper {
         let (mut s, coupling) = self.blocks(sw, nb, q, qt);
         self.counters.solves.fetch_add(1, Ordering::Relaxed);
         if self.solve == StepSolve::Mixed {
-            match self.solve_mixed(&s, coupling.as_ref(), rhs) {
+            match self.solve_mixed(&s, coupling.as_ref(), rhs, nb, q, qt) {
                 Ok(x) => {
                     *rhs = x;
                     return Ok(());
@@ -401,71 +408,135 @@ impl Stepper {
         super::solve_in_place(&mut s, rhs)
     }
 
-    /// The mixed-precision solve ([`super::mixed`]): the Schur complement
-    /// formed and factored in `f32`, GMRES on the `f64` operator.
+    /// The mixed-precision solve ([`super::mixed`]): GMRES on the `f64`
+    /// operator, preconditioned by the single-precision LU of the Schur
+    /// complement — the last one built, turned to the current placement,
+    /// while the tail has turned less than [`REUSE_PHASE`] relative to the
+    /// body since, and converging within [`REUSE_MAX_ITERATIONS`]; a new one
+    /// otherwise.
+    #[allow(clippy::too_many_arguments)]
     fn solve_mixed(
         &self,
         s: &Mat<f64>,
         coupling: Option<&Coupling>,
         rhs: &Mat<f64>,
+        nb: usize,
+        q: &Matrix3<f64>,
+        qt: &Matrix3<f64>,
     ) -> Result<Mat<f64>> {
-        let par = faer::get_global_parallelism();
-        let mut s32 = to_f32(s.as_ref());
         let wall = match (&self.surroundings, coupling) {
-            (Surroundings::Channel(c), Some((a_sw, a_ws))) => {
-                let a_sw32 = to_f32(a_sw.as_ref());
-                match low_rank_rows(a_ws, WALL_RANK, WALL_RANK_TOL) {
-                    // S −= (A_sw A_ww⁻¹ Q) P with A_ws ≈ Q P.
-                    Some((mut q, p)) => {
-                        c.lu32.solve_f32(q.as_mut());
-                        let u = &a_sw32 * &q;
-                        faer::linalg::matmul::matmul(
-                            s32.as_mut(),
-                            faer::Accum::Add,
-                            u.as_ref(),
-                            p.as_ref(),
-                            -1.0f32,
-                            par,
-                        );
-                    }
-                    None => {
-                        let mut y = to_f32(a_ws.as_ref());
-                        c.lu32.solve_f32(y.as_mut());
-                        faer::linalg::matmul::matmul(
-                            s32.as_mut(),
-                            faer::Accum::Add,
-                            a_sw32.as_ref(),
-                            y.as_ref(),
-                            -1.0f32,
-                            par,
-                        );
-                    }
-                }
-                crate::zeroupper();
-                Some((&**c, a_sw, a_ws))
-            }
+            (Surroundings::Channel(c), Some((a_sw, a_ws))) => Some((&**c, a_sw, a_ws)),
             _ => None,
         };
-        let pre = Lu32::factor(s32)?;
         let op = SchurOperator { s, wall };
-        // Start from the single-precision solution: GMRES then only refines.
+        let mut kept = self.preconditioner.lock().map_err(|_| {
+            Error::NonFinite("time-stepping preconditioner (a solve panicked)".into())
+        })?;
+        // The relative phase of the tail: the one thing a turn of the whole
+        // swimmer does not carry over exactly.
+        let psi = relative_phase(q, qt);
+        if let Some(k) = kept.as_ref() {
+            let d = (psi - k.psi).rem_euclid(std::f64::consts::TAU);
+            if d.min(std::f64::consts::TAU - d) <= REUSE_PHASE {
+                let m = Turned {
+                    lu: &k.lu,
+                    nb,
+                    body: q * k.q.transpose(),
+                    tail: qt * k.qt.transpose(),
+                };
+                match self.refine(&op, &m, rhs, REUSE_MAX_ITERATIONS) {
+                    Ok(x) => {
+                        self.counters.reused.fetch_add(1, Ordering::Relaxed);
+                        return Ok(x);
+                    }
+                    Err(Error::NoConvergence(_)) => {}
+                    Err(e) => return Err(e),
+                }
+            }
+        }
+        let lu = self.build_preconditioner(s, coupling)?;
+        let m = Turned {
+            lu: &lu,
+            nb,
+            body: Matrix3::identity(),
+            tail: Matrix3::identity(),
+        };
+        let x = self.refine(&op, &m, rhs, MIXED_MAX_ITERATIONS)?;
+        *kept = Some(Kept {
+            lu,
+            psi,
+            q: *q,
+            qt: *qt,
+        });
+        Ok(x)
+    }
+
+    /// GMRES from the preconditioned right-hand side to [`MIXED_TOL`].
+    fn refine(
+        &self,
+        op: &SchurOperator<'_>,
+        m: &Turned<'_>,
+        rhs: &Mat<f64>,
+        max_iterations: usize,
+    ) -> Result<Mat<f64>> {
         let mut x = rhs.clone();
-        super::gmres::Preconditioner::solve(&pre, x.as_mut());
+        super::gmres::Preconditioner::solve(m, x.as_mut());
         let st = gmres(
-            &op,
-            &pre,
+            op,
+            m,
             rhs.as_ref(),
             x.as_mut(),
             &GmresOptions {
                 tol: MIXED_TOL,
-                restart: MIXED_MAX_ITERATIONS,
-                max_iterations: MIXED_MAX_ITERATIONS,
+                restart: max_iterations,
+                max_iterations,
             },
-        )?;
+        );
+        let st = st?;
         self.counters
             .iterations
             .fetch_add(st.iterations, Ordering::Relaxed);
         Ok(x)
+    }
+
+    /// The Schur complement formed (the wall term through a low-rank `A_ws`
+    /// when it is accurate to [`WALL_RANK_TOL`]) and LU-factored in `f32`.
+    fn build_preconditioner(&self, s: &Mat<f64>, coupling: Option<&Coupling>) -> Result<Lu32> {
+        self.counters.built.fetch_add(1, Ordering::Relaxed);
+        let par = faer::get_global_parallelism();
+        let mut s32 = to_f32(s.as_ref());
+        if let (Surroundings::Channel(c), Some((a_sw, a_ws))) = (&self.surroundings, coupling) {
+            let a_sw32 = to_f32(a_sw.as_ref());
+            match low_rank_rows(a_ws, WALL_RANK, WALL_RANK_TOL) {
+                // S −= (A_sw A_ww⁻¹ Q) P with A_ws ≈ Q P.
+                Some((mut q, p)) => {
+                    c.lu32.solve_f32(q.as_mut());
+                    let u = &a_sw32 * &q;
+                    faer::linalg::matmul::matmul(
+                        s32.as_mut(),
+                        faer::Accum::Add,
+                        u.as_ref(),
+                        p.as_ref(),
+                        -1.0f32,
+                        par,
+                    );
+                }
+                None => {
+                    let mut y = to_f32(a_ws.as_ref());
+                    c.lu32.solve_f32(y.as_mut());
+                    faer::linalg::matmul::matmul(
+                        s32.as_mut(),
+                        faer::Accum::Add,
+                        a_sw32.as_ref(),
+                        y.as_ref(),
+                        -1.0f32,
+                        par,
+                    );
+                }
+            }
+            crate::zeroupper();
+        }
+        Lu32::factor(s32)
     }
 }
 
@@ -480,43 +551,33 @@ const WALL_RANK: usize = 160;
 /// (κ·u₃₂ ≈ 1e-5), so GMRES still refines in one or two steps.
 const WALL_RANK_TOL: f64 = 1e-6;
 
-/// `a ≈ Q P` with orthonormal `Q` (`m × k`) by a randomised range finder
-/// (Halko, Martinsson & Tropp, *SIAM Rev.* 53, 217, 2011, Alg. 4.1), in
-/// double precision (in single precision the directions below ~1e-4 of the
-/// largest were lost: measured 2.4e-4 against 2e-7 here), returned rounded
-/// to single precision. The error is estimated from [`PROBES`] further
-/// random vectors (ibid. §4.3: `‖(I − QQᵀ) a ω‖ / ‖a ω‖`); `None` when `k`
-/// is not well below the matrix's size or the estimate exceeds `tol`. The
-/// test matrix has a fixed seed, so runs repeat exactly.
-fn low_rank_rows(a: &Mat<f64>, k: usize, tol: f64) -> Option<(Mat<f32>, Mat<f32>)> {
-    let (m, n) = (a.nrows(), a.ncols());
-    if k >= m.min(n) / 2 {
-        return None;
-    }
-    // xorshift64* uniform in [−1, 1): a test matrix of independent entries.
-    let mut state = 0x9e37_79b9_7f4a_7c15u64;
-    let omega = Mat::<f64>::from_fn(n, k + PROBES, |_, _| {
-        state ^= state >> 12;
-        state ^= state << 25;
-        state ^= state >> 27;
-        let v = state.wrapping_mul(0x2545_f491_4f6c_dd1d) >> 11;
-        v as f64 / (1u64 << 52) as f64 - 1.0
-    });
-    let z = a * &omega;
-    let q = z.as_ref().subcols(0, k).qr().compute_thin_Q();
-    let probes = z.as_ref().subcols(k, PROBES);
-    let rest = probes - &q * (q.transpose() * probes);
-    crate::zeroupper();
-    let err = rest.norm_l2() / probes.norm_l2();
-    if !(err.is_finite() && err <= tol) {
-        return None;
-    }
-    let p = q.transpose() * a;
-    Some((to_f32(q.as_ref()), to_f32(p.as_ref())))
+/// The tail's phase relative to the body from the two parts' rotations
+/// (`qt = q R_x(ψ)`).
+fn relative_phase(q: &Matrix3<f64>, qt: &Matrix3<f64>) -> f64 {
+    let r = q.transpose() * qt;
+    r[(2, 1)].atan2(r[(1, 1)])
 }
 
-/// Random vectors that estimate the error of [`low_rank_rows`].
-const PROBES: usize = 8;
+/// A preconditioner built at an earlier placement, with the parts'
+/// rotations then.
+struct Kept {
+    lu: Lu32,
+    psi: f64,
+    q: Matrix3<f64>,
+    qt: Matrix3<f64>,
+}
+
+/// How far (rad) the tail may have turned relative to the body since the
+/// kept preconditioner was built. A turn of the whole swimmer is carried
+/// over exactly (the free-space blocks turn with it); what changes is the
+/// body–tail coupling. Integrator stages 0.03–0.07 rad apart then reuse it
+/// (base case in its channel, one period: 34 built, 81 reused at 5 GMRES
+/// steps each, 21 s; with 0.04 rad 51 built, 20–21 s; with 0.2 rad 18
+/// built, 22 s; without reuse 24 s: the machine's spread is ±1.5 s).
+const REUSE_PHASE: f64 = 0.08;
+
+/// GMRES steps allowed with a kept preconditioner before a new one is built.
+const REUSE_MAX_ITERATIONS: usize = 6;
 
 /// `dst[i, j] = Q src[i, j] Qᵀ` for every 3×3 block (a part's own block
 /// moved rigidly by the rotation `Q`), in parallel by block columns.
