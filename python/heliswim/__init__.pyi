@@ -105,7 +105,9 @@ def bem(
     ``[wall]`` (the trajectory summary; with a wall also ``wall``: distance,
     ``turning_rate``, ``circling``, ``radius_of_curvature``, drift). A config
     with a wall needs ``time_stepping=True``; ``compare_free_space`` also runs
-    the same swimmer without the wall (key ``wall_free_space``).
+    the same swimmer without the wall (key ``wall_free_space``). Time
+    stepping also reports ``linear_solves``: ``method`` (``"mixed"``),
+    ``solves``, ``preconditioners_built``, ``gmres_steps``, ``fallbacks``.
     Assembly and dense LU take seconds to a minute; the GIL is released.
     """
 

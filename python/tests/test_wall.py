@@ -34,6 +34,10 @@ def test_time_stepping_near_a_wall_equals_cli():
     assert w["circling"] == "clockwise" and w["turning_rate"] < 0
     assert w["distance_initial"] == 1.0 and w["distance_min"] <= w["distance_final"] + 1e-15
     assert w["radius_of_curvature"] == pytest.approx(w["speed_along_wall"] / abs(w["turning_rate"]), rel=1e-12)
+    # Every stage solved in mixed precision, none fell back, fewer LUs than stages.
+    ls = b["linear_solves"]
+    assert ls["method"] == "mixed" and ls["fallbacks"] == 0 and ls == c["linear_solves"]
+    assert 0 < ls["preconditioners_built"] < ls["solves"] <= b["evaluations"] + 1
 
 
 @pytest.mark.parametrize(

@@ -201,6 +201,7 @@ pub fn bem_time_stepping(
     )?;
     report.unknowns = Some(stepper.unknowns);
     report.seconds = Some(t.elapsed().as_secs_f64());
+    report.linear_solves = Some(stepper.summary());
     if let Some(w) = stepper.wall() {
         report.wall = crate::analysis::wall::wall_motion(&report.trajectory, w, samples);
         report.min_clearance = Some(stepper.min_clearance);

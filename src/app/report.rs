@@ -630,6 +630,9 @@ pub struct TrajectoryReport {
     /// Smallest distance kept between the swimmer and a wall (time stepping).
     #[serde(skip_serializing_if = "Option::is_none")]
     pub min_clearance: Option<f64>,
+    /// How the stepper's linear systems were solved (time stepping).
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub linear_solves: Option<crate::hydro::bem::stepping::SolveSummary>,
     /// The time series itself (not in the JSON summary; see the CSV).
     #[serde(skip)]
     pub trajectory: Trajectory,
@@ -690,6 +693,7 @@ impl TrajectoryReport {
             wall: None,
             wall_free_space: None,
             min_clearance: None,
+            linear_solves: None,
             trajectory: traj,
             written: [None, None],
         };
@@ -742,6 +746,9 @@ impl TrajectoryReport {
                 s,
                 "  boundary integral with the swimmer moving relative to its surroundings: {n} unknowns, {t:.1} s"
             );
+        }
+        if let Some(l) = &self.linear_solves {
+            let _ = writeln!(s, "  linear solves: {l}");
         }
         if let Some(w) = &self.wall {
             let _ = writeln!(

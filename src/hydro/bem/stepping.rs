@@ -85,6 +85,59 @@ pub struct SolveCounters {
     pub reused: AtomicUsize,
 }
 
+/// What the stepper's solves took, for reports.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, serde::Serialize)]
+pub struct SolveSummary {
+    /// `"mixed"` or `"double"` ([`StepSolve`]).
+    pub method: &'static str,
+    /// Configurations solved (repeated configurations are solved once).
+    pub solves: usize,
+    /// Single-precision preconditioners built (mixed).
+    pub preconditioners_built: usize,
+    /// GMRES steps in all (mixed).
+    pub gmres_steps: usize,
+    /// Configurations that fell back to the double-precision LU.
+    pub fallbacks: usize,
+}
+
+impl std::fmt::Display for SolveSummary {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        match self.method {
+            "mixed" => write!(
+                f,
+                "{} configurations in mixed precision ({} single-precision LUs, {:.1} GMRES steps each, {} fell back to the double-precision LU)",
+                self.solves,
+                self.preconditioners_built,
+                self.gmres_steps as f64 / self.solves.max(1) as f64,
+                self.fallbacks
+            ),
+            _ => write!(
+                f,
+                "{} configurations by the double-precision LU",
+                self.solves
+            ),
+        }
+    }
+}
+
+impl Stepper {
+    /// The counters so far as a [`SolveSummary`].
+    pub fn summary(&self) -> SolveSummary {
+        let c = &self.counters;
+        let get = |a: &AtomicUsize| a.load(Ordering::Relaxed);
+        SolveSummary {
+            method: match self.solve {
+                StepSolve::Mixed => "mixed",
+                StepSolve::Double => "double",
+            },
+            solves: get(&c.solves),
+            preconditioners_built: get(&c.built),
+            gmres_steps: get(&c.iterations),
+            fallbacks: get(&c.fallbacks),
+        }
+    }
+}
+
 /// A channel's wall, assembled and factored once.
 struct ChannelWall {
     panels: Vec<Panel>,
