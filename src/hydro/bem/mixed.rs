@@ -49,22 +49,25 @@ pub fn to_f32(a: MatRef<'_, f64>) -> Mat<f32> {
     out
 }
 
-/// A single-precision LU with partial pivoting, factored in place.
-pub struct Lu32 {
-    lu: Mat<f32>,
+/// An LU with partial pivoting, factored in place, in `f32` or `f64`.
+pub struct Lu<T> {
+    lu: Mat<T>,
     perm: Vec<usize>,
     perm_inv: Vec<usize>,
 }
 
-impl Lu32 {
-    /// Factor `a` in place; refuses a factorisation whose smallest pivot is
-    /// below [`PIVOT_RATIO`] of the largest.
-    pub fn factor(mut a: Mat<f32>) -> Result<Self> {
+/// The single-precision LU of the preconditioners.
+pub type Lu32 = Lu<f32>;
+
+impl<T: faer::traits::ComplexField + Copy + Into<f64>> Lu<T> {
+    /// Factor `a` in place; refuses ([`Error::Singular`]) a factorisation
+    /// whose smallest pivot is not above `pivot_ratio` of the largest.
+    pub fn factor_with(mut a: Mat<T>, pivot_ratio: f64) -> Result<Self> {
         let n = a.nrows();
         let par = faer::get_global_parallelism();
         let mut perm = vec![0usize; n];
         let mut perm_inv = vec![0usize; n];
-        let mut mem = MemBuffer::new(factor::lu_in_place_scratch::<usize, f32>(
+        let mut mem = MemBuffer::new(factor::lu_in_place_scratch::<usize, T>(
             n,
             n,
             par,
@@ -79,27 +82,21 @@ impl Lu32 {
             Default::default(),
         );
         crate::zeroupper();
-        let d = (0..n).map(|i| a[(i, i)].abs());
-        let (dmin, dmax) = d.fold((f32::INFINITY, 0.0f32), |(lo, hi), v| {
+        let d = (0..n).map(|i| Into::<f64>::into(a[(i, i)]).abs());
+        let (dmin, dmax) = d.fold((f64::INFINITY, 0.0f64), |(lo, hi), v| {
             (lo.min(v), hi.max(v))
         });
-        if n > 0 && dmin.partial_cmp(&(PIVOT_RATIO * dmax)) != Some(std::cmp::Ordering::Greater) {
+        if n > 0 && dmin.partial_cmp(&(pivot_ratio * dmax)) != Some(std::cmp::Ordering::Greater) {
             return Err(Error::Singular(format!(
-                "single-precision LU has a pivot ratio {:.2e}",
+                "LU has a pivot ratio {:.2e}",
                 dmin / dmax
             )));
         }
-        Ok(Lu32 {
+        Ok(Lu {
             lu: a,
             perm,
             perm_inv,
         })
-    }
-
-    /// Take factors computed elsewhere (e.g. the rounded copy of a
-    /// double-precision LU) with their row permutation.
-    pub fn from_factors(lu: Mat<f32>, perm: Vec<usize>, perm_inv: Vec<usize>) -> Self {
-        Lu32 { lu, perm, perm_inv }
     }
 
     /// Order of the matrix.
@@ -107,15 +104,11 @@ impl Lu32 {
         self.lu.nrows()
     }
 
-    /// `x ← A⁻¹ x` in single precision.
-    pub fn solve_f32(&self, x: MatMut<'_, f32>) {
+    /// `x ← A⁻¹ x` in the factorisation's precision.
+    pub fn solve_in_place(&self, x: MatMut<'_, T>) {
         let n = self.lu.nrows();
         let par = faer::get_global_parallelism();
-        let mut mem = MemBuffer::new(solve::solve_in_place_scratch::<usize, f32>(
-            n,
-            x.ncols(),
-            par,
-        ));
+        let mut mem = MemBuffer::new(solve::solve_in_place_scratch::<usize, T>(n, x.ncols(), par));
         let p = faer::perm::PermRef::new_checked(&self.perm, &self.perm_inv, n);
         let lu = self.lu.as_ref();
         solve::solve_in_place_with_conj(lu, lu, p, faer::Conj::No, x, par, MemStack::new(&mut mem));
@@ -123,10 +116,28 @@ impl Lu32 {
     }
 }
 
+impl Lu<f32> {
+    /// Factor in single precision, refusing pivots below [`PIVOT_RATIO`].
+    pub fn factor(a: Mat<f32>) -> Result<Self> {
+        Self::factor_with(a, PIVOT_RATIO as f64)
+    }
+}
+
+impl Lu<f64> {
+    /// The same factors rounded to single precision (same permutation).
+    pub fn rounded(&self) -> Lu<f32> {
+        Lu {
+            lu: to_f32(self.lu.as_ref()),
+            perm: self.perm.clone(),
+            perm_inv: self.perm_inv.clone(),
+        }
+    }
+}
+
 impl Preconditioner for Lu32 {
     fn solve(&self, mut x: MatMut<'_, f64>) {
         let mut y = to_f32(x.as_ref());
-        self.solve_f32(y.as_mut());
+        self.solve_in_place(y.as_mut());
         for j in 0..x.ncols() {
             for i in 0..x.nrows() {
                 x[(i, j)] = y[(i, j)] as f64;

@@ -27,8 +27,9 @@
 //! not converge in [`MIXED_MAX_ITERATIONS`], the configuration is solved by
 //! the double-precision LU (`StepSolve::Double`, the reference).
 
-use super::gmres::{GmresOptions, Operator, gmres};
-use super::mixed::{Lu32, Turned, low_rank_rows, to_f32};
+mod stage;
+
+use super::mixed::{Lu, Lu32};
 use super::{Oseen, PlaneWall, Role, assemble_block, unit_motion};
 use crate::error::{Error, Result};
 use crate::geometry::Swimmer;
@@ -38,15 +39,10 @@ use crate::hydro::bem::swimmer::{
 };
 use crate::hydro::{Configuration, GrandResistance, Hydrodynamics, Matrix12, rot_x};
 use faer::Mat;
-use faer::dyn_stack::{MemBuffer, MemStack};
-use faer::linalg::lu::partial_pivoting::{factor, solve};
 use nalgebra::{Matrix3, Vector3};
-use rayon::prelude::*;
+use stage::Kept;
 use std::sync::Mutex;
 use std::sync::atomic::{AtomicUsize, Ordering};
-
-/// A channel's swimmer–wall blocks `(A_sw, A_ws)`.
-type Coupling = (Mat<f64>, Mat<f64>);
 
 /// How each configuration's linear system is solved.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Default)]
@@ -141,11 +137,10 @@ impl Stepper {
 /// A channel's wall, assembled and factored once.
 struct ChannelWall {
     panels: Vec<Panel>,
-    /// The LU factors rounded to single precision (same permutation).
+    /// The LU factors of `A_ww`.
+    lu: Lu<f64>,
+    /// The same factors rounded to single precision.
     lu32: Lu32,
-    lu: Mat<f64>,
-    perm: Vec<usize>,
-    perm_inv: Vec<usize>,
     radius: f64,
     axis: (f64, f64),
     /// Axial range of the channel (lab frame).
@@ -240,34 +235,15 @@ impl Stepper {
                 let wall = part(Role::ChannelWall);
                 unknowns += 3 * wall.len();
                 let wrefs: Vec<&Panel> = wall.iter().collect();
-                let mut lu = assemble_block(&Oseen, &wrefs, &wrefs, true);
-                let n = lu.nrows();
-                let par = faer::get_global_parallelism();
-                let mut perm = vec![0usize; n];
-                let mut perm_inv = vec![0usize; n];
-                let mut mem = MemBuffer::new(factor::lu_in_place_scratch::<usize, f64>(
-                    n,
-                    n,
-                    par,
-                    Default::default(),
-                ));
-                factor::lu_in_place(
-                    lu.as_mut(),
-                    &mut perm,
-                    &mut perm_inv,
-                    par,
-                    MemStack::new(&mut mem),
-                    Default::default(),
-                );
+                // A zero pivot means coincident wall panels (as in `solve_in_place`).
+                let lu = Lu::factor_with(assemble_block(&Oseen, &wrefs, &wrefs, true), 1e-13)?;
                 let min_clearance = 0.5 * wall.iter().map(|p| p.size).fold(f64::INFINITY, f64::min);
-                let lu32 = Lu32::from_factors(to_f32(lu.as_ref()), perm.clone(), perm_inv.clone());
+                let lu32 = lu.rounded();
                 (
                     Surroundings::Channel(Box::new(ChannelWall {
                         panels: wall,
                         lu32,
                         lu,
-                        perm,
-                        perm_inv,
                         radius: 0.5 * channel.diameter,
                         axis: (channel.offset[0], channel.offset[1]),
                         ends: (g.start, g.end),
@@ -372,343 +348,12 @@ impl Stepper {
             }
         }
     }
-
-    /// The swimmer's single-layer blocks: `A_ss` with the surroundings'
-    /// kernel and, with a channel, `A_sw` and `A_ws` (Oseen). `nb` body
-    /// panels come first in `sw`; `q` and `qt` turn the body and the tail
-    /// from their reference placement.
-    fn blocks(
-        &self,
-        sw: &[&Panel],
-        nb: usize,
-        q: &Matrix3<f64>,
-        qt: &Matrix3<f64>,
-    ) -> (Mat<f64>, Option<Coupling>) {
-        let ss = match (&self.surroundings, &self.own) {
-            (Surroundings::Wall(w), _) => assemble_block(w, sw, sw, true),
-            (_, None) => assemble_block(&Oseen, sw, sw, true),
-            (_, Some([b0, t0])) => {
-                let (b, t) = sw.split_at(nb);
-                let (nb3, n) = (3 * nb, 3 * sw.len());
-                let mut ss = Mat::<f64>::zeros(n, n);
-                turned_into(ss.as_mut().submatrix_mut(0, 0, nb3, nb3), b0, q);
-                turned_into(
-                    ss.as_mut().submatrix_mut(nb3, nb3, n - nb3, n - nb3),
-                    t0,
-                    qt,
-                );
-                ss.as_mut()
-                    .submatrix_mut(0, nb3, nb3, n - nb3)
-                    .copy_from(assemble_block(&Oseen, b, t, false));
-                ss.as_mut()
-                    .submatrix_mut(nb3, 0, n - nb3, nb3)
-                    .copy_from(assemble_block(&Oseen, t, b, false));
-                ss
-            }
-        };
-        match &self.surroundings {
-            Surroundings::Channel(c) => {
-                let wall: Vec<&Panel> = c.panels.iter().collect();
-                (
-                    ss,
-                    Some((
-                        assemble_block(&Oseen, sw, &wall, false),
-                        assemble_block(&Oseen, &wall, sw, false),
-                    )),
-                )
-            }
-            _ => (ss, None),
-        }
-    }
-
-    /// Solve the swimmer's (Schur-complemented, with a channel) system for
-    /// the columns of `rhs` in place, by [`Self::solve`].
-    fn solve_system(
-        &self,
-        sw: &[&Panel],
-        nb: usize,
-        q: &Matrix3<f64>,
-        qt: &Matrix3<f64>,
-        rhs: &mut Mat<f64>,
-    ) -> Result<()> {
-        let (mut s, coupling) = self.blocks(sw, nb, q, qt);
-        self.counters.solves.fetch_add(1, Ordering::Relaxed);
-        if self.solve == StepSolve::Mixed {
-            match self.solve_mixed(&s, coupling.as_ref(), rhs, nb, q, qt) {
-                Ok(x) => {
-                    *rhs = x;
-                    return Ok(());
-                }
-                Err(Error::Singular(_) | Error::NoConvergence(_)) => {
-                    self.counters.fallbacks.fetch_add(1, Ordering::Relaxed);
-                }
-                Err(e) => return Err(e),
-            }
-        }
-        if let (Surroundings::Channel(c), Some((a_sw, a_ws))) = (&self.surroundings, coupling) {
-            // Schur complement S = A_ss − A_sw A_ww⁻¹ A_ws.
-            let mut y = a_ws;
-            c.wall_solve(&mut y);
-            faer::linalg::matmul::matmul(
-                s.as_mut(),
-                faer::Accum::Add,
-                a_sw.as_ref(),
-                y.as_ref(),
-                -1.0,
-                faer::get_global_parallelism(),
-            );
-        }
-        super::solve_in_place(&mut s, rhs)
-    }
-
-    /// The mixed-precision solve ([`super::mixed`]): GMRES on the `f64`
-    /// operator, preconditioned by the single-precision LU of the Schur
-    /// complement — the last one built, turned to the current placement,
-    /// while the tail has turned less than [`REUSE_PHASE`] relative to the
-    /// body since, and converging within [`REUSE_MAX_ITERATIONS`]; a new one
-    /// otherwise.
-    #[allow(clippy::too_many_arguments)]
-    fn solve_mixed(
-        &self,
-        s: &Mat<f64>,
-        coupling: Option<&Coupling>,
-        rhs: &Mat<f64>,
-        nb: usize,
-        q: &Matrix3<f64>,
-        qt: &Matrix3<f64>,
-    ) -> Result<Mat<f64>> {
-        let wall = match (&self.surroundings, coupling) {
-            (Surroundings::Channel(c), Some((a_sw, a_ws))) => Some((&**c, a_sw, a_ws)),
-            _ => None,
-        };
-        let op = SchurOperator { s, wall };
-        let mut kept = self.preconditioner.lock().map_err(|_| {
-            Error::NonFinite("time-stepping preconditioner (a solve panicked)".into())
-        })?;
-        // The relative phase of the tail: the one thing a turn of the whole
-        // swimmer does not carry over exactly.
-        let psi = relative_phase(q, qt);
-        if let Some(k) = kept.as_ref() {
-            let d = (psi - k.psi).rem_euclid(std::f64::consts::TAU);
-            if d.min(std::f64::consts::TAU - d) <= REUSE_PHASE {
-                let m = Turned {
-                    lu: &k.lu,
-                    nb,
-                    body: q * k.q.transpose(),
-                    tail: qt * k.qt.transpose(),
-                };
-                match self.refine(&op, &m, rhs, REUSE_MAX_ITERATIONS) {
-                    Ok(x) => {
-                        self.counters.reused.fetch_add(1, Ordering::Relaxed);
-                        return Ok(x);
-                    }
-                    Err(Error::NoConvergence(_)) => {}
-                    Err(e) => return Err(e),
-                }
-            }
-        }
-        let lu = self.build_preconditioner(s, coupling)?;
-        let m = Turned {
-            lu: &lu,
-            nb,
-            body: Matrix3::identity(),
-            tail: Matrix3::identity(),
-        };
-        let x = self.refine(&op, &m, rhs, MIXED_MAX_ITERATIONS)?;
-        *kept = Some(Kept {
-            lu,
-            psi,
-            q: *q,
-            qt: *qt,
-        });
-        Ok(x)
-    }
-
-    /// GMRES from the preconditioned right-hand side to [`MIXED_TOL`].
-    fn refine(
-        &self,
-        op: &SchurOperator<'_>,
-        m: &Turned<'_>,
-        rhs: &Mat<f64>,
-        max_iterations: usize,
-    ) -> Result<Mat<f64>> {
-        let mut x = rhs.clone();
-        super::gmres::Preconditioner::solve(m, x.as_mut());
-        let st = gmres(
-            op,
-            m,
-            rhs.as_ref(),
-            x.as_mut(),
-            &GmresOptions {
-                tol: MIXED_TOL,
-                restart: max_iterations,
-                max_iterations,
-            },
-        );
-        let st = st?;
-        self.counters
-            .iterations
-            .fetch_add(st.iterations, Ordering::Relaxed);
-        Ok(x)
-    }
-
-    /// The Schur complement formed (the wall term through a low-rank `A_ws`
-    /// when it is accurate to [`WALL_RANK_TOL`]) and LU-factored in `f32`.
-    fn build_preconditioner(&self, s: &Mat<f64>, coupling: Option<&Coupling>) -> Result<Lu32> {
-        self.counters.built.fetch_add(1, Ordering::Relaxed);
-        let par = faer::get_global_parallelism();
-        let mut s32 = to_f32(s.as_ref());
-        if let (Surroundings::Channel(c), Some((a_sw, a_ws))) = (&self.surroundings, coupling) {
-            let a_sw32 = to_f32(a_sw.as_ref());
-            match low_rank_rows(a_ws, WALL_RANK, WALL_RANK_TOL) {
-                // S −= (A_sw A_ww⁻¹ Q) P with A_ws ≈ Q P.
-                Some((mut q, p)) => {
-                    c.lu32.solve_f32(q.as_mut());
-                    let u = &a_sw32 * &q;
-                    faer::linalg::matmul::matmul(
-                        s32.as_mut(),
-                        faer::Accum::Add,
-                        u.as_ref(),
-                        p.as_ref(),
-                        -1.0f32,
-                        par,
-                    );
-                }
-                None => {
-                    let mut y = to_f32(a_ws.as_ref());
-                    c.lu32.solve_f32(y.as_mut());
-                    faer::linalg::matmul::matmul(
-                        s32.as_mut(),
-                        faer::Accum::Add,
-                        a_sw32.as_ref(),
-                        y.as_ref(),
-                        -1.0f32,
-                        par,
-                    );
-                }
-            }
-            crate::zeroupper();
-        }
-        Lu32::factor(s32)
-    }
-}
-
-/// Rank of the wall coupling kept in the single-precision preconditioner
-/// (the channel wall is far from the swimmer, so `A_ws` is numerically low
-/// rank: for the base case in its 10 × 10 channel, 101 singular values above
-/// 1e-6 of the largest among 600).
-const WALL_RANK: usize = 160;
-
-/// Relative Frobenius error of the low-rank `A_ws` accepted in the
-/// preconditioner: comparable with the single-precision LU's own error
-/// (κ·u₃₂ ≈ 1e-5), so GMRES still refines in one or two steps.
-const WALL_RANK_TOL: f64 = 1e-6;
-
-/// The tail's phase relative to the body from the two parts' rotations
-/// (`qt = q R_x(ψ)`).
-fn relative_phase(q: &Matrix3<f64>, qt: &Matrix3<f64>) -> f64 {
-    let r = q.transpose() * qt;
-    r[(2, 1)].atan2(r[(1, 1)])
-}
-
-/// A preconditioner built at an earlier placement, with the parts'
-/// rotations then.
-struct Kept {
-    lu: Lu32,
-    psi: f64,
-    q: Matrix3<f64>,
-    qt: Matrix3<f64>,
-}
-
-/// How far (rad) the tail may have turned relative to the body since the
-/// kept preconditioner was built. A turn of the whole swimmer is carried
-/// over exactly (the free-space blocks turn with it); what changes is the
-/// body–tail coupling. Integrator stages 0.03–0.07 rad apart then reuse it
-/// (base case in its channel, one period: 34 built, 81 reused at 5 GMRES
-/// steps each, 21 s; with 0.04 rad 51 built, 20–21 s; with 0.2 rad 18
-/// built, 22 s; without reuse 24 s: the machine's spread is ±1.5 s).
-const REUSE_PHASE: f64 = 0.08;
-
-/// GMRES steps allowed with a kept preconditioner before a new one is built.
-const REUSE_MAX_ITERATIONS: usize = 6;
-
-/// `dst[i, j] = Q src[i, j] Qᵀ` for every 3×3 block (a part's own block
-/// moved rigidly by the rotation `Q`), in parallel by block columns.
-fn turned_into(dst: faer::MatMut<'_, f64>, src: &Mat<f64>, q: &Matrix3<f64>) {
-    let n = src.nrows() / 3;
-    dst.par_col_chunks_mut(3)
-        .enumerate()
-        .for_each(|(j, mut cols)| {
-            crate::zeroupper();
-            for i in 0..n {
-                let m = Matrix3::from_fn(|r, c| src[(3 * i + r, 3 * j + c)]);
-                let t = q * m * q.transpose();
-                for r in 0..3 {
-                    for c in 0..3 {
-                        cols[(3 * i + r, c)] = t[(r, c)];
-                    }
-                }
-            }
-        });
-}
-
-/// `x ↦ A_ss x − A_sw A_ww⁻¹ A_ws x` in double precision, never formed (the
-/// wall part is two thin products and the wall's triangular solves).
-struct SchurOperator<'a> {
-    s: &'a Mat<f64>,
-    wall: Option<(&'a ChannelWall, &'a Mat<f64>, &'a Mat<f64>)>,
-}
-
-impl Operator for SchurOperator<'_> {
-    fn dim(&self) -> usize {
-        self.s.nrows()
-    }
-    fn apply(&self, x: faer::MatRef<'_, f64>, mut y: faer::MatMut<'_, f64>) {
-        let par = faer::get_global_parallelism();
-        faer::linalg::matmul::matmul(
-            y.as_mut(),
-            faer::Accum::Replace,
-            self.s.as_ref(),
-            x,
-            1.0,
-            par,
-        );
-        if let Some((c, a_sw, a_ws)) = self.wall {
-            let mut t = a_ws * x;
-            c.wall_solve(&mut t);
-            faer::linalg::matmul::matmul(
-                y.as_mut(),
-                faer::Accum::Add,
-                a_sw.as_ref(),
-                t.as_ref(),
-                -1.0,
-                par,
-            );
-        }
-        crate::zeroupper();
-    }
 }
 
 impl ChannelWall {
+    /// `rhs ← A_ww⁻¹ rhs`.
     fn wall_solve(&self, rhs: &mut Mat<f64>) {
-        let par = faer::get_global_parallelism();
-        let n = self.lu.nrows();
-        let mut mem = MemBuffer::new(solve::solve_in_place_scratch::<usize, f64>(
-            n,
-            rhs.ncols(),
-            par,
-        ));
-        let p = faer::perm::PermRef::new_checked(&self.perm, &self.perm_inv, n);
-        let lu = self.lu.as_ref();
-        solve::solve_in_place_with_conj(
-            lu,
-            lu,
-            p,
-            faer::Conj::No,
-            rhs.as_mut(),
-            par,
-            MemStack::new(&mut mem),
-        );
+        self.lu.solve_in_place(rhs.as_mut());
     }
 }
 
