@@ -166,3 +166,45 @@ fn mixed_precision_stepping_follows_the_same_trajectory_over_a_period() {
     let end = mixed.samples.last().unwrap();
     assert!(end.position.norm() > 0.01 * l, "{}", end.position);
 }
+
+#[test]
+fn a_mixed_solve_that_does_not_converge_falls_back_to_the_double_precision_lu() {
+    let p = common::preset_problem("base-case");
+    let mut d = stepper(&p);
+    d.solve = StepSolve::Double;
+    // No GMRES step allowed and no reuse: every mixed solve gives up.
+    let mut s = stepper(&p);
+    s.mixed.max_iterations = 0;
+    s.mixed.reuse_phase = -1.0;
+    let cfg = placements()[0];
+    let dense = d.resistance(&cfg).unwrap().0;
+    let fell = s.resistance(&cfg).unwrap().0;
+    // The fallback is the same double-precision LU on the same blocks.
+    let diff = (fell - dense).norm() / dense.norm();
+    assert!(diff < 1e-14, "{diff:e}");
+    let c = s.summary();
+    assert_eq!((c.solves, c.fallbacks, c.preconditioners_built), (1, 1, 1));
+    assert!(c.to_string().contains("1 fell back"), "{c}");
+}
+
+#[test]
+fn without_reuse_every_configuration_builds_its_preconditioner() {
+    let mut p = common::preset_problem("base-case");
+    p.channel = None;
+    let mut s = stepper(&p);
+    s.mixed.reuse_phase = -1.0;
+    let mut cfg = placements()[0];
+    for _ in 0..3 {
+        cfg.tail_phase += 0.01;
+        s.resistance(&cfg).unwrap();
+    }
+    let c = s.summary();
+    assert_eq!((c.solves, c.preconditioners_built, c.fallbacks), (3, 3, 0));
+    // With the default reuse, phases 0.01 rad apart share one.
+    let s = stepper(&p);
+    for _ in 0..3 {
+        cfg.tail_phase += 0.01;
+        s.resistance(&cfg).unwrap();
+    }
+    assert_eq!(s.summary().preconditioners_built, 1);
+}

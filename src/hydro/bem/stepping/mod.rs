@@ -66,6 +66,45 @@ pub const MIXED_TOL: f64 = 1e-11;
 /// double-precision LU is used (3–5 are typical: each step gains κ·u₃₂ ≈ 1e-4).
 pub const MIXED_MAX_ITERATIONS: usize = 15;
 
+/// Settings of the mixed-precision solve (defaults: [`MIXED_TOL`],
+/// [`MIXED_MAX_ITERATIONS`], [`REUSE_PHASE`], [`REUSE_MAX_ITERATIONS`]).
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct MixedOptions {
+    /// Relative residual GMRES reaches in every column.
+    pub tol: f64,
+    /// GMRES steps with a new preconditioner before the configuration falls
+    /// back to the double-precision LU.
+    pub max_iterations: usize,
+    /// Largest turn (rad) of the tail relative to the body since the kept
+    /// preconditioner was built for it to be reused (negative: never).
+    pub reuse_phase: f64,
+    /// GMRES steps with a kept preconditioner before a new one is built.
+    pub reuse_max_iterations: usize,
+}
+
+impl Default for MixedOptions {
+    fn default() -> Self {
+        MixedOptions {
+            tol: MIXED_TOL,
+            max_iterations: MIXED_MAX_ITERATIONS,
+            reuse_phase: REUSE_PHASE,
+            reuse_max_iterations: REUSE_MAX_ITERATIONS,
+        }
+    }
+}
+
+/// How far (rad) the tail may have turned relative to the body since the
+/// kept preconditioner was built. A turn of the whole swimmer is carried
+/// over exactly (the free-space blocks turn with it); what changes is the
+/// body–tail coupling. Integrator stages 0.03–0.07 rad apart then reuse it
+/// (base case in its channel, one period: 34 built, 81 reused at 5 GMRES
+/// steps each, 21 s; with 0.04 rad 51 built, 20–21 s; with 0.2 rad 18
+/// built, 22 s; without reuse 24 s: the machine's spread is ±1.5 s).
+pub const REUSE_PHASE: f64 = 0.08;
+
+/// GMRES steps allowed with a kept preconditioner before a new one is built.
+pub const REUSE_MAX_ITERATIONS: usize = 6;
+
 /// Counters of the stepper's solves (shared across threads).
 #[derive(Debug, Default)]
 pub struct SolveCounters {
@@ -179,6 +218,8 @@ pub struct Stepper {
     pub setup_seconds: f64,
     /// How each configuration is solved (default [`StepSolve::Mixed`]).
     pub solve: StepSolve,
+    /// Settings of the mixed-precision solve.
+    pub mixed: MixedOptions,
     /// What the solves took.
     pub counters: SolveCounters,
     /// The last configuration solved and its resistance: the integrator's
@@ -283,6 +324,7 @@ impl Stepper {
             unknowns,
             setup_seconds: t.elapsed().as_secs_f64(),
             solve: StepSolve::default(),
+            mixed: MixedOptions::default(),
             counters: SolveCounters::default(),
             last: Mutex::new(None),
             preconditioner: Mutex::new(None),

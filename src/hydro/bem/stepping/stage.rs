@@ -3,7 +3,7 @@
 //! complement, kept and turned while the tail phase changes little, as the
 //! preconditioner of double-precision GMRES) or the double-precision LU.
 
-use super::{ChannelWall, MIXED_MAX_ITERATIONS, MIXED_TOL, StepSolve, Stepper, Surroundings};
+use super::{ChannelWall, StepSolve, Stepper, Surroundings};
 use crate::error::{Error, Result};
 use crate::geometry::mesh::Panel;
 use crate::hydro::bem::gmres::{GmresOptions, Operator, gmres};
@@ -109,8 +109,8 @@ impl Stepper {
     /// The mixed-precision solve ([`super::mixed`]): GMRES on the `f64`
     /// operator, preconditioned by the single-precision LU of the Schur
     /// complement — the last one built, turned to the current placement,
-    /// while the tail has turned less than [`REUSE_PHASE`] relative to the
-    /// body since, and converging within [`REUSE_MAX_ITERATIONS`]; a new one
+    /// while the tail has turned less than `mixed.reuse_phase` relative to
+    /// the body since, and converging within `mixed.reuse_max_iterations`; a new one
     /// otherwise.
     #[allow(clippy::too_many_arguments)]
     fn solve_mixed(
@@ -135,14 +135,14 @@ impl Stepper {
         let psi = relative_phase(q, qt);
         if let Some(k) = kept.as_ref() {
             let d = (psi - k.psi).rem_euclid(std::f64::consts::TAU);
-            if d.min(std::f64::consts::TAU - d) <= REUSE_PHASE {
+            if d.min(std::f64::consts::TAU - d) <= self.mixed.reuse_phase {
                 let m = Turned {
                     lu: &k.lu,
                     nb,
                     body: q * k.q.transpose(),
                     tail: qt * k.qt.transpose(),
                 };
-                match self.refine(&op, &m, rhs, REUSE_MAX_ITERATIONS) {
+                match self.refine(&op, &m, rhs, self.mixed.reuse_max_iterations) {
                     Ok(x) => {
                         self.counters.reused.fetch_add(1, Ordering::Relaxed);
                         return Ok(x);
@@ -159,7 +159,7 @@ impl Stepper {
             body: Matrix3::identity(),
             tail: Matrix3::identity(),
         };
-        let x = self.refine(&op, &m, rhs, MIXED_MAX_ITERATIONS)?;
+        let x = self.refine(&op, &m, rhs, self.mixed.max_iterations)?;
         *kept = Some(Kept {
             lu,
             psi,
@@ -169,7 +169,7 @@ impl Stepper {
         Ok(x)
     }
 
-    /// GMRES from the preconditioned right-hand side to [`MIXED_TOL`].
+    /// GMRES from the preconditioned right-hand side to `mixed.tol`.
     fn refine(
         &self,
         op: &SchurOperator<'_>,
@@ -185,7 +185,7 @@ impl Stepper {
             rhs.as_ref(),
             x.as_mut(),
             &GmresOptions {
-                tol: MIXED_TOL,
+                tol: self.mixed.tol,
                 restart: max_iterations,
                 max_iterations,
             },
@@ -264,18 +264,6 @@ pub(super) struct Kept {
     q: Matrix3<f64>,
     qt: Matrix3<f64>,
 }
-
-/// How far (rad) the tail may have turned relative to the body since the
-/// kept preconditioner was built. A turn of the whole swimmer is carried
-/// over exactly (the free-space blocks turn with it); what changes is the
-/// body–tail coupling. Integrator stages 0.03–0.07 rad apart then reuse it
-/// (base case in its channel, one period: 34 built, 81 reused at 5 GMRES
-/// steps each, 21 s; with 0.04 rad 51 built, 20–21 s; with 0.2 rad 18
-/// built, 22 s; without reuse 24 s: the machine's spread is ±1.5 s).
-const REUSE_PHASE: f64 = 0.08;
-
-/// GMRES steps allowed with a kept preconditioner before a new one is built.
-const REUSE_MAX_ITERATIONS: usize = 6;
 
 /// `dst[i, j] = Q src[i, j] Qᵀ` for every 3×3 block (a part's own block
 /// moved rigidly by the rotation `Q`), in parallel by block columns.
