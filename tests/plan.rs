@@ -50,6 +50,24 @@ fn the_memory_limit_refuses_and_throttles() {
     .unwrap_err()
     .to_string();
     assert!(e.contains("too large"), "{e}");
+    // Time stepping has its own plan (the swimmer's matrix in two precisions,
+    // the kept factorisation, the wall's blocks): for the base case in its
+    // channel within 30 % of the 207 MB peak measured with /usr/bin/time.
+    let step = ResourcePlan::stepping(plan.plan.panels);
+    let mb = step.memory_bytes as f64 / 1e6;
+    assert!((145.0..270.0).contains(&mb), "{mb} MB");
+    set_limit(Some(step.memory_bytes - 1));
+    let req = app::bem::BemRequest {
+        periods: 1,
+        ..Default::default()
+    };
+    let e = app::bem::bem_time_stepping(&input, &req, &Silent)
+        .unwrap_err()
+        .to_string();
+    assert!(
+        e.contains("needs about") && e.contains("time stepping"),
+        "{e}"
+    );
     set_limit(None);
     assert!(limit().0 > 1000);
     assert!(ResourcePlan::dense([1, 1, 1], 12).memory_bytes < limit().0);

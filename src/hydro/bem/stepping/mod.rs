@@ -266,6 +266,10 @@ impl Stepper {
                 "a plane wall and a channel together are not supported: give [wall] or [channel]",
             ));
         }
+        // What the stepper holds (not the one-solve model's plan): refused
+        // before anything is meshed if the machine cannot hold it.
+        let counts = super::swimmer::plan(swimmer, mesh, channel)?.panels;
+        super::plan::ResourcePlan::stepping(counts).check()?;
         let s = scene(swimmer, mesh, channel, 0.0)?;
         let part = |r: Role| s.surface(r).map(|w| w.panels.clone()).unwrap_or_default();
         let (body, tail0) = (part(Role::Body), part(Role::Tail));
