@@ -52,7 +52,7 @@ fn the_memory_limit_refuses_and_throttles() {
     assert!(e.contains("too large"), "{e}");
     // Time stepping has its own plan (the swimmer's matrix in two precisions,
     // the kept factorisation, the wall's blocks): for the base case in its
-    // channel within 30 % of the 207 MB peak measured with /usr/bin/time.
+    // channel within 30 % of the 207–218 MB peak measured with /usr/bin/time.
     let step = ResourcePlan::stepping(plan.plan.panels);
     let mb = step.memory_bytes as f64 / 1e6;
     assert!((145.0..270.0).contains(&mb), "{mb} MB");

@@ -162,7 +162,7 @@ impl ResourcePlan {
     /// swimmer–wall blocks in both (`24 n_s n_w`), the body–tail blocks
     /// while they are assembled (`16 n_b n_t`); right-hand sides and the
     /// GMRES basis (12 columns, 2 × 16 vectors). For the base case in its
-    /// channel: 185 MB planned, 207 MB peak resident measured (the binary
+    /// channel: 185 MB planned, 207–218 MB peak resident measured (the binary
     /// and transient copies make the rest).
     pub fn stepping(panels: [usize; 3]) -> Self {
         let [b, t, w] = panels.map(|p| (p as u64).saturating_mul(3));
