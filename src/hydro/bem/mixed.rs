@@ -49,6 +49,24 @@ pub fn to_f32(a: MatRef<'_, f64>) -> Mat<f32> {
     out
 }
 
+/// `dst ← dst − a b` in the precision of the arguments (faer's product at
+/// the global parallelism).
+pub fn subtract_product<T: faer::traits::ComplexField>(
+    dst: MatMut<'_, T>,
+    a: MatRef<'_, T>,
+    b: MatRef<'_, T>,
+) {
+    faer::linalg::matmul::matmul(
+        dst,
+        faer::Accum::Add,
+        a,
+        b,
+        T::from_f64_impl(-1.0),
+        faer::get_global_parallelism(),
+    );
+    crate::zeroupper();
+}
+
 /// An LU with partial pivoting, factored in place, in `f32` or `f64`.
 pub struct Lu<T> {
     lu: Mat<T>,

@@ -7,7 +7,7 @@ use super::{ChannelWall, StepSolve, Stepper, Surroundings};
 use crate::error::{Error, Result};
 use crate::geometry::mesh::Panel;
 use crate::hydro::bem::gmres::{GmresOptions, Operator, gmres};
-use crate::hydro::bem::mixed::{Lu32, Turned, low_rank_rows, to_f32};
+use crate::hydro::bem::mixed::{Lu32, Turned, low_rank_rows, subtract_product, to_f32};
 use crate::hydro::bem::{Oseen, assemble_block};
 use faer::Mat;
 use nalgebra::Matrix3;
@@ -94,14 +94,7 @@ impl Stepper {
             // Schur complement S = A_ss − A_sw A_ww⁻¹ A_ws.
             let mut y = a_ws;
             c.wall_solve(&mut y);
-            faer::linalg::matmul::matmul(
-                s.as_mut(),
-                faer::Accum::Add,
-                a_sw.as_ref(),
-                y.as_ref(),
-                -1.0,
-                faer::get_global_parallelism(),
-            );
+            subtract_product(s.as_mut(), a_sw.as_ref(), y.as_ref());
         }
         crate::hydro::bem::solve_in_place(&mut s, rhs)
     }
@@ -201,7 +194,6 @@ impl Stepper {
     /// when it is accurate to [`WALL_RANK_TOL`]) and LU-factored in `f32`.
     fn build_preconditioner(&self, s: &Mat<f64>, coupling: Option<&Coupling>) -> Result<Lu32> {
         self.counters.built.fetch_add(1, Ordering::Relaxed);
-        let par = faer::get_global_parallelism();
         let mut s32 = to_f32(s.as_ref());
         if let (Surroundings::Channel(c), Some((a_sw, a_ws))) = (&self.surroundings, coupling) {
             let a_sw32 = to_f32(a_sw.as_ref());
@@ -210,26 +202,12 @@ impl Stepper {
                 Some((mut q, p)) => {
                     c.lu32.solve_in_place(q.as_mut());
                     let u = &a_sw32 * &q;
-                    faer::linalg::matmul::matmul(
-                        s32.as_mut(),
-                        faer::Accum::Add,
-                        u.as_ref(),
-                        p.as_ref(),
-                        -1.0f32,
-                        par,
-                    );
+                    subtract_product(s32.as_mut(), u.as_ref(), p.as_ref());
                 }
                 None => {
                     let mut y = to_f32(a_ws.as_ref());
                     c.lu32.solve_in_place(y.as_mut());
-                    faer::linalg::matmul::matmul(
-                        s32.as_mut(),
-                        faer::Accum::Add,
-                        a_sw32.as_ref(),
-                        y.as_ref(),
-                        -1.0f32,
-                        par,
-                    );
+                    subtract_product(s32.as_mut(), a_sw32.as_ref(), y.as_ref());
                 }
             }
             crate::zeroupper();
@@ -309,14 +287,7 @@ impl Operator for SchurOperator<'_> {
         if let Some((c, a_sw, a_ws)) = self.wall {
             let mut t = a_ws * x;
             c.wall_solve(&mut t);
-            faer::linalg::matmul::matmul(
-                y.as_mut(),
-                faer::Accum::Add,
-                a_sw.as_ref(),
-                t.as_ref(),
-                -1.0,
-                par,
-            );
+            subtract_product(y.as_mut(), a_sw.as_ref(), t.as_ref());
         }
         crate::zeroupper();
     }
