@@ -19,7 +19,7 @@ use heliswim::analysis::period_average;
 use heliswim::hydro::GrandResistance;
 use heliswim::hydro::rft::{TailQuadrature, tail_resistance};
 use heliswim::io::presets;
-use heliswim::kinematics::{Tolerances, TrajectoryOptions, simulate};
+use heliswim::kinematics::{Sampling, Tolerances, TrajectoryOptions, simulate};
 use heliswim::swim::{DofMask, solve};
 use std::hint::black_box;
 
@@ -74,6 +74,7 @@ fn benches(c: &mut Criterion) {
         intervals: 1,
         tolerances: Tolerances::default(),
         length_scale: p.swimmer.body.axial_length(),
+        sampling: Sampling::OnSteps,
     };
     struct Hidden<'a>(&'a dyn heliswim::hydro::Hydrodynamics);
     impl heliswim::hydro::Hydrodynamics for Hidden<'_> {

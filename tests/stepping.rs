@@ -9,7 +9,7 @@ mod common;
 use heliswim::hydro::bem::stepping::{StepSolve, Stepper};
 use heliswim::hydro::{Configuration, Hydrodynamics};
 use heliswim::kinematics::integrator::Tolerances;
-use heliswim::kinematics::trajectory::{TrajectoryOptions, simulate};
+use heliswim::kinematics::trajectory::{Sampling, Trajectory, TrajectoryOptions, simulate};
 use heliswim::problem::Problem;
 use nalgebra::{UnitQuaternion, Vector3};
 use std::sync::atomic::Ordering;
@@ -118,52 +118,80 @@ fn coarse_channel_case() -> Problem {
     config.problem().unwrap()
 }
 
-#[test]
-fn mixed_precision_stepping_follows_the_same_trajectory_over_a_period() {
-    let p = coarse_channel_case();
-    let mut d = stepper(&p);
-    d.solve = StepSolve::Double;
-    let s = stepper(&p);
-    // One period of the relative rotation (the base case turns its tail at
-    // about 1.07 f relative to the body; 0.93 time units).
-    let opts = TrajectoryOptions {
-        duration: 0.9321523039471663,
-        intervals: 8,
-        tolerances: Tolerances {
-            rtol: 1e-5,
-            atol: 1e-8,
-        },
-        length_scale: p.swimmer.body.axial_length(),
-    };
-    let run = |s: &Stepper| simulate(s, &p.actuation, &p.dofs, &opts, &mut |_, _| {}).unwrap();
-    let dense = run(&d);
-    let mixed = run(&s);
-    assert!(s.counters.solves.load(Ordering::Relaxed) > 20);
-    assert!(s.counters.iterations.load(Ordering::Relaxed) > 0);
-    // Stages close in phase reuse a kept preconditioner, turned.
-    assert!(s.counters.reused.load(Ordering::Relaxed) > 0);
-    assert!(s.counters.built.load(Ordering::Relaxed) < s.counters.solves.load(Ordering::Relaxed));
-    assert_eq!(s.counters.fallbacks.load(Ordering::Relaxed), 0);
-    assert_eq!(dense.samples.len(), mixed.samples.len());
-    assert_eq!(
-        dense.stats, mixed.stats,
-        "the integrator took the same steps"
-    );
-    // The bar: the same trajectory to 1e-6 relative (positions
-    // relative to the body length, orientation and phase absolute).
-    let l = opts.length_scale;
+/// Largest difference between two trajectories' samples: positions
+/// relative to the body length, orientation and phase absolute (rad),
+/// velocity relative.
+fn largest_difference(a: &Trajectory, b: &Trajectory, l: f64) -> f64 {
+    assert_eq!(a.samples.len(), b.samples.len());
     let mut worst: f64 = 0.0;
-    for (a, b) in dense.samples.iter().zip(&mixed.samples) {
+    for (a, b) in a.samples.iter().zip(&b.samples) {
+        assert_eq!(a.time, b.time);
         worst = worst
             .max((a.position - b.position).norm() / l)
             .max(a.orientation.angle_to(&b.orientation))
             .max((a.tail_phase - b.tail_phase).abs())
             .max((a.state.velocity - b.state.velocity).norm() / a.state.velocity.norm());
     }
-    eprintln!("trajectory: largest relative difference {worst:.2e}");
+    worst
+}
+
+#[test]
+fn the_new_stepper_follows_the_old_trajectory_over_a_period() {
+    let p = coarse_channel_case();
+    // The old stepper: double-precision LU at every stage, steps landing on
+    // each of the CLI's 16 samples per period.
+    let mut d = stepper(&p);
+    d.solve = StepSolve::Double;
+    let s = stepper(&p);
+    // One period of the relative rotation (the base case turns its tail at
+    // about 1.07 f relative to the body; 0.93 time units).
+    let mut opts = TrajectoryOptions {
+        duration: 0.9321523039471663,
+        intervals: 16,
+        tolerances: Tolerances {
+            rtol: 1e-5,
+            atol: 1e-8,
+        },
+        length_scale: p.swimmer.body.axial_length(),
+        sampling: Sampling::OnSteps,
+    };
+    let l = opts.length_scale;
+    let run = |s: &Stepper, o: &TrajectoryOptions| {
+        simulate(s, &p.actuation, &p.dofs, o, &mut |_, _| {}).unwrap()
+    };
+    let old = run(&d, &opts);
+    // 1. The mixed-precision solve on the same steps.
+    let mixed = run(&s, &opts);
+    assert!(s.counters.iterations.load(Ordering::Relaxed) > 0);
+    // Stages close in phase reuse a kept preconditioner, turned.
+    assert!(s.counters.reused.load(Ordering::Relaxed) > 0);
+    assert!(s.counters.built.load(Ordering::Relaxed) < s.counters.solves.load(Ordering::Relaxed));
+    assert_eq!(s.counters.fallbacks.load(Ordering::Relaxed), 0);
+    assert_eq!(old.stats, mixed.stats, "the integrator took the same steps");
+    let solve_only = largest_difference(&old, &mixed, l);
+    eprintln!("mixed solve, same steps: largest relative difference {solve_only:.2e}");
+    // The solves agree to ~1e-12 (tests above); 1e-9 leaves room for the
+    // integrator's amplification over a period.
+    assert!(solve_only < 1e-9, "{solve_only:e}");
+    // 2. The new stepper: the steps the tolerance allows, the samples from
+    // the integrator's continuous extension. The bar: the same
+    // trajectory to 1e-6 relative.
+    opts.sampling = Sampling::Interpolated;
+    let n = stepper(&p);
+    let new = run(&n, &opts);
+    let worst = largest_difference(&old, &new, l);
+    eprintln!(
+        "new stepper: {} evaluations ({} solves) against {} ({}); largest relative difference {worst:.2e}",
+        new.stats.evaluations,
+        n.counters.solves.load(Ordering::Relaxed),
+        old.stats.evaluations,
+        d.counters.solves.load(Ordering::Relaxed)
+    );
     assert!(worst < 1e-6, "largest relative difference {worst:e}");
+    assert!(new.stats.evaluations < old.stats.evaluations / 2);
+    assert!(n.counters.solves.load(Ordering::Relaxed) < d.counters.solves.load(Ordering::Relaxed));
     // The swimmer did move: the comparison is not between two rest states.
-    let end = mixed.samples.last().unwrap();
+    let end = new.samples.last().unwrap();
     assert!(end.position.norm() > 0.01 * l, "{}", end.position);
 }
 

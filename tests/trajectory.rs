@@ -5,7 +5,7 @@ mod common;
 
 use heliswim::analysis::{net_motion, period_average};
 use heliswim::hydro::{Configuration, Hydrodynamics, rot_x, skew};
-use heliswim::kinematics::{Tolerances, TrajectoryOptions, simulate};
+use heliswim::kinematics::{Sampling, Tolerances, TrajectoryOptions, simulate};
 use heliswim::swim::{Actuation, ActuationFrame, DofMask, solve};
 use nalgebra::{Matrix3, UnitQuaternion, Vector3};
 
@@ -55,6 +55,7 @@ fn six_dof_trajectory_matches_exact_screw_motion() {
                         atol: 1e-13,
                     },
                     length_scale: p.swimmer.body.axial_length(),
+                    sampling: Sampling::OnSteps,
                 };
                 let traj = simulate(&m, &act, &dofs, &opts, &mut |_, _| {}).unwrap();
                 let omega_tail = s0.angular_velocity + Vector3::x() * s0.motor_rate;
@@ -91,6 +92,7 @@ fn time_series_average_matches_phase_average() {
         intervals: 2 * n,
         tolerances: Tolerances::default(),
         length_scale: p.swimmer.body.axial_length(),
+        sampling: Sampling::OnSteps,
     };
     let traj = simulate(&m, &p.actuation, &p.dofs, &opts, &mut |_, _| {}).unwrap();
     let s = &traj.samples;
@@ -231,6 +233,7 @@ fn symmetric_shortcut_equals_the_solve_at_every_phase_and_along_a_trajectory() {
                 intervals: 8,
                 tolerances: Tolerances::default(),
                 length_scale: p.swimmer.body.axial_length(),
+                sampling: Sampling::OnSteps,
             };
             let fast = simulate(&m, &act, &dofs, &opts, &mut |_, _| {}).unwrap();
             let slow = simulate(&NoSymmetry(&m), &act, &dofs, &opts, &mut |_, _| {}).unwrap();

@@ -2,7 +2,7 @@
 
 use crate::error::{Error, Result, all_finite};
 use crate::hydro::{Configuration, Hydrodynamics};
-use crate::kinematics::{Tolerances, TrajectoryOptions, simulate};
+use crate::kinematics::{Sampling, Tolerances, TrajectoryOptions, simulate};
 use crate::swim::{Actuation, DofMask, SwimState, solve};
 use nalgebra::Vector3;
 use std::f64::consts::PI;
@@ -163,6 +163,7 @@ pub fn net_motion(
         intervals: 1,
         tolerances,
         length_scale,
+        sampling: Sampling::OnSteps,
     };
     let traj = simulate(model, act, dofs, &opts, &mut |_, _| {})?;
     let end = traj.samples.last().expect("two samples");

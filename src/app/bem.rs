@@ -13,7 +13,7 @@ use crate::hydro::bem::swimmer::{BemModel, ChannelSpec, WallSpec};
 use crate::hydro::{Configuration, Hydrodynamics};
 use crate::io::config::Config;
 use crate::io::output::write_csv_file;
-use crate::kinematics::{Tolerances, TrajectoryOptions, simulate};
+use crate::kinematics::{Sampling, Tolerances, TrajectoryOptions, simulate};
 use serde::Serialize;
 use std::path::PathBuf;
 
@@ -120,6 +120,7 @@ pub fn bem(input: &Loaded, req: &BemRequest, progress: &dyn Progress) -> Result<
             intervals: n,
             tolerances: Tolerances::default(),
             length_scale: p.swimmer.body.axial_length(),
+            sampling: Sampling::OnSteps,
         };
         let traj = simulate(&model, &p.actuation, &p.dofs, &opts, &mut |_, _| {})?;
         write_csv_file(&traj, path)?;
@@ -186,6 +187,10 @@ pub fn bem_time_stepping(
             atol: req.rtol * 1e-3,
         },
         length_scale: p.swimmer.body.axial_length(),
+        // Each evaluation is a boundary-integral solve: steps as long as the
+        // tolerance allows (8 per period for the base case at 1e-5 instead
+        // of 19 landing on the 16 samples), the samples interpolated.
+        sampling: Sampling::Interpolated,
     };
     let traj = run_trajectory(&stepper, &p, &opts, progress)?;
     if let Some(path) = &req.out {

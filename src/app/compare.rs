@@ -9,7 +9,7 @@ use crate::error::{Error, Result};
 use crate::hydro::Hydrodynamics;
 use crate::hydro::rft::{RftModel, RftOptions};
 use crate::io::output::check_json_finite;
-use crate::kinematics::{Tolerances, Trajectory, TrajectoryOptions, simulate};
+use crate::kinematics::{Sampling, Tolerances, Trajectory, TrajectoryOptions, simulate};
 use crate::swim::DofMask;
 use serde::Serialize;
 use std::fmt::Write as _;
@@ -87,6 +87,7 @@ pub fn compare(
         intervals: n,
         tolerances: Tolerances::default(),
         length_scale: p.swimmer.body.axial_length(),
+        sampling: Sampling::OnSteps,
     };
     let models: [(&'static str, &dyn Hydrodynamics); 3] = [
         ("classic RFT", &classic),

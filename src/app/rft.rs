@@ -9,7 +9,7 @@ use crate::error::{Error, Result, positive};
 use crate::hydro::Hydrodynamics;
 use crate::io::output::write_csv_file;
 use crate::io::plot::plot_trajectory;
-use crate::kinematics::{Tolerances, TrajectoryOptions, simulate};
+use crate::kinematics::{Sampling, Tolerances, TrajectoryOptions, simulate};
 use crate::problem::Problem;
 use crate::swim::{Actuation, ActuationFrame};
 use std::path::PathBuf;
@@ -217,6 +217,7 @@ pub fn trajectory(
             atol: req.atol,
         },
         length_scale: p.swimmer.body.axial_length(),
+        sampling: Sampling::OnSteps,
     };
     let traj = run_trajectory(&model, &p, &opts, progress)?;
     if let Some(path) = &req.out {

@@ -7,7 +7,11 @@
 //! extrapolation (the 5th-order solution is propagated), FSAL, and the
 //! elementary controller `h ← h · clamp(0.9 err^{-1/5}, 0.2, 5)`.
 //! An optional projection (e.g. quaternion renormalisation) is applied after
-//! every accepted step.
+//! every accepted step. Dense output ([`DormandPrince::integrate_dense`]):
+//! Shampine's fourth-order continuous extension (Shampine, Math. Comp. 46,
+//! 135 (1986); the `CONTD5` interpolant of Hairer & Wanner's `DOPRI5`),
+//! which needs no extra evaluations, so the steps need not land on output
+//! times.
 
 use crate::error::{Error, Result};
 use nalgebra::SVector;
@@ -84,6 +88,68 @@ const E: [f64; 7] = [
     -1.0 / 40.0,
 ];
 
+/// Weights of Shampine's dense output (the `d_i` of `DOPRI5`).
+const D: [f64; 7] = [
+    -12715105075.0 / 11282082432.0,
+    0.0,
+    87487479700.0 / 32700410799.0,
+    -10690763975.0 / 1880347072.0,
+    701980252875.0 / 199316789632.0,
+    -1453857185.0 / 822651844.0,
+    69997945.0 / 29380423.0,
+];
+
+/// One accepted step `[t, t + h]` and its continuous extension.
+#[derive(Debug, Clone, Copy)]
+pub struct Step<const N: usize> {
+    /// Start of the step.
+    pub t: f64,
+    /// Step size.
+    pub h: f64,
+    /// Coefficients `r₁ … r₅` of the interpolant.
+    r: [SVector<f64, N>; 5],
+}
+
+impl<const N: usize> Step<N> {
+    fn new(
+        t: f64,
+        h: f64,
+        y: &SVector<f64, N>,
+        ynew: &SVector<f64, N>,
+        k: &[SVector<f64, N>; 7],
+    ) -> Self {
+        let dy = ynew - y;
+        let b = k[0] * h - dy;
+        let c = dy - k[6] * h - b;
+        let mut d = SVector::zeros();
+        for (j, kj) in k.iter().enumerate() {
+            if D[j] != 0.0 {
+                d += kj * (h * D[j]);
+            }
+        }
+        Step {
+            t,
+            h,
+            r: [*y, dy, b, c, d],
+        }
+    }
+
+    /// End of the step.
+    pub fn end(&self) -> f64 {
+        self.t + self.h
+    }
+
+    /// The state at `t` in the step (fourth order:
+    /// `y(θ) = r₁ + θ (r₂ + (1−θ)(r₃ + θ (r₄ + (1−θ) r₅)))`, `θ = (t − t₀)/h`;
+    /// exact at both ends).
+    pub fn at(&self, t: f64) -> SVector<f64, N> {
+        let th = (t - self.t) / self.h;
+        let th1 = 1.0 - th;
+        let [r1, r2, r3, r4, r5] = &self.r;
+        r1 + (r2 + (r3 + (r4 + r5 * th1) * th) * th1) * th
+    }
+}
+
 /// Integrator state carried across calls (step size and FSAL derivative).
 #[derive(Debug, Clone)]
 pub struct DormandPrince<const N: usize> {
@@ -97,6 +163,8 @@ pub struct DormandPrince<const N: usize> {
     pub stats: Stats,
     /// Maximum number of steps per call.
     pub max_steps: usize,
+    /// Longest step allowed (∞ by default).
+    pub max_step: f64,
     fsal: Option<(f64, SVector<f64, N>)>,
 }
 
@@ -109,6 +177,7 @@ impl<const N: usize> DormandPrince<N> {
             h: 0.0,
             stats: Stats::default(),
             max_steps: 1_000_000,
+            max_step: f64::INFINITY,
             fsal: None,
         }
     }
@@ -125,6 +194,27 @@ impl<const N: usize> DormandPrince<N> {
     where
         F: FnMut(f64, &SVector<f64, N>) -> Result<SVector<f64, N>>,
         P: FnMut(&mut SVector<f64, N>),
+    {
+        self.integrate_dense(f, t0, y, t1, project, &mut |_| Ok(()))
+    }
+
+    /// [`Self::integrate`], handing every accepted step (with its continuous
+    /// extension, [`Step::at`]) to `output` before the projection: output
+    /// between steps costs no evaluation. An error from `output` ends the
+    /// integration with the state at the end of that step.
+    pub fn integrate_dense<F, P, O>(
+        &mut self,
+        f: &mut F,
+        t0: f64,
+        y: &mut SVector<f64, N>,
+        t1: f64,
+        project: &mut P,
+        output: &mut O,
+    ) -> Result<()>
+    where
+        F: FnMut(f64, &SVector<f64, N>) -> Result<SVector<f64, N>>,
+        P: FnMut(&mut SVector<f64, N>),
+        O: FnMut(&Step<N>) -> Result<()>,
     {
         if t1.partial_cmp(&t0) != Some(std::cmp::Ordering::Greater) {
             return Ok(());
@@ -152,7 +242,7 @@ impl<const N: usize> DormandPrince<N> {
                     self.max_steps
                 )));
             }
-            let mut h = self.h.min(t1 - t);
+            let mut h = self.h.min(self.max_step).min(t1 - t);
             let hits_end = t + h >= t1 || (t1 - (t + h)) < 1e-12 * span;
             if hits_end {
                 h = t1 - t;
@@ -212,8 +302,10 @@ impl<const N: usize> DormandPrince<N> {
                 return Err(Error::NonFinite("integrator error estimate".into()));
             }
             if err <= 1.0 {
+                let step = Step::new(t, h, y, &ynew, &k);
                 t = if hits_end { t1 } else { t + h };
                 *y = ynew;
+                let shown = output(&step);
                 project(y);
                 k[0] = k[6];
                 self.stats.accepted += 1;
@@ -230,6 +322,10 @@ impl<const N: usize> DormandPrince<N> {
                     h * fac
                 };
                 last_rejected = false;
+                if let Err(e) = shown {
+                    self.fsal = Some((t, k[0]));
+                    return Err(e);
+                }
             } else {
                 self.stats.rejected += 1;
                 self.h = h * (0.9 * err.powf(-0.2)).clamp(0.2, 1.0);
@@ -291,6 +387,62 @@ mod tests {
             assert!(w[1] < w[0] / 20.0, "{errs:?}");
         }
         assert!(errs[3] < 1e-9, "{errs:?}");
+    }
+
+    #[test]
+    fn dense_output_is_fourth_order_between_steps() {
+        // Harmonic oscillator: inside each step, the interpolant against the
+        // exact solution through the step's own start (the local error, free
+        // of the error accumulated before), beside a cubic Hermite
+        // interpolant of the same ends and slopes (third order).
+        let local = |y0: Vector2<f64>, tau: f64| {
+            let (s, c) = tau.sin_cos();
+            Vector2::new(c * y0[0] + s * y0[1], -s * y0[0] + c * y0[1])
+        };
+        let rhs = |y: Vector2<f64>| Vector2::new(y[1], -y[0]);
+        let mut worst = vec![];
+        for rtol in [1e-6, 1e-8] {
+            let mut dp =
+                DormandPrince::<2>::new(Tolerances { rtol, atol: rtol }, SVector::repeat(1.0));
+            let mut y = Vector2::new(1.0, 0.0);
+            let (mut dense, mut hermite, mut steps) = (0.0f64, 0.0f64, 0);
+            dp.integrate_dense(
+                &mut |_, y| Ok(rhs(*y)),
+                0.0,
+                &mut y,
+                20.0,
+                &mut |_| {},
+                &mut |s: &Step<2>| {
+                    steps += 1;
+                    let (y0, y1) = (s.at(s.t), s.at(s.end()));
+                    let (f0, f1) = (rhs(y0), rhs(y1));
+                    for i in 1..10 {
+                        let th = i as f64 / 10.0;
+                        let exact = local(y0, th * s.h);
+                        dense = dense.max((s.at(s.t + th * s.h) - exact).norm());
+                        let h = [
+                            (1.0 + 2.0 * th) * (1.0 - th).powi(2),
+                            th * (1.0 - th).powi(2) * s.h,
+                            th * th * (3.0 - 2.0 * th),
+                            th * th * (th - 1.0) * s.h,
+                        ];
+                        let yh = y0 * h[0] + f0 * h[1] + y1 * h[2] + f1 * h[3];
+                        hermite = hermite.max((yh - exact).norm());
+                    }
+                    Ok(())
+                },
+            )
+            .unwrap();
+            assert_eq!(steps, dp.stats.accepted);
+            worst.push((dense, hermite));
+        }
+        for (dense, hermite) in &worst {
+            // Measured: 28× (rtol 1e-6) and 74× (1e-8) below the Hermite one.
+            assert!(*dense < hermite / 5.0, "{worst:?}");
+        }
+        // Local error O(h⁵) with h ∝ rtol^{1/5}: 100× tighter → ~100× smaller
+        // (measured 107×; the Hermite interpolant: 41×).
+        assert!(worst[1].0 < worst[0].0 / 70.0, "{worst:?}");
     }
 
     #[test]

@@ -14,4 +14,4 @@ pub mod integrator;
 pub mod trajectory;
 
 pub use integrator::{DormandPrince, Stats, Tolerances};
-pub use trajectory::{Sample, Trajectory, TrajectoryOptions, simulate};
+pub use trajectory::{Sample, Sampling, Trajectory, TrajectoryOptions, simulate};

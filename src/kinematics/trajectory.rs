@@ -1,6 +1,6 @@
 //! Time series of a swimming trajectory.
 
-use super::integrator::{DormandPrince, Stats, Tolerances};
+use super::integrator::{DormandPrince, Stats, Step, Tolerances};
 use crate::error::{Error, Result, all_finite};
 use crate::hydro::{Configuration, Hydrodynamics};
 use crate::swim::{Actuation, DofMask, SwimState, solve};
@@ -39,6 +39,24 @@ pub struct TrajectoryOptions {
     pub tolerances: Tolerances,
     /// Length scale for the absolute position tolerance.
     pub length_scale: f64,
+    /// How the samples are placed between the integrator's steps.
+    pub sampling: Sampling,
+}
+
+/// How a trajectory's samples relate to the integrator's steps.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Default)]
+pub enum Sampling {
+    /// Every step ends on the next sample time (the steps are at most one
+    /// sample interval): the samples are the integrated states themselves.
+    #[default]
+    OnSteps,
+    /// The integrator lands on every second sample, with steps as long as
+    /// the tolerance allows up to there; the sample between is the
+    /// integrator's fourth-order continuous extension ([`Step::at`]), with a
+    /// force-free solve of its own. Half the steps when evaluations are
+    /// expensive and the tolerance allows steps of two sample intervals
+    /// (the boundary-integral time stepping).
+    Interpolated,
 }
 
 /// A computed trajectory.
@@ -149,6 +167,15 @@ fn sample(solver: &Solver<'_>, t: f64, y: &State) -> Result<Sample> {
     })
 }
 
+/// The state with its quaternion renormalised (the projection after
+/// every step).
+fn normalise(y: &mut State) {
+    let n = (y[3] * y[3] + y[4] * y[4] + y[5] * y[5] + y[6] * y[6]).sqrt();
+    for i in 3..7 {
+        y[i] /= n;
+    }
+}
+
 /// Initial state: at the lab origin, aligned with the lab axes, tail phase 0.
 pub fn initial_state() -> State {
     State::from_column_slice(&[0.0, 0.0, 0.0, 1.0, 0.0, 0.0, 0.0, 0.0])
@@ -178,37 +205,63 @@ pub fn simulate(
     let mut samples = Vec::with_capacity(opts.intervals + 1);
     samples.push(sample(&solver, 0.0, &y)?);
     let mut f = |_t: f64, y: &State| rhs_with(&solver, y);
-    let mut project = |y: &mut State| {
-        let n = (y[3] * y[3] + y[4] * y[4] + y[5] * y[5] + y[6] * y[6]).sqrt();
-        for i in 3..7 {
-            y[i] /= n;
-        }
-    };
+    let mut project = normalise;
     let dt = opts.duration / opts.intervals as f64;
-    for i in 1..=opts.intervals {
-        let t0 = dt * (i - 1) as f64;
-        let t1 = if i == opts.intervals {
+    let time = |i: usize| {
+        if i == opts.intervals {
             opts.duration
         } else {
             dt * i as f64
+        }
+    };
+    // The integrator lands on every `stride`-th sample; the samples between
+    // are taken from the continuous extension of the step holding them.
+    let stride = match opts.sampling {
+        Sampling::OnSteps => 1,
+        Sampling::Interpolated => 2,
+    };
+    let stride_span = time(stride.min(opts.intervals));
+    if opts.sampling == Sampling::Interpolated {
+        // Expensive evaluations: the first step tries the whole span to
+        // the first landing (the error control shortens it if needed)
+        // instead of growing from 1 % of it, 3 steps more per run.
+        dp.h = stride_span;
+    }
+    let mut i0 = 0;
+    while i0 < opts.intervals {
+        let i1 = (i0 + stride).min(opts.intervals);
+        let (t0, t1) = (time(i0), time(i1));
+        let mut next = i0 + 1;
+        let mut inside = |step: &Step<8>| -> Result<()> {
+            while next < i1 && time(next) <= step.end() {
+                let mut ys = step.at(time(next));
+                normalise(&mut ys);
+                all_finite("trajectory state", ys.as_slice())?;
+                samples.push(sample(&solver, time(next), &ys)?);
+                progress(next, opts.intervals);
+                next += 1;
+            }
+            Ok(())
         };
         // A genuine contact ends the run with what it computed so far.
         let step = dp
-            .integrate(&mut f, t0, &mut y, t1, &mut project)
+            .integrate_dense(&mut f, t0, &mut y, t1, &mut project, &mut inside)
             .and_then(|_| all_finite("trajectory state", y.as_slice()))
             .and_then(|_| sample(&solver, t1, &y));
         match step {
             Ok(s) => samples.push(s),
             Err(Error::Contact(m)) => {
+                let t = samples.last().map_or(t0, |s| s.time);
                 return Ok(Trajectory {
                     samples,
                     stats: dp.stats,
-                    stopped: Some(format!("{m} (between t = {t0:.6e} and {t1:.6e})")),
+                    stopped: Some(format!("{m} (between t = {t:.6e} and {t1:.6e})")),
                 });
             }
             Err(e) => return Err(e),
         }
-        progress(i, opts.intervals);
+        progress(i1, opts.intervals);
+        i0 = i1;
     }
     Ok(Trajectory {
         samples,

@@ -222,13 +222,17 @@ pub struct Stepper {
     pub mixed: MixedOptions,
     /// What the solves took.
     pub counters: SolveCounters,
-    /// The last configuration solved and its resistance: the integrator's
-    /// last stage of a step and the sample taken there are the same
-    /// configuration (up to the quaternion's renormalisation), solved once.
-    last: Mutex<Option<(Configuration, GrandResistance)>>,
-    /// The last single-precision preconditioner built ([`Kept`]).
-    preconditioner: Mutex<Option<Kept>>,
+    /// The last [`REMEMBERED`] configurations solved and their resistances:
+    /// the integrator's last stage of a step and the sample taken there are
+    /// the same configuration (up to the quaternion's renormalisation), with
+    /// an interpolated sample solved between them; each is solved once.
+    last: Mutex<std::collections::VecDeque<(Configuration, GrandResistance)>>,
+    /// The last [`stage::KEPT`] single-precision preconditioners built.
+    preconditioner: Mutex<Vec<Kept>>,
 }
+
+/// Configurations remembered with their resistances.
+const REMEMBERED: usize = 4;
 
 /// Two configurations closer than this (position relative to the swimmer's
 /// reference size, quaternion components, phase in rad) are the same: the
@@ -330,8 +334,8 @@ impl Stepper {
             solve: StepSolve::default(),
             mixed: MixedOptions::default(),
             counters: SolveCounters::default(),
-            last: Mutex::new(None),
-            preconditioner: Mutex::new(None),
+            last: Mutex::new(std::collections::VecDeque::new()),
+            preconditioner: Mutex::new(Vec::new()),
         })
     }
 
@@ -406,8 +410,8 @@ impl ChannelWall {
 impl Hydrodynamics for Stepper {
     fn resistance(&self, config: &Configuration) -> Result<GrandResistance> {
         let cached = self.last.lock().ok().and_then(|l| {
-            l.as_ref()
-                .filter(|(c, _)| self.same(c, config))
+            l.iter()
+                .find(|(c, _)| self.same(c, config))
                 .map(|(_, r)| *r)
         });
         if let Some(r) = cached {
@@ -415,7 +419,10 @@ impl Hydrodynamics for Stepper {
         }
         let r = self.solve_configuration(config)?;
         if let Ok(mut l) = self.last.lock() {
-            *l = Some((*config, r));
+            if l.len() >= REMEMBERED {
+                l.pop_front();
+            }
+            l.push_back((*config, r));
         }
         Ok(r)
     }

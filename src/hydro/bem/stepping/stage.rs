@@ -126,23 +126,28 @@ impl Stepper {
         // The relative phase of the tail: the one thing a turn of the whole
         // swimmer does not carry over exactly.
         let psi = relative_phase(q, qt);
-        if let Some(k) = kept.as_ref() {
+        let gap = |k: &Kept| {
             let d = (psi - k.psi).rem_euclid(std::f64::consts::TAU);
-            if d.min(std::f64::consts::TAU - d) <= self.mixed.reuse_phase {
-                let m = Turned {
-                    lu: &k.lu,
-                    nb,
-                    body: q * k.q.transpose(),
-                    tail: qt * k.qt.transpose(),
-                };
-                match self.refine(&op, &m, rhs, self.mixed.reuse_max_iterations) {
-                    Ok(x) => {
-                        self.counters.reused.fetch_add(1, Ordering::Relaxed);
-                        return Ok(x);
-                    }
-                    Err(Error::NoConvergence(_)) => {}
-                    Err(e) => return Err(e),
+            d.min(std::f64::consts::TAU - d)
+        };
+        let nearest = kept
+            .iter()
+            .min_by(|a, b| gap(a).total_cmp(&gap(b)))
+            .filter(|k| gap(k) <= self.mixed.reuse_phase);
+        if let Some(k) = nearest {
+            let m = Turned {
+                lu: &k.lu,
+                nb,
+                body: q * k.q.transpose(),
+                tail: qt * k.qt.transpose(),
+            };
+            match self.refine(&op, &m, rhs, self.mixed.reuse_max_iterations) {
+                Ok(x) => {
+                    self.counters.reused.fetch_add(1, Ordering::Relaxed);
+                    return Ok(x);
                 }
+                Err(Error::NoConvergence(_)) => {}
+                Err(e) => return Err(e),
             }
         }
         let lu = self.build_preconditioner(s, coupling)?;
@@ -153,7 +158,10 @@ impl Stepper {
             tail: Matrix3::identity(),
         };
         let x = self.refine(&op, &m, rhs, self.mixed.max_iterations)?;
-        *kept = Some(Kept {
+        if kept.len() >= KEPT {
+            kept.remove(0);
+        }
+        kept.push(Kept {
             lu,
             psi,
             q: *q,
@@ -226,6 +234,12 @@ const WALL_RANK: usize = 160;
 /// preconditioner: comparable with the single-precision LU's own error
 /// (κ·u₃₂ ≈ 1e-5), so GMRES still refines in one or two steps.
 const WALL_RANK_TOL: f64 = 1e-6;
+
+/// Preconditioners kept, the oldest dropped first: the integrator's stages
+/// and the samples between them visit phases out of order (a step's stages
+/// span its whole phase range, then the sample inside it is solved), and
+/// each solve reuses the kept one nearest in phase.
+pub(super) const KEPT: usize = 4;
 
 /// The tail's phase relative to the body from the two parts' rotations
 /// (`qt = q R_x(ψ)`).
