@@ -37,7 +37,8 @@ def test_time_stepping_near_a_wall_equals_cli():
     # Every stage solved in mixed precision, none fell back, fewer LUs than stages.
     ls = b["linear_solves"]
     assert ls["method"] == "mixed" and ls["fallbacks"] == 0 and ls == c["linear_solves"]
-    assert 0 < ls["preconditioners_built"] < ls["solves"] <= b["evaluations"] + 1
+    # One solve per integrator evaluation and per interpolated sample, at most.
+    assert 0 < ls["preconditioners_built"] < ls["solves"] <= b["evaluations"] + b["samples"]
 
 
 @pytest.mark.parametrize(

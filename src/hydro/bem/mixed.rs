@@ -125,7 +125,11 @@ impl<T: faer::traits::ComplexField + Copy + Into<f64>> Lu<T> {
     /// `x ← A⁻¹ x` in the factorisation's precision.
     pub fn solve_in_place(&self, x: MatMut<'_, T>) {
         let n = self.lu.nrows();
-        let par = faer::get_global_parallelism();
+        // Sequential: the triangular solves of a dozen right-hand sides are
+        // bound by reading the factors, and faer's parallel split of them
+        // costs more than it gains (n = 2316, 12 columns, f32: 2.4 ms
+        // sequential, 4.3 ms on both cores of the 2-core Xeon).
+        let par = faer::Par::Seq;
         let mut mem = MemBuffer::new(solve::solve_in_place_scratch::<usize, T>(n, x.ncols(), par));
         let p = faer::perm::PermRef::new_checked(&self.perm, &self.perm_inv, n);
         let lu = self.lu.as_ref();

@@ -42,7 +42,7 @@ use faer::Mat;
 use nalgebra::{Matrix3, Vector3};
 use stage::Kept;
 use std::sync::Mutex;
-use std::sync::atomic::{AtomicUsize, Ordering};
+use std::sync::atomic::{AtomicU64, AtomicUsize, Ordering};
 
 /// How each configuration's linear system is solved.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Default)]
@@ -118,10 +118,24 @@ pub struct SolveCounters {
     pub built: AtomicUsize,
     /// Configurations solved with a kept preconditioner.
     pub reused: AtomicUsize,
+    /// Nanoseconds assembling the blocks that change with the placement.
+    pub assembly_ns: AtomicU64,
+    /// Nanoseconds building preconditioners (and double-precision LUs).
+    pub factor_ns: AtomicU64,
+    /// Nanoseconds in GMRES (operator applications and preconditioning).
+    pub gmres_ns: AtomicU64,
+}
+
+impl SolveCounters {
+    /// Add the time since `t0` to `counter`.
+    pub(crate) fn time(counter: &AtomicU64, t0: std::time::Instant) {
+        let ns = u64::try_from(t0.elapsed().as_nanos()).unwrap_or(u64::MAX);
+        counter.fetch_add(ns, Ordering::Relaxed);
+    }
 }
 
 /// What the stepper's solves took, for reports.
-#[derive(Debug, Clone, Copy, PartialEq, Eq, serde::Serialize)]
+#[derive(Debug, Clone, Copy, PartialEq, serde::Serialize)]
 pub struct SolveSummary {
     /// `"mixed"` or `"double"` ([`StepSolve`]).
     pub method: &'static str,
@@ -133,6 +147,14 @@ pub struct SolveSummary {
     pub gmres_steps: usize,
     /// Configurations that fell back to the double-precision LU.
     pub fallbacks: usize,
+    /// Wall-clock seconds assembling the blocks that change with the
+    /// placement (body–tail, swimmer–wall, the parts' own blocks turned).
+    pub assembly_seconds: f64,
+    /// Seconds forming and factoring the preconditioners (mixed) or the
+    /// double-precision LUs.
+    pub factorisation_seconds: f64,
+    /// Seconds in GMRES: operator applications and preconditioner solves.
+    pub gmres_seconds: f64,
 }
 
 impl std::fmt::Display for SolveSummary {
@@ -145,13 +167,18 @@ impl std::fmt::Display for SolveSummary {
                 self.preconditioners_built,
                 self.gmres_steps as f64 / self.solves.max(1) as f64,
                 self.fallbacks
-            ),
+            )?,
             _ => write!(
                 f,
                 "{} configurations by the double-precision LU",
                 self.solves
-            ),
+            )?,
         }
+        write!(
+            f,
+            "; assembly {:.2} s, factorisations {:.2} s, GMRES {:.2} s",
+            self.assembly_seconds, self.factorisation_seconds, self.gmres_seconds
+        )
     }
 }
 
@@ -160,6 +187,7 @@ impl Stepper {
     pub fn summary(&self) -> SolveSummary {
         let c = &self.counters;
         let get = |a: &AtomicUsize| a.load(Ordering::Relaxed);
+        let seconds = |a: &AtomicU64| a.load(Ordering::Relaxed) as f64 * 1e-9;
         SolveSummary {
             method: match self.solve {
                 StepSolve::Mixed => "mixed",
@@ -169,6 +197,9 @@ impl Stepper {
             preconditioners_built: get(&c.built),
             gmres_steps: get(&c.iterations),
             fallbacks: get(&c.fallbacks),
+            assembly_seconds: seconds(&c.assembly_ns),
+            factorisation_seconds: seconds(&c.factor_ns),
+            gmres_seconds: seconds(&c.gmres_ns),
         }
     }
 }

@@ -3,7 +3,7 @@
 //! complement, kept and turned while the tail phase changes little, as the
 //! preconditioner of double-precision GMRES) or the double-precision LU.
 
-use super::{ChannelWall, StepSolve, Stepper, Surroundings};
+use super::{ChannelWall, SolveCounters, StepSolve, Stepper, Surroundings};
 use crate::error::{Error, Result};
 use crate::geometry::mesh::Panel;
 use crate::hydro::bem::gmres::{GmresOptions, Operator, gmres};
@@ -13,6 +13,7 @@ use faer::Mat;
 use nalgebra::Matrix3;
 use rayon::prelude::*;
 use std::sync::atomic::Ordering;
+use std::time::Instant;
 
 /// A channel's swimmer–wall blocks `(A_sw, A_ws)`.
 pub(super) type Coupling = (Mat<f64>, Mat<f64>);
@@ -76,7 +77,9 @@ impl Stepper {
         qt: &Matrix3<f64>,
         rhs: &mut Mat<f64>,
     ) -> Result<()> {
+        let t0 = Instant::now();
         let (mut s, coupling) = self.blocks(sw, nb, q, qt);
+        SolveCounters::time(&self.counters.assembly_ns, t0);
         self.counters.solves.fetch_add(1, Ordering::Relaxed);
         if self.solve == StepSolve::Mixed {
             match self.solve_mixed(&s, coupling.as_ref(), rhs, nb, q, qt) {
@@ -90,13 +93,16 @@ impl Stepper {
                 Err(e) => return Err(e),
             }
         }
+        let t0 = Instant::now();
         if let (Surroundings::Channel(c), Some((a_sw, a_ws))) = (&self.surroundings, coupling) {
             // Schur complement S = A_ss − A_sw A_ww⁻¹ A_ws.
             let mut y = a_ws;
             c.wall_solve(&mut y);
             subtract_product(s.as_mut(), a_sw.as_ref(), y.as_ref());
         }
-        crate::hydro::bem::solve_in_place(&mut s, rhs)
+        let r = crate::hydro::bem::solve_in_place(&mut s, rhs);
+        SolveCounters::time(&self.counters.factor_ns, t0);
+        r
     }
 
     /// The mixed-precision solve ([`super::mixed`]): GMRES on the `f64`
@@ -150,7 +156,10 @@ impl Stepper {
                 Err(e) => return Err(e),
             }
         }
-        let lu = self.build_preconditioner(s, coupling)?;
+        let t0 = Instant::now();
+        let lu = self.build_preconditioner(s, coupling);
+        SolveCounters::time(&self.counters.factor_ns, t0);
+        let lu = lu?;
         let m = Turned {
             lu: &lu,
             nb,
@@ -178,6 +187,7 @@ impl Stepper {
         rhs: &Mat<f64>,
         max_iterations: usize,
     ) -> Result<Mat<f64>> {
+        let t0 = Instant::now();
         let mut x = rhs.clone();
         crate::hydro::bem::gmres::Preconditioner::solve(m, x.as_mut());
         let st = gmres(
@@ -191,6 +201,7 @@ impl Stepper {
                 max_iterations,
             },
         );
+        SolveCounters::time(&self.counters.gmres_ns, t0);
         let st = st?;
         self.counters
             .iterations
