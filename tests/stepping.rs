@@ -138,10 +138,12 @@ fn largest_difference(a: &Trajectory, b: &Trajectory, l: f64) -> f64 {
 #[test]
 fn the_new_stepper_follows_the_old_trajectory_over_a_period() {
     let p = coarse_channel_case();
-    // The old stepper: double-precision LU at every stage, steps landing on
-    // each of the CLI's 16 samples per period.
+    // The old stepper: double-precision LU at every stage, the one-solve
+    // model's quadrature of the wall, steps landing on each of the CLI's 16
+    // samples per period.
     let mut d = stepper(&p);
     d.solve = StepSolve::Double;
+    d.wall_near = heliswim::hydro::bem::NEAR;
     let s = stepper(&p);
     // One period of the relative rotation (the base case turns its tail at
     // about 1.07 f relative to the body; 0.93 time units).
@@ -160,7 +162,7 @@ fn the_new_stepper_follows_the_old_trajectory_over_a_period() {
         simulate(s, &p.actuation, &p.dofs, o, &mut |_, _| {}).unwrap()
     };
     let old = run(&d, &opts);
-    // 1. The mixed-precision solve on the same steps.
+    // 1. The mixed-precision solve and the wall's quadrature on the same steps.
     let mixed = run(&s, &opts);
     assert!(s.counters.iterations.load(Ordering::Relaxed) > 0);
     // Stages close in phase reuse a kept preconditioner, turned.
@@ -170,9 +172,11 @@ fn the_new_stepper_follows_the_old_trajectory_over_a_period() {
     assert_eq!(old.stats, mixed.stats, "the integrator took the same steps");
     let solve_only = largest_difference(&old, &mixed, l);
     eprintln!("mixed solve, same steps: largest relative difference {solve_only:.2e}");
-    // The solves agree to ~1e-12 (tests above); 1e-9 leaves room for the
-    // integrator's amplification over a period.
-    assert!(solve_only < 1e-9, "{solve_only:e}");
+    // The solves agree to ~1e-12 (tests above); the wall's 4×4 rule from 3
+    // panel sizes on differs from the 8×8 one by ≲ 1e-8 of an entry
+    // (`stepping::WALL_NEAR`), which bounds the change (measured 9.4e-10 on
+    // this mesh, 1.2e-13 on the default one).
+    assert!(solve_only < 1e-8, "{solve_only:e}");
     // 2. The new stepper: the steps the tolerance allows, the samples from
     // the integrator's continuous extension. The bar: the same
     // trajectory to 1e-6 relative.

@@ -191,15 +191,26 @@ pub fn panel_integral<K: Kernel>(
     p: &Panel,
     is_self: bool,
 ) -> nalgebra::Matrix3<f64> {
+    panel_integral_near(kernel, x, p, is_self, &NEAR)
+}
+
+/// [`panel_integral`] with the ratios `near` in place of [`NEAR`].
+pub fn panel_integral_near<K: Kernel>(
+    kernel: &K,
+    x: &Vector3<f64>,
+    p: &Panel,
+    is_self: bool,
+    near: &[f64; 3],
+) -> nalgebra::Matrix3<f64> {
     let rule: &[(Vector3<f64>, f64)] = if is_self {
         &p.singular
     } else {
         let ratio = kernel.near_distance(x, &p.point) / p.size.max(1e-300);
-        if ratio < NEAR[0] {
+        if ratio < near[0] {
             &p.rules[2]
-        } else if ratio < NEAR[1] {
+        } else if ratio < near[1] {
             &p.rules[1]
-        } else if ratio < NEAR[2] {
+        } else if ratio < near[2] {
             &p.rules[0]
         } else {
             return kernel.green(x, &p.point) * p.area;
@@ -230,6 +241,17 @@ pub fn assemble_block<K: Kernel>(
     sources: &[&Panel],
     same: bool,
 ) -> Mat<f64> {
+    assemble_block_near(kernel, targets, sources, same, &NEAR)
+}
+
+/// [`assemble_block`] with the ratios `near` in place of [`NEAR`].
+pub fn assemble_block_near<K: Kernel>(
+    kernel: &K,
+    targets: &[&Panel],
+    sources: &[&Panel],
+    same: bool,
+    near: &[f64; 3],
+) -> Mat<f64> {
     let scale = 1.0 / (8.0 * PI);
     let mut a = Mat::<f64>::zeros(3 * targets.len(), 3 * sources.len());
     a.as_mut()
@@ -239,7 +261,7 @@ pub fn assemble_block<K: Kernel>(
             crate::zeroupper();
             let p = sources[j];
             for (i, t) in targets.iter().enumerate() {
-                let k = panel_integral(kernel, &t.point, p, same && i == j) * scale;
+                let k = panel_integral_near(kernel, &t.point, p, same && i == j, near) * scale;
                 for r in 0..3 {
                     for c in 0..3 {
                         cols[(3 * i + r, c)] = k[(r, c)];

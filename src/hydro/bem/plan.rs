@@ -154,22 +154,24 @@ impl ResourcePlan {
     }
 
     /// The plan of the time stepper ([`super::stepping`]) with `panels` on
-    /// body, tail and wall: per stage the swimmer's matrix in double
-    /// precision, its single-precision copy and the kept single-precision
-    /// factorisation (`16 n_s²` bytes for `n_s = 3(N_b + N_t)` unknowns), the
-    /// parts' own blocks kept from the start (`8 (n_b² + n_t²)`), and with a
-    /// channel the wall's factors in both precisions (`12 n_w²`) and the
-    /// swimmer–wall blocks in both (`24 n_s n_w`), the body–tail blocks
-    /// while they are assembled (`16 n_b n_t`); right-hand sides and the
-    /// GMRES basis (12 columns, 2 × 16 vectors). For the base case in its
-    /// channel: 185 MB planned, 207–218 MB peak resident measured (the binary
-    /// and transient copies make the rest).
-    pub fn stepping(panels: [usize; 3]) -> Self {
+    /// body, tail and wall and `kept` single-precision factorisations kept
+    /// for reuse: per stage the swimmer's matrix in double precision and its
+    /// single-precision copy, and the kept factorisations (`(12 + 4 kept)
+    /// n_s²` bytes for `n_s = 3(N_b + N_t)` unknowns), the parts' own blocks
+    /// kept from the start (`8 (n_b² + n_t²)`), and with a channel the wall's
+    /// factors in both precisions (`12 n_w²`) and the swimmer–wall blocks in
+    /// both (`24 n_s n_w`), the body–tail blocks while they are assembled
+    /// (`16 n_b n_t`); right-hand sides and the GMRES basis (12 columns, 2 ×
+    /// 16 vectors). For the base case in its channel with 4 kept: 249 MB
+    /// planned, 291 MB peak resident measured (the binary and transient
+    /// copies make the rest).
+    pub fn stepping(panels: [usize; 3], kept: usize) -> Self {
         let [b, t, w] = panels.map(|p| (p as u64).saturating_mul(3));
         let s = b.saturating_add(t);
         let sq = |x: u64| x.saturating_mul(x);
+        let per_entry = (kept as u64).saturating_mul(4).saturating_add(12);
         let matrix_bytes = sq(s)
-            .saturating_mul(16)
+            .saturating_mul(per_entry)
             .saturating_add(sq(b).saturating_add(sq(t)).saturating_mul(8))
             .saturating_add(sq(w).saturating_mul(12))
             .saturating_add(s.saturating_mul(w).saturating_mul(24))

@@ -40,6 +40,7 @@ use crate::hydro::bem::swimmer::{
 use crate::hydro::{Configuration, GrandResistance, Hydrodynamics, Matrix12, rot_x};
 use faer::Mat;
 use nalgebra::{Matrix3, Vector3};
+pub use stage::KEPT;
 use stage::Kept;
 use std::sync::Mutex;
 use std::sync::atomic::{AtomicU64, AtomicUsize, Ordering};
@@ -249,6 +250,10 @@ pub struct Stepper {
     pub setup_seconds: f64,
     /// How each configuration is solved (default [`StepSolve::Mixed`]).
     pub solve: StepSolve,
+    /// Distance-to-size ratios of the Gauss rules over a channel's wall
+    /// panels seen from the swimmer (default [`WALL_NEAR`]; the one-solve
+    /// model's [`super::NEAR`] reproduces the stepper before it).
+    pub wall_near: [f64; 3],
     /// Settings of the mixed-precision solve.
     pub mixed: MixedOptions,
     /// What the solves took.
@@ -261,6 +266,17 @@ pub struct Stepper {
     /// The last [`stage::KEPT`] single-precision preconditioners built.
     preconditioner: Mutex<Vec<Kept>>,
 }
+
+/// Distance-to-size ratios below which the 8×8, 4×4 and 2×2 Gauss rules
+/// integrate a channel's wall panels at the swimmer's collocation points
+/// (the block `A_sw`, re-assembled at every stage; the wall's panels are the
+/// largest, so [`super::NEAR`] would use the 8×8 rule for nearly all of
+/// them). The 4×4 rule from 3 panel sizes on: for a source at distance `d`
+/// from a panel of size `h`, the `n`-point Gauss error falls like `ρ^{−2n}`,
+/// `ρ = 2d/h + √((2d/h)² + 1) ≈ 12` at `d = 3h`, so ≲ 1e-8 of the entry
+/// (the 8×8 rule's: ~1e-17). Base case in its channel, one period: assembly
+/// 3.0 → 2.7 s, the trajectory moved by ≤ 1.2e-13.
+pub const WALL_NEAR: [f64; 3] = [3.0, 12.0, 24.0];
 
 /// Configurations remembered with their resistances.
 const REMEMBERED: usize = 4;
@@ -304,7 +320,7 @@ impl Stepper {
         // What the stepper holds (not the one-solve model's plan): refused
         // before anything is meshed if the machine cannot hold it.
         let counts = super::swimmer::plan(swimmer, mesh, channel)?.panels;
-        super::plan::ResourcePlan::stepping(counts).check()?;
+        super::plan::ResourcePlan::stepping(counts, KEPT).check()?;
         let s = scene(swimmer, mesh, channel, 0.0)?;
         let part = |r: Role| s.surface(r).map(|w| w.panels.clone()).unwrap_or_default();
         let (body, tail0) = (part(Role::Body), part(Role::Tail));
@@ -363,6 +379,7 @@ impl Stepper {
             unknowns,
             setup_seconds: t.elapsed().as_secs_f64(),
             solve: StepSolve::default(),
+            wall_near: WALL_NEAR,
             mixed: MixedOptions::default(),
             counters: SolveCounters::default(),
             last: Mutex::new(std::collections::VecDeque::new()),

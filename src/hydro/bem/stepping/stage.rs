@@ -8,7 +8,7 @@ use crate::error::{Error, Result};
 use crate::geometry::mesh::Panel;
 use crate::hydro::bem::gmres::{GmresOptions, Operator, gmres};
 use crate::hydro::bem::mixed::{Lu32, Turned, low_rank_rows, subtract_product, to_f32};
-use crate::hydro::bem::{Oseen, assemble_block};
+use crate::hydro::bem::{Oseen, assemble_block, assemble_block_near};
 use faer::Mat;
 use nalgebra::Matrix3;
 use rayon::prelude::*;
@@ -58,7 +58,7 @@ impl Stepper {
                 (
                     ss,
                     Some((
-                        assemble_block(&Oseen, sw, &wall, false),
+                        assemble_block_near(&Oseen, sw, &wall, false, &self.wall_near),
                         assemble_block(&Oseen, &wall, sw, false),
                     )),
                 )
@@ -250,7 +250,7 @@ const WALL_RANK_TOL: f64 = 1e-6;
 /// and the samples between them visit phases out of order (a step's stages
 /// span its whole phase range, then the sample inside it is solved), and
 /// each solve reuses the kept one nearest in phase.
-pub(super) const KEPT: usize = 4;
+pub const KEPT: usize = 4;
 
 /// The tail's phase relative to the body from the two parts' rotations
 /// (`qt = q R_x(ψ)`).
