@@ -107,7 +107,11 @@ def bem(
     with a wall needs ``time_stepping=True``; ``compare_free_space`` also runs
     the same swimmer without the wall (key ``wall_free_space``). Time
     stepping also reports ``linear_solves``: ``method`` (``"mixed"``),
-    ``solves``, ``preconditioners_built``, ``gmres_steps``, ``fallbacks``.
+    ``solves``, ``preconditioners_built``, ``gmres_steps``, ``fallbacks``
+    and the seconds spent in ``assembly_seconds``,
+    ``factorisation_seconds`` and ``gmres_seconds``. Its integrator lands on
+    every second sample; the sample between is interpolated (fourth order)
+    and solved.
     Assembly and dense LU take seconds to a minute; the GIL is released.
     """
 

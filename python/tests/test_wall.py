@@ -36,7 +36,10 @@ def test_time_stepping_near_a_wall_equals_cli():
     assert w["radius_of_curvature"] == pytest.approx(w["speed_along_wall"] / abs(w["turning_rate"]), rel=1e-12)
     # Every stage solved in mixed precision, none fell back, fewer LUs than stages.
     ls = b["linear_solves"]
-    assert ls["method"] == "mixed" and ls["fallbacks"] == 0 and ls == c["linear_solves"]
+    counts = ("method", "solves", "preconditioners_built", "gmres_steps", "fallbacks")
+    assert ls["method"] == "mixed" and ls["fallbacks"] == 0
+    assert all(ls[k] == c["linear_solves"][k] for k in counts)
+    assert all(ls[k] >= 0 for k in ("assembly_seconds", "factorisation_seconds", "gmres_seconds"))
     # One solve per integrator evaluation and per interpolated sample, at most.
     assert 0 < ls["preconditioners_built"] < ls["solves"] <= b["evaluations"] + b["samples"]
 
