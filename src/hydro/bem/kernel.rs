@@ -16,6 +16,16 @@ pub trait Kernel: Sync {
     /// `G(x, y)`: velocity at `x` (times `8πμ`) due to a unit point force at `y`.
     fn green(&self, x: &Vector3<f64>, y: &Vector3<f64>) -> Matrix3<f64>;
 
+    /// `Σ_q w_q G(x, y_q)` over a quadrature rule `(y_q, w_q)`: the inner
+    /// loop of every panel integral (by default [`Kernel::green`] summed).
+    fn rule_sum(&self, x: &Vector3<f64>, rule: &[(Vector3<f64>, f64)]) -> Matrix3<f64> {
+        let mut m = Matrix3::zeros();
+        for (y, w) in rule {
+            m += self.green(x, y) * *w;
+        }
+        m
+    }
+
     /// Distance from `x` to the nearest singularity of `G(x, ·)` around a
     /// source point `y`, used to choose the panel quadrature (the source itself
     /// for free space; the source or its wall image for a wall).
@@ -35,6 +45,10 @@ impl Kernel for Oseen {
     #[inline]
     fn green(&self, x: &Vector3<f64>, y: &Vector3<f64>) -> Matrix3<f64> {
         stokeslet(&(x - y))
+    }
+
+    fn rule_sum(&self, x: &Vector3<f64>, rule: &[(Vector3<f64>, f64)]) -> Matrix3<f64> {
+        oseen_rule_sum(x, rule)
     }
 
     fn name(&self) -> &'static str {
@@ -135,9 +149,153 @@ pub fn stokeslet(d: &Vector3<f64>) -> Matrix3<f64> {
     m
 }
 
+/// `Σ_q w_q S(x − y_q)` for the Oseen tensor `S(d) = I/|d| + d dᵀ/|d|³`,
+/// accumulating its six distinct entries (it is symmetric). Four points at
+/// a time in AVX2 + FMA where the processor has them (detected at run time;
+/// the crate is built for baseline x86-64), otherwise the same sums in
+/// scalar code. Hand-written: no crate vectorises a small fixed kernel sum
+/// over an array of points, and the compiler cannot (it may not reorder the
+/// floating-point sums). The two paths differ only by rounding (~1e-16).
+pub fn oseen_rule_sum(x: &Vector3<f64>, rule: &[(Vector3<f64>, f64)]) -> Matrix3<f64> {
+    #[cfg(target_arch = "x86_64")]
+    {
+        if rule.len() >= 4
+            && std::arch::is_x86_feature_detected!("avx2")
+            && std::arch::is_x86_feature_detected!("fma")
+        {
+            // SAFETY: the features the function is compiled for were detected.
+            return unsafe { avx2::oseen_rule_sum(x, rule) };
+        }
+    }
+    oseen_rule_sum_scalar(x, rule)
+}
+
+/// The six sums `[xx, xy, xz, yy, yz, zz]` as the symmetric matrix.
+fn symmetric(s: [f64; 6]) -> Matrix3<f64> {
+    Matrix3::new(s[0], s[1], s[2], s[1], s[3], s[4], s[2], s[4], s[5])
+}
+
+/// [`oseen_rule_sum`] in scalar code (any processor; also the reference).
+pub fn oseen_rule_sum_scalar(x: &Vector3<f64>, rule: &[(Vector3<f64>, f64)]) -> Matrix3<f64> {
+    let mut s = [0.0; 6];
+    for (y, w) in rule {
+        add_point(&mut s, x, y, *w);
+    }
+    symmetric(s)
+}
+
+/// One point's weighted Oseen tensor added to the six sums.
+#[inline(always)]
+fn add_point(s: &mut [f64; 6], x: &Vector3<f64>, y: &Vector3<f64>, w: f64) {
+    let (dx, dy, dz) = (x.x - y.x, x.y - y.y, x.z - y.z);
+    let r2 = dx * dx + dy * dy + dz * dz;
+    // w/r³ and w/r.
+    let c = w / (r2 * r2.sqrt());
+    let a = r2 * c;
+    s[0] += dx * dx * c + a;
+    s[1] += dx * dy * c;
+    s[2] += dx * dz * c;
+    s[3] += dy * dy * c + a;
+    s[4] += dy * dz * c;
+    s[5] += dz * dz * c + a;
+}
+
+#[cfg(target_arch = "x86_64")]
+mod avx2 {
+    use super::{Matrix3, Vector3, add_point, symmetric};
+    use std::arch::x86_64::*;
+
+    /// Horizontal sum of the four lanes.
+    #[target_feature(enable = "avx2,fma")]
+    fn hsum(v: __m256d) -> f64 {
+        let lo = _mm256_castpd256_pd128(v);
+        let hi = _mm256_extractf128_pd::<1>(v);
+        let s = _mm_add_pd(lo, hi);
+        _mm_cvtsd_f64(_mm_add_sd(s, _mm_unpackhi_pd(s, s)))
+    }
+
+    /// [`super::oseen_rule_sum`], four points per iteration.
+    #[target_feature(enable = "avx2,fma")]
+    pub(super) fn oseen_rule_sum(x: &Vector3<f64>, rule: &[(Vector3<f64>, f64)]) -> Matrix3<f64> {
+        let (px, py, pz) = (
+            _mm256_set1_pd(x.x),
+            _mm256_set1_pd(x.y),
+            _mm256_set1_pd(x.z),
+        );
+        let mut acc = [_mm256_setzero_pd(); 6];
+        let chunks = rule.chunks_exact(4);
+        let rest = chunks.remainder();
+        for q in chunks {
+            let lane = |f: fn(&(Vector3<f64>, f64)) -> f64| {
+                _mm256_set_pd(f(&q[3]), f(&q[2]), f(&q[1]), f(&q[0]))
+            };
+            let dx = _mm256_sub_pd(px, lane(|p| p.0.x));
+            let dy = _mm256_sub_pd(py, lane(|p| p.0.y));
+            let dz = _mm256_sub_pd(pz, lane(|p| p.0.z));
+            let w = lane(|p| p.1);
+            let r2 = _mm256_fmadd_pd(dz, dz, _mm256_fmadd_pd(dy, dy, _mm256_mul_pd(dx, dx)));
+            let c = _mm256_div_pd(w, _mm256_mul_pd(r2, _mm256_sqrt_pd(r2)));
+            let a = _mm256_mul_pd(r2, c);
+            let (cx, cy, cz) = (
+                _mm256_mul_pd(dx, c),
+                _mm256_mul_pd(dy, c),
+                _mm256_mul_pd(dz, c),
+            );
+            acc[0] = _mm256_add_pd(acc[0], _mm256_fmadd_pd(dx, cx, a));
+            acc[1] = _mm256_fmadd_pd(dy, cx, acc[1]);
+            acc[2] = _mm256_fmadd_pd(dz, cx, acc[2]);
+            acc[3] = _mm256_add_pd(acc[3], _mm256_fmadd_pd(dy, cy, a));
+            acc[4] = _mm256_fmadd_pd(dz, cy, acc[4]);
+            acc[5] = _mm256_add_pd(acc[5], _mm256_fmadd_pd(dz, cz, a));
+        }
+        let mut s = [0.0; 6];
+        for (sk, a) in s.iter_mut().zip(acc) {
+            *sk = hsum(a);
+        }
+        for (y, w) in rest {
+            add_point(&mut s, x, y, *w);
+        }
+        symmetric(s)
+    }
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    #[test]
+    fn the_rule_sums_equal_the_summed_oseen_tensor() {
+        // Points around a target at distances 0.05–3 (near and far panels),
+        // rules of 1–67 points (the vector path and its scalar remainder).
+        let x = Vector3::new(0.3, -0.2, 0.1);
+        let mut state = 7u64;
+        let mut next = || {
+            state = state
+                .wrapping_mul(6364136223846793005)
+                .wrapping_add(1442695040888963407);
+            (state >> 11) as f64 / (1u64 << 53) as f64
+        };
+        for n in [1, 3, 4, 16, 64, 67, 256] {
+            let rule: Vec<(Vector3<f64>, f64)> = (0..n)
+                .map(|_| {
+                    let d = Vector3::new(next() - 0.5, next() - 0.5, next() - 0.5).normalize()
+                        * (0.05 + 3.0 * next());
+                    (x + d, 0.01 + next())
+                })
+                .collect();
+            let mut direct = Matrix3::zeros();
+            for (y, w) in &rule {
+                direct += stokeslet(&(x - y)) * *w;
+            }
+            for fast in [oseen_rule_sum(&x, &rule), oseen_rule_sum_scalar(&x, &rule)] {
+                // Only the order of the roundings differs: a few ulps of
+                // the largest term over at most 256 terms.
+                let err = (fast - direct).norm() / direct.norm();
+                assert!(err < 1e-13, "n = {n}: {err:e}");
+            }
+            assert_eq!(Oseen.rule_sum(&x, &rule), oseen_rule_sum(&x, &rule));
+        }
+    }
 
     #[test]
     fn is_the_oseen_tensor() {

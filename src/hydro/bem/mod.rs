@@ -216,11 +216,7 @@ pub fn panel_integral_near<K: Kernel>(
             return kernel.green(x, &p.point) * p.area;
         }
     };
-    let mut m = nalgebra::Matrix3::zeros();
-    for (y, w) in rule {
-        m += kernel.green(x, y) * *w;
-    }
-    m
+    kernel.rule_sum(x, rule)
 }
 
 /// Dense single-layer matrix (3N × 3N, unit viscosity): velocity at the
