@@ -248,10 +248,27 @@ pub fn assemble_block_near<K: Kernel>(
     same: bool,
     near: &[f64; 3],
 ) -> Mat<f64> {
-    let scale = 1.0 / (8.0 * PI);
     let mut a = Mat::<f64>::zeros(3 * targets.len(), 3 * sources.len());
-    a.as_mut()
-        .par_col_chunks_mut(3)
+    assemble_block_into(kernel, targets, sources, same, near, a.as_mut());
+    a
+}
+
+/// [`assemble_block_near`] written into `dst` (`3 × targets` by `3 ×
+/// sources`, e.g. a block of a larger matrix), every entry overwritten.
+pub fn assemble_block_into<K: Kernel>(
+    kernel: &K,
+    targets: &[&Panel],
+    sources: &[&Panel],
+    same: bool,
+    near: &[f64; 3],
+    dst: faer::MatMut<'_, f64>,
+) {
+    assert_eq!(
+        (dst.nrows(), dst.ncols()),
+        (3 * targets.len(), 3 * sources.len())
+    );
+    let scale = 1.0 / (8.0 * PI);
+    dst.par_col_chunks_mut(3)
         .enumerate()
         .for_each(|(j, mut cols)| {
             crate::zeroupper();
@@ -265,7 +282,6 @@ pub fn assemble_block_near<K: Kernel>(
                 }
             }
         });
-    a
 }
 
 /// Solve `A X = B` in place: `A` is overwritten by its LU factors (no copy:

@@ -8,7 +8,7 @@ use crate::error::{Error, Result};
 use crate::geometry::mesh::Panel;
 use crate::hydro::bem::gmres::{GmresOptions, Operator, gmres};
 use crate::hydro::bem::mixed::{Lu32, Turned, low_rank_rows, subtract_product, to_f32};
-use crate::hydro::bem::{Oseen, assemble_block, assemble_block_near};
+use crate::hydro::bem::{Oseen, assemble_block, assemble_block_into, assemble_block_near};
 use faer::Mat;
 use nalgebra::Matrix3;
 use rayon::prelude::*;
@@ -43,12 +43,12 @@ impl Stepper {
                     t0,
                     qt,
                 );
-                ss.as_mut()
-                    .submatrix_mut(0, nb3, nb3, n - nb3)
-                    .copy_from(assemble_block(&Oseen, b, t, false));
-                ss.as_mut()
-                    .submatrix_mut(nb3, 0, n - nb3, nb3)
-                    .copy_from(assemble_block(&Oseen, t, b, false));
+                // The body–tail blocks straight into place (no copy).
+                let near = &crate::hydro::bem::NEAR;
+                let bt = ss.as_mut().submatrix_mut(0, nb3, nb3, n - nb3);
+                assemble_block_into(&Oseen, b, t, false, near, bt);
+                let tb = ss.as_mut().submatrix_mut(nb3, 0, n - nb3, nb3);
+                assemble_block_into(&Oseen, t, b, false, near, tb);
                 ss
             }
         };
