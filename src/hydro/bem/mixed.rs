@@ -177,30 +177,57 @@ impl Preconditioner for Lu32 {
 /// is not well below the matrix's size or the estimate exceeds `tol`. The
 /// test matrix has a fixed seed, so runs repeat exactly.
 pub fn low_rank_rows(a: &Mat<f64>, k: usize, tol: f64) -> Option<(Mat<f32>, Mat<f32>)> {
-    let (m, n) = (a.nrows(), a.ncols());
-    if k >= m.min(n) / 2 {
-        return None;
-    }
-    // xorshift64* uniform in [−1, 1): a test matrix of independent entries.
-    let mut state = 0x9e37_79b9_7f4a_7c15u64;
-    let omega = Mat::<f64>::from_fn(n, k + PROBES, |_, _| {
+    low_rank_rows_from(a, None, k, tol).map(|(q, p, _)| (q, p))
+}
+
+/// Uniform entries in [−1, 1) from a fixed seed (xorshift64*): the test
+/// matrices of the range finder, the same in every run.
+fn test_matrix(n: usize, k: usize, seed: u64) -> Mat<f64> {
+    let mut state = seed;
+    Mat::<f64>::from_fn(n, k, |_, _| {
         state ^= state >> 12;
         state ^= state << 25;
         state ^= state >> 27;
         let v = state.wrapping_mul(0x2545_f491_4f6c_dd1d) >> 11;
         v as f64 / (1u64 << 52) as f64 - 1.0
-    });
-    let z = a * &omega;
+    })
+}
+
+/// [`low_rank_rows`], first trying a basis `q` found before (for a nearby
+/// matrix): kept if [`PROBES`] random vectors find its error within `tol`,
+/// which saves the range finder's product and QR; otherwise a new one. The
+/// basis used is returned (`f64`) with the factors.
+pub fn low_rank_rows_from(
+    a: &Mat<f64>,
+    q: Option<&Mat<f64>>,
+    k: usize,
+    tol: f64,
+) -> Option<(Mat<f32>, Mat<f32>, Mat<f64>)> {
+    let (m, n) = (a.nrows(), a.ncols());
+    if k >= m.min(n) / 2 {
+        return None;
+    }
+    let error = |q: &Mat<f64>, probes: MatRef<'_, f64>| {
+        let rest = probes - q * (q.transpose() * probes);
+        crate::zeroupper();
+        rest.norm_l2() / probes.norm_l2()
+    };
+    if let Some(q) = q.filter(|q| q.nrows() == m && q.ncols() == k) {
+        let probes = a * test_matrix(n, PROBES, 0x3c6e_f372_fe94_f82b);
+        let err = error(q, probes.as_ref());
+        if err.is_finite() && err <= tol {
+            let p = q.transpose() * a;
+            return Some((to_f32(q.as_ref()), to_f32(p.as_ref()), q.clone()));
+        }
+    }
+    let z = a * test_matrix(n, k + PROBES, 0x9e37_79b9_7f4a_7c15);
     let q = z.as_ref().subcols(0, k).qr().compute_thin_Q();
-    let probes = z.as_ref().subcols(k, PROBES);
-    let rest = probes - &q * (q.transpose() * probes);
-    crate::zeroupper();
-    let err = rest.norm_l2() / probes.norm_l2();
+    let err = error(&q, z.as_ref().subcols(k, PROBES));
     if !(err.is_finite() && err <= tol) {
         return None;
     }
     let p = q.transpose() * a;
-    Some((to_f32(q.as_ref()), to_f32(p.as_ref())))
+    Some((to_f32(q.as_ref()), to_f32(p.as_ref()), q))
 }
 
 /// Random vectors that estimate the error of [`low_rank_rows`].
@@ -321,6 +348,27 @@ mod tests {
         assert!(low_rank_rows(&a, 4, 1e-6).is_none());
         // A rank at half the size or more is no saving: refused.
         assert!(low_rank_rows(&a, 20, 1e-6).is_none());
+    }
+
+    #[test]
+    fn a_kept_basis_is_reused_only_while_it_holds_the_range() {
+        let u = Mat::from_fn(40, 7, |i, j| ((i * (j + 3)) as f64 * 0.13).sin());
+        let v = Mat::from_fn(7, 90, |i, j| ((j * (i + 1)) as f64 * 0.07).cos());
+        let a = &u * &v;
+        let (_, _, q) = low_rank_rows_from(&a, None, 12, 1e-6).unwrap();
+        // The same matrix scaled: the kept basis is returned as it was.
+        let a2 = &a * faer::Scale(3.0);
+        let (_, p, q2) = low_rank_rows_from(&a2, Some(&q), 12, 1e-6).unwrap();
+        assert_eq!(q2, q);
+        let back = &q * Mat::from_fn(12, 90, |i, j| p[(i, j)] as f64);
+        assert!((&back - &a2).norm_l2() / a2.norm_l2() < 1e-6);
+        // A basis of another range is refused and a new one found.
+        let w = Mat::from_fn(40, 7, |i, j| ((i * (j + 5)) as f64 * 0.29).cos());
+        let b = &w * &v;
+        let (_, p, q3) = low_rank_rows_from(&b, Some(&q), 12, 1e-6).unwrap();
+        assert!(q3 != q);
+        let back = &q3 * Mat::from_fn(12, 90, |i, j| p[(i, j)] as f64);
+        assert!((&back - &b).norm_l2() / b.norm_l2() < 1e-6);
     }
 
     #[test]

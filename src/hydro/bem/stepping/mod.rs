@@ -265,6 +265,8 @@ pub struct Stepper {
     last: Mutex<std::collections::VecDeque<(Configuration, GrandResistance)>>,
     /// The last [`stage::KEPT`] single-precision preconditioners built.
     preconditioner: Mutex<Vec<Kept>>,
+    /// The wall-side basis of the last low-rank `A_ws` (channel).
+    wall_basis: Mutex<Option<Mat<f64>>>,
 }
 
 /// Distance-to-size ratios below which the 8×8, 4×4 and 2×2 Gauss rules
@@ -384,6 +386,7 @@ impl Stepper {
             counters: SolveCounters::default(),
             last: Mutex::new(std::collections::VecDeque::new()),
             preconditioner: Mutex::new(Vec::new()),
+            wall_basis: Mutex::new(None),
         })
     }
 

@@ -7,7 +7,7 @@ use super::{ChannelWall, SolveCounters, StepSolve, Stepper, Surroundings};
 use crate::error::{Error, Result};
 use crate::geometry::mesh::Panel;
 use crate::hydro::bem::gmres::{GmresOptions, Operator, gmres};
-use crate::hydro::bem::mixed::{Lu32, Turned, low_rank_rows, subtract_product, to_f32};
+use crate::hydro::bem::mixed::{Lu32, Turned, low_rank_rows_from, subtract_product, to_f32};
 use crate::hydro::bem::{Oseen, assemble_block, assemble_block_into, assemble_block_near};
 use faer::Mat;
 use nalgebra::Matrix3;
@@ -216,7 +216,17 @@ impl Stepper {
         let mut s32 = to_f32(s.as_ref());
         if let (Surroundings::Channel(c), Some((a_sw, a_ws))) = (&self.surroundings, coupling) {
             let a_sw32 = to_f32(a_sw.as_ref());
-            match low_rank_rows(a_ws, WALL_RANK, WALL_RANK_TOL) {
+            // The wall-side basis of the last build is tried first: the
+            // swimmer moves little between builds, so its range barely turns.
+            let mut basis = self.wall_basis.lock().map_err(|_| {
+                Error::NonFinite("time-stepping wall basis (a solve panicked)".into())
+            })?;
+            let found = low_rank_rows_from(a_ws, basis.as_ref(), WALL_RANK, WALL_RANK_TOL);
+            let found = found.map(|(q, p, b)| {
+                *basis = Some(b);
+                (q, p)
+            });
+            match found {
                 // S −= (A_sw A_ww⁻¹ Q) P with A_ws ≈ Q P.
                 Some((mut q, p)) => {
                     c.lu32.solve_in_place(q.as_mut());
