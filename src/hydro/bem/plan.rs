@@ -163,7 +163,7 @@ impl ResourcePlan {
     /// both (`24 n_s n_w`), the body–tail blocks while they are assembled
     /// (`16 n_b n_t`); right-hand sides and the GMRES basis (12 columns, 2 ×
     /// 16 vectors). For the base case in its channel with 4 kept: 249 MB
-    /// planned, 291 MB peak resident measured (the binary and transient
+    /// planned, 291–314 MB peak resident measured (the binary and transient
     /// copies make the rest).
     pub fn stepping(panels: [usize; 3], kept: usize) -> Self {
         let [b, t, w] = panels.map(|p| (p as u64).saturating_mul(3));
