@@ -124,6 +124,48 @@ impl Kernel for PlaneWall {
         stokeslet(&(x - y)) - stokeslet(&big_r) + j * m * (2.0 * h)
     }
 
+    /// The same sum as the default, arranged for speed: with `d = x − y`,
+    /// `R = d + 2h n` and the constant `M`, `Σ w G = Σ w S(d) − Σ w S(R) +
+    /// (Σ 2hw J) M`, and `J` accumulated in its parts (`R Rᵀ`, `n Rᵀ − R nᵀ`,
+    /// `I`): 22 running sums per rule, one 3×3 product per panel instead of
+    /// one per point. Equal to the summed [`Kernel::green`] to rounding.
+    fn rule_sum(&self, x: &Vector3<f64>, rule: &[(Vector3<f64>, f64)]) -> Matrix3<f64> {
+        let n = &self.normal;
+        let (mut image, mut rr) = ([0.0; 6], [0.0; 6]);
+        let (mut b, mut g) = (Vector3::zeros(), 0.0);
+        let hx = (x - self.origin).dot(n);
+        for (y, w) in rule {
+            let d = x - y;
+            // h = (y − p₀)·n; R = x − y* = d + 2h n.
+            let h = hx - d.dot(n);
+            let big_r = d + n * (2.0 * h);
+            let r2 = big_r.norm_squared();
+            let ri = 1.0 / r2.sqrt();
+            let ri3 = ri * ri * ri;
+            let ri5 = ri3 * ri * ri;
+            let rn = big_r.dot(n);
+            // The image Stokeslet S(R) = I/R + R Rᵀ/R³, weighted.
+            let (c, a) = (w * ri3, w * ri);
+            let (hw2, (px, py, pz)) = (2.0 * h * w, (big_r.x, big_r.y, big_r.z));
+            let alpha = 3.0 * ri5 * (rn - h) * hw2;
+            for (k, v) in [px * px, px * py, px * pz, py * py, py * pz, pz * pz]
+                .into_iter()
+                .enumerate()
+            {
+                image[k] += v * c;
+                rr[k] += v * alpha;
+            }
+            image[0] += a;
+            image[3] += a;
+            image[5] += a;
+            b += big_r * (hw2 * ri3);
+            g += hw2 * (h - rn) * ri3;
+        }
+        let j = symmetric(rr) + n * b.transpose() - b * n.transpose() + Matrix3::identity() * g;
+        let m = Matrix3::identity() - n * n.transpose() * 2.0;
+        oseen_rule_sum(x, rule) - symmetric(image) + j * m
+    }
+
     // `near_distance` is the default (the distance to the source): for a
     // target on the fluid side, |x − y*| ≥ |x − y| always, so the source's
     // distance sets the panel rule for the image terms too. Only a panel's
@@ -325,6 +367,38 @@ mod tests {
         let t1 = n.cross(&Vector3::new(0.3, 0.7, 0.1)).normalize();
         let t2 = n.cross(&t1);
         w.origin + t1 * a + t2 * b + n * h
+    }
+
+    #[test]
+    fn blake_rule_sums_equal_the_summed_green_function() {
+        // Sources 0.05–1 above each wall, targets 0.1–2 above it: near and far
+        // panels, close to the wall where the image nearly cancels.
+        let mut state = 11u64;
+        let mut next = || {
+            state = state
+                .wrapping_mul(6364136223846793005)
+                .wrapping_add(1442695040888963407);
+            (state >> 11) as f64 / (1u64 << 53) as f64
+        };
+        for w in walls() {
+            for n in [1, 4, 16, 64] {
+                let x = above(&w, next() - 0.5, next() - 0.5, 0.1 + 1.9 * next());
+                let rule: Vec<(Vector3<f64>, f64)> = (0..n)
+                    .map(|_| {
+                        let y = above(&w, 2.0 * next() - 1.0, 2.0 * next() - 1.0, 0.05 + next());
+                        (y, 0.01 + next())
+                    })
+                    .collect();
+                let (mut direct, mut scale) = (Matrix3::zeros(), 0.0);
+                for (y, wq) in &rule {
+                    direct += w.green(&x, y) * *wq;
+                    scale += stokeslet(&(x - y)).norm() * *wq;
+                }
+                // Rounding of sums of terms up to the free Stokeslet's size.
+                let err = (w.rule_sum(&x, &rule) - direct).norm() / scale;
+                assert!(err < 1e-13, "n = {n}: {err:e}");
+            }
+        }
     }
 
     #[test]
