@@ -27,6 +27,7 @@
 //! not converge in [`MIXED_MAX_ITERATIONS`], the configuration is solved by
 //! the double-precision LU (`StepSolve::Double`, the reference).
 
+mod matrix;
 mod stage;
 
 use super::mixed::{Lu, Lu32};

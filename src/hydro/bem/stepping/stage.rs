@@ -3,15 +3,15 @@
 //! complement, kept and turned while the tail phase changes little, as the
 //! preconditioner of double-precision GMRES) or the double-precision LU.
 
+use super::matrix::SwimmerMatrix;
 use super::{ChannelWall, SolveCounters, StepSolve, Stepper, Surroundings};
 use crate::error::{Error, Result};
 use crate::geometry::mesh::Panel;
 use crate::hydro::bem::gmres::{GmresOptions, Operator, gmres};
 use crate::hydro::bem::mixed::{Lu32, Turned, low_rank_rows_from, subtract_product, to_f32};
-use crate::hydro::bem::{Oseen, assemble_block, assemble_block_into, assemble_block_near};
+use crate::hydro::bem::{Oseen, assemble_block, assemble_block_near};
 use faer::Mat;
 use nalgebra::Matrix3;
-use rayon::prelude::*;
 use std::sync::atomic::Ordering;
 use std::time::Instant;
 
@@ -29,27 +29,19 @@ impl Stepper {
         nb: usize,
         q: &Matrix3<f64>,
         qt: &Matrix3<f64>,
-    ) -> (Mat<f64>, Option<Coupling>) {
+    ) -> (SwimmerMatrix<'_>, Option<Coupling>) {
         let ss = match (&self.surroundings, &self.own) {
-            (Surroundings::Wall(w), _) => assemble_block(w, sw, sw, true),
-            (_, None) => assemble_block(&Oseen, sw, sw, true),
-            (_, Some([b0, t0])) => {
+            (Surroundings::Wall(w), _) => SwimmerMatrix::Full(assemble_block(w, sw, sw, true)),
+            (_, None) => SwimmerMatrix::Full(assemble_block(&Oseen, sw, sw, true)),
+            (_, Some(own)) => {
                 let (b, t) = sw.split_at(nb);
-                let (nb3, n) = (3 * nb, 3 * sw.len());
-                let mut ss = Mat::<f64>::zeros(n, n);
-                turned_into(ss.as_mut().submatrix_mut(0, 0, nb3, nb3), b0, q);
-                turned_into(
-                    ss.as_mut().submatrix_mut(nb3, nb3, n - nb3, n - nb3),
-                    t0,
-                    qt,
-                );
-                // The body–tail blocks straight into place (no copy).
-                let near = &crate::hydro::bem::NEAR;
-                let bt = ss.as_mut().submatrix_mut(0, nb3, nb3, n - nb3);
-                assemble_block_into(&Oseen, b, t, false, near, bt);
-                let tb = ss.as_mut().submatrix_mut(nb3, 0, n - nb3, nb3);
-                assemble_block_into(&Oseen, t, b, false, near, tb);
-                ss
+                SwimmerMatrix::Parts {
+                    own,
+                    q: *q,
+                    qt: *qt,
+                    bt: assemble_block(&Oseen, b, t, false),
+                    tb: assemble_block(&Oseen, t, b, false),
+                }
             }
         };
         match &self.surroundings {
@@ -78,7 +70,7 @@ impl Stepper {
         rhs: &mut Mat<f64>,
     ) -> Result<()> {
         let t0 = Instant::now();
-        let (mut s, coupling) = self.blocks(sw, nb, q, qt);
+        let (s, coupling) = self.blocks(sw, nb, q, qt);
         SolveCounters::time(&self.counters.assembly_ns, t0);
         self.counters.solves.fetch_add(1, Ordering::Relaxed);
         if self.solve == StepSolve::Mixed {
@@ -94,6 +86,7 @@ impl Stepper {
             }
         }
         let t0 = Instant::now();
+        let mut s = s.full();
         if let (Surroundings::Channel(c), Some((a_sw, a_ws))) = (&self.surroundings, coupling) {
             // Schur complement S = A_ss − A_sw A_ww⁻¹ A_ws.
             let mut y = a_ws;
@@ -114,7 +107,7 @@ impl Stepper {
     #[allow(clippy::too_many_arguments)]
     fn solve_mixed(
         &self,
-        s: &Mat<f64>,
+        s: &SwimmerMatrix<'_>,
         coupling: Option<&Coupling>,
         rhs: &Mat<f64>,
         nb: usize,
@@ -211,9 +204,13 @@ impl Stepper {
 
     /// The Schur complement formed (the wall term through a low-rank `A_ws`
     /// when it is accurate to [`WALL_RANK_TOL`]) and LU-factored in `f32`.
-    fn build_preconditioner(&self, s: &Mat<f64>, coupling: Option<&Coupling>) -> Result<Lu32> {
+    fn build_preconditioner(
+        &self,
+        s: &SwimmerMatrix<'_>,
+        coupling: Option<&Coupling>,
+    ) -> Result<Lu32> {
         self.counters.built.fetch_add(1, Ordering::Relaxed);
-        let mut s32 = to_f32(s.as_ref());
+        let mut s32 = s.to_f32();
         if let (Surroundings::Channel(c), Some((a_sw, a_ws))) = (&self.surroundings, coupling) {
             let a_sw32 = to_f32(a_sw.as_ref());
             // The wall-side basis of the last build is tried first: the
@@ -278,47 +275,19 @@ pub(super) struct Kept {
     qt: Matrix3<f64>,
 }
 
-/// `dst[i, j] = Q src[i, j] Qᵀ` for every 3×3 block (a part's own block
-/// moved rigidly by the rotation `Q`), in parallel by block columns.
-fn turned_into(dst: faer::MatMut<'_, f64>, src: &Mat<f64>, q: &Matrix3<f64>) {
-    let n = src.nrows() / 3;
-    dst.par_col_chunks_mut(3)
-        .enumerate()
-        .for_each(|(j, mut cols)| {
-            crate::zeroupper();
-            for i in 0..n {
-                let m = Matrix3::from_fn(|r, c| src[(3 * i + r, 3 * j + c)]);
-                let t = q * m * q.transpose();
-                for r in 0..3 {
-                    for c in 0..3 {
-                        cols[(3 * i + r, c)] = t[(r, c)];
-                    }
-                }
-            }
-        });
-}
-
 /// `x ↦ A_ss x − A_sw A_ww⁻¹ A_ws x` in double precision, never formed (the
 /// wall part is two thin products and the wall's triangular solves).
 struct SchurOperator<'a> {
-    s: &'a Mat<f64>,
+    s: &'a SwimmerMatrix<'a>,
     wall: Option<(&'a ChannelWall, &'a Mat<f64>, &'a Mat<f64>)>,
 }
 
 impl Operator for SchurOperator<'_> {
     fn dim(&self) -> usize {
-        self.s.nrows()
+        self.s.dim()
     }
     fn apply(&self, x: faer::MatRef<'_, f64>, mut y: faer::MatMut<'_, f64>) {
-        let par = faer::get_global_parallelism();
-        faer::linalg::matmul::matmul(
-            y.as_mut(),
-            faer::Accum::Replace,
-            self.s.as_ref(),
-            x,
-            1.0,
-            par,
-        );
+        self.s.apply(x, y.as_mut());
         if let Some((c, a_sw, a_ws)) = self.wall {
             let mut t = a_ws * x;
             c.wall_solve(&mut t);
