@@ -52,7 +52,7 @@ fn the_memory_limit_refuses_and_throttles() {
     assert!(e.contains("too large"), "{e}");
     // Time stepping has its own plan (the swimmer's matrix in two precisions,
     // the kept factorisations, the wall's blocks): for the base case in its
-    // channel within 30 % of the 291–314 MB peak measured with /usr/bin/time.
+    // channel within 30 % of the 285–314 MB peak measured with /usr/bin/time.
     let step = ResourcePlan::stepping(plan.plan.panels, heliswim::hydro::bem::stepping::KEPT);
     let mb = step.memory_bytes as f64 / 1e6;
     assert!((205.0..380.0).contains(&mb), "{mb} MB");

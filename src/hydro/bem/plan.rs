@@ -155,15 +155,17 @@ impl ResourcePlan {
 
     /// The plan of the time stepper ([`super::stepping`]) with `panels` on
     /// body, tail and wall and `kept` single-precision factorisations kept
-    /// for reuse: per stage the swimmer's matrix in double precision and its
-    /// single-precision copy, and the kept factorisations (`(12 + 4 kept)
+    /// for reuse: per stage the swimmer's matrix in double precision (whole
+    /// above a plane wall, and in a channel or free space when a stage falls
+    /// back to the double-precision LU; otherwise only its body–tail blocks),
+    /// its single-precision copy, and the kept factorisations (`(12 + 4 kept)
     /// n_s²` bytes for `n_s = 3(N_b + N_t)` unknowns), the parts' own blocks
     /// kept from the start (`8 (n_b² + n_t²)`), and with a channel the wall's
     /// factors in both precisions (`12 n_w²`) and the swimmer–wall blocks in
     /// both (`24 n_s n_w`), the body–tail blocks while they are assembled
     /// (`16 n_b n_t`); right-hand sides and the GMRES basis (12 columns, 2 ×
     /// 16 vectors). For the base case in its channel with 4 kept: 249 MB
-    /// planned, 291–314 MB peak resident measured (the binary and transient
+    /// planned, 285–314 MB peak resident measured (the binary and transient
     /// copies make the rest).
     pub fn stepping(panels: [usize; 3], kept: usize) -> Self {
         let [b, t, w] = panels.map(|p| (p as u64).saturating_mul(3));
