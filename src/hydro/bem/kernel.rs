@@ -305,18 +305,23 @@ mod avx2 {
 mod tests {
     use super::*;
 
+    /// Uniform numbers in [0, 1) from a fixed seed (a 64-bit LCG).
+    fn uniform(seed: u64) -> impl FnMut() -> f64 {
+        let mut state = seed;
+        move || {
+            state = state
+                .wrapping_mul(6364136223846793005)
+                .wrapping_add(1442695040888963407);
+            (state >> 11) as f64 / (1u64 << 53) as f64
+        }
+    }
+
     #[test]
     fn the_rule_sums_equal_the_summed_oseen_tensor() {
         // Points around a target at distances 0.05–3 (near and far panels),
         // rules of 1–67 points (the vector path and its scalar remainder).
         let x = Vector3::new(0.3, -0.2, 0.1);
-        let mut state = 7u64;
-        let mut next = || {
-            state = state
-                .wrapping_mul(6364136223846793005)
-                .wrapping_add(1442695040888963407);
-            (state >> 11) as f64 / (1u64 << 53) as f64
-        };
+        let mut next = uniform(7);
         for n in [1, 3, 4, 16, 64, 67, 256] {
             let rule: Vec<(Vector3<f64>, f64)> = (0..n)
                 .map(|_| {
@@ -373,13 +378,7 @@ mod tests {
     fn blake_rule_sums_equal_the_summed_green_function() {
         // Sources 0.05–1 above each wall, targets 0.1–2 above it: near and far
         // panels, close to the wall where the image nearly cancels.
-        let mut state = 11u64;
-        let mut next = || {
-            state = state
-                .wrapping_mul(6364136223846793005)
-                .wrapping_add(1442695040888963407);
-            (state >> 11) as f64 / (1u64 << 53) as f64
-        };
+        let mut next = uniform(11);
         for w in walls() {
             for n in [1, 4, 16, 64] {
                 let x = above(&w, next() - 0.5, next() - 0.5, 0.1 + 1.9 * next());

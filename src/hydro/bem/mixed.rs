@@ -38,15 +38,21 @@ pub const PIVOT_RATIO: f32 = 1e-5;
 /// Round a double-precision matrix to single precision (in parallel by columns).
 pub fn to_f32(a: MatRef<'_, f64>) -> Mat<f32> {
     let mut out = Mat::<f32>::zeros(a.nrows(), a.ncols());
-    out.as_mut()
-        .par_col_chunks_mut(1)
+    round_into(out.as_mut(), a);
+    out
+}
+
+/// `dst ← src` rounded to single precision (same shape), in parallel by
+/// columns.
+pub fn round_into(dst: MatMut<'_, f32>, src: MatRef<'_, f64>) {
+    assert_eq!((dst.nrows(), dst.ncols()), (src.nrows(), src.ncols()));
+    dst.par_col_chunks_mut(1)
         .enumerate()
         .for_each(|(j, mut c)| {
-            for i in 0..a.nrows() {
-                c[(i, 0)] = a[(i, j)] as f32;
+            for i in 0..src.nrows() {
+                c[(i, 0)] = src[(i, j)] as f32;
             }
         });
-    out
 }
 
 /// `dst ← dst − a b` in the precision of the arguments (faer's product at

@@ -6,6 +6,7 @@
 //! as `Q (A₀ (Qᵀ x))` — no turned copy is written. Above a plane wall the
 //! whole matrix is assembled ([`SwimmerMatrix::Full`]).
 
+use crate::hydro::bem::mixed::{round_into, to_f32};
 use faer::{Accum, Mat, MatMut, MatRef};
 use nalgebra::{Matrix3, Vector3};
 use rayon::prelude::*;
@@ -64,7 +65,7 @@ impl SwimmerMatrix<'_> {
     /// The whole matrix rounded to single precision (the preconditioners).
     pub(super) fn to_f32(&self) -> Mat<f32> {
         match self {
-            SwimmerMatrix::Full(s) => crate::hydro::bem::mixed::to_f32(s.as_ref()),
+            SwimmerMatrix::Full(s) => to_f32(s.as_ref()),
             SwimmerMatrix::Parts { own, q, qt, bt, tb } => {
                 let (nb3, n) = (bt.nrows(), bt.nrows() + tb.nrows());
                 let mut s = Mat::<f32>::zeros(n, n);
@@ -76,10 +77,8 @@ impl SwimmerMatrix<'_> {
                     qt,
                     r,
                 );
-                let mut up = s.as_mut().submatrix_mut(0, nb3, nb3, n - nb3);
-                copy_rounded(up.as_mut(), bt.as_ref());
-                let mut low = s.as_mut().submatrix_mut(nb3, 0, n - nb3, nb3);
-                copy_rounded(low.as_mut(), tb.as_ref());
+                round_into(s.as_mut().submatrix_mut(0, nb3, nb3, n - nb3), bt.as_ref());
+                round_into(s.as_mut().submatrix_mut(nb3, 0, n - nb3, nb3), tb.as_ref());
                 s
             }
         }
@@ -124,17 +123,6 @@ fn turn_vectors(mut x: MatMut<'_, f64>, q: &Matrix3<f64>) {
             }
         }
     }
-}
-
-/// `dst ← src` rounded to single precision, in parallel by columns.
-fn copy_rounded(dst: MatMut<'_, f32>, src: MatRef<'_, f64>) {
-    dst.par_col_chunks_mut(1)
-        .enumerate()
-        .for_each(|(j, mut c)| {
-            for i in 0..src.nrows() {
-                c[(i, 0)] = src[(i, j)] as f32;
-            }
-        });
 }
 
 /// `dst[i, j] = round(Q src[i, j] Qᵀ)` for every 3×3 block (a part's own
