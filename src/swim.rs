@@ -20,7 +20,7 @@
 //! force or torque equal to `−W` in that component.
 
 use crate::error::{Error, Result, all_finite};
-use crate::hydro::{GrandResistance, Matrix6};
+use crate::hydro::{Configuration, ForceFree, GrandResistance, Hydrodynamics, Matrix6, Motion};
 use nalgebra::{SMatrix, SVector, Vector3, Vector6};
 use serde::{Deserialize, Serialize};
 
@@ -164,8 +164,9 @@ impl SwimState {
     }
 }
 
-/// Solve the force-free problem for one grand resistance.
-pub fn solve(r: &GrandResistance, act: &Actuation, dofs: &DofMask) -> Result<SwimState> {
+/// The force-free problem of an actuation and a DOF mask: `M`, `e` and the
+/// free components (see the module docs).
+pub fn force_free_problem(act: &Actuation, dofs: &DofMask) -> Result<ForceFree> {
     if !act.omega.is_finite() {
         return Err(Error::input("actuation.frequency", "must be finite"));
     }
@@ -191,6 +192,18 @@ pub fn solve(r: &GrandResistance, act: &Actuation, dofs: &DofMask) -> Result<Swi
         }
     }
     e[9] = 1.0;
+    Ok(ForceFree {
+        basis: mm,
+        drive: e,
+        omega: act.omega,
+        free: dofs.0,
+    })
+}
+
+/// Solve the force-free problem for one grand resistance.
+pub fn solve(r: &GrandResistance, act: &Actuation, dofs: &DofMask) -> Result<SwimState> {
+    let p = force_free_problem(act, dofs)?;
+    let (mm, e) = (p.basis, p.drive);
     // Pᵀ R: sum of the body and tail wrench rows.
     let rm = &r.0;
     let ptr: SMatrix<f64, 6, 12> = rm.fixed_rows::<6>(0) + rm.fixed_rows::<6>(6);
@@ -221,11 +234,39 @@ pub fn solve(r: &GrandResistance, act: &Actuation, dofs: &DofMask) -> Result<Swi
         )));
     }
     let m = mm * q + e * act.omega;
-    let w = -(rm * m);
+    state(&p, &Motion { q, wrench: rm * m })
+}
+
+/// The force-free state at a configuration: the model's own force-free
+/// solve ([`Hydrodynamics::force_free`]) where it has one, else [`solve`] of
+/// its resistance.
+pub fn solve_at(
+    model: &dyn Hydrodynamics,
+    config: &Configuration,
+    act: &Actuation,
+    dofs: &DofMask,
+) -> Result<SwimState> {
+    let p = force_free_problem(act, dofs)?;
+    match model.force_free(config, &p)? {
+        Some(motion) => {
+            all_finite("swimming velocities", motion.q.as_slice())?;
+            state(&p, &motion)
+        }
+        None => solve(&model.resistance(config)?, act, dofs),
+    }
+}
+
+/// The swimming state of a solved motion: the parts' motions
+/// `m = M q + e ω`, the fluid's wrenches `−R m`, and at a frozen component
+/// the constraint `−W` of the total wrench `W`.
+fn state(p: &ForceFree, motion: &Motion) -> Result<SwimState> {
+    let q = motion.q;
+    let m = p.basis * q + p.drive * p.omega;
+    let w = -motion.wrench;
     let total: Vector6<f64> = w.fixed_rows::<6>(0) + w.fixed_rows::<6>(6);
     let mut constraint = Vector6::zeros();
     for i in 0..6 {
-        if !dofs.0[i] {
+        if !p.free[i] {
             constraint[i] = -total[i];
         }
     }

@@ -59,12 +59,18 @@ fn same_resistance(p: &Problem, what: &str) {
         eprintln!("{what}: mixed vs double {d:.2e}");
         assert!(d < 1e-9, "{what}: mixed vs double {d:e}");
     }
-    // Both mixed solves converged without falling back, in a few steps.
+    // Both mixed solves converged without falling back. The second
+    // placement's tail phase is 0.017 rad from the first's, so it reuses the
+    // first's preconditioner turned; above a plane wall the pose is not a
+    // symmetry and GMRES may need up to `REUSE_MAX_ITERATIONS` steps (13 in
+    // all measured there, 3–4 in free space and the channel).
     let c = &s.counters;
     assert_eq!(c.fallbacks.load(Ordering::Relaxed), 0, "{what}");
     let it = c.iterations.load(Ordering::Relaxed);
+    let most = heliswim::hydro::bem::stepping::MIXED_MAX_ITERATIONS
+        + heliswim::hydro::bem::stepping::REUSE_MAX_ITERATIONS;
     assert!(
-        (1..=8).contains(&it),
+        (1..=most).contains(&it),
         "{what}: {it} GMRES steps for 2 solves"
     );
 }
@@ -239,4 +245,96 @@ fn without_reuse_every_configuration_builds_its_preconditioner() {
         s.resistance(&cfg).unwrap();
     }
     assert_eq!(s.summary().preconditioners_built, 1);
+}
+
+/// The motion from one system ([`Hydrodynamics::force_free`]: densities and
+/// free velocities together, one right-hand side) against the resistance's
+/// route (twelve unit motions by the double-precision LU, then the 6×6
+/// force balance of `swim::solve`): both actuation frames, all six degrees
+/// of freedom and four of them. GMRES stops at a relative residual of 1e-11
+/// of the whole system (κ ≈ 10³: ≲ 1e-8 in the answer); measured ≤ 1e-11
+/// (velocities) on the base case. Bar 1e-9 relative to each vector's size.
+fn same_motion(p: &Problem, what: &str) {
+    use heliswim::swim::{Actuation, ActuationFrame, DofMask, solve, solve_at};
+    let mut d = stepper(p);
+    d.solve = StepSolve::Double;
+    let s = stepper(p);
+    for frame in [ActuationFrame::Lab, ActuationFrame::Body] {
+        let act = Actuation {
+            omega: p.actuation.omega,
+            frame,
+        };
+        for dofs in [DofMask::ALL, DofMask::FOUR] {
+            for cfg in placements() {
+                let want = solve(&d.resistance(&cfg).unwrap(), &act, &dofs).unwrap();
+                let before = s.counters.solves.load(Ordering::Relaxed);
+                let got = solve_at(&s, &cfg, &act, &dofs).unwrap();
+                // It was the motion's own solve, not the resistance's.
+                assert_eq!(s.counters.solves.load(Ordering::Relaxed), before + 1);
+                let rel = |a: Vector3<f64>, b: Vector3<f64>, scale: f64| (a - b).norm() / scale;
+                let v = want
+                    .velocity
+                    .norm()
+                    .max(1e-3 * want.angular_velocity.norm());
+                let t = want.tail_torque.norm();
+                let worst = [
+                    rel(got.velocity, want.velocity, v),
+                    rel(
+                        got.angular_velocity,
+                        want.angular_velocity,
+                        want.angular_velocity.norm(),
+                    ),
+                    (got.motor_rate - want.motor_rate).abs() / want.motor_rate.abs(),
+                    rel(got.body_force, want.body_force, want.body_force.norm()),
+                    rel(got.tail_torque, want.tail_torque, t),
+                    rel(got.constraint_torque, want.constraint_torque, t),
+                    (got.motor_power - want.motor_power).abs() / want.motor_power.abs(),
+                ]
+                .into_iter()
+                .fold(0.0, f64::max);
+                eprintln!(
+                    "{what}, {frame:?}, {}: motion vs resistance {worst:.2e}",
+                    dofs.label()
+                );
+                assert!(worst < 1e-9, "{what} {frame:?} {}: {worst:e}", dofs.label());
+            }
+        }
+    }
+    assert_eq!(s.counters.fallbacks.load(Ordering::Relaxed), 0, "{what}");
+}
+
+#[test]
+fn the_motion_from_one_system_equals_the_resistance_route_in_a_channel() {
+    let p = common::preset_problem("base-case");
+    same_motion(&p, "channel");
+}
+
+#[test]
+fn the_motion_from_one_system_equals_the_resistance_route_in_free_space_and_above_a_wall() {
+    let mut p = common::preset_problem("base-case");
+    p.channel = None;
+    same_motion(&p, "free space");
+    let p = common::preset_problem("base-case-near-wall");
+    same_motion(&p, "plane wall");
+}
+
+#[test]
+fn a_motion_solve_that_does_not_converge_falls_back_to_the_resistance() {
+    use heliswim::swim::{solve, solve_at};
+    let mut p = common::preset_problem("base-case");
+    p.channel = None;
+    let mut d = stepper(&p);
+    d.solve = StepSolve::Double;
+    let mut s = stepper(&p);
+    s.mixed.max_iterations = 0;
+    s.mixed.reuse_phase = -1.0;
+    let cfg = placements()[1];
+    let want = solve(&d.resistance(&cfg).unwrap(), &p.actuation, &p.dofs).unwrap();
+    let got = solve_at(&s, &cfg, &p.actuation, &p.dofs).unwrap();
+    // The motion's solve gave up, then the resistance's mixed solve did, and
+    // the double-precision LU answered.
+    let c = s.summary();
+    assert_eq!((c.solves, c.fallbacks), (2, 2), "{c}");
+    let diff = (got.velocity - want.velocity).norm() / want.velocity.norm();
+    assert!(diff < 1e-13, "{diff:e}");
 }

@@ -171,9 +171,11 @@ pub fn bem_time_stepping(
     progress.finish();
     let stepper = stepper?;
     // Period of the relative rotation from the rotation-invariant model at the start.
+    // (The force-free solve the trajectory's first evaluation repeats: solved once.)
     let period = 2.0 * std::f64::consts::PI
-        / crate::swim::solve(
-            &stepper.resistance(&Configuration::at_phase(0.0))?,
+        / crate::swim::solve_at(
+            &stepper,
+            &Configuration::at_phase(0.0),
             &p.actuation,
             &p.dofs,
         )?

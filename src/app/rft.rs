@@ -168,6 +168,15 @@ impl Hydrodynamics for Cancellable<'_> {
         self.inner.resistance(config)
     }
 
+    fn force_free(
+        &self,
+        config: &crate::hydro::Configuration,
+        p: &crate::hydro::ForceFree,
+    ) -> Result<Option<crate::hydro::Motion>> {
+        super::check_cancel(self.progress)?;
+        self.inner.force_free(config, p)
+    }
+
     fn name(&self) -> String {
         self.inner.name()
     }

@@ -21,7 +21,7 @@ pub mod rft;
 pub mod sbt;
 
 use crate::error::Result;
-use nalgebra::{Matrix3, SMatrix, UnitQuaternion, Vector3};
+use nalgebra::{Matrix3, SMatrix, SVector, UnitQuaternion, Vector3, Vector6};
 
 /// 6×6 matrix.
 pub type Matrix6 = SMatrix<f64, 6, 6>;
@@ -84,6 +84,44 @@ pub trait Hydrodynamics {
     fn axial_symmetry(&self) -> bool {
         false
     }
+
+    /// Solve the force-free problem `p` at a configuration directly, without
+    /// the whole resistance, if the model can (a boundary-integral model
+    /// solves one system for the motion instead of twelve for `R`); `None`
+    /// (the default) means: use [`Hydrodynamics::resistance`] and the 6×6
+    /// algebra of [`crate::swim::solve`], which gives the same answer.
+    fn force_free(&self, config: &Configuration, p: &ForceFree) -> Result<Option<Motion>> {
+        let _ = (config, p);
+        Ok(None)
+    }
+}
+
+/// A force-free problem in the terms of [`crate::swim`] (plain data, so
+/// that models need not know the actuation's conventions): the parts'
+/// motions are `m = M q + e ω` (swimmer frame, 12-vector as in
+/// [`GrandResistance`]), and the free components of `Pᵀ R m`, `P = [I; I]`
+/// (the total wrench the swimmer exerts on the fluid), vanish; a frozen
+/// component of `q` is zero.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct ForceFree {
+    /// `M` (12×6): the parts' motions per unit `q = [U; Ω_b]`.
+    pub basis: SMatrix<f64, 12, 6>,
+    /// `e` (12): the parts' motion per unit actuation rate.
+    pub drive: SVector<f64, 12>,
+    /// `ω` (rad/s).
+    pub omega: f64,
+    /// Which components of `q` are free.
+    pub free: [bool; 6],
+}
+
+/// The answer of a [`ForceFree`] problem.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Motion {
+    /// `q = [U; Ω_b]` (swimmer frame; frozen components 0).
+    pub q: Vector6<f64>,
+    /// `R m`, the wrench each part exerts on the fluid (swimmer frame, about
+    /// the body centre; the fluid's on the part is its negative).
+    pub wrench: SVector<f64, 12>,
 }
 
 /// Rotation by `psi` about `+x`.

@@ -90,7 +90,7 @@ pub fn swim_at(
         position: r,
         orientation: q,
     };
-    solve(&model.resistance(&cfg)?, act, dofs)
+    crate::swim::solve_at(model, &cfg, act, dofs)
 }
 
 /// How the force-free state is found at each integration state: a solve

@@ -26,8 +26,15 @@
 //! answer to [`MIXED_TOL`]. If that factorisation is refused or GMRES does
 //! not converge in [`MIXED_MAX_ITERATIONS`], the configuration is solved by
 //! the double-precision LU (`StepSolve::Double`, the reference).
+//!
+//! A trajectory needs only the force-free motion at each stage, not the
+//! resistance: [`Hydrodynamics::force_free`] solves one system for the
+//! densities and the free velocities together ([`motion`]), one right-hand
+//! side instead of the resistance's twelve; the resistance stays for
+//! everything else and as the motion's fallback.
 
 mod matrix;
+mod motion;
 mod stage;
 
 use super::mixed::{Lu, Lu32};
@@ -38,7 +45,9 @@ use crate::geometry::mesh::Panel;
 use crate::hydro::bem::swimmer::{
     ChannelSpec, MeshOptions, WallSpec, check_channel, check_wall, scene,
 };
-use crate::hydro::{Configuration, GrandResistance, Hydrodynamics, Matrix12, rot_x};
+use crate::hydro::{
+    Configuration, ForceFree, GrandResistance, Hydrodynamics, Matrix12, Motion, rot_x, skew,
+};
 use faer::Mat;
 use nalgebra::{Matrix3, Vector3};
 pub use stage::KEPT;
@@ -98,14 +107,21 @@ impl Default for MixedOptions {
 /// How far (rad) the tail may have turned relative to the body since the
 /// kept preconditioner was built. A turn of the whole swimmer is carried
 /// over exactly (the free-space blocks turn with it); what changes is the
-/// body–tail coupling. Integrator stages 0.03–0.07 rad apart then reuse it
-/// (base case in its channel, one period: 34 built, 81 reused at 5 GMRES
-/// steps each, 21 s; with 0.04 rad 51 built, 20–21 s; with 0.2 rad 18
-/// built, 22 s; without reuse 24 s: the machine's spread is ±1.5 s).
-pub const REUSE_PHASE: f64 = 0.08;
+/// body–tail coupling: its change `Δ` preconditioned, `S₀⁻¹ Δ`, has 28
+/// singular values above 1e-2 at 0.08 rad, 46 at 0.2 rad, 58 at 0.4 rad
+/// (base case, free space), so GMRES takes more steps the farther it is.
+/// With the one-right-hand-side motion solve ([`motion`]) a step is a
+/// matrix–vector product, cheap next to a single-precision factorisation
+/// (≈ 6 ms against ≈ 160 ms), and a wide window pays: base case in its
+/// channel, one period (one CLI run each, 2-core AMD EPYC): 0.08 rad 33
+/// built, 122 GMRES steps, 8.6–9.2 s; 0.25 rad 16 built, 281 steps,
+/// 7.2–7.7 s; 0.4 rad 9 built, 365 steps, 7.2–8.1 s; 0.8 rad 7 built,
+/// 481 steps, 8.0 s.
+pub const REUSE_PHASE: f64 = 0.4;
 
-/// GMRES steps allowed with a kept preconditioner before a new one is built.
-pub const REUSE_MAX_ITERATIONS: usize = 6;
+/// GMRES steps allowed with a kept preconditioner before a new one is
+/// built (at 0.4 rad from it, 7–12 are typical).
+pub const REUSE_MAX_ITERATIONS: usize = 16;
 
 /// Counters of the stepper's solves (shared across threads).
 #[derive(Debug, Default)]
@@ -264,6 +280,8 @@ pub struct Stepper {
     /// the same configuration (up to the quaternion's renormalisation), with
     /// an interpolated sample solved between them; each is solved once.
     last: Mutex<std::collections::VecDeque<(Configuration, GrandResistance)>>,
+    /// The same for force-free motions ([`Hydrodynamics::force_free`]).
+    last_motion: Mutex<std::collections::VecDeque<(Configuration, ForceFree, Motion)>>,
     /// The last [`stage::KEPT`] single-precision preconditioners built.
     preconditioner: Mutex<Vec<Kept>>,
     /// The wall-side basis of the last low-rank `A_ws` (channel).
@@ -386,6 +404,7 @@ impl Stepper {
             mixed: MixedOptions::default(),
             counters: SolveCounters::default(),
             last: Mutex::new(std::collections::VecDeque::new()),
+            last_motion: Mutex::new(std::collections::VecDeque::new()),
             preconditioner: Mutex::new(Vec::new()),
             wall_basis: Mutex::new(None),
         })
@@ -482,6 +501,39 @@ impl Hydrodynamics for Stepper {
     fn name(&self) -> String {
         "bem-time-stepping".into()
     }
+
+    /// One system of `n + m` unknowns for the motion ([`motion`]) with the
+    /// mixed-precision solve; `None` with [`StepSolve::Double`], or when
+    /// that solve fails (then the resistance's own fallback answers).
+    fn force_free(&self, config: &Configuration, p: &ForceFree) -> Result<Option<Motion>> {
+        if self.solve != StepSolve::Mixed {
+            return Ok(None);
+        }
+        let cached = self.last_motion.lock().ok().and_then(|l| {
+            l.iter()
+                .find(|(c, q, _)| q == p && self.same(c, config))
+                .map(|(_, _, m)| *m)
+        });
+        if let Some(m) = cached {
+            return Ok(Some(m));
+        }
+        match self.motion_at(config, p) {
+            Ok(m) => {
+                if let Ok(mut l) = self.last_motion.lock() {
+                    if l.len() >= REMEMBERED {
+                        l.pop_front();
+                    }
+                    l.push_back((*config, *p, m));
+                }
+                Ok(Some(m))
+            }
+            Err(Error::Singular(_) | Error::NoConvergence(_)) => {
+                self.counters.fallbacks.fetch_add(1, Ordering::Relaxed);
+                Ok(None)
+            }
+            Err(e) => Err(e),
+        }
+    }
 }
 
 impl Stepper {
@@ -497,10 +549,10 @@ impl Stepper {
             && (a.tail_phase - b.tail_phase).abs() <= SAME_CONFIGURATION
     }
 
-    /// Place the panels, check the clearance, solve the 12 unit motions and
-    /// sum the forces and torques: the swimmer-frame grand resistance.
-    fn solve_configuration(&self, config: &Configuration) -> Result<GrandResistance> {
-        crate::zeroupper();
+    /// The body and tail panels moved to a configuration, with the body's
+    /// and the tail's rotations and the body centre (lab frame); the
+    /// clearance checked.
+    fn place(&self, config: &Configuration) -> Result<Placed> {
         let q: Matrix3<f64> = config.orientation.to_rotation_matrix().into_inner();
         let r = config.position;
         let tail_rot = q * rot_x(config.tail_phase);
@@ -510,20 +562,26 @@ impl Stepper {
             .iter()
             .map(|p| p.transformed(&tail_rot, &r))
             .collect();
-        let sw: Vec<&Panel> = body.iter().chain(tail.iter()).collect();
-        self.check_clearance(&sw)?;
-        let ns = sw.len();
-        let nb = body.len();
-        let mut rhs = Mat::<f64>::zeros(3 * ns, 12);
-        for (j, p) in sw.iter().enumerate() {
-            let part = if j < nb { 0 } else { 1 };
-            for k in 0..6 {
-                let u = unit_motion(k, &(p.point - r));
-                for c in 0..3 {
-                    rhs[(3 * j + c, 6 * part + k)] = u[c];
-                }
-            }
-        }
+        let placed = Placed {
+            body,
+            tail,
+            q,
+            tail_rot,
+            r,
+        };
+        self.check_clearance(&placed.panels())?;
+        Ok(placed)
+    }
+
+    /// Place the panels, check the clearance, solve the 12 unit motions and
+    /// sum the forces and torques: the swimmer-frame grand resistance.
+    fn solve_configuration(&self, config: &Configuration) -> Result<GrandResistance> {
+        crate::zeroupper();
+        let placed = self.place(config)?;
+        let (q, tail_rot, r) = (placed.q, placed.tail_rot, placed.r);
+        let sw = placed.panels();
+        let nb = placed.body.len();
+        let mut rhs = unit_motions(&sw, nb, &r);
         self.solve_system(&sw, nb, &q, &tail_rot, &mut rhs)?;
         let mut lab = Matrix12::zeros();
         for (j, p) in sw.iter().enumerate() {
@@ -552,5 +610,110 @@ impl Stepper {
             big.fixed_view_mut::<3, 3>(3 * k, 3 * k).copy_from(&q);
         }
         Ok(GrandResistance(big.transpose() * lab * big))
+    }
+}
+
+/// The panels of one configuration (lab frame).
+struct Placed {
+    body: Vec<Panel>,
+    tail: Vec<Panel>,
+    /// The body's rotation.
+    q: Matrix3<f64>,
+    /// The tail's rotation, `q R_x(ψ)`.
+    tail_rot: Matrix3<f64>,
+    /// The body centre.
+    r: Vector3<f64>,
+}
+
+impl Placed {
+    fn panels(&self) -> Vec<&Panel> {
+        self.body.iter().chain(self.tail.iter()).collect()
+    }
+}
+
+/// The surface velocities of the 12 unit motions (body `0..6`, tail
+/// `6..12`: translations, then rotations about the body centre `r`), lab
+/// frame, `3 n × 12`.
+fn unit_motions(sw: &[&Panel], nb: usize, r: &Vector3<f64>) -> Mat<f64> {
+    let mut rhs = Mat::<f64>::zeros(3 * sw.len(), 12);
+    for (j, p) in sw.iter().enumerate() {
+        let part = if j < nb { 0 } else { 1 };
+        for k in 0..6 {
+            let u = unit_motion(k, &(p.point - r));
+            for c in 0..3 {
+                rhs[(3 * j + c, 6 * part + k)] = u[c];
+            }
+        }
+    }
+    rhs
+}
+
+impl Stepper {
+    /// The parts' wrenches on the fluid as rows acting on the densities
+    /// (`12 × 3 n`, lab frame, about the body centre, times `μ`): force
+    /// `μ Σ f_j a_j`, torque `μ Σ (m_j − r a_j) × f_j` (`m_j` the panel's
+    /// first moment), as [`Self::solve_configuration`] sums them.
+    fn wrench_rows(&self, sw: &[&Panel], nb: usize, r: &Vector3<f64>) -> Mat<f64> {
+        let mut w = Mat::<f64>::zeros(12, 3 * sw.len());
+        for (j, p) in sw.iter().enumerate() {
+            let part = if j < nb { 0 } else { 1 };
+            let arm = skew(&(p.moment - r * p.area));
+            for c in 0..3 {
+                w[(6 * part + c, 3 * j + c)] = self.mu * p.area;
+                for k in 0..3 {
+                    w[(6 * part + 3 + c, 3 * j + k)] = self.mu * arm[(c, k)];
+                }
+            }
+        }
+        w
+    }
+
+    /// The force-free motion of one configuration from one system
+    /// ([`motion`]).
+    fn motion_at(&self, config: &Configuration, p: &ForceFree) -> Result<Motion> {
+        crate::zeroupper();
+        let placed = self.place(config)?;
+        let sw = placed.panels();
+        let nb = placed.body.len();
+        let b = unit_motions(&sw, nb, &placed.r);
+        let w = self.wrench_rows(&sw, nb, &placed.r);
+        // Swimmer frame: m_lab = Q m with Q = diag(q ×4); the swimmer-frame
+        // wrench is Qᵀ W f.
+        let mut big = Matrix12::zeros();
+        for k in 0..4 {
+            big.fixed_view_mut::<3, 3>(3 * k, 3 * k)
+                .copy_from(&placed.q);
+        }
+        let qm = big * p.basis;
+        let qe = big * p.drive * p.omega;
+        let free: Vec<usize> = (0..6).filter(|&i| p.free[i]).collect();
+        let m = free.len();
+        let n = b.nrows();
+        let g = Mat::from_fn(n, m, |i, j| {
+            (0..12).map(|k| b[(i, k)] * qm[(k, free[j])]).sum::<f64>()
+        });
+        let drive = Mat::from_fn(n, 1, |i, _| (0..12).map(|k| b[(i, k)] * qe[k]).sum::<f64>());
+        // Rows of Pᵀ Qᵀ W for the free components.
+        let wsw = Mat::from_fn(12, n, |i, j| {
+            (0..12).map(|k| big[(k, i)] * w[(k, j)]).sum::<f64>()
+        });
+        let h = Mat::from_fn(m, n, |i, j| wsw[(free[i], j)] + wsw[(6 + free[i], j)]);
+        let (f, qf) = self.solve_motion(
+            &sw,
+            nb,
+            &placed.q,
+            &placed.tail_rot,
+            &motion::MotionSystem { g, drive, h },
+        )?;
+        let mut qv = nalgebra::Vector6::zeros();
+        for (j, &i) in free.iter().enumerate() {
+            qv[i] = qf[j];
+        }
+        let wr = &wsw * &f;
+        let wrench = nalgebra::SVector::<f64, 12>::from_fn(|i, _| wr[(i, 0)]);
+        if wrench.iter().chain(qv.iter()).any(|v| !v.is_finite()) {
+            return Err(Error::NonFinite("time-stepping motion".into()));
+        }
+        Ok(Motion { q: qv, wrench })
     }
 }

@@ -23,7 +23,7 @@ impl Stepper {
     /// kernel and, with a channel, `A_sw` and `A_ws` (Oseen). `nb` body
     /// panels come first in `sw`; `q` and `qt` turn the body and the tail
     /// from their reference placement.
-    fn blocks(
+    pub(super) fn blocks(
         &self,
         sw: &[&Panel],
         nb: usize,
@@ -100,10 +100,7 @@ impl Stepper {
 
     /// The mixed-precision solve ([`super::mixed`]): GMRES on the `f64`
     /// operator, preconditioned by the single-precision LU of the Schur
-    /// complement — the last one built, turned to the current placement,
-    /// while the tail has turned less than `mixed.reuse_phase` relative to
-    /// the body since, and converging within `mixed.reuse_max_iterations`; a new one
-    /// otherwise.
+    /// complement ([`Self::with_preconditioner`]).
     #[allow(clippy::too_many_arguments)]
     fn solve_mixed(
         &self,
@@ -114,11 +111,41 @@ impl Stepper {
         q: &Matrix3<f64>,
         qt: &Matrix3<f64>,
     ) -> Result<Mat<f64>> {
+        let op = self.schur_operator(s, coupling);
+        self.with_preconditioner(s, coupling, nb, q, qt, |m, steps| {
+            self.refine(&op, m, rhs, steps)
+        })
+    }
+
+    /// The operator `A_ss − A_sw A_ww⁻¹ A_ws` of one placement.
+    pub(super) fn schur_operator<'a>(
+        &'a self,
+        s: &'a SwimmerMatrix<'a>,
+        coupling: Option<&'a Coupling>,
+    ) -> SchurOperator<'a> {
         let wall = match (&self.surroundings, coupling) {
             (Surroundings::Channel(c), Some((a_sw, a_ws))) => Some((&**c, a_sw, a_ws)),
             _ => None,
         };
-        let op = SchurOperator { s, wall };
+        SchurOperator { s, wall }
+    }
+
+    /// Run `attempt` (a GMRES solve with the given preconditioner and step
+    /// limit) with the single-precision LU of the Schur complement — the
+    /// kept one nearest in tail phase, turned to the current placement,
+    /// while the tail has turned less than `mixed.reuse_phase` relative to
+    /// the body since and `attempt` converges within
+    /// `mixed.reuse_max_iterations`; a new one otherwise (then kept).
+    #[allow(clippy::too_many_arguments)]
+    pub(super) fn with_preconditioner<T>(
+        &self,
+        s: &SwimmerMatrix<'_>,
+        coupling: Option<&Coupling>,
+        nb: usize,
+        q: &Matrix3<f64>,
+        qt: &Matrix3<f64>,
+        attempt: impl Fn(&Turned<'_>, usize) -> Result<T>,
+    ) -> Result<T> {
         let mut kept = self.preconditioner.lock().map_err(|_| {
             Error::NonFinite("time-stepping preconditioner (a solve panicked)".into())
         })?;
@@ -140,7 +167,7 @@ impl Stepper {
                 body: q * k.q.transpose(),
                 tail: qt * k.qt.transpose(),
             };
-            match self.refine(&op, &m, rhs, self.mixed.reuse_max_iterations) {
+            match attempt(&m, self.mixed.reuse_max_iterations) {
                 Ok(x) => {
                     self.counters.reused.fetch_add(1, Ordering::Relaxed);
                     return Ok(x);
@@ -159,7 +186,7 @@ impl Stepper {
             body: Matrix3::identity(),
             tail: Matrix3::identity(),
         };
-        let x = self.refine(&op, &m, rhs, self.mixed.max_iterations)?;
+        let x = attempt(&m, self.mixed.max_iterations)?;
         if kept.len() >= KEPT {
             kept.remove(0);
         }
@@ -277,7 +304,7 @@ pub(super) struct Kept {
 
 /// `x ↦ A_ss x − A_sw A_ww⁻¹ A_ws x` in double precision, never formed (the
 /// wall part is two thin products and the wall's triangular solves).
-struct SchurOperator<'a> {
+pub(super) struct SchurOperator<'a> {
     s: &'a SwimmerMatrix<'a>,
     wall: Option<(&'a ChannelWall, &'a Mat<f64>, &'a Mat<f64>)>,
 }

@@ -1,0 +1,201 @@
+//! The force-free motion of one placement from one linear system.
+//!
+//! The resistance needs twelve solves (the unit motions of body and tail);
+//! the trajectory needs only the motion. With the parts' motions
+//! `m = M q + e ω` ([`crate::hydro::ForceFree`]) the surface velocity is
+//! `G q + ω g` (`G = B M`, `g = B e`, `B` the unit-motion fields of the
+//! panels), and the free components of the swimmer's total wrench
+//! `H f = Pᵀ W f` (`W` the parts' wrench rows of the densities) vanish:
+//!
+//! ```text
+//! [ S  −G ] [f]   [ω g]
+//! [ H   0 ] [q] = [ 0 ]      (S the Schur-complemented single layer),
+//! ```
+//!
+//! a system of `n + m` unknowns (`m ≤ 6` free components) solved by the
+//! same flexible GMRES and single-precision preconditioner as the
+//! resistance, with the block preconditioner
+//! `[[M, −G], [H, 0]]⁻¹` (`M ≈ S` the turned single-precision LU; its
+//! `m × m` Schur complement `H M⁻¹ G` solved exactly). Eliminating `f`
+//! gives `H S⁻¹ G q = −ω H S⁻¹ g`, which is `Pᵀ R M q = −ω Pᵀ R e` of
+//! [`crate::swim::solve`]: the same answer from one right-hand side instead
+//! of twelve, each GMRES step a matrix–vector product (one pass over the
+//! matrix, ≈ 2.3 ms at n = 2316 on two cores) instead of a product with
+//! twelve columns (≈ 6.7 ms), and one triangular solve pair instead of
+//! twelve.
+//!
+//! Scaling: the columns of `G` are normalised (`q̂_j = ‖G_j‖ q_j`) and the
+//! rows of `H` scaled to `s = ‖g‖ / ‖M⁻¹ g‖`, the size of `S` on the
+//! solution, so a relative residual of the whole system weighs an error in
+//! the force balance like an error in the surface velocity.
+
+use super::matrix::SwimmerMatrix;
+use super::stage::{Coupling, SchurOperator};
+use super::{SolveCounters, Stepper};
+use crate::error::{Error, Result};
+use crate::hydro::bem::gmres::{GmresOptions, Operator, Preconditioner, gmres};
+use crate::hydro::bem::mixed::Turned;
+use faer::{Accum, Mat, MatMut, MatRef};
+use nalgebra::{DMatrix, DVector, Matrix3};
+use std::sync::atomic::Ordering;
+use std::time::Instant;
+
+/// The motion problem of one placement: `G` (n × m, the free components'
+/// surface velocities), `ω g` (n) and `H` (m × n).
+pub(super) struct MotionSystem {
+    pub g: Mat<f64>,
+    pub drive: Mat<f64>,
+    pub h: Mat<f64>,
+}
+
+/// `[f; q̂] ↦ [S f − Ĝ q̂; Ĥ f]`.
+struct Augmented<'a> {
+    s: &'a SchurOperator<'a>,
+    g: &'a Mat<f64>,
+    h: &'a Mat<f64>,
+}
+
+impl Operator for Augmented<'_> {
+    fn dim(&self) -> usize {
+        self.s.dim() + self.g.ncols()
+    }
+    fn apply(&self, x: MatRef<'_, f64>, mut y: MatMut<'_, f64>) {
+        let n = self.s.dim();
+        let par = faer::Par::Seq;
+        let (xf, xq) = x.split_at_row(n);
+        let (mut yf, yq) = y.as_mut().split_at_row_mut(n);
+        self.s.apply(xf, yf.as_mut());
+        faer::linalg::matmul::matmul(yf, Accum::Add, self.g.as_ref(), xq, -1.0, par);
+        faer::linalg::matmul::matmul(yq, Accum::Replace, self.h.as_ref(), xf, 1.0, par);
+    }
+}
+
+/// `[[M, −Ĝ], [Ĥ, 0]]⁻¹` with `Y = M⁻¹ Ĝ` and the LU of `Z = Ĥ Y`.
+struct BlockPreconditioner<'a> {
+    m: &'a Turned<'a>,
+    y: Mat<f64>,
+    h: &'a Mat<f64>,
+    z: nalgebra::LU<f64, nalgebra::Dyn, nalgebra::Dyn>,
+}
+
+impl Preconditioner for BlockPreconditioner<'_> {
+    fn solve(&self, x: MatMut<'_, f64>) {
+        let n = self.y.nrows();
+        let (mut xf, mut xq) = x.split_at_row_mut(n);
+        // y = M⁻¹ r₁; q̂ = Z⁻¹ (r₂ − Ĥ y); x = y + Y q̂.
+        self.m.solve(xf.as_mut());
+        let mut r2 = DVector::from_fn(xq.nrows(), |i, _| xq[(i, 0)]);
+        for (i, v) in r2.iter_mut().enumerate() {
+            *v -= (0..n).map(|k| self.h[(i, k)] * xf[(k, 0)]).sum::<f64>();
+        }
+        let qh = self
+            .z
+            .solve(&r2)
+            .unwrap_or_else(|| DVector::zeros(r2.len()));
+        for (i, v) in qh.iter().enumerate() {
+            xq[(i, 0)] = *v;
+            for k in 0..n {
+                xf[(k, 0)] += self.y[(k, i)] * v;
+            }
+        }
+    }
+}
+
+impl Stepper {
+    /// Solve the motion system of one placement: the densities `f` and the
+    /// free components `q` (in the order of `sys.g`'s columns).
+    pub(super) fn solve_motion(
+        &self,
+        sw: &[&crate::geometry::mesh::Panel],
+        nb: usize,
+        q: &Matrix3<f64>,
+        qt: &Matrix3<f64>,
+        sys: &MotionSystem,
+    ) -> Result<(Mat<f64>, Vec<f64>)> {
+        let t0 = Instant::now();
+        let (s, coupling) = self.blocks(sw, nb, q, qt);
+        SolveCounters::time(&self.counters.assembly_ns, t0);
+        self.counters.solves.fetch_add(1, Ordering::Relaxed);
+        self.motion_mixed(&s, coupling.as_ref(), nb, q, qt, sys)
+    }
+
+    fn motion_mixed(
+        &self,
+        s: &SwimmerMatrix<'_>,
+        coupling: Option<&Coupling>,
+        nb: usize,
+        q: &Matrix3<f64>,
+        qt: &Matrix3<f64>,
+        sys: &MotionSystem,
+    ) -> Result<(Mat<f64>, Vec<f64>)> {
+        let (n, m) = (sys.g.nrows(), sys.g.ncols());
+        let op = self.schur_operator(s, coupling);
+        // Unit columns of G.
+        let gnorm: Vec<f64> = (0..m)
+            .map(|j| sys.g.col(j).norm_l2())
+            .map(|v| if v > 0.0 { v } else { 1.0 })
+            .collect();
+        let ghat = Mat::from_fn(n, m, |i, j| sys.g[(i, j)] / gnorm[j]);
+        let hnorm: Vec<f64> = (0..m)
+            .map(|i| sys.h.row(i).norm_l2())
+            .map(|v| if v > 0.0 { v } else { 1.0 })
+            .collect();
+        self.with_preconditioner(s, coupling, nb, q, qt, |pm, steps| {
+            let t0 = Instant::now();
+            // M⁻¹ [Ĝ | ω g] in one pass.
+            let mut y = Mat::<f64>::zeros(n, m + 1);
+            y.as_mut().subcols_mut(0, m).copy_from(&ghat);
+            y.as_mut().col_mut(m).copy_from(sys.drive.col(0));
+            pm.solve(y.as_mut());
+            let scale = sys.drive.col(0).norm_l2() / y.col(m).norm_l2();
+            if !scale.is_finite() || scale <= 0.0 {
+                return Err(Error::Singular(
+                    "time-stepping motion: the preconditioned drive vanished".into(),
+                ));
+            }
+            let hhat = Mat::from_fn(m, n, |i, k| sys.h[(i, k)] * scale / hnorm[i]);
+            let yg = y.as_ref().subcols(0, m).to_owned();
+            let zf = &hhat * &yg;
+            let z = DMatrix::from_fn(m, m, |i, j| zf[(i, j)]).lu();
+            if !z.is_invertible() {
+                return Err(Error::Singular(
+                    "time-stepping motion: no force balance in the free components".into(),
+                ));
+            }
+            let pre = BlockPreconditioner {
+                m: pm,
+                y: yg,
+                h: &hhat,
+                z,
+            };
+            let aug = Augmented {
+                s: &op,
+                g: &ghat,
+                h: &hhat,
+            };
+            let mut b = Mat::<f64>::zeros(n + m, 1);
+            b.as_mut().subrows_mut(0, n).copy_from(&sys.drive);
+            let mut x = b.clone();
+            pre.solve(x.as_mut());
+            let st = gmres(
+                &aug,
+                &pre,
+                b.as_ref(),
+                x.as_mut(),
+                &GmresOptions {
+                    tol: self.mixed.tol,
+                    restart: steps,
+                    max_iterations: steps,
+                },
+            );
+            SolveCounters::time(&self.counters.gmres_ns, t0);
+            let st = st?;
+            self.counters
+                .iterations
+                .fetch_add(st.iterations, Ordering::Relaxed);
+            let f = x.as_ref().subrows(0, n).to_owned();
+            let qv = (0..m).map(|j| x[(n + j, 0)] / gnorm[j]).collect();
+            Ok((f, qv))
+        })
+    }
+}
