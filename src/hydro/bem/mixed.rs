@@ -254,7 +254,9 @@ pub struct Turned<'a> {
 }
 
 impl Turned<'_> {
-    fn turn(&self, mut x: faer::MatMut<'_, f64>, transpose: bool) {
+    /// Turn every 3-vector of the first part by `body` and of the second by
+    /// `tail` (`transpose`: by their transposes).
+    pub fn turn(&self, mut x: faer::MatMut<'_, f64>, transpose: bool) {
         let ns = x.nrows() / 3;
         for c in 0..x.ncols() {
             for i in 0..ns {

@@ -689,10 +689,15 @@ impl Stepper {
         let free: Vec<usize> = (0..6).filter(|&i| p.free[i]).collect();
         let m = free.len();
         let n = b.nrows();
-        let g = Mat::from_fn(n, m, |i, j| {
-            (0..12).map(|k| b[(i, k)] * qm[(k, free[j])]).sum::<f64>()
-        });
-        let drive = Mat::from_fn(n, 1, |i, _| (0..12).map(|k| b[(i, k)] * qe[k]).sum::<f64>());
+        // [G | ω g] = B C.
+        let c = Mat::from_fn(
+            12,
+            m + 1,
+            |k, j| if j < m { qm[(k, free[j])] } else { qe[k] },
+        );
+        let bc = &b * &c;
+        let g = bc.as_ref().subcols(0, m).to_owned();
+        let drive = bc.as_ref().subcols(m, 1).to_owned();
         // Rows of Pᵀ Qᵀ W for the free components.
         let wsw = Mat::from_fn(12, n, |i, j| {
             (0..12).map(|k| big[(k, i)] * w[(k, j)]).sum::<f64>()
@@ -703,7 +708,7 @@ impl Stepper {
             nb,
             &placed.q,
             &placed.tail_rot,
-            &motion::MotionSystem { g, drive, h },
+            &motion::MotionSystem { g, drive, h, b, c },
         )?;
         let mut qv = nalgebra::Vector6::zeros();
         for (j, &i) in free.iter().enumerate() {

@@ -24,6 +24,13 @@
 //! twelve columns (≈ 6.7 ms), and one triangular solve pair instead of
 //! twelve.
 //!
+//! The block preconditioner needs `M⁻¹ G` and `M⁻¹ g`: with a kept
+//! factorisation turned to the placement, `M⁻¹ = R S_k⁻¹ Rᵀ`, and the parts
+//! moved rigidly, these are `R (S_k⁻¹ B_k) T C` — the twelve unit motions of
+//! the factorisation's own placement solved once when it is first used for a
+//! motion, then a 12-column product per solve instead of seven triangular
+//! solves (≈ 6 ms at n = 2316).
+//!
 //! Scaling: the columns of `G` are normalised (`q̂_j = ‖G_j‖ q_j`) and the
 //! rows of `H` scaled to `s = ‖g‖ / ‖M⁻¹ g‖`, the size of `S` on the
 //! solution, so a relative residual of the whole system weighs an error in
@@ -41,11 +48,15 @@ use std::sync::atomic::Ordering;
 use std::time::Instant;
 
 /// The motion problem of one placement: `G` (n × m, the free components'
-/// surface velocities), `ω g` (n) and `H` (m × n).
+/// surface velocities), `ω g` (n) and `H` (m × n), with the twelve unit
+/// motions `B` (n × 12, lab frame) and the coefficients `C` (12 × (m + 1))
+/// they make them from: `[G | ω g] = B C`.
 pub(super) struct MotionSystem {
     pub g: Mat<f64>,
     pub drive: Mat<f64>,
     pub h: Mat<f64>,
+    pub b: Mat<f64>,
+    pub c: Mat<f64>,
 }
 
 /// `[f; q̂] ↦ [S f − Ĝ q̂; Ĥ f]`.
@@ -140,13 +151,36 @@ impl Stepper {
             .map(|i| sys.h.row(i).norm_l2())
             .map(|v| if v > 0.0 { v } else { 1.0 })
             .collect();
-        self.with_preconditioner(s, coupling, nb, q, qt, |pm, steps| {
+        self.with_preconditioner(s, coupling, nb, q, qt, |pm, unit, steps| {
             let t0 = Instant::now();
-            // M⁻¹ [Ĝ | ω g] in one pass.
-            let mut y = Mat::<f64>::zeros(n, m + 1);
-            y.as_mut().subcols_mut(0, m).copy_from(&ghat);
-            y.as_mut().col_mut(m).copy_from(sys.drive.col(0));
-            pm.solve(y.as_mut());
+            // M⁻¹ [G | ω g] without a solve: the preconditioner built at
+            // placement k is M⁻¹ = R S_k⁻¹ Rᵀ (R turning the body's and the
+            // tail's vectors by R_b, R_t), and the parts move rigidly, so the
+            // unit motions turn as Rᵀ B = B_k T with T = diag(R_bᵀ, R_bᵀ,
+            // R_tᵀ, R_tᵀ) (translations and rotations about the body centre
+            // of each part): M⁻¹ B C = R (S_k⁻¹ B_k) T C, where S_k⁻¹ B_k is
+            // solved once per kept factorisation.
+            let mut t = Mat::<f64>::zeros(12, 12);
+            for (k, r) in [pm.body, pm.body, pm.tail, pm.tail].iter().enumerate() {
+                for i in 0..3 {
+                    for j in 0..3 {
+                        t[(3 * k + i, 3 * k + j)] = r[(j, i)];
+                    }
+                }
+            }
+            let yk = unit.get_or_init(|| {
+                let mut rb = sys.b.clone();
+                pm.turn(rb.as_mut(), true);
+                let mut bk = &rb * t.transpose();
+                Preconditioner::solve(pm.lu, bk.as_mut());
+                bk
+            });
+            let tc = &t * &sys.c;
+            let mut y = yk * &tc;
+            pm.turn(y.as_mut(), false);
+            for (j, g) in gnorm.iter().enumerate() {
+                y.col_mut(j).iter_mut().for_each(|v| *v /= g);
+            }
             let scale = sys.drive.col(0).norm_l2() / y.col(m).norm_l2();
             if !scale.is_finite() || scale <= 0.0 {
                 return Err(Error::Singular(
@@ -175,8 +209,17 @@ impl Stepper {
             };
             let mut b = Mat::<f64>::zeros(n + m, 1);
             b.as_mut().subrows_mut(0, n).copy_from(&sys.drive);
-            let mut x = b.clone();
-            pre.solve(x.as_mut());
+            // x₀ = P⁻¹ b from M⁻¹ ω g (the last column of y).
+            let yd = y.col(m);
+            let r2 = DVector::from_fn(m, |i, _| -(0..n).map(|k| hhat[(i, k)] * yd[k]).sum::<f64>());
+            let q0 = pre.z.solve(&r2).unwrap_or_else(|| DVector::zeros(m));
+            let mut x = Mat::<f64>::zeros(n + m, 1);
+            for k in 0..n {
+                x[(k, 0)] = yd[k] + (0..m).map(|i| pre.y[(k, i)] * q0[i]).sum::<f64>();
+            }
+            for i in 0..m {
+                x[(n + i, 0)] = q0[i];
+            }
             let st = gmres(
                 &aug,
                 &pre,

@@ -12,6 +12,7 @@ use crate::hydro::bem::mixed::{Lu32, Turned, low_rank_rows_from, subtract_produc
 use crate::hydro::bem::{Oseen, assemble_block, assemble_block_near};
 use faer::Mat;
 use nalgebra::Matrix3;
+use std::sync::OnceLock;
 use std::sync::atomic::Ordering;
 use std::time::Instant;
 
@@ -112,7 +113,7 @@ impl Stepper {
         qt: &Matrix3<f64>,
     ) -> Result<Mat<f64>> {
         let op = self.schur_operator(s, coupling);
-        self.with_preconditioner(s, coupling, nb, q, qt, |m, steps| {
+        self.with_preconditioner(s, coupling, nb, q, qt, |m, _, steps| {
             self.refine(&op, m, rhs, steps)
         })
     }
@@ -144,7 +145,7 @@ impl Stepper {
         nb: usize,
         q: &Matrix3<f64>,
         qt: &Matrix3<f64>,
-        attempt: impl Fn(&Turned<'_>, usize) -> Result<T>,
+        attempt: impl Fn(&Turned<'_>, &OnceLock<Mat<f64>>, usize) -> Result<T>,
     ) -> Result<T> {
         let mut kept = self.preconditioner.lock().map_err(|_| {
             Error::NonFinite("time-stepping preconditioner (a solve panicked)".into())
@@ -167,7 +168,7 @@ impl Stepper {
                 body: q * k.q.transpose(),
                 tail: qt * k.qt.transpose(),
             };
-            match attempt(&m, self.mixed.reuse_max_iterations) {
+            match attempt(&m, &k.unit, self.mixed.reuse_max_iterations) {
                 Ok(x) => {
                     self.counters.reused.fetch_add(1, Ordering::Relaxed);
                     return Ok(x);
@@ -186,7 +187,8 @@ impl Stepper {
             body: Matrix3::identity(),
             tail: Matrix3::identity(),
         };
-        let x = attempt(&m, self.mixed.max_iterations)?;
+        let unit = OnceLock::new();
+        let x = attempt(&m, &unit, self.mixed.max_iterations)?;
         if kept.len() >= KEPT {
             kept.remove(0);
         }
@@ -195,6 +197,7 @@ impl Stepper {
             psi,
             q: *q,
             qt: *qt,
+            unit,
         });
         Ok(x)
     }
@@ -300,6 +303,9 @@ pub(super) struct Kept {
     psi: f64,
     q: Matrix3<f64>,
     qt: Matrix3<f64>,
+    /// The twelve unit motions of that placement through its factorisation,
+    /// `S_k⁻¹ B_k`, once a motion solve has asked for them ([`super::motion`]).
+    unit: OnceLock<Mat<f64>>,
 }
 
 /// `x ↦ A_ss x − A_sw A_ww⁻¹ A_ws x` in double precision, never formed (the
