@@ -29,7 +29,7 @@
 //!
 //! A trajectory needs only the force-free motion at each stage, not the
 //! resistance: [`Hydrodynamics::force_free`] solves one system for the
-//! densities and the free velocities together ([`motion`]), one right-hand
+//! densities and the free velocities together (`stepping/motion.rs`), one right-hand
 //! side instead of the resistance's twelve; the resistance stays for
 //! everything else and as the motion's fallback.
 
@@ -110,7 +110,7 @@ impl Default for MixedOptions {
 /// body–tail coupling: its change `Δ` preconditioned, `S₀⁻¹ Δ`, has 28
 /// singular values above 1e-2 at 0.08 rad, 46 at 0.2 rad, 58 at 0.4 rad
 /// (base case, free space), so GMRES takes more steps the farther it is.
-/// With the one-right-hand-side motion solve ([`motion`]) a step is a
+/// With the one-right-hand-side motion solve (`stepping/motion.rs`) a step is a
 /// matrix–vector product, cheap next to a single-precision factorisation
 /// (≈ 6 ms against ≈ 160 ms), and a wide window pays: base case in its
 /// channel, one period (one CLI run each, 2-core AMD EPYC): 0.08 rad 33
@@ -502,7 +502,7 @@ impl Hydrodynamics for Stepper {
         "bem-time-stepping".into()
     }
 
-    /// One system of `n + m` unknowns for the motion ([`motion`]) with the
+    /// One system of `n + m` unknowns for the motion (`stepping/motion.rs`) with the
     /// mixed-precision solve; `None` with [`StepSolve::Double`], or when
     /// that solve fails (then the resistance's own fallback answers).
     fn force_free(&self, config: &Configuration, p: &ForceFree) -> Result<Option<Motion>> {
