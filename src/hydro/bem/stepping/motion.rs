@@ -89,12 +89,12 @@ struct BlockPreconditioner<'a> {
     z: nalgebra::LU<f64, nalgebra::Dyn, nalgebra::Dyn>,
 }
 
-impl Preconditioner for BlockPreconditioner<'_> {
-    fn solve(&self, x: MatMut<'_, f64>) {
+impl BlockPreconditioner<'_> {
+    /// With `x = [y; r₂]`, `y = M⁻¹ r₁` already applied: `q̂ = Z⁻¹ (r₂ − Ĥ y)`,
+    /// `x ← [y + Y q̂; q̂]`.
+    fn complete(&self, x: MatMut<'_, f64>) {
         let n = self.y.nrows();
         let (mut xf, mut xq) = x.split_at_row_mut(n);
-        // y = M⁻¹ r₁; q̂ = Z⁻¹ (r₂ − Ĥ y); x = y + Y q̂.
-        self.m.solve(xf.as_mut());
         let mut r2 = DVector::from_fn(xq.nrows(), |i, _| xq[(i, 0)]);
         for (i, v) in r2.iter_mut().enumerate() {
             *v -= (0..n).map(|k| self.h[(i, k)] * xf[(k, 0)]).sum::<f64>();
@@ -109,6 +109,15 @@ impl Preconditioner for BlockPreconditioner<'_> {
                 xf[(k, 0)] += self.y[(k, i)] * v;
             }
         }
+    }
+}
+
+impl Preconditioner for BlockPreconditioner<'_> {
+    fn solve(&self, mut x: MatMut<'_, f64>) {
+        // y = M⁻¹ r₁, then the velocity unknowns.
+        let n = self.y.nrows();
+        self.m.solve(x.as_mut().subrows_mut(0, n));
+        self.complete(x);
     }
 }
 
@@ -210,16 +219,9 @@ impl Stepper {
             let mut b = Mat::<f64>::zeros(n + m, 1);
             b.as_mut().subrows_mut(0, n).copy_from(&sys.drive);
             // x₀ = P⁻¹ b from M⁻¹ ω g (the last column of y).
-            let yd = y.col(m);
-            let r2 = DVector::from_fn(m, |i, _| -(0..n).map(|k| hhat[(i, k)] * yd[k]).sum::<f64>());
-            let q0 = pre.z.solve(&r2).unwrap_or_else(|| DVector::zeros(m));
             let mut x = Mat::<f64>::zeros(n + m, 1);
-            for k in 0..n {
-                x[(k, 0)] = yd[k] + (0..m).map(|i| pre.y[(k, i)] * q0[i]).sum::<f64>();
-            }
-            for i in 0..m {
-                x[(n + i, 0)] = q0[i];
-            }
+            x.as_mut().subrows_mut(0, n).copy_from(y.col(m).as_mat());
+            pre.complete(x.as_mut());
             let st = gmres(
                 &aug,
                 &pre,
