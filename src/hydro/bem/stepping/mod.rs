@@ -583,24 +583,8 @@ impl Stepper {
         let nb = placed.body.len();
         let mut rhs = unit_motions(&sw, nb, &r);
         self.solve_system(&sw, nb, &q, &tail_rot, &mut rhs)?;
-        let mut lab = Matrix12::zeros();
-        for (j, p) in sw.iter().enumerate() {
-            let part = if j < nb { 0 } else { 1 };
-            let arm = p.moment - r * p.area;
-            for col in 0..12 {
-                let f = Vector3::new(
-                    rhs[(3 * j, col)],
-                    rhs[(3 * j + 1, col)],
-                    rhs[(3 * j + 2, col)],
-                );
-                let fo = f * p.area;
-                let to = arm.cross(&f);
-                for c in 0..3 {
-                    lab[(6 * part + c, col)] += self.mu * fo[c];
-                    lab[(6 * part + 3 + c, col)] += self.mu * to[c];
-                }
-            }
-        }
+        let w = self.wrench_rows(&sw, nb, &r) * &rhs;
+        let lab = Matrix12::from_fn(|i, j| w[(i, j)]);
         if lab.iter().any(|v| !v.is_finite()) {
             return Err(Error::NonFinite("time-stepping resistance".into()));
         }
@@ -652,7 +636,8 @@ impl Stepper {
     /// The parts' wrenches on the fluid as rows acting on the densities
     /// (`12 × 3 n`, lab frame, about the body centre, times `μ`): force
     /// `μ Σ f_j a_j`, torque `μ Σ (m_j − r a_j) × f_j` (`m_j` the panel's
-    /// first moment), as [`Self::solve_configuration`] sums them.
+    /// first moment), for the resistance ([`Self::solve_configuration`])
+    /// and the motion ([`Self::motion_at`]).
     fn wrench_rows(&self, sw: &[&Panel], nb: usize, r: &Vector3<f64>) -> Mat<f64> {
         let mut w = Mat::<f64>::zeros(12, 3 * sw.len());
         for (j, p) in sw.iter().enumerate() {
