@@ -178,10 +178,11 @@ fn the_new_stepper_follows_the_old_trajectory_over_a_period() {
     assert_eq!(old.stats, mixed.stats, "the integrator took the same steps");
     let solve_only = largest_difference(&old, &mixed, l);
     eprintln!("mixed solve, same steps: largest relative difference {solve_only:.2e}");
-    // The solves agree to ~1e-12 (tests above); the wall's 4×4 rule from 3
+    // The solves agree to ~1e-12 at a residual of 1e-11 and ~1e-10 at the
+    // motion's 1e-9 (`MOTION_TOL`; tests below); the wall's 4×4 rule from 3
     // panel sizes on differs from the 8×8 one by ≲ 1e-8 of an entry
-    // (`stepping::WALL_NEAR`), which bounds the change (measured 9.4e-10 on
-    // this mesh, 1.2e-13 on the default one).
+    // (`stepping::WALL_NEAR`), which bounds the change (measured on this
+    // mesh: 9.4e-10 with the motion solved to 1e-11, 5.6e-9 to 1e-9).
     assert!(solve_only < 1e-8, "{solve_only:e}");
     // 2. The new stepper: the steps the tolerance allows, the samples from
     // the integrator's continuous extension. The bar: the same
@@ -251,14 +252,24 @@ fn without_reuse_every_configuration_builds_its_preconditioner() {
 /// free velocities together, one right-hand side) against the resistance's
 /// route (twelve unit motions by the double-precision LU, then the 6×6
 /// force balance of `swim::solve`): both actuation frames, all six degrees
-/// of freedom and four of them. GMRES stops at a relative residual of 1e-11
-/// of the whole system (κ ≈ 10³: ≲ 1e-8 in the answer); measured ≤ 1e-11
-/// (velocities) on the base case. Bar 1e-9 relative to each vector's size.
+/// of freedom and four of them. With GMRES stopped at a relative residual
+/// of 1e-11 of the whole system (κ ≈ 10³: ≲ 1e-8 in the answer; measured
+/// ≤ 1e-11 in the velocities on the base case) the bar is 1e-9 relative to
+/// each vector's size: the method gives the resistance route's answer. At
+/// the default `MOTION_TOL` (1e-9: ≲ κ·1e-9 ≈ 1e-6) the bar is 1e-6, the
+/// issue's bar for trajectories (measured 1e-10–2.4e-9, the most above the
+/// plane wall).
 fn same_motion(p: &Problem, what: &str) {
+    same_motion_to(p, what, 1e-11, 1e-9);
+    same_motion_to(p, what, heliswim::hydro::bem::stepping::MOTION_TOL, 1e-6);
+}
+
+fn same_motion_to(p: &Problem, what: &str, tol: f64, bar: f64) {
     use heliswim::swim::{Actuation, ActuationFrame, DofMask, solve, solve_at};
     let mut d = stepper(p);
     d.solve = StepSolve::Double;
-    let s = stepper(p);
+    let mut s = stepper(p);
+    s.mixed.motion_tol = tol;
     for frame in [ActuationFrame::Lab, ActuationFrame::Body] {
         let act = Actuation {
             omega: p.actuation.omega,
@@ -293,10 +304,10 @@ fn same_motion(p: &Problem, what: &str) {
                 .into_iter()
                 .fold(0.0, f64::max);
                 eprintln!(
-                    "{what}, {frame:?}, {}: motion vs resistance {worst:.2e}",
+                    "{what}, {frame:?}, {}, tolerance {tol:.0e}: motion vs resistance {worst:.2e}",
                     dofs.label()
                 );
-                assert!(worst < 1e-9, "{what} {frame:?} {}: {worst:e}", dofs.label());
+                assert!(worst < bar, "{what} {frame:?} {}: {worst:e}", dofs.label());
             }
         }
     }

@@ -113,6 +113,7 @@ impl Default for FastOptions {
                 tol: 1e-5,
                 restart: 60,
                 max_iterations: 300,
+                trust_estimate: false,
             },
             schwarz_leaf: 256,
             overlap: 4.0,

@@ -65,6 +65,13 @@ pub struct GmresOptions {
     pub restart: usize,
     /// Largest number of Arnoldi steps in all.
     pub max_iterations: usize,
+    /// Stop on the Arnoldi estimate of the residual, without the operator
+    /// application that recomputes it. Flexible GMRES's estimate
+    /// `|g_{j+1}|` is the true `‖b − A x‖` up to the rounding of the Arnoldi
+    /// relation `A Z = V H̄` (~ε ‖A‖ ‖x‖, Saad 2003, §6.5.3 and §9.4.1): far
+    /// below any tolerance above ~1e-13. The estimate is then reported as
+    /// [`GmresStats::residual`].
+    pub trust_estimate: bool,
 }
 
 impl Default for GmresOptions {
@@ -73,6 +80,7 @@ impl Default for GmresOptions {
             tol: 1e-10,
             restart: 80,
             max_iterations: 2000,
+            trust_estimate: false,
         }
     }
 }
@@ -82,7 +90,8 @@ impl Default for GmresOptions {
 pub struct GmresStats {
     /// Arnoldi steps (each one operator and one preconditioner application).
     pub iterations: usize,
-    /// Largest relative residual over the columns at the end (recomputed, not estimated).
+    /// Largest relative residual over the columns at the end (recomputed,
+    /// not estimated, unless [`GmresOptions::trust_estimate`]).
     pub residual: f64,
 }
 
@@ -217,6 +226,9 @@ pub fn gmres(
             basis.push(w.clone());
         }
         // x += Z y, y from the triangular systems.
+        let estimated = (0..k)
+            .map(|c| g[c].last().map_or(0.0, |v| v.abs()) / bnorm[c])
+            .fold(0.0, f64::max);
         for c in 0..k {
             let s = steps[c];
             let mut y = vec![0.0; s];
@@ -236,6 +248,12 @@ pub fn gmres(
             for (i, d) in dx.iter().enumerate() {
                 x[(i, c)] += d;
             }
+        }
+        if opts.trust_estimate && estimated <= opts.tol {
+            return Ok(GmresStats {
+                iterations,
+                residual: estimated,
+            });
         }
     }
 }
@@ -268,6 +286,7 @@ mod tests {
             tol: 1e-12,
             restart: 10,
             max_iterations: 500,
+            trust_estimate: false,
         };
         let st = gmres(&a, &Identity, b.as_ref(), x.as_mut(), &opts).unwrap();
         assert!(st.residual <= 1e-12);
@@ -304,6 +323,57 @@ mod tests {
         assert_eq!(st.iterations, 1);
     }
 
+    /// Stopping on the Arnoldi estimate saves the recomputed residual (one
+    /// operator application) and stops at the same iterate; the estimate is
+    /// the true residual to rounding (bar: within 1e-3 of the tolerance,
+    /// i.e. the true residual still meets it).
+    #[test]
+    fn trusting_the_estimate_saves_one_application_and_meets_the_tolerance() {
+        use std::sync::atomic::{AtomicUsize, Ordering};
+        struct Counted(Mat<f64>, AtomicUsize);
+        impl Operator for Counted {
+            fn dim(&self) -> usize {
+                self.0.nrows()
+            }
+            fn apply(&self, x: MatRef<'_, f64>, y: MatMut<'_, f64>) {
+                self.1.fetch_add(1, Ordering::Relaxed);
+                self.0.apply(x, y);
+            }
+        }
+        let n = 150;
+        let a = Counted(matrix(n), AtomicUsize::new(0));
+        let b = Mat::from_fn(n, 2, |i, c| ((i + 3 * c) as f64 * 0.37).sin());
+        let run = |trust: bool| {
+            a.1.store(0, Ordering::Relaxed);
+            let mut x = Mat::<f64>::zeros(n, 2);
+            let opts = GmresOptions {
+                tol: 1e-10,
+                restart: 40,
+                max_iterations: 200,
+                trust_estimate: trust,
+            };
+            let st = gmres(&a, &Identity, b.as_ref(), x.as_mut(), &opts).unwrap();
+            (x, st, a.1.load(Ordering::Relaxed))
+        };
+        let (x0, s0, n0) = run(false);
+        let (x1, s1, n1) = run(true);
+        assert_eq!(n1 + 1, n0, "one application fewer");
+        assert_eq!(s0.iterations, s1.iterations);
+        assert_eq!((&x0 - &x1).norm_l2(), 0.0, "the same iterate");
+        let r = &b - &a.0 * &x1;
+        for c in 0..2 {
+            let rel = r.col(c).norm_l2() / b.col(c).norm_l2();
+            assert!(rel <= 1e-10, "true residual {rel:e}");
+        }
+        // The largest estimate against the largest recomputed residual.
+        assert!(
+            (s0.residual - s1.residual).abs() <= 1e-3 * 1e-10,
+            "{:e} {:e}",
+            s0.residual,
+            s1.residual
+        );
+    }
+
     #[test]
     fn reports_no_convergence_instead_of_a_wrong_answer() {
         let n = 100;
@@ -314,6 +384,7 @@ mod tests {
             tol: 1e-14,
             restart: 2,
             max_iterations: 3,
+            trust_estimate: false,
         };
         let e = gmres(&a, &Identity, b.as_ref(), x.as_mut(), &opts).unwrap_err();
         assert!(e.to_string().contains("GMRES"), "{e}");

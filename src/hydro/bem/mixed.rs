@@ -256,16 +256,29 @@ pub struct Turned<'a> {
 impl Turned<'_> {
     /// Turn every 3-vector of the first part by `body` and of the second by
     /// `tail` (`transpose`: by their transposes).
-    pub fn turn(&self, mut x: faer::MatMut<'_, f64>, transpose: bool) {
-        let ns = x.nrows() / 3;
-        for c in 0..x.ncols() {
-            for i in 0..ns {
-                let r = if i < self.nb { &self.body } else { &self.tail };
-                let v = Vector3::new(x[(3 * i, c)], x[(3 * i + 1, c)], x[(3 * i + 2, c)]);
-                let w = if transpose { r.tr_mul(&v) } else { r * v };
-                for k in 0..3 {
-                    x[(3 * i + k, c)] = w[k];
-                }
+    pub fn turn(&self, x: faer::MatMut<'_, f64>, transpose: bool) {
+        turn_parts(x, self.nb, &self.body, &self.tail, transpose);
+    }
+}
+
+/// Turn every 3-vector (rows `3i..3i+3`, every column) of the first `nb`
+/// panels by `body` and of the rest by `tail` (`transpose`: by their
+/// transposes).
+pub fn turn_parts(
+    mut x: faer::MatMut<'_, f64>,
+    nb: usize,
+    body: &Matrix3<f64>,
+    tail: &Matrix3<f64>,
+    transpose: bool,
+) {
+    let ns = x.nrows() / 3;
+    for c in 0..x.ncols() {
+        for i in 0..ns {
+            let r = if i < nb { body } else { tail };
+            let v = Vector3::new(x[(3 * i, c)], x[(3 * i + 1, c)], x[(3 * i + 2, c)]);
+            let w = if transpose { r.tr_mul(&v) } else { r * v };
+            for k in 0..3 {
+                x[(3 * i + k, c)] = w[k];
             }
         }
     }
@@ -315,6 +328,7 @@ mod tests {
             tol: 1e-13,
             restart: 20,
             max_iterations: 20,
+            trust_estimate: false,
         };
         let st = gmres(&a, &pre, b.as_ref(), x.as_mut(), &opts).unwrap();
         // Error ≤ κ(A) × residual; κ of this matrix is O(10), so 1e-11 is

@@ -37,7 +37,7 @@ mod matrix;
 mod motion;
 mod stage;
 
-use super::mixed::{Lu, Lu32};
+use super::mixed::{Lu, Lu32, turn_parts};
 use super::{Oseen, PlaneWall, Role, assemble_block, unit_motion};
 use crate::error::{Error, Result};
 use crate::geometry::Swimmer;
@@ -77,12 +77,26 @@ pub const MIXED_TOL: f64 = 1e-11;
 /// double-precision LU is used (3–5 are typical: each step gains κ·u₃₂ ≈ 1e-4).
 pub const MIXED_MAX_ITERATIONS: usize = 15;
 
+/// Relative residual of the whole motion system (densities and free
+/// velocities, `stepping/motion.rs`) that a force-free motion is solved to.
+/// The motion only feeds the trajectory's integrator (and the samples it
+/// reports), whose relative tolerance is 1e-5: 1e-9 keeps the velocities
+/// four decades below it. Base case in its channel, one period, against
+/// the motion solved to [`MIXED_TOL`]: velocities within 5e-9 relative,
+/// positions 2e-9, the parts' forces and torques within 5e-8 of each
+/// component's largest value (2e-9 of the force's), in 246 GMRES steps
+/// instead of 332.
+pub const MOTION_TOL: f64 = 1e-9;
+
 /// Settings of the mixed-precision solve (defaults: [`MIXED_TOL`],
-/// [`MIXED_MAX_ITERATIONS`], [`REUSE_PHASE`], [`REUSE_MAX_ITERATIONS`]).
+/// [`MOTION_TOL`], [`MIXED_MAX_ITERATIONS`], [`REUSE_PHASE`],
+/// [`REUSE_MAX_ITERATIONS`]).
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct MixedOptions {
-    /// Relative residual GMRES reaches in every column.
+    /// Relative residual GMRES reaches in every column (resistances).
     pub tol: f64,
+    /// Relative residual of a force-free motion's system.
+    pub motion_tol: f64,
     /// GMRES steps with a new preconditioner before the configuration falls
     /// back to the double-precision LU.
     pub max_iterations: usize,
@@ -97,6 +111,7 @@ impl Default for MixedOptions {
     fn default() -> Self {
         MixedOptions {
             tol: MIXED_TOL,
+            motion_tol: MOTION_TOL,
             max_iterations: MIXED_MAX_ITERATIONS,
             reuse_phase: REUSE_PHASE,
             reuse_max_iterations: REUSE_MAX_ITERATIONS,
@@ -116,7 +131,11 @@ impl Default for MixedOptions {
 /// channel, one period (one CLI run each, 2-core AMD EPYC): 0.08 rad 33
 /// built, 122 GMRES steps, 8.6–9.2 s; 0.25 rad 16 built, 281 steps,
 /// 7.2–7.7 s; 0.4 rad 9 built, 365 steps, 7.2–8.1 s; 0.8 rad 7 built,
-/// 481 steps, 8.0 s.
+/// 481 steps, 8.0 s. With the motion solved to [`MOTION_TOL`] and the
+/// step's last stage started from the one before (two CLI runs each, same
+/// machine): 0.25 rad 16 built, 183 steps, 5.7–5.8 s; 0.4 rad 9 built, 246
+/// steps, 5.0–5.2 s; 0.6 rad the same 9; 0.8 rad 7 built, 334 steps,
+/// 5.5–5.6 s.
 pub const REUSE_PHASE: f64 = 0.4;
 
 /// GMRES steps allowed with a kept preconditioner before a new one is
@@ -286,6 +305,19 @@ pub struct Stepper {
     preconditioner: Mutex<Vec<Kept>>,
     /// The wall-side basis of the last low-rank `A_ws` (channel).
     wall_basis: Mutex<Option<Mat<f64>>>,
+    /// The last motion solved: configuration, problem, densities in the
+    /// parts' own frames (body: `qᵀ f`, tail: `(q R_x(ψ))ᵀ f`) and free
+    /// components — the start of the next solve when that is within
+    /// [`NEARLY_SAME`] of it.
+    last_density: Mutex<Option<Solved>>,
+}
+
+/// A solved motion, its densities in the parts' own frames.
+struct Solved {
+    config: Configuration,
+    problem: ForceFree,
+    f: Mat<f64>,
+    q: Vec<f64>,
 }
 
 /// Distance-to-size ratios below which the 8×8, 4×4 and 2×2 Gauss rules
@@ -306,6 +338,17 @@ const REMEMBERED: usize = 4;
 /// reference size, quaternion components, phase in rad) are the same: the
 /// resistance is smooth in them, so the cached one differs by ~1e-14.
 const SAME_CONFIGURATION: f64 = 1e-13;
+
+/// Two configurations this close (as [`SAME_CONFIGURATION`]) are nearly the
+/// same: the solution of one starts the other's motion solve. The
+/// integrator's sixth stage and its seventh (the step's result, both at the
+/// step's end) are such a pair: base case in its channel, they differ by
+/// ~1.6e-5 in position, ~4e-6 in the quaternion and ~8e-8 rad in phase, and
+/// their solutions by ~1.4e-9 relative, while the preconditioned
+/// right-hand side starts ~2e-3 from the solution; every other pair of
+/// successive solves there is ≥ 0.07 rad apart in phase, where the older
+/// solution is the worse start.
+const NEARLY_SAME: f64 = 1e-4;
 
 /// The former name of [`Stepper`], when only channels were stepped.
 pub type ChannelStepper = Stepper;
@@ -407,6 +450,7 @@ impl Stepper {
             last_motion: Mutex::new(std::collections::VecDeque::new()),
             preconditioner: Mutex::new(Vec::new()),
             wall_basis: Mutex::new(None),
+            last_density: Mutex::new(None),
         })
     }
 
@@ -539,14 +583,20 @@ impl Hydrodynamics for Stepper {
 impl Stepper {
     /// Whether two configurations are the same to [`SAME_CONFIGURATION`].
     fn same(&self, a: &Configuration, b: &Configuration) -> bool {
+        self.within(a, b, SAME_CONFIGURATION)
+    }
+
+    /// Whether two configurations are within `tol` (position relative to
+    /// the swimmer's reference size, quaternion components, phase in rad).
+    fn within(&self, a: &Configuration, b: &Configuration, tol: f64) -> bool {
         let scale = self
             .body
             .iter()
             .map(|p| p.point.norm())
             .fold(1e-300, f64::max);
-        (a.position - b.position).norm() <= SAME_CONFIGURATION * scale
-            && (a.orientation.coords - b.orientation.coords).norm() <= SAME_CONFIGURATION
-            && (a.tail_phase - b.tail_phase).abs() <= SAME_CONFIGURATION
+        (a.position - b.position).norm() <= tol * scale
+            && (a.orientation.coords - b.orientation.coords).norm() <= tol
+            && (a.tail_phase - b.tail_phase).abs() <= tol
     }
 
     /// The body and tail panels moved to a configuration, with the body's
@@ -688,13 +738,42 @@ impl Stepper {
             (0..12).map(|k| big[(k, i)] * w[(k, j)]).sum::<f64>()
         });
         let h = Mat::from_fn(m, n, |i, j| wsw[(free[i], j)] + wsw[(6 + free[i], j)]);
+        let guess = self.last_density.lock().ok().and_then(|last| {
+            let last = last.as_ref()?;
+            if last.problem != *p || !self.within(&last.config, config, NEARLY_SAME) {
+                return None;
+            }
+            let mut f = last.f.clone();
+            turn_parts(f.as_mut(), nb, &placed.q, &placed.tail_rot, false);
+            Some(motion::Guess {
+                f,
+                q: last.q.clone(),
+            })
+        });
         let (f, qf) = self.solve_motion(
             &sw,
             nb,
             &placed.q,
             &placed.tail_rot,
-            &motion::MotionSystem { g, drive, h, b, c },
+            &motion::MotionSystem {
+                g,
+                drive,
+                h,
+                b,
+                c,
+                guess,
+            },
         )?;
+        if let Ok(mut last) = self.last_density.lock() {
+            let mut f0 = f.clone();
+            turn_parts(f0.as_mut(), nb, &placed.q, &placed.tail_rot, true);
+            *last = Some(Solved {
+                config: *config,
+                problem: *p,
+                f: f0,
+                q: qf.clone(),
+            });
+        }
         let mut qv = nalgebra::Vector6::zeros();
         for (j, &i) in free.iter().enumerate() {
             qv[i] = qf[j];

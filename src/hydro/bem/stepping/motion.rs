@@ -50,13 +50,23 @@ use std::time::Instant;
 /// The motion problem of one placement: `G` (n × m, the free components'
 /// surface velocities), `ω g` (n) and `H` (m × n), with the twelve unit
 /// motions `B` (n × 12, lab frame) and the coefficients `C` (12 × (m + 1))
-/// they make them from: `[G | ω g] = B C`.
+/// they make them from: `[G | ω g] = B C`; where to start, if not from the
+/// preconditioned right-hand side.
 pub(super) struct MotionSystem {
     pub g: Mat<f64>,
     pub drive: Mat<f64>,
     pub h: Mat<f64>,
     pub b: Mat<f64>,
     pub c: Mat<f64>,
+    pub guess: Option<Guess>,
+}
+
+/// A starting point for the motion solve: the densities `f` (lab frame,
+/// this placement) and the free components `q` of a nearly equal
+/// configuration solved just before.
+pub(super) struct Guess {
+    pub f: Mat<f64>,
+    pub q: Vec<f64>,
 }
 
 /// `[f; q̂] ↦ [S f − Ĝ q̂; Ĥ f]`.
@@ -218,19 +228,31 @@ impl Stepper {
             };
             let mut b = Mat::<f64>::zeros(n + m, 1);
             b.as_mut().subrows_mut(0, n).copy_from(&sys.drive);
-            // x₀ = P⁻¹ b from M⁻¹ ω g (the last column of y).
+            // x₀: the solution of a configuration just solved and nearly
+            // the same, else P⁻¹ b from M⁻¹ ω g (the last column of y).
             let mut x = Mat::<f64>::zeros(n + m, 1);
-            x.as_mut().subrows_mut(0, n).copy_from(y.col(m).as_mat());
-            pre.complete(x.as_mut());
+            match &sys.guess {
+                Some(gs) if gs.q.len() == m => {
+                    x.as_mut().subrows_mut(0, n).copy_from(&gs.f);
+                    for j in 0..m {
+                        x[(n + j, 0)] = gs.q[j] * gnorm[j];
+                    }
+                }
+                _ => {
+                    x.as_mut().subrows_mut(0, n).copy_from(y.col(m).as_mat());
+                    pre.complete(x.as_mut());
+                }
+            }
             let st = gmres(
                 &aug,
                 &pre,
                 b.as_ref(),
                 x.as_mut(),
                 &GmresOptions {
-                    tol: self.mixed.tol,
+                    tol: self.mixed.motion_tol,
                     restart: steps,
                     max_iterations: steps,
+                    trust_estimate: true,
                 },
             );
             SolveCounters::time(&self.counters.gmres_ns, t0);

@@ -222,6 +222,7 @@ impl Stepper {
                 tol: self.mixed.tol,
                 restart: max_iterations,
                 max_iterations,
+                trust_estimate: false,
             },
         );
         SolveCounters::time(&self.counters.gmres_ns, t0);
