@@ -3,6 +3,9 @@
 //! * `base_case_channel`: the paper's base case (Table V) in its 10 × 10
 //!   channel at the default mesh (one refinement ×1.5 changes V_x by 0.2 %):
 //!   mesh, assembly, in-place LU, 12 right-hand sides, plus the period average.
+//!   `mesh.solver = "auto"` picks the mixed-precision dense solve
+//!   (single-precision LU, GMRES on the double-precision matrix);
+//!   `base_case_channel_dense`: the same by the double-precision LU.
 //! * `base_case_channel_refined`: the same at mesh refinement 1.5.
 //! * `hi_studies_figs_8_to_10`: the N_λ and B₀ HI studies (23 cases).
 //! * `e_coli_minicell_channel`: Table IV's minicell in its 10-diameter
@@ -18,12 +21,15 @@ use std::hint::black_box;
 fn benches(c: &mut Criterion) {
     let mut g = c.benchmark_group("bem");
     g.sample_size(10);
-    for (name, refine) in [
-        ("base_case_channel", 1.0),
-        ("base_case_channel_refined", 1.5),
+    use heliswim::hydro::bem::fast::Solver;
+    for (name, refine, solver) in [
+        ("base_case_channel", 1.0, Solver::Auto),
+        ("base_case_channel_dense", 1.0, Solver::Dense),
+        ("base_case_channel_refined", 1.5, Solver::Auto),
     ] {
         let mut p = presets::get("base-case").unwrap().config.problem().unwrap();
         p.mesh.refine = refine;
+        p.mesh.solver = solver;
         g.bench_function(name, |b| {
             b.iter(|| {
                 let m = p.bem_model().unwrap();

@@ -17,7 +17,7 @@ use heliswim::problem::Problem;
 
 fn velocities(p: &Problem, s: &Scene) -> heliswim::Result<(f64, f64, f64)> {
     let t = std::time::Instant::now();
-    let (r, unknowns, fast) = s.resistance_stats(&[Role::Body, Role::Tail], p.viscosity)?;
+    let (r, unknowns, fast, solver) = s.resistance_stats(&[Role::Body, Role::Tail], p.viscosity)?;
     let seconds = t.elapsed().as_secs_f64();
     if let Some(f) = fast {
         println!("{f:#?}");
@@ -32,6 +32,7 @@ fn velocities(p: &Problem, s: &Scene) -> heliswim::Result<(f64, f64, f64)> {
         channel: p.channel,
         memory_bytes: 0,
         fast: None,
+        solver,
     };
     let a = period_average(&m, &p.actuation, &p.dofs, 64)?;
     Ok((

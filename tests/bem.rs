@@ -563,6 +563,26 @@ fn improved_rft_trajectory_is_closer_to_the_boundary_integral_than_classic() {
     assert!(v.runs.iter().all(|r| r.trajectory.samples.len() == n));
 }
 
+/// `mesh.solver = "auto"` below the fast solve's threshold is the
+/// mixed-precision dense solve (single-precision LU, GMRES on the
+/// double-precision matrix to a residual of 1e-12): the base case in its
+/// channel (2,916 unknowns) against the double-precision LU. Bar 1e-10
+/// relative: ≲ κ·1e-12 with κ ≈ 10²–10³ (measured 4e-14 in the period
+/// averages through the CLI).
+#[test]
+fn the_mixed_dense_solve_gives_the_double_precision_resistance() {
+    use heliswim::hydro::bem::fast::Solver;
+    let mut p = common::preset_problem("base-case");
+    assert_eq!(p.mesh.solver, Solver::Auto);
+    let mixed = p.bem_model().unwrap();
+    assert!(mixed.fast.is_none());
+    p.mesh.solver = Solver::Dense;
+    let dense = p.bem_model().unwrap();
+    let d = (mixed.r0 - dense.r0).norm() / dense.r0.norm();
+    eprintln!("mixed vs double-precision LU: {d:.2e}");
+    assert!(d < 1e-10, "{d:e}");
+}
+
 #[test]
 fn resource_plan_counts_the_mesh_exactly_before_meshing() {
     use heliswim::hydro::bem::plan::ResourcePlan;
@@ -585,14 +605,15 @@ fn resource_plan_counts_the_mesh_exactly_before_meshing() {
             ];
             assert_eq!(planned.panels, counts, "{name} refine {refine}");
             // The solver `mesh.solver = "auto"` picks: the fast one for the
-            // large bacteria meshes.
+            // large bacteria meshes, the mixed-precision dense solve
+            // (double-precision matrix and single-precision LU) otherwise.
             let fast = mesh.solver.is_fast(counts.iter().sum::<usize>(), counts[2]);
             assert_eq!(
                 planned,
                 if fast {
                     ResourcePlan::hierarchical(counts, 12)
                 } else {
-                    ResourcePlan::dense(counts, 12)
+                    ResourcePlan::dense_mixed(counts, 12)
                 }
             );
         }

@@ -238,6 +238,17 @@ fn bem_solver_choice_and_its_errors() {
     let (d, h) = (run("dense"), run("hmatrix"));
     assert_eq!(d["solver"], "dense LU");
     assert_eq!(h["solver"], "H-matrix + GMRES");
+    // `auto` at this size is the mixed-precision dense solve: the dense LU's
+    // answer to ≲ κ·1e-12 (bar 1e-10; measured 4e-14 on V_x).
+    let (a, m) = (run("auto"), run("mixed"));
+    for j in [&a, &m] {
+        assert_eq!(j["solver"], "single-precision LU + GMRES (mixed)");
+        let (x, y) = (
+            j["mean_velocity"][0].as_f64().unwrap(),
+            d["mean_velocity"][0].as_f64().unwrap(),
+        );
+        assert!((x / y - 1.0).abs() < 1e-10, "{x} vs {y}");
+    }
     assert!(h["fast_solve"]["gmres"]["iterations"].as_u64().unwrap() > 0);
     let v = |j: &serde_json::Value| j["mean_velocity"][0].as_f64().unwrap();
     assert!((v(&h) / v(&d) - 1.0).abs() < 1e-3, "{} vs {}", v(&h), v(&d));

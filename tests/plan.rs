@@ -7,9 +7,11 @@ use heliswim::hydro::bem::plan::{ResourcePlan, limit, set_limit};
 fn the_memory_limit_refuses_and_throttles() {
     let input = app::load(&Source::Preset("base-case".into()), &Overrides::default()).unwrap();
     let plan = app::bem::plan_report(&input, &Default::default()).unwrap();
-    // The base case in its channel: 972 panels (README: 2916 unknowns, 68 MB matrix).
+    // The base case in its channel: 972 panels (README: 2916 unknowns), by
+    // the mixed-precision dense solve `auto` picks: the 68 MB matrix and its
+    // 34 MB single-precision LU.
     assert_eq!(plan.plan.unknowns, 2916);
-    assert_eq!(plan.plan.matrix_bytes, 2916 * 2916 * 8);
+    assert_eq!(plan.plan.matrix_bytes, 2916 * 2916 * 12);
     let need = plan.plan.memory_bytes;
     // Just below the estimate: refused before any meshing, naming both numbers.
     set_limit(Some(need - 1));

@@ -97,8 +97,9 @@ def bem(
 ) -> Dict[str, Any]:
     """Boundary-integral swimming: the dict of `heliswim bem --json`.
 
-    ``solver`` overrides ``mesh.solver``: ``"auto"`` (dense LU up to 6,000
-    unknowns, H-matrix + GMRES above), ``"dense"`` or ``"hmatrix"``.
+    ``solver`` overrides ``mesh.solver``: ``"auto"`` (mixed-precision dense
+    solve up to 6,000 unknowns, H-matrix + GMRES above), ``"dense"`` (the
+    double-precision LU, the reference), ``"mixed"`` or ``"hmatrix"``.
 
     ``mesh`` refines the panels (2 = half as large); ``time_stepping`` moves the
     swimmer over ``periods`` relative to free space, its channel or a plane

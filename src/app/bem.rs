@@ -102,6 +102,7 @@ pub fn bem(input: &Loaded, req: &BemRequest, progress: &dyn Progress) -> Result<
         channel: model.channel,
         memory_bytes: model.memory_bytes,
         fast: model.fast,
+        solver: model.solver,
     };
     let mut report = AverageReport::new(
         input.source.clone(),
@@ -386,8 +387,14 @@ pub fn resistance(
     let full = crate::hydro::bem::swimmer::plan(&p.swimmer, &p.mesh, p.channel.as_ref())?;
     let memory = match part {
         Part::Swimmer => full.memory_bytes,
-        Part::Body => ResourcePlan::dense([full.panels[0], 0, full.panels[2]], 6).memory_bytes,
-        Part::Tail => ResourcePlan::dense([0, full.panels[1], full.panels[2]], 6).memory_bytes,
+        Part::Body => {
+            ResourcePlan::for_solver(p.mesh.solver, [full.panels[0], 0, full.panels[2]], 6)
+                .memory_bytes
+        }
+        Part::Tail => {
+            ResourcePlan::for_solver(p.mesh.solver, [0, full.panels[1], full.panels[2]], 6)
+                .memory_bytes
+        }
     };
     Ok(ResistanceReport {
         source: input.source.clone(),

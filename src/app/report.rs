@@ -143,6 +143,8 @@ pub struct BemInfo {
     pub memory_bytes: u64,
     /// What the fast solve did, if it was used.
     pub fast: Option<crate::hydro::bem::fast::FastStats>,
+    /// The solve that answered ([`crate::hydro::bem::Solved`]).
+    pub solver: &'static str,
 }
 
 /// Result under the other actuation convention.
@@ -262,13 +264,7 @@ impl AverageReport {
             panels: bem.map(|b| b.panels),
             channel: bem.and_then(|b| b.channel),
             memory_bytes: bem.map(|b| b.memory_bytes),
-            solver: bem.map(|b| {
-                if b.fast.is_some() {
-                    "H-matrix + GMRES"
-                } else {
-                    "dense LU"
-                }
-            }),
+            solver: bem.map(|b| b.solver),
             fast_solve: bem.and_then(|b| b.fast),
             reynolds_number: None,
         };
@@ -362,7 +358,11 @@ impl AverageReport {
                 p[0],
                 p[1],
                 p[2],
-                crate::hydro::bem::fast::describe(self.fast_solve.as_ref(), self.memory_bytes)
+                crate::hydro::bem::fast::describe(
+                    self.fast_solve.as_ref(),
+                    self.solver.unwrap_or(crate::hydro::bem::Solved::DENSE),
+                    self.memory_bytes
+                )
             );
             match &self.channel {
                 Some(c) => {

@@ -370,7 +370,7 @@ pub(crate) struct BemArgs {
     /// Mesh refinement factor (overrides mesh.refine; 2 = panels half as large).
     #[arg(long)]
     mesh: Option<f64>,
-    /// Linear solver (overrides mesh.solver): auto (dense LU up to 6,000 unknowns, H-matrix + GMRES above), dense, hmatrix.
+    /// Linear solver (overrides mesh.solver): auto (mixed-precision dense solve up to 6,000 unknowns, H-matrix + GMRES above), dense (double-precision LU, the reference), mixed, hmatrix.
     #[arg(long, value_enum)]
     solver: Option<SolverArg>,
     /// Put the swimmer in a coaxial channel of this diameter (overrides [channel]).
@@ -401,6 +401,7 @@ impl BemArgs {
                 SolverArg::Auto => heliswim::hydro::bem::fast::Solver::Auto,
                 SolverArg::Dense => heliswim::hydro::bem::fast::Solver::Dense,
                 SolverArg::Hmatrix => heliswim::hydro::bem::fast::Solver::Hmatrix,
+                SolverArg::Mixed => heliswim::hydro::bem::fast::Solver::Mixed,
             }),
         }
     }
@@ -424,6 +425,7 @@ pub(crate) enum SolverArg {
     Auto,
     Dense,
     Hmatrix,
+    Mixed,
 }
 
 #[derive(Clone, Copy, ValueEnum)]

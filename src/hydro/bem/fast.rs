@@ -28,19 +28,25 @@ use faer::{Mat, MatMut, MatRef};
 use rayon::prelude::*;
 use serde::{Deserialize, Serialize};
 
-/// Linear solver of the boundary-integral system (`mesh.solver`).
+/// Linear solver of the boundary-integral system (`mesh.solver`): `auto`,
+/// `dense`, `mixed` or `hmatrix`.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Default, Serialize, Deserialize)]
 #[serde(rename_all = "lowercase")]
 pub enum Solver {
     /// The fast solve above [`AUTO_THRESHOLD`] unknowns when the channel
-    /// wall holds at most [`AUTO_WALL_SHARE`] of the panels; the dense LU
-    /// otherwise.
+    /// wall holds at most [`AUTO_WALL_SHARE`] of the panels; the
+    /// mixed-precision dense solve ([`Solver::Mixed`]) otherwise.
     #[default]
     Auto,
-    /// Dense LU (the reference).
+    /// Dense LU in double precision (the reference).
     Dense,
     /// H-matrix, GMRES and overlapping Schwarz ([`solve`]).
     Hmatrix,
+    /// Dense LU in single precision preconditioning GMRES on the
+    /// double-precision matrix, to a relative residual of
+    /// [`super::mixed::DENSE_TOL`] ([`super::mixed::solve_dense`]); the
+    /// double-precision LU when that fails.
+    Mixed,
 }
 
 /// Unknowns above which [`Solver::Auto`] uses the fast solve. Below it
@@ -64,9 +70,10 @@ impl Solver {
             "auto" => Ok(Solver::Auto),
             "dense" => Ok(Solver::Dense),
             "hmatrix" => Ok(Solver::Hmatrix),
+            "mixed" => Ok(Solver::Mixed),
             _ => Err(Error::input(
                 field,
-                format!("`{s}`: expected auto, dense or hmatrix"),
+                format!("`{s}`: expected auto, dense, mixed or hmatrix"),
             )),
         }
     }
@@ -79,9 +86,14 @@ impl Solver {
                 panels.saturating_mul(3) > AUTO_THRESHOLD
                     && (wall as f64) <= AUTO_WALL_SHARE * panels as f64
             }
-            Solver::Dense => false,
+            Solver::Dense | Solver::Mixed => false,
             Solver::Hmatrix => true,
         }
+    }
+
+    /// Whether a dense solve of this choice is the mixed-precision one.
+    pub fn is_mixed(self) -> bool {
+        matches!(self, Solver::Auto | Solver::Mixed)
     }
 }
 
@@ -141,8 +153,9 @@ pub struct FastStats {
 }
 
 /// One line on how a system was solved: the fast solve's compression,
-/// iterations and residual, or the dense LU; with the memory, if known.
-pub fn describe(fast: Option<&FastStats>, memory_bytes: Option<u64>) -> String {
+/// iterations and residual, or the dense solve `dense` (its name); with the
+/// memory, if known.
+pub fn describe(fast: Option<&FastStats>, dense: &str, memory_bytes: Option<u64>) -> String {
     let solver = match fast {
         Some(f) => format!(
             "H-matrix ({:.0} % of the dense entries) + GMRES ({} iterations, residual {:.1e})",
@@ -150,7 +163,7 @@ pub fn describe(fast: Option<&FastStats>, memory_bytes: Option<u64>) -> String {
             f.gmres.iterations,
             f.gmres.residual
         ),
-        None => "dense LU".into(),
+        None => dense.into(),
     };
     match memory_bytes {
         Some(m) => format!("{solver}, {}", human_bytes(m)),
@@ -380,13 +393,13 @@ mod tests {
         let (p, mut s) = base_case_scene();
         let parts = [Role::Body, Role::Tail];
         s.solver = Solver::Dense;
-        let (dense, n, none) = s.resistance_stats(&parts, p.viscosity).unwrap();
+        let (dense, n, none, _) = s.resistance_stats(&parts, p.viscosity).unwrap();
         assert!(none.is_none());
         s.solver = Solver::Hmatrix;
         s.fast.h.tol = 1e-12;
         s.fast.h.single = false;
         s.fast.gmres.tol = 1e-12;
-        let (fast, n2, st) = s.resistance_stats(&parts, p.viscosity).unwrap();
+        let (fast, n2, st, _) = s.resistance_stats(&parts, p.viscosity).unwrap();
         assert_eq!(n, n2);
         let st = st.expect("the fast solve ran");
         let err = (&fast - &dense).norm() / dense.norm();
@@ -403,9 +416,9 @@ mod tests {
         let (p, mut s) = base_case_scene();
         let parts = [Role::Body, Role::Tail];
         s.solver = Solver::Dense;
-        let (dense, _, _) = s.resistance_stats(&parts, p.viscosity).unwrap();
+        let (dense, _, _, _) = s.resistance_stats(&parts, p.viscosity).unwrap();
         s.solver = Solver::Hmatrix;
-        let (fast, _, st) = s.resistance_stats(&parts, p.viscosity).unwrap();
+        let (fast, _, st, _) = s.resistance_stats(&parts, p.viscosity).unwrap();
         let st = st.unwrap();
         let err = (&fast - &dense).norm() / dense.norm();
         assert!(err < 1e-4, "relative difference {err:e} ({st:?})");

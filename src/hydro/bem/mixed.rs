@@ -35,6 +35,49 @@ use rayon::prelude::*;
 /// (1e-5 leaves κ(U)·u₃₂ ≲ 1e-2).
 pub const PIVOT_RATIO: f32 = 1e-5;
 
+/// Relative residual `‖b − A x‖/‖b‖` of every column that
+/// [`solve_dense`] reaches: the double-precision LU's own is ~1e-15, and
+/// the answers differ from it by ≲ κ·1e-12 ≈ 1e-9 at worst (κ ≈ 10³ for
+/// these single-layer systems).
+pub const DENSE_TOL: f64 = 1e-12;
+
+/// GMRES steps [`solve_dense`] allows before it falls back to the
+/// double-precision LU (2–4 are typical with the factorisation of the same
+/// matrix: each gains κ·u₃₂ ≈ 1e-4).
+pub const DENSE_MAX_ITERATIONS: usize = 10;
+
+/// Solve `A X = B` in place (`b` becomes `X`) in mixed precision: `A`
+/// rounded to single precision and LU-factored (half the double-precision
+/// LU's cost), then flexible GMRES on the double-precision `A`
+/// preconditioned by that LU, from its solution, to [`DENSE_TOL`] in
+/// every column. When the single-precision LU is refused or GMRES does not
+/// converge in [`DENSE_MAX_ITERATIONS`] steps, `A` is LU-factored in double
+/// precision in place ([`super::solve_in_place`]). Returns the GMRES steps
+/// taken (`None`: the double-precision LU answered).
+pub fn solve_dense(mut a: Mat<f64>, b: &mut Mat<f64>) -> Result<Option<usize>> {
+    use super::gmres::{GmresOptions, gmres};
+    if let Ok(pre) = Lu32::factor(to_f32(a.as_ref())) {
+        let mut x = b.clone();
+        Preconditioner::solve(&pre, x.as_mut());
+        let opts = GmresOptions {
+            tol: DENSE_TOL,
+            restart: DENSE_MAX_ITERATIONS,
+            max_iterations: DENSE_MAX_ITERATIONS,
+            trust_estimate: false,
+        };
+        match gmres(&a, &pre, b.as_ref(), x.as_mut(), &opts) {
+            Ok(st) => {
+                *b = x;
+                return Ok(Some(st.iterations));
+            }
+            Err(Error::NoConvergence(_) | Error::NonFinite(_)) => {}
+            Err(e) => return Err(e),
+        }
+    }
+    super::solve_in_place(&mut a, b)?;
+    Ok(None)
+}
+
 /// Round a double-precision matrix to single precision (in parallel by columns).
 pub fn to_f32(a: MatRef<'_, f64>) -> Mat<f32> {
     let mut out = Mat::<f32>::zeros(a.nrows(), a.ncols());
@@ -336,6 +379,36 @@ mod tests {
         let err = (&x - &xs).norm_l2() / xs.norm_l2();
         assert!(err < 1e-11, "refined {err:e}");
         assert!(st.iterations <= 6, "{} iterations", st.iterations);
+    }
+
+    /// The mixed dense solve against the double-precision LU: the same
+    /// answer to κ·DENSE_TOL (κ of this matrix is O(10): bar 1e-10), in a
+    /// few GMRES steps; a matrix whose single-precision LU is refused (pivot
+    /// ratio 1e-7 < PIVOT_RATIO, fine in double precision) is solved by the
+    /// double-precision LU instead, exactly as `solve_in_place` does.
+    #[test]
+    fn the_mixed_dense_solve_gives_the_double_precision_lu_answer() {
+        let n = 240;
+        let a = matrix(n);
+        let b = Mat::from_fn(n, 3, |i, c| ((i + 7 * c) as f64 * 0.11).sin());
+        let mut x = b.clone();
+        let steps = solve_dense(a.clone(), &mut x).unwrap();
+        let mut lu = a.clone();
+        let mut y = b.clone();
+        crate::hydro::bem::solve_in_place(&mut lu, &mut y).unwrap();
+        let d = (&x - &y).norm_l2() / y.norm_l2();
+        assert!(d < 1e-10, "{d:e}");
+        let steps = steps.expect("the single-precision LU is accepted");
+        assert!((1..=4).contains(&steps), "{steps} steps");
+        // Refused in single precision: the double-precision LU answers.
+        let mut g = Mat::<f64>::identity(n, n);
+        g[(n - 1, n - 1)] = 1e-7;
+        g[(0, n - 1)] = 0.5;
+        let mut x = b.clone();
+        assert_eq!(solve_dense(g.clone(), &mut x).unwrap(), None);
+        let mut y = b.clone();
+        crate::hydro::bem::solve_in_place(&mut g, &mut y).unwrap();
+        assert_eq!(x, y);
     }
 
     #[test]

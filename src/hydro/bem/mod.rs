@@ -139,12 +139,18 @@ impl<K: Kernel> Scene<K> {
         self.resistance_stats(moving, mu).map(|r| (r.0, r.1))
     }
 
-    /// [`Scene::resistance`] with what the fast solver did, if it was used.
+    /// [`Scene::resistance`] with what the fast solver did, if it was used,
+    /// and the name of the solve that answered ([`Solved::method`]).
     pub fn resistance_stats(
         &self,
         moving: &[Role],
         mu: f64,
-    ) -> Result<(nalgebra::DMatrix<f64>, usize, Option<fast::FastStats>)> {
+    ) -> Result<(
+        nalgebra::DMatrix<f64>,
+        usize,
+        Option<fast::FastStats>,
+        &'static str,
+    )> {
         let refs: Vec<&Surface> = self.surfaces.iter().collect();
         let idx: Vec<usize> = moving
             .iter()
@@ -390,8 +396,22 @@ pub fn resistance_with<K: Kernel>(
     .map(|r| (r.0, r.1))
 }
 
+/// The names of the solves, as reported (`solver` in `heliswim bem --json`).
+pub struct Solved;
+
+impl Solved {
+    /// The fast solve ([`fast::Solver::Hmatrix`]).
+    pub const HMATRIX: &'static str = "H-matrix + GMRES";
+    /// The double-precision dense LU ([`fast::Solver::Dense`], or the
+    /// mixed solve's fallback).
+    pub const DENSE: &'static str = "dense LU";
+    /// The mixed-precision dense solve ([`mixed::solve_dense`]).
+    pub const MIXED: &'static str = "single-precision LU + GMRES (mixed)";
+}
+
 /// [`resistance_with`] by the given solver; also returns what the fast
-/// solve did, when it was used.
+/// solve did, when it was used, and the name of the solve that answered
+/// ([`Solved`]).
 pub fn resistance_solved<K: Kernel>(
     kernel: &K,
     surfaces: &[&Surface],
@@ -399,7 +419,12 @@ pub fn resistance_solved<K: Kernel>(
     mu: f64,
     solver: fast::Solver,
     options: &fast::FastOptions,
-) -> Result<(nalgebra::DMatrix<f64>, usize, Option<fast::FastStats>)> {
+) -> Result<(
+    nalgebra::DMatrix<f64>,
+    usize,
+    Option<fast::FastStats>,
+    &'static str,
+)> {
     let n: usize = surfaces.iter().map(|s| s.panels.len()).sum();
     let n3 = 3 * n;
     let wall: usize = surfaces
@@ -409,7 +434,7 @@ pub fn resistance_solved<K: Kernel>(
         .sum();
     let is_fast = solver.is_fast(n, wall);
     if !is_fast {
-        plan::ResourcePlan::dense([n, 0, 0], 6 * moving.len()).check()?;
+        plan::ResourcePlan::for_solver(solver, [n - wall, 0, wall], 6 * moving.len()).check()?;
     }
     check_overlap(surfaces)?;
     let m = moving.len();
@@ -428,15 +453,23 @@ pub fn resistance_solved<K: Kernel>(
             }
         }
     }
-    let (sol, stats) = if is_fast {
+    let (sol, stats, method) = if is_fast {
         let panels: Vec<&Panel> = surfaces.iter().flat_map(|s| s.panels.iter()).collect();
         let (x, st) = fast::solve(kernel, &panels, rhs.as_ref(), options, plan::limit().0)?;
-        (x, Some(st))
+        (x, Some(st), Solved::HMATRIX)
+    } else if solver.is_mixed() {
+        let steps = mixed::solve_dense(assemble(kernel, surfaces), &mut rhs)?;
+        let method = if steps.is_some() {
+            Solved::MIXED
+        } else {
+            Solved::DENSE
+        };
+        (rhs, None, method)
     } else {
         let mut a = assemble(kernel, surfaces);
         solve_in_place(&mut a, &mut rhs)?;
         drop(a);
-        (rhs, None)
+        (rhs, None, Solved::DENSE)
     };
     let mut r = nalgebra::DMatrix::zeros(6 * m, 6 * m);
     for (pi, &p) in moving.iter().enumerate() {
@@ -460,7 +493,7 @@ pub fn resistance_solved<K: Kernel>(
             "boundary-integral system is singular (overlapping or degenerate surfaces?)".into(),
         ));
     }
-    Ok((r, n3, stats))
+    Ok((r, n3, stats, method))
 }
 
 /// Force densities (per area, on the fluid) for prescribed rigid motions

@@ -134,6 +134,35 @@ impl ResourcePlan {
         Self::with(panels, matrix_bytes, rhs_bytes, "dense LU")
     }
 
+    /// The plan of one solve of `panels` (body, tail, wall) with `rhs`
+    /// right-hand sides by the solver `solver` picks for them.
+    pub fn for_solver(solver: super::fast::Solver, panels: [usize; 3], rhs: usize) -> Self {
+        let total = panels.iter().fold(0usize, |a, b| a.saturating_add(*b));
+        if solver.is_fast(total, panels[2]) {
+            Self::hierarchical(panels, rhs)
+        } else if solver.is_mixed() {
+            Self::dense_mixed(panels, rhs)
+        } else {
+            Self::dense(panels, rhs)
+        }
+    }
+
+    /// The plan of one mixed-precision dense solve ([`super::mixed::solve_dense`]):
+    /// the double-precision matrix and its single-precision LU (`12 n²`
+    /// bytes), the right-hand sides, their preconditioned copies and the
+    /// GMRES basis ([`super::mixed::DENSE_MAX_ITERATIONS`] + 1 vectors each,
+    /// twice).
+    pub fn dense_mixed(panels: [usize; 3], rhs: usize) -> Self {
+        let unknowns = Self::unknowns_of(&panels);
+        let matrix_bytes = unknowns.saturating_mul(unknowns).saturating_mul(12);
+        let vectors = 2 * (super::mixed::DENSE_MAX_ITERATIONS as u64 + 1) + 3;
+        let rhs_bytes = unknowns
+            .saturating_mul(rhs as u64)
+            .saturating_mul(vectors)
+            .saturating_mul(8);
+        Self::with(panels, matrix_bytes, rhs_bytes, "mixed-precision dense LU")
+    }
+
     /// The plan of the fast solve ([`super::fast`]) of `panels` with `rhs`
     /// right-hand sides: `matrix_bytes` is the H-matrix and the Schwarz
     /// blocks ([`FAST_BYTES_PER_PANEL`]), `rhs_bytes` the right-hand sides

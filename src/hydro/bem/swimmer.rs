@@ -55,8 +55,9 @@ pub struct MeshOptions {
     pub wall_growth: f64,
     /// Linear solver: `"auto"` (default: the fast H-matrix solve above
     /// [`super::fast::AUTO_THRESHOLD`] unknowns unless a channel wall holds
-    /// more than [`super::fast::AUTO_WALL_SHARE`] of the panels, the dense
-    /// LU otherwise), `"dense"` or `"hmatrix"`.
+    /// more than [`super::fast::AUTO_WALL_SHARE`] of the panels, the
+    /// mixed-precision dense solve otherwise), `"dense"` (the
+    /// double-precision LU, the reference), `"mixed"` or `"hmatrix"`.
     #[serde(default)]
     pub solver: super::fast::Solver,
 }
@@ -206,6 +207,8 @@ pub struct BemModel {
     pub memory_bytes: u64,
     /// What the fast solve did, when it was used ([`super::fast`]).
     pub fast: Option<super::fast::FastStats>,
+    /// The solve that answered ([`super::Solved`]).
+    pub solver: &'static str,
 }
 
 /// The swimmer's scene: body, tail (at phase `psi`) and, with a channel, its
@@ -320,12 +323,7 @@ pub fn plan(
         }
     };
     let counts = [body, tail, wall];
-    let total = body.saturating_add(tail).saturating_add(wall);
-    Ok(if mesh.solver.is_fast(total, wall) {
-        ResourcePlan::hierarchical(counts, 12)
-    } else {
-        ResourcePlan::dense(counts, 12)
-    })
+    Ok(ResourcePlan::for_solver(mesh.solver, counts, 12))
 }
 
 /// Build the body, tail (at phase `psi`) and wall surfaces, in that order,
@@ -440,7 +438,7 @@ impl BemModel {
                 "the one-solve-per-period model needs a scene symmetric about the swimmer's axis (free space or a coaxial channel)",
             ));
         }
-        let (r, unknowns, fast) = s.resistance_stats(&[Role::Body, Role::Tail], mu)?;
+        let (r, unknowns, fast, solver) = s.resistance_stats(&[Role::Body, Role::Tail], mu)?;
         let mut r0 = Matrix12::zeros();
         for i in 0..12 {
             for j in 0..12 {
@@ -467,6 +465,7 @@ impl BemModel {
                 None => plan(swimmer, mesh, channel)?.memory_bytes,
             },
             fast,
+            solver,
         })
     }
 
