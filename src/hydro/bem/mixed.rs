@@ -194,6 +194,65 @@ impl Lu<f32> {
     }
 }
 
+impl Lu<f32> {
+    /// `x ← A⁻¹ x` for one column, by a column sweep of the factors
+    /// ([`sweep`]).
+    fn solve_column(&self, x: &mut [f32]) {
+        let y: Vec<f32> = self.perm.iter().map(|&p| x[p]).collect();
+        x.copy_from_slice(&y);
+        sweep(&self.lu, x);
+    }
+}
+
+/// `x ← U⁻¹ L⁻¹ x` with the unit-lower `L` and upper `U` stored together in
+/// `lu` (column-major), column by column: each column of a factor is one
+/// contiguous `axpy`, so one pass reads each factor once. Hand-written
+/// because faer's triangular solve of a single right-hand side is slower on
+/// this machine (n = 2316, f32, factors not in cache: 2.1–2.4 ms against
+/// 1.6–1.9 ms, 2-core AMD EPYC); the runs of several right-hand sides stay
+/// with faer, whose blocked solve reads the factors once for all of them.
+/// AVX2 + FMA when the CPU has them (detected at run time), plain `f32`
+/// arithmetic otherwise.
+fn sweep(lu: &Mat<f32>, x: &mut [f32]) {
+    #[cfg(target_arch = "x86_64")]
+    {
+        if std::arch::is_x86_feature_detected!("avx2") && std::arch::is_x86_feature_detected!("fma")
+        {
+            // SAFETY: the features the function is compiled for were detected.
+            return unsafe { sweep_fma(lu, x) };
+        }
+    }
+    sweep_with(lu, x, |a, l, y| a - l * y);
+}
+
+#[cfg(target_arch = "x86_64")]
+#[target_feature(enable = "avx2,fma")]
+fn sweep_fma(lu: &Mat<f32>, x: &mut [f32]) {
+    sweep_with(lu, x, |a, l, y| l.mul_add(-y, a));
+}
+
+/// The two sweeps with the update `a ← axpy(a, l, y)` (`a − l y`).
+#[inline(always)]
+fn sweep_with(lu: &Mat<f32>, x: &mut [f32], axpy: impl Fn(f32, f32, f32) -> f32) {
+    let n = x.len();
+    for j in 0..n {
+        let (head, tail) = x.split_at_mut(j + 1);
+        let y = head[j];
+        for (a, l) in tail.iter_mut().zip(&lu.col_as_slice(j)[j + 1..]) {
+            *a = axpy(*a, *l, y);
+        }
+    }
+    for j in (0..n).rev() {
+        let col = lu.col_as_slice(j);
+        let (head, tail) = x.split_at_mut(j);
+        tail[0] /= col[j];
+        let y = tail[0];
+        for (a, u) in head.iter_mut().zip(&col[..j]) {
+            *a = axpy(*a, *u, y);
+        }
+    }
+}
+
 impl Lu<f64> {
     /// The same factors rounded to single precision (same permutation).
     pub fn rounded(&self) -> Lu<f32> {
@@ -208,7 +267,11 @@ impl Lu<f64> {
 impl Preconditioner for Lu32 {
     fn solve(&self, mut x: MatMut<'_, f64>) {
         let mut y = to_f32(x.as_ref());
-        self.solve_in_place(y.as_mut());
+        if y.ncols() == 1 {
+            self.solve_column(y.col_as_slice_mut(0));
+        } else {
+            self.solve_in_place(y.as_mut());
+        }
         for j in 0..x.ncols() {
             for i in 0..x.nrows() {
                 x[(i, j)] = y[(i, j)] as f64;
@@ -409,6 +472,33 @@ mod tests {
         let mut y = b.clone();
         crate::hydro::bem::solve_in_place(&mut g, &mut y).unwrap();
         assert_eq!(x, y);
+    }
+
+    /// The one-column sweep against faer's solve of the same factors: equal
+    /// to single-precision rounding (κ·u₃₂, κ = O(10) here: bar 1e-5).
+    #[test]
+    fn the_one_column_sweep_equals_the_blocked_solve() {
+        let n = 300;
+        let lu = Lu32::factor(to_f32(matrix(n).as_ref())).unwrap();
+        let b = Mat::<f32>::from_fn(n, 1, |i, _| (i as f32 * 0.3).cos());
+        let mut x = b.clone();
+        lu.solve_in_place(x.as_mut());
+        let mut y = b.clone();
+        lu.solve_column(y.col_as_slice_mut(0));
+        let d = (0..n)
+            .map(|i| (x[(i, 0)] - y[(i, 0)]).abs())
+            .fold(0.0f32, f32::max);
+        let s = (0..n).map(|i| x[(i, 0)].abs()).fold(0.0f32, f32::max);
+        assert!(d <= 1e-5 * s, "{d:e} of {s:e}");
+        // And it solves: A y ≈ b to the same bar.
+        let a = matrix(n);
+        let r = (0..n)
+            .map(|i| {
+                let ay: f64 = (0..n).map(|j| a[(i, j)] * y[(j, 0)] as f64).sum();
+                (ay - b[(i, 0)] as f64).abs()
+            })
+            .fold(0.0, f64::max);
+        assert!(r <= 1e-5, "{r:e}");
     }
 
     #[test]
