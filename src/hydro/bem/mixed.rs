@@ -194,6 +194,13 @@ impl Lu<f32> {
     }
 }
 
+impl<T> Lu<T> {
+    /// The storage of the factors, for reuse.
+    pub fn into_matrix(self) -> Mat<T> {
+        self.lu
+    }
+}
+
 impl Lu<f32> {
     /// `x ← A⁻¹ x` for one column, by a column sweep of the factors
     /// ([`sweep`]).

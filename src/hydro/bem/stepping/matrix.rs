@@ -6,7 +6,7 @@
 //! as `Q (A₀ (Qᵀ x))` — no turned copy is written. Above a plane wall the
 //! whole matrix is assembled ([`SwimmerMatrix::Full`]).
 
-use crate::hydro::bem::mixed::{round_into, to_f32};
+use crate::hydro::bem::mixed::round_into;
 use faer::{Accum, Mat, MatMut, MatRef};
 use nalgebra::{Matrix3, Vector3};
 use rayon::prelude::*;
@@ -62,13 +62,19 @@ impl SwimmerMatrix<'_> {
         }
     }
 
-    /// The whole matrix rounded to single precision (the preconditioners).
-    pub(super) fn to_f32(&self) -> Mat<f32> {
+    /// The whole matrix rounded to single precision (the preconditioners),
+    /// written into `spare` when it has the right shape (every entry is
+    /// overwritten).
+    pub(super) fn to_f32_in(&self, spare: Option<Mat<f32>>) -> Mat<f32> {
+        let n = self.dim();
+        let mut s = match spare {
+            Some(m) if (m.nrows(), m.ncols()) == (n, n) => m,
+            _ => Mat::<f32>::zeros(n, n),
+        };
         match self {
-            SwimmerMatrix::Full(s) => to_f32(s.as_ref()),
+            SwimmerMatrix::Full(a) => round_into(s.as_mut(), a.as_ref()),
             SwimmerMatrix::Parts { own, q, qt, bt, tb } => {
-                let (nb3, n) = (bt.nrows(), bt.nrows() + tb.nrows());
-                let mut s = Mat::<f32>::zeros(n, n);
+                let nb3 = bt.nrows();
                 let r = |v: f64| v as f32;
                 turned_into(s.as_mut().submatrix_mut(0, 0, nb3, nb3), &own[0], q, r);
                 turned_into(
@@ -79,9 +85,9 @@ impl SwimmerMatrix<'_> {
                 );
                 round_into(s.as_mut().submatrix_mut(0, nb3, nb3, n - nb3), bt.as_ref());
                 round_into(s.as_mut().submatrix_mut(nb3, 0, n - nb3, nb3), tb.as_ref());
-                s
             }
         }
+        s
     }
 
     /// `y ← A_ss x` in double precision.
@@ -175,7 +181,11 @@ mod tests {
         let x = Mat::from_fn(nb3 + nt3, 3, |i, c| ((i + 4 * c) as f64 * 0.3).cos());
         let mut y = Mat::zeros(nb3 + nt3, 3);
         parts.apply(x.as_ref(), y.as_mut());
-        let s32 = parts.to_f32();
+        let s32 = parts.to_f32_in(None);
+        // Into a spare matrix of the right shape: every entry overwritten.
+        let n = nb3 + nt3;
+        let reused = parts.to_f32_in(Some(Mat::from_fn(n, n, |_, _| f32::NAN)));
+        assert_eq!(reused, s32);
         let full = parts.full();
         // The whole matrix's own blocks are the turned references: block (0, 1)
         // of the body is Q A₀[0, 1] Qᵀ.

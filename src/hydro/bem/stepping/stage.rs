@@ -177,8 +177,15 @@ impl Stepper {
                 Err(e) => return Err(e),
             }
         }
+        // The oldest kept factorisation makes room (and lends its storage:
+        // a fresh 21 MB matrix costs ~20 ms of page faults here).
+        let spare = if kept.len() >= KEPT {
+            Some(kept.remove(0).lu.into_matrix())
+        } else {
+            None
+        };
         let t0 = Instant::now();
-        let lu = self.build_preconditioner(s, coupling);
+        let lu = self.build_preconditioner(s, coupling, spare);
         SolveCounters::time(&self.counters.factor_ns, t0);
         let lu = lu?;
         let m = Turned {
@@ -189,9 +196,6 @@ impl Stepper {
         };
         let unit = OnceLock::new();
         let x = attempt(&m, &unit, self.mixed.max_iterations)?;
-        if kept.len() >= KEPT {
-            kept.remove(0);
-        }
         kept.push(Kept {
             lu,
             psi,
@@ -239,9 +243,10 @@ impl Stepper {
         &self,
         s: &SwimmerMatrix<'_>,
         coupling: Option<&Coupling>,
+        spare: Option<Mat<f32>>,
     ) -> Result<Lu32> {
         self.counters.built.fetch_add(1, Ordering::Relaxed);
-        let mut s32 = s.to_f32();
+        let mut s32 = s.to_f32_in(spare);
         if let (Surroundings::Channel(c), Some((a_sw, a_ws))) = (&self.surroundings, coupling) {
             let a_sw32 = to_f32(a_sw.as_ref());
             // The wall-side basis of the last build is tried first: the
