@@ -140,17 +140,8 @@ impl<K: Kernel> Scene<K> {
     }
 
     /// [`Scene::resistance`] with what the fast solver did, if it was used,
-    /// and the name of the solve that answered ([`Solved::method`]).
-    pub fn resistance_stats(
-        &self,
-        moving: &[Role],
-        mu: f64,
-    ) -> Result<(
-        nalgebra::DMatrix<f64>,
-        usize,
-        Option<fast::FastStats>,
-        &'static str,
-    )> {
+    /// and the name of the solve that answered ([`Solved`]).
+    pub fn resistance_stats(&self, moving: &[Role], mu: f64) -> Result<SolvedResistance> {
         let refs: Vec<&Surface> = self.surfaces.iter().collect();
         let idx: Vec<usize> = moving
             .iter()
@@ -396,6 +387,15 @@ pub fn resistance_with<K: Kernel>(
     .map(|r| (r.0, r.1))
 }
 
+/// A resistance with its unknown count, what the fast solve did (if it was
+/// used) and the name of the solve that answered ([`Solved`]).
+pub type SolvedResistance = (
+    nalgebra::DMatrix<f64>,
+    usize,
+    Option<fast::FastStats>,
+    &'static str,
+);
+
 /// The names of the solves, as reported (`solver` in `heliswim bem --json`).
 pub struct Solved;
 
@@ -419,12 +419,7 @@ pub fn resistance_solved<K: Kernel>(
     mu: f64,
     solver: fast::Solver,
     options: &fast::FastOptions,
-) -> Result<(
-    nalgebra::DMatrix<f64>,
-    usize,
-    Option<fast::FastStats>,
-    &'static str,
-)> {
+) -> Result<SolvedResistance> {
     let n: usize = surfaces.iter().map(|s| s.panels.len()).sum();
     let n3 = 3 * n;
     let wall: usize = surfaces

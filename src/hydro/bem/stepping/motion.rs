@@ -40,7 +40,7 @@ use super::matrix::SwimmerMatrix;
 use super::stage::{Coupling, SchurOperator};
 use super::{SolveCounters, Stepper};
 use crate::error::{Error, Result};
-use crate::hydro::bem::gmres::{GmresOptions, Operator, Preconditioner, gmres};
+use crate::hydro::bem::gmres::{GmresOptions, Operator, Preconditioner};
 use crate::hydro::bem::mixed::Turned;
 use faer::{Accum, Mat, MatMut, MatRef};
 use nalgebra::{DMatrix, DVector, Matrix3};
@@ -243,23 +243,13 @@ impl Stepper {
                     pre.complete(x.as_mut());
                 }
             }
-            let st = gmres(
-                &aug,
-                &pre,
-                b.as_ref(),
-                x.as_mut(),
-                &GmresOptions {
-                    tol: self.mixed.motion_tol,
-                    restart: steps,
-                    max_iterations: steps,
-                    trust_estimate: true,
-                },
-            );
-            SolveCounters::time(&self.counters.gmres_ns, t0);
-            let st = st?;
-            self.counters
-                .iterations
-                .fetch_add(st.iterations, Ordering::Relaxed);
+            let opts = GmresOptions {
+                tol: self.mixed.motion_tol,
+                restart: steps,
+                max_iterations: steps,
+                trust_estimate: true,
+            };
+            self.counted_gmres(&aug, &pre, b.as_ref(), x.as_mut(), &opts, t0)?;
             let f = x.as_ref().subrows(0, n).to_owned();
             let qv = (0..m).map(|j| x[(n + j, 0)] / gnorm[j]).collect();
             Ok((f, qv))

@@ -217,24 +217,34 @@ impl Stepper {
         let t0 = Instant::now();
         let mut x = rhs.clone();
         crate::hydro::bem::gmres::Preconditioner::solve(m, x.as_mut());
-        let st = gmres(
-            op,
-            m,
-            rhs.as_ref(),
-            x.as_mut(),
-            &GmresOptions {
-                tol: self.mixed.tol,
-                restart: max_iterations,
-                max_iterations,
-                trust_estimate: false,
-            },
-        );
+        let opts = GmresOptions {
+            tol: self.mixed.tol,
+            restart: max_iterations,
+            max_iterations,
+            trust_estimate: false,
+        };
+        self.counted_gmres(op, m, rhs.as_ref(), x.as_mut(), &opts, t0)?;
+        Ok(x)
+    }
+
+    /// [`gmres`] with its steps counted and its time since `t0` added to
+    /// the stepper's GMRES time.
+    pub(super) fn counted_gmres(
+        &self,
+        op: &dyn Operator,
+        pre: &dyn crate::hydro::bem::gmres::Preconditioner,
+        b: faer::MatRef<'_, f64>,
+        x: faer::MatMut<'_, f64>,
+        opts: &GmresOptions,
+        t0: Instant,
+    ) -> Result<crate::hydro::bem::gmres::GmresStats> {
+        let st = gmres(op, pre, b, x, opts);
         SolveCounters::time(&self.counters.gmres_ns, t0);
         let st = st?;
         self.counters
             .iterations
             .fetch_add(st.iterations, Ordering::Relaxed);
-        Ok(x)
+        Ok(st)
     }
 
     /// The Schur complement formed (the wall term through a low-rank `A_ws`
