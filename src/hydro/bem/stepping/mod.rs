@@ -82,10 +82,10 @@ pub const MIXED_MAX_ITERATIONS: usize = 15;
 /// The motion only feeds the trajectory's integrator (and the samples it
 /// reports), whose relative tolerance is 1e-5: 1e-9 keeps the velocities
 /// four decades below it. Base case in its channel, one period, against
-/// the motion solved to [`MIXED_TOL`]: velocities within 5e-9 relative,
-/// positions 2e-9, the parts' forces and torques within 5e-8 of each
-/// component's largest value (2e-9 of the force's), in 246 GMRES steps
-/// instead of 332.
+/// the motion solved to [`MIXED_TOL`] (every CSV column, relative to its
+/// largest value): velocities within 5e-9, positions 2e-9 (5e-12 body
+/// lengths), the parts' forces and torques within 5e-8 (2e-9 of the
+/// force's largest component), in 246 GMRES steps instead of 332.
 pub const MOTION_TOL: f64 = 1e-9;
 
 /// Settings of the mixed-precision solve (defaults: [`MIXED_TOL`],
