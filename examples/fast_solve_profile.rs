@@ -92,13 +92,17 @@ fn main() -> heliswim::Result<()> {
         let x = faer::Mat::from_fn(n, 12, |i, c| ((i + 7 * c) as f64).sin());
         let mut y = faer::Mat::<f64>::zeros(n, 12);
         let t = std::time::Instant::now();
-        for _ in 0..10 {
+        let reps = env("REPS").unwrap_or(10.0) as usize;
+        for _ in 0..reps {
             h.apply(x.as_ref(), y.as_mut());
         }
         println!(
             "H matvec (12 columns): {:.1} ms",
-            t.elapsed().as_secs_f64() * 100.0
+            t.elapsed().as_secs_f64() * 1e3 / reps as f64
         );
+        if std::env::var("ONLY_PARTS").is_ok() {
+            return Ok(());
+        }
         let t = std::time::Instant::now();
         for _ in 0..10 {
             pre.solve(y.as_mut());

@@ -116,13 +116,24 @@ impl Data {
             Data::LowRank { u, v } => u.bytes() + v.bytes(),
         }
     }
-    /// `out += A x` (`x32`: `x` rounded to single precision, for single blocks).
-    fn mul_add(&self, out: MatMut<'_, f64>, x: MatRef<'_, f64>, x32: MatRef<'_, f32>) {
+    /// `out += A x` (`x32`: `x` rounded to single precision, for single
+    /// blocks). `scratch` holds a single block's intermediate products: it
+    /// is grown as needed and reused from block to block (a fresh matrix per
+    /// block costs more than the product itself for the small blocks of the
+    /// near field: E. coli minicell, 12 columns, 70 → 41 ms per product).
+    fn mul_add(
+        &self,
+        out: MatMut<'_, f64>,
+        x: MatRef<'_, f64>,
+        x32: MatRef<'_, f32>,
+        scratch: &mut Vec<f32>,
+    ) {
         use faer::linalg::matmul::matmul;
         use faer::{Accum, Par};
+        let k = x.ncols();
         // Single-precision blocks: the block's product in single
         // precision (faer), added to the double-precision accumulator.
-        let add32 = |mut out: MatMut<'_, f64>, t: Mat<f32>| {
+        let add32 = |mut out: MatMut<'_, f64>, t: MatRef<'_, f32>| {
             crate::zeroupper();
             for c in 0..t.ncols() {
                 let o = out
@@ -131,14 +142,34 @@ impl Data {
                     .try_as_col_major_mut()
                     .expect("accumulator columns are contiguous")
                     .as_slice_mut();
-                for (a, b) in o.iter_mut().zip(t.col_as_slice(c)) {
+                let t = t
+                    .col(c)
+                    .try_as_col_major()
+                    .expect("scratch columns are contiguous")
+                    .as_slice();
+                for (a, b) in o.iter_mut().zip(t) {
                     *a += *b as f64;
                 }
             }
         };
         match self {
             Data::Dense(Store::F64(a)) => matmul(out, Accum::Add, a.as_ref(), x, 1.0, Par::Seq),
-            Data::Dense(Store::F32(a)) => add32(out, a * x32),
+            Data::Dense(Store::F32(a)) => {
+                let m = a.nrows();
+                if scratch.len() < m * k {
+                    scratch.resize(m * k, 0.0);
+                }
+                let mut t = MatMut::from_column_major_slice_mut(&mut scratch[..m * k], m, k);
+                matmul(
+                    t.as_mut(),
+                    Accum::Replace,
+                    a.as_ref(),
+                    x32,
+                    1.0f32,
+                    Par::Seq,
+                );
+                add32(out, t.as_ref());
+            }
             Data::LowRank {
                 u: Store::F64(u),
                 v: Store::F64(v),
@@ -149,7 +180,32 @@ impl Data {
             Data::LowRank {
                 u: Store::F32(u),
                 v: Store::F32(v),
-            } => add32(out, u * (v.transpose() * x32)),
+            } => {
+                let (m, r) = (u.nrows(), u.ncols());
+                if scratch.len() < (m + r) * k {
+                    scratch.resize((m + r) * k, 0.0);
+                }
+                let (a, b) = scratch.split_at_mut(r * k);
+                let mut vx = MatMut::from_column_major_slice_mut(a, r, k);
+                matmul(
+                    vx.as_mut(),
+                    Accum::Replace,
+                    v.transpose(),
+                    x32,
+                    1.0f32,
+                    Par::Seq,
+                );
+                let mut t = MatMut::from_column_major_slice_mut(&mut b[..m * k], m, k);
+                matmul(
+                    t.as_mut(),
+                    Accum::Replace,
+                    u.as_ref(),
+                    vx.as_ref(),
+                    1.0f32,
+                    Par::Seq,
+                );
+                add32(out, t.as_ref());
+            }
             Data::LowRank { .. } => unreachable!("both factors share a precision"),
         }
     }
@@ -172,6 +228,8 @@ pub struct HMatrix {
     /// Inverse of `perm`.
     pos: Vec<usize>,
     blocks: Vec<Block>,
+    /// `cost[i]`: the work of blocks `0..i` (stored numbers and rows).
+    cost: Vec<u64>,
 }
 
 /// Sizes of an H-matrix.
@@ -228,6 +286,14 @@ fn dense_block<K: Kernel>(
 
 /// Cross approximation of one admissible block; `None` when it would not
 /// pay (dense is then cheaper).
+///
+/// Partially pivoted ACA (Bebendorf 2008, §3.4) with 3×3 pivots: each step
+/// takes the residual rows of one target panel, the residual columns of the
+/// source panel where those rows are largest, and adds the (up to three)
+/// terms of their pivot block's SVD. The terms are kept as the columns of
+/// two contiguous factors so that every residual is one matrix product
+/// (faer) instead of a loop over the terms: E. coli minicell, 8,082
+/// admissible blocks: 1.8 → 0.66 thread-seconds, the same ranks.
 fn aca<K: Kernel>(
     k: &K,
     panels: &[&Panel],
@@ -237,39 +303,58 @@ fn aca<K: Kernel>(
     tol: f64,
     recompress_ranks: bool,
 ) -> Option<(Mat<f64>, Mat<f64>)> {
+    use faer::linalg::matmul::matmul;
+    use faer::{Accum, Par};
     let (m, n) = (rows.1 - rows.0, cols.1 - cols.0);
     let (mr, nc) = (3 * m, 3 * n);
     // Dearer than dense beyond this rank.
     let max_rank = (mr * nc) / (mr + nc);
-    let mut us: Vec<Vec<f64>> = Vec::new(); // columns of U (length mr)
-    let mut vs: Vec<Vec<f64>> = Vec::new(); // columns of V (length nc)
+    // Terms so far: the first `rank` columns of `uf` (length mr) and `vf`
+    // (length nc); the storage grows as terms come (a step adds at most 3,
+    // and the rank never passes max_rank + 3).
+    let mut cap = (max_rank + 3).min(24);
+    let mut uf = Mat::<f64>::zeros(mr, cap);
+    let mut vf = Mat::<f64>::zeros(nc, cap);
+    let mut rank = 0usize;
     let mut used = vec![false; m];
     let mut norm2 = 0.0f64;
     let mut pivot = 0usize;
+    // Residual rows of the pivot panel, transposed (nc × 3), and residual
+    // columns of the chosen source panel (mr × 3).
+    let mut r = Mat::<f64>::zeros(nc, 3);
+    let mut cm = Mat::<f64>::zeros(mr, 3);
+    let mut dots = Mat::<f64>::zeros(max_rank + 3, 2);
     loop {
         used[pivot] = true;
-        // Residual rows of the pivot panel: 3 × nc.
         let ti = perm[rows.0 + pivot];
-        let mut r = vec![[0.0f64; 3]; nc];
         for j in 0..n {
             let e = entry(k, panels, ti, perm[cols.0 + j]);
             for c in 0..3 {
-                r[3 * j + c] = [e[(0, c)], e[(1, c)], e[(2, c)]];
-            }
-        }
-        for (u, v) in us.iter().zip(&vs) {
-            for (col, rv) in r.iter_mut().enumerate() {
                 for a in 0..3 {
-                    rv[a] -= u[3 * pivot + a] * v[col];
+                    r[(3 * j + c, a)] = e[(a, c)];
                 }
             }
+        }
+        if rank > 0 {
+            // R -= V U[pivot rows]ᵀ.
+            matmul(
+                r.as_mut(),
+                Accum::Add,
+                vf.get(.., ..rank),
+                uf.get(3 * pivot..3 * pivot + 3, ..rank).transpose(),
+                -1.0,
+                Par::Seq,
+            );
         }
         // Source panel where the residual rows are largest.
         let (jbest, best) = (0..n)
             .map(|j| {
-                let s: f64 = (0..3)
-                    .map(|c| r[3 * j + c].iter().map(|x| x * x).sum::<f64>())
-                    .sum();
+                let mut s = 0.0;
+                for c in 0..3 {
+                    for a in 0..3 {
+                        s += r[(3 * j + c, a)] * r[(3 * j + c, a)];
+                    }
+                }
                 (j, s)
             })
             .fold((0, -1.0), |a, b| if b.1 > a.1 { b } else { a });
@@ -277,77 +362,97 @@ fn aca<K: Kernel>(
         if best <= 0.0 || !best.is_finite() {
             // These rows are already reproduced; try a row not yet seen.
             match next_unused(&used) {
-                Some(p) if us.len() < max_rank => {
+                Some(p) if rank < max_rank => {
                     pivot = p;
                     continue;
                 }
                 _ => break,
             }
         }
-        // Residual columns of that panel: mr × 3.
+        // Residual columns of that panel.
         let sj = perm[cols.0 + jbest];
-        let mut cmat = vec![[0.0f64; 3]; mr];
         for i in 0..m {
             let e = entry(k, panels, perm[rows.0 + i], sj);
             for a in 0..3 {
-                cmat[3 * i + a] = [e[(a, 0)], e[(a, 1)], e[(a, 2)]];
-            }
-        }
-        for (u, v) in us.iter().zip(&vs) {
-            for (row, cv) in cmat.iter_mut().enumerate() {
                 for c in 0..3 {
-                    cv[c] -= u[row] * v[3 * jbest + c];
+                    cm[(3 * i + a, c)] = e[(a, c)];
                 }
             }
+        }
+        if rank > 0 {
+            // C -= U V[source columns]ᵀ.
+            matmul(
+                cm.as_mut(),
+                Accum::Add,
+                uf.get(.., ..rank),
+                vf.get(3 * jbest..3 * jbest + 3, ..rank).transpose(),
+                -1.0,
+                Par::Seq,
+            );
         }
         // Pivot block P = R[:, jbest] (3×3), P = W Σ Zᵀ.
         let mut p = Matrix3::zeros();
         for a in 0..3 {
             for c in 0..3 {
-                p[(a, c)] = r[3 * jbest + c][a];
+                p[(a, c)] = r[(3 * jbest + c, a)];
             }
         }
+        crate::zeroupper();
         let svd = p.svd(true, true);
         let (w, zt) = (svd.u.unwrap(), svd.v_t.unwrap());
         let smax = svd.singular_values.max();
         let mut added = 0;
         let mut term2 = 0.0;
-        let first = us.len();
+        let first = rank;
         for q in 0..3 {
             let s = svd.singular_values[q];
             if s <= 1e-12 * smax || s <= 0.0 {
                 continue;
             }
-            // u = C z_q / s, v = Rᵀ w_q.
-            let u: Vec<f64> = cmat
-                .iter()
-                .map(|cv| (0..3).map(|c| cv[c] * zt[(q, c)]).sum::<f64>() / s)
-                .collect();
-            let v: Vec<f64> = r
-                .iter()
-                .map(|rv| (0..3).map(|a| rv[a] * w[(a, q)]).sum::<f64>())
-                .collect();
+            if rank == cap {
+                cap = (2 * cap).min(max_rank + 3);
+                uf.resize_with(mr, cap, |_, _| 0.0);
+                vf.resize_with(nc, cap, |_, _| 0.0);
+            }
+            // u = C z_q / s, v = R w_q.
+            for i in 0..mr {
+                uf[(i, rank)] = (0..3).map(|c| cm[(i, c)] * zt[(q, c)]).sum::<f64>() / s;
+            }
+            for j in 0..nc {
+                vf[(j, rank)] = (0..3).map(|a| r[(j, a)] * w[(a, q)]).sum::<f64>();
+            }
             let (nu, nv) = (
-                u.iter().map(|x| x * x).sum::<f64>(),
-                v.iter().map(|x| x * x).sum::<f64>(),
+                uf.col(rank).squared_norm_l2(),
+                vf.col(rank).squared_norm_l2(),
             );
             // ‖S + u vᵀ‖² = ‖S‖² + 2 Σ (uᵢᵀu)(vᵢᵀv) + ‖u‖²‖v‖².
-            let cross: f64 = us
-                .iter()
-                .zip(&vs)
-                .map(|(ui, vi)| {
-                    let a: f64 = ui.iter().zip(&u).map(|(x, y)| x * y).sum();
-                    let b: f64 = vi.iter().zip(&v).map(|(x, y)| x * y).sum();
-                    a * b
-                })
-                .sum();
+            let cross = if rank > 0 {
+                matmul(
+                    dots.get_mut(..rank, 0).as_mat_mut(),
+                    Accum::Replace,
+                    uf.get(.., ..rank).transpose(),
+                    uf.get(.., rank..rank + 1),
+                    1.0,
+                    Par::Seq,
+                );
+                matmul(
+                    dots.get_mut(..rank, 1).as_mat_mut(),
+                    Accum::Replace,
+                    vf.get(.., ..rank).transpose(),
+                    vf.get(.., rank..rank + 1),
+                    1.0,
+                    Par::Seq,
+                );
+                (0..rank).map(|i| dots[(i, 0)] * dots[(i, 1)]).sum::<f64>()
+            } else {
+                0.0
+            };
             norm2 += 2.0 * cross + nu * nv;
             term2 += nu * nv;
-            us.push(u);
-            vs.push(v);
+            rank += 1;
             added += 1;
         }
-        if us.len() > max_rank {
+        if rank > max_rank {
             return None;
         }
         if added == 0 || term2.sqrt() <= tol * norm2.max(0.0).sqrt() {
@@ -357,10 +462,12 @@ fn aca<K: Kernel>(
         let next = (0..m)
             .filter(|i| !used[*i])
             .map(|i| {
-                let s: f64 = us[first..]
-                    .iter()
-                    .map(|u| (0..3).map(|a| u[3 * i + a] * u[3 * i + a]).sum::<f64>())
-                    .sum();
+                let mut s = 0.0;
+                for q in first..rank {
+                    for a in 0..3 {
+                        s += uf[(3 * i + a, q)] * uf[(3 * i + a, q)];
+                    }
+                }
                 (i, s)
             })
             .fold((usize::MAX, -1.0), |a, b| if b.1 > a.1 { b } else { a });
@@ -369,9 +476,8 @@ fn aca<K: Kernel>(
         }
         pivot = next.0;
     }
-    let rank = us.len();
-    let u = Mat::from_fn(mr, rank, |i, q| us[q][i]);
-    let v = Mat::from_fn(nc, rank, |j, q| vs[q][j]);
+    let u = uf.get(.., ..rank).to_owned();
+    let v = vf.get(.., ..rank).to_owned();
     Some(if recompress_ranks {
         super::lowrank::recompress(u, v, tol)
     } else {
@@ -477,7 +583,19 @@ impl HMatrix {
         for (k, &i) in tree.perm.iter().enumerate() {
             pos[i] = k;
         }
+        // By first row: a run of blocks then touches a narrow band of rows
+        // (see `apply`).
+        let mut blocks = blocks;
+        blocks.sort_by_key(|b| (b.rows.0, b.rows.1, b.cols.0));
+        let mut cost = Vec::with_capacity(blocks.len() + 1);
+        cost.push(0u64);
+        for b in &blocks {
+            // Stored numbers, plus the rows each product adds to.
+            let c = b.data.len() as u64 + 3 * (b.rows.1 - b.rows.0) as u64;
+            cost.push(cost.last().unwrap() + c);
+        }
         Ok(HMatrix {
+            cost,
             n: 3 * panels.len(),
             perm: tree.perm.clone(),
             pos,
@@ -594,34 +712,52 @@ impl super::gmres::Operator for HMatrix {
         // To tree order.
         let xp = Mat::from_fn(n, k, |i, c| x[(self.original(i), c)]);
         let xp32 = Mat::from_fn(n, k, |i, c| xp[(i, c)] as f32);
-        // A few accumulators (not one per rayon split): chunks of blocks.
-        let chunk = self
-            .blocks
-            .len()
-            .div_ceil(4 * rayon::current_num_threads())
-            .max(1);
-        let yp = self
-            .blocks
-            .par_chunks(chunk)
-            .map(|bs| {
-                let mut acc = Mat::<f64>::zeros(n, k);
+        // Runs of blocks of equal work, a few per thread (the blocks are
+        // sorted by first row, so each run's accumulator covers only the
+        // band of rows its blocks touch, not all n rows). Measured on the
+        // E. coli minicell, 12 columns: equal block counts with whole-length
+        // accumulators 41 ms per product, runs of equal work in bands 29 ms.
+        let runs = 8 * rayon::current_num_threads();
+        let total = *self.cost.last().unwrap_or(&0);
+        let mut cuts: Vec<usize> = (0..=runs)
+            .map(|r| {
+                let target = (total as u128 * r as u128 / runs as u128) as u64;
+                self.cost
+                    .partition_point(|&c| c < target)
+                    .min(self.blocks.len())
+            })
+            .collect();
+        cuts.dedup();
+        let parts: Vec<(usize, Mat<f64>)> = cuts
+            .par_windows(2)
+            .map(|w| {
+                let bs = &self.blocks[w[0]..w[1]];
+                let lo = bs.first().map_or(0, |b| b.rows.0);
+                let hi = bs.iter().map(|b| b.rows.1).max().unwrap_or(lo);
+                let mut acc = Mat::<f64>::zeros(3 * (hi - lo), k);
+                let mut scratch = Vec::new();
                 for b in bs {
                     crate::zeroupper();
-                    let (r0, r1) = (3 * b.rows.0, 3 * b.rows.1);
+                    let (r0, r1) = (3 * (b.rows.0 - lo), 3 * (b.rows.1 - lo));
                     let (c0, c1) = (3 * b.cols.0, 3 * b.cols.1);
                     b.data.mul_add(
                         acc.as_mut().subrows_mut(r0, r1 - r0),
                         xp.as_ref().subrows(c0, c1 - c0),
                         xp32.as_ref().subrows(c0, c1 - c0),
+                        &mut scratch,
                     );
                 }
-                acc
+                (3 * lo, acc)
             })
-            .collect::<Vec<_>>()
-            // Summed in a fixed order: the same input gives the same output
-            // to the last bit, whatever the scheduling.
-            .into_iter()
-            .fold(Mat::<f64>::zeros(n, k), |a, b| a + b);
+            .collect();
+        crate::zeroupper();
+        // Summed in a fixed order: the same input gives the same output
+        // to the last bit, whatever the scheduling.
+        let mut yp = Mat::<f64>::zeros(n, k);
+        for (lo, acc) in parts {
+            let mut dst = yp.as_mut().subrows_mut(lo, acc.nrows());
+            dst += acc.as_ref();
+        }
         for i in 0..n {
             let o = self.original(i);
             for c in 0..k {
