@@ -18,6 +18,7 @@
 
 use crate::error::{Error, Result};
 use faer::{Mat, MatMut, MatRef};
+use rayon::prelude::*;
 
 /// A linear operator applied to blocks of vectors.
 pub trait Operator: Sync {
@@ -95,8 +96,24 @@ pub struct GmresStats {
     pub residual: f64,
 }
 
+/// `aᵀ b` with eight independent partial sums (the compiler turns them
+/// into vector lanes; a single running sum is bound by the adder's
+/// latency: the Arnoldi step of the minicell's 12 columns took 10 ms).
 fn dot(a: &[f64], b: &[f64]) -> f64 {
-    a.iter().zip(b).map(|(x, y)| x * y).sum()
+    let mut acc = [0.0f64; 8];
+    let (ca, cb) = (a.chunks_exact(8), b.chunks_exact(8));
+    let tail: f64 = ca
+        .remainder()
+        .iter()
+        .zip(cb.remainder())
+        .map(|(x, y)| x * y)
+        .sum();
+    for (x, y) in ca.zip(cb) {
+        for l in 0..8 {
+            acc[l] += x[l] * y[l];
+        }
+    }
+    acc.iter().sum::<f64>() + tail
 }
 
 fn col(m: &Mat<f64>, c: usize) -> &[f64] {
@@ -121,13 +138,20 @@ pub fn gmres(
         .collect();
     let mut iterations = 0;
     let mut r = Mat::<f64>::zeros(n, k);
+    // A zero initial guess needs no product for its residual (r = b).
+    let mut at_zero = (0..k).all(|c| (0..n).all(|i| x[(i, c)] == 0.0));
     loop {
         // True residual r = b − A x.
-        op.apply(x.as_ref(), r.as_mut());
-        crate::zeroupper();
-        for c in 0..k {
-            for i in 0..n {
-                r[(i, c)] = b[(i, c)] - r[(i, c)];
+        if at_zero {
+            r.copy_from(b);
+            at_zero = false;
+        } else {
+            op.apply(x.as_ref(), r.as_mut());
+            crate::zeroupper();
+            for c in 0..k {
+                for i in 0..n {
+                    r[(i, c)] = b[(i, c)] - r[(i, c)];
+                }
             }
         }
         let beta: Vec<f64> = (0..k)
@@ -175,54 +199,66 @@ pub fn gmres(
             op.apply(z.as_ref(), w.as_mut());
             crate::zeroupper();
             zs.push(z);
-            for c in 0..k {
-                if !active[c] {
-                    for i in 0..n {
-                        w[(i, c)] = 0.0;
+            // The columns' Arnoldi steps are independent: in parallel.
+            let wcols: Vec<&mut [f64]> = w
+                .as_mut()
+                .col_iter_mut()
+                .map(|c| {
+                    c.try_as_col_major_mut()
+                        .expect("columns are contiguous")
+                        .as_slice_mut()
+                })
+                .collect();
+            let basis_ref = &basis;
+            (&mut h, &mut rot, &mut g, &mut active, &mut steps, wcols)
+                .into_par_iter()
+                .enumerate()
+                .for_each(|(c, (h, rot, g, active, steps, wc))| {
+                    crate::zeroupper();
+                    if !*active {
+                        wc.fill(0.0);
+                        return;
                     }
-                    continue;
-                }
-                // Modified Gram–Schmidt, then a second pass (keeps the basis
-                // orthogonal to round-off on ill-conditioned first-kind systems).
-                let mut hc = vec![0.0; j + 2];
-                for _pass in 0..2 {
-                    for (i, v) in basis.iter().enumerate() {
-                        let d = dot(w.col_as_slice(c), col(v, c));
-                        hc[i] += d;
-                        let vi = col(v, c);
-                        let wc = w.col_as_slice_mut(c);
-                        for (a, b) in wc.iter_mut().zip(vi) {
-                            *a -= d * b;
+                    // Modified Gram–Schmidt, then a second pass (keeps the basis
+                    // orthogonal to round-off on ill-conditioned first-kind systems).
+                    let mut hc = vec![0.0; j + 2];
+                    for _pass in 0..2 {
+                        for (i, v) in basis_ref.iter().enumerate() {
+                            let vi = col(v, c);
+                            let d = dot(wc, vi);
+                            hc[i] += d;
+                            for (a, b) in wc.iter_mut().zip(vi) {
+                                *a -= d * b;
+                            }
                         }
                     }
-                }
-                let hn = w.col_as_slice(c).iter().map(|v| v * v).sum::<f64>().sqrt();
-                hc[j + 1] = hn;
-                let s = if hn > 0.0 { 1.0 / hn } else { 0.0 };
-                for a in w.col_as_slice_mut(c) {
-                    *a *= s;
-                }
-                // Previous rotations, then a new one annihilating hc[j+1].
-                for (i, (cs, sn)) in rot[c].iter().enumerate() {
-                    let (a, b) = (hc[i], hc[i + 1]);
-                    hc[i] = cs * a + sn * b;
-                    hc[i + 1] = -sn * a + cs * b;
-                }
-                let (a, b) = (hc[j], hc[j + 1]);
-                let d = a.hypot(b);
-                let (cs, sn) = if d > 0.0 { (a / d, b / d) } else { (1.0, 0.0) };
-                hc[j] = d;
-                hc[j + 1] = 0.0;
-                rot[c].push((cs, sn));
-                let gj = g[c][j];
-                g[c][j] = cs * gj;
-                g[c].push(-sn * gj);
-                h[c].push(hc);
-                steps[c] = j + 1;
-                if g[c][j + 1].abs() <= 0.5 * opts.tol * bnorm[c] || hn == 0.0 {
-                    active[c] = false;
-                }
-            }
+                    let hn = dot(wc, wc).sqrt();
+                    hc[j + 1] = hn;
+                    let s = if hn > 0.0 { 1.0 / hn } else { 0.0 };
+                    for a in wc.iter_mut() {
+                        *a *= s;
+                    }
+                    // Previous rotations, then a new one annihilating hc[j+1].
+                    for (i, (cs, sn)) in rot.iter().enumerate() {
+                        let (a, b) = (hc[i], hc[i + 1]);
+                        hc[i] = cs * a + sn * b;
+                        hc[i + 1] = -sn * a + cs * b;
+                    }
+                    let (a, b) = (hc[j], hc[j + 1]);
+                    let d = a.hypot(b);
+                    let (cs, sn) = if d > 0.0 { (a / d, b / d) } else { (1.0, 0.0) };
+                    hc[j] = d;
+                    hc[j + 1] = 0.0;
+                    rot.push((cs, sn));
+                    let gj = g[j];
+                    g[j] = cs * gj;
+                    g.push(-sn * gj);
+                    h.push(hc);
+                    *steps = j + 1;
+                    if g[j + 1].abs() <= 0.5 * opts.tol * bnorm[c] || hn == 0.0 {
+                        *active = false;
+                    }
+                });
             basis.push(w.clone());
         }
         // x += Z y, y from the triangular systems.
