@@ -15,7 +15,10 @@ use faer::Mat;
 /// never formed (`U' = U (B W Σ)`). Squaring the condition number costs
 /// accuracy only below `√ε ≈ 1e-8` of the largest singular value, far
 /// under the truncation tolerance (1e-4); directions with eigenvalues
-/// below 1e-14 of the largest are dropped as null.
+/// below 1e-14 of the largest are dropped as null. The same `Q R` comes
+/// cheaper from a Cholesky factor of the Jacobi-scaled Gram matrix, used
+/// first; the eigen-decomposition decides only when that matrix is
+/// nearly singular.
 pub fn recompress(u: Mat<f64>, v: Mat<f64>, tol: f64) -> (Mat<f64>, Mat<f64>) {
     let k = u.ncols();
     if k <= 3 || u.nrows() < k || v.nrows() < k {
@@ -50,22 +53,63 @@ pub fn recompress(u: Mat<f64>, v: Mat<f64>, tol: f64) -> (Mat<f64>, Mat<f64>) {
         let r = Mat::from_fn(keep.len(), k, |i, j| e[(j, keep[i])] * lam[keep[i]].sqrt());
         Some((b, r))
     };
+    // The same basis through a Cholesky factor of the Jacobi-scaled Gram
+    // matrix, `D⁻¹ XᵀX D⁻¹ = L Lᵀ` with `D = diag(‖xᵢ‖)`: `R = Lᵀ D`,
+    // `B = R⁻¹`, a k³/3 factorisation in place of the k × k eigenproblem
+    // (E. coli minicell, H-matrix build in interleaved runs: 1.07–1.21 →
+    // 0.88–0.95 s; 51 of its 14,122 bases fell back to the eigenproblem).
+    // When the scaled Gram matrix is close to singular (a pivot below
+    // 1e-8: terms that nearly repeat one another, whose orthogonalisation
+    // would lose more than 8 digits) the eigen-decomposition above decides
+    // which directions are null.
+    let cholesky = |x: &Mat<f64>| -> Option<(Mat<f64>, Mat<f64>)> {
+        let mut g = Mat::<f64>::zeros(k, k);
+        faer::linalg::matmul::matmul(
+            g.as_mut(),
+            faer::Accum::Replace,
+            x.transpose(),
+            x.as_ref(),
+            1.0,
+            seq,
+        );
+        crate::zeroupper();
+        let d: Vec<f64> = (0..k).map(|i| g[(i, i)].sqrt()).collect();
+        if d.iter().any(|&v| !(v > 0.0 && v.is_finite())) {
+            return None;
+        }
+        let sn =
+            nalgebra::DMatrix::from_fn(k, k, |i, j| 0.5 * (g[(i, j)] + g[(j, i)]) / (d[i] * d[j]));
+        let l = nalgebra::Cholesky::new(sn)?.unpack();
+        if (0..k).any(|i| !l[(i, i)].is_finite() || l[(i, i)] * l[(i, i)] < 1e-8) {
+            return None;
+        }
+        let li = l.solve_lower_triangular(&nalgebra::DMatrix::identity(k, k))?;
+        let b = Mat::from_fn(k, k, |i, j| li[(j, i)] / d[i]);
+        let r = Mat::from_fn(k, k, |i, j| l[(j, i)] * d[j]);
+        Some((b, r))
+    };
+    let basis = |x: &Mat<f64>| cholesky(x).or_else(|| basis(x));
     let (Some((bu, ru)), Some((bv, rv))) = (basis(&u), basis(&v)) else {
         return (u, v);
     };
     let core = &ru * rv.transpose();
-    crate::zeroupper();
-    let cn = nalgebra::DMatrix::from_fn(core.nrows(), core.ncols(), |i, j| core[(i, j)]);
-    let Some(svd) = nalgebra::SVD::try_new(cn, true, true, 1e-15, 200) else {
-        return (u, v);
+    let (s, w, z) = {
+        crate::zeroupper();
+        let cn = nalgebra::DMatrix::from_fn(core.nrows(), core.ncols(), |i, j| core[(i, j)]);
+        let Some(svd) = nalgebra::SVD::try_new(cn, true, true, 1e-15, 200) else {
+            return (u, v);
+        };
+        let (Some(su), Some(svt)) = (svd.u.as_ref(), svd.v_t.as_ref()) else {
+            return (u, v);
+        };
+        // nalgebra does not sort the singular values: order them.
+        let mut order: Vec<usize> = (0..svd.singular_values.len()).collect();
+        order.sort_by(|&a, &b| svd.singular_values[b].total_cmp(&svd.singular_values[a]));
+        let s: Vec<f64> = order.iter().map(|&i| svd.singular_values[i]).collect();
+        let w = Mat::from_fn(su.nrows(), s.len(), |i, q| su[(i, order[q])]);
+        let z = Mat::from_fn(svt.ncols(), s.len(), |j, q| svt[(order[q], j)]);
+        (s, w, z)
     };
-    let (Some(su), Some(svt)) = (svd.u.as_ref(), svd.v_t.as_ref()) else {
-        return (u, v);
-    };
-    // nalgebra does not sort the singular values: order them.
-    let mut order: Vec<usize> = (0..svd.singular_values.len()).collect();
-    order.sort_by(|&a, &b| svd.singular_values[b].total_cmp(&svd.singular_values[a]));
-    let s: Vec<f64> = order.iter().map(|&i| svd.singular_values[i]).collect();
     let m = s.len();
     let total: f64 = s.iter().map(|v| v * v).sum();
     let mut tail = 0.0;
@@ -81,8 +125,8 @@ pub fn recompress(u: Mat<f64>, v: Mat<f64>, tol: f64) -> (Mat<f64>, Mat<f64>) {
     if r >= k {
         return (u, v);
     }
-    let ws = Mat::from_fn(su.nrows(), r, |i, q| su[(i, order[q])] * s[q]);
-    let z = Mat::from_fn(svt.ncols(), r, |j, q| svt[(order[q], j)]);
+    let ws = Mat::from_fn(w.nrows(), r, |i, q| w[(i, q)] * s[q]);
+    let z = z.get(.., ..r).to_owned();
     // U' = U (B_u W Σ), V' = V (B_v Z): small products first.
     let cu = &bu * &ws;
     let cv = &bv * &z;
@@ -152,5 +196,29 @@ mod tests {
         }
         let (u4, _) = recompress(u3, v3, 1e-3);
         assert_eq!(u4.ncols(), t);
+    }
+
+    /// The Cholesky route (independent terms: the Jacobi-scaled Gram
+    /// matrices are well conditioned whatever the terms' sizes) truncates
+    /// correctly: 8 independent terms, two of them 1e-9 of the others,
+    /// come back as 6 at a tolerance of 1e-6, and the product moves by the
+    /// dropped terms only (their size, 1e-9 relative, within a factor 3 for
+    /// the overlap of the terms and round-off).
+    #[test]
+    fn recompression_by_cholesky_drops_only_the_small_terms() {
+        let (m, n, k) = (120, 80, 8);
+        let scale = |j: usize| if j >= 6 { 1e-9 } else { 1.0 };
+        let u = Mat::<f64>::from_fn(m, k, |i, j| {
+            scale(j) * (0.31 * ((j + 1) * i) as f64 + 0.5 * j as f64).sin()
+        });
+        let v = Mat::<f64>::from_fn(n, k, |i, j| (0.17 * ((j + 3) * i) as f64 - j as f64).cos());
+        let full = &u * v.transpose();
+        let (u2, v2) = recompress(u.clone(), v.clone(), 1e-6);
+        assert_eq!(u2.ncols(), 6);
+        let err = (&u2 * v2.transpose() - &full).norm_l2() / full.norm_l2();
+        assert!(err > 1e-11 && err < 3e-9, "{err}");
+        // At a tolerance under the small terms, nothing is dropped.
+        let (u3, _) = recompress(u, v, 1e-12);
+        assert_eq!(u3.ncols(), k);
     }
 }
