@@ -54,9 +54,16 @@ pub const DENSE_MAX_ITERATIONS: usize = 10;
 /// converge in [`DENSE_MAX_ITERATIONS`] steps, `A` is LU-factored in double
 /// precision in place ([`super::solve_in_place`]). Returns the GMRES steps
 /// taken (`None`: the double-precision LU answered).
-pub fn solve_dense(mut a: Mat<f64>, b: &mut Mat<f64>) -> Result<Option<usize>> {
+pub fn solve_dense(a: Mat<f64>, b: &mut Mat<f64>) -> Result<Option<usize>> {
+    let a32 = to_f32(a.as_ref());
+    solve_dense_with(a, a32, b)
+}
+
+/// [`solve_dense`] with the matrix's single-precision copy `a32` already
+/// made (e.g. by [`super::assemble_with_single`]).
+pub fn solve_dense_with(mut a: Mat<f64>, a32: Mat<f32>, b: &mut Mat<f64>) -> Result<Option<usize>> {
     use super::gmres::{GmresOptions, gmres};
-    if let Ok(pre) = Lu32::factor(to_f32(a.as_ref())) {
+    if let Ok(pre) = Lu32::factor(a32) {
         let mut x = b.clone();
         Preconditioner::solve(&pre, x.as_mut());
         let opts = GmresOptions {

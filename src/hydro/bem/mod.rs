@@ -224,6 +224,36 @@ pub fn assemble<K: Kernel>(kernel: &K, surfaces: &[&Surface]) -> Mat<f64> {
     assemble_block(kernel, &panels, &panels, true)
 }
 
+/// [`assemble`], and the same matrix rounded to single precision, written
+/// as each column is computed (for the mixed-precision solve,
+/// [`mixed::solve_dense_with`]): no second pass over the double-precision
+/// matrix (base case in its channel, 2,916 unknowns: the separate rounding
+/// took 36–48 ms of a 0.45 s solve).
+pub fn assemble_with_single<K: Kernel>(kernel: &K, surfaces: &[&Surface]) -> (Mat<f64>, Mat<f32>) {
+    let panels: Vec<&Panel> = surfaces.iter().flat_map(|s| s.panels.iter()).collect();
+    let n = 3 * panels.len();
+    let mut a = Mat::<f64>::zeros(n, n);
+    let mut a32 = Mat::<f32>::zeros(n, n);
+    let scale = 1.0 / (8.0 * PI);
+    a.par_col_chunks_mut(3)
+        .zip(a32.par_col_chunks_mut(3))
+        .enumerate()
+        .for_each(|(j, (mut cols, mut cols32))| {
+            crate::zeroupper();
+            let p = panels[j];
+            for (i, t) in panels.iter().enumerate() {
+                let k = panel_integral_near(kernel, &t.point, p, i == j, &NEAR) * scale;
+                for r in 0..3 {
+                    for c in 0..3 {
+                        cols[(3 * i + r, c)] = k[(r, c)];
+                        cols32[(3 * i + r, c)] = k[(r, c)] as f32;
+                    }
+                }
+            }
+        });
+    (a, a32)
+}
+
 /// Block of the single-layer matrix: velocity at the collocation points of
 /// `targets` due to unit densities on `sources` (unit viscosity). With
 /// `same = true` the two lists are the same panels and the diagonal uses the
@@ -453,7 +483,8 @@ pub fn resistance_solved<K: Kernel>(
         let (x, st) = fast::solve(kernel, &panels, rhs.as_ref(), options, plan::limit().0)?;
         (x, Some(st), Solved::HMATRIX)
     } else if solver.is_mixed() {
-        let steps = mixed::solve_dense(assemble(kernel, surfaces), &mut rhs)?;
+        let (a, a32) = assemble_with_single(kernel, surfaces);
+        let steps = mixed::solve_dense_with(a, a32, &mut rhs)?;
         let method = if steps.is_some() {
             Solved::MIXED
         } else {
