@@ -120,6 +120,74 @@ fn col(m: &Mat<f64>, c: usize) -> &[f64] {
     m.col_as_slice(c)
 }
 
+/// One column's Arnoldi process within a restart cycle: its Hessenberg
+/// columns (rotated to triangular), Givens rotations and rotated
+/// right-hand side `g` (whose last entry is the residual's norm).
+struct Arnoldi {
+    active: bool,
+    steps: usize,
+    h: Vec<Vec<f64>>,
+    rot: Vec<(f64, f64)>,
+    g: Vec<f64>,
+}
+
+impl Arnoldi {
+    /// Step `j`: orthogonalise `w` (this column of `A M⁻¹ v_j`) against
+    /// the basis columns, normalise it, and rotate the new Hessenberg
+    /// column; the column is done once its residual is within half of
+    /// `stop` (the absolute target).
+    fn step<'a>(
+        &mut self,
+        j: usize,
+        w: &mut [f64],
+        basis: impl Iterator<Item = &'a [f64]> + Clone,
+        stop: f64,
+    ) {
+        if !self.active {
+            w.fill(0.0);
+            return;
+        }
+        // Modified Gram–Schmidt, then a second pass (keeps the basis
+        // orthogonal to round-off on ill-conditioned first-kind systems).
+        let mut hc = vec![0.0; j + 2];
+        for _pass in 0..2 {
+            for (i, vi) in basis.clone().enumerate() {
+                let d = dot(w, vi);
+                hc[i] += d;
+                for (a, b) in w.iter_mut().zip(vi) {
+                    *a -= d * b;
+                }
+            }
+        }
+        let hn = dot(w, w).sqrt();
+        hc[j + 1] = hn;
+        let s = if hn > 0.0 { 1.0 / hn } else { 0.0 };
+        for a in w.iter_mut() {
+            *a *= s;
+        }
+        // Previous rotations, then a new one annihilating hc[j+1].
+        for (i, (cs, sn)) in self.rot.iter().enumerate() {
+            let (a, b) = (hc[i], hc[i + 1]);
+            hc[i] = cs * a + sn * b;
+            hc[i + 1] = -sn * a + cs * b;
+        }
+        let (a, b) = (hc[j], hc[j + 1]);
+        let d = a.hypot(b);
+        let (cs, sn) = if d > 0.0 { (a / d, b / d) } else { (1.0, 0.0) };
+        hc[j] = d;
+        hc[j + 1] = 0.0;
+        self.rot.push((cs, sn));
+        let gj = self.g[j];
+        self.g[j] = cs * gj;
+        self.g.push(-sn * gj);
+        self.h.push(hc);
+        self.steps = j + 1;
+        if self.g[j + 1].abs() <= 0.5 * stop || hn == 0.0 {
+            self.active = false;
+        }
+    }
+}
+
 /// Solve `A X = B` to [`GmresOptions::tol`]; `x` holds the initial guess
 /// on entry (zeros are fine) and the solution on return.
 pub fn gmres(
@@ -174,14 +242,18 @@ pub fn gmres(
             )));
         }
         // Per-column Arnoldi state.
-        let mut active: Vec<bool> = (0..k).map(|c| beta[c] > opts.tol * bnorm[c]).collect();
-        let mut steps = vec![0usize; k];
-        let mut h: Vec<Vec<Vec<f64>>> = vec![Vec::with_capacity(m); k];
-        let mut rot: Vec<Vec<(f64, f64)>> = vec![Vec::with_capacity(m); k];
-        let mut g: Vec<Vec<f64>> = (0..k).map(|c| vec![beta[c]]).collect();
+        let mut cols: Vec<Arnoldi> = (0..k)
+            .map(|c| Arnoldi {
+                active: beta[c] > opts.tol * bnorm[c],
+                steps: 0,
+                h: Vec::with_capacity(m),
+                rot: Vec::with_capacity(m),
+                g: vec![beta[c]],
+            })
+            .collect();
         let mut v0 = r.clone();
-        for c in 0..k {
-            let s = if active[c] { 1.0 / beta[c] } else { 0.0 };
+        for (c, st) in cols.iter().enumerate() {
+            let s = if st.active { 1.0 / beta[c] } else { 0.0 };
             for i in 0..n {
                 v0[(i, c)] *= s;
             }
@@ -190,7 +262,7 @@ pub fn gmres(
         let mut zs: Vec<Mat<f64>> = Vec::with_capacity(m);
         let mut w = Mat::<f64>::zeros(n, k);
         for j in 0..m {
-            if !active.iter().any(|a| *a) || iterations >= opts.max_iterations {
+            if !cols.iter().any(|c| c.active) || iterations >= opts.max_iterations {
                 break;
             }
             iterations += 1;
@@ -199,81 +271,51 @@ pub fn gmres(
             op.apply(z.as_ref(), w.as_mut());
             crate::zeroupper();
             zs.push(z);
-            // The columns' Arnoldi steps are independent: in parallel.
-            let wcols: Vec<&mut [f64]> = w
-                .as_mut()
-                .col_iter_mut()
-                .map(|c| {
-                    c.try_as_col_major_mut()
+            // The columns' Arnoldi steps are independent: in parallel when
+            // there are several (one column stays on the calling thread).
+            let work: Vec<(usize, &mut Arnoldi, &mut [f64])> = cols
+                .iter_mut()
+                .zip(w.as_mut().col_iter_mut())
+                .enumerate()
+                .map(|(c, (st, wc))| {
+                    let wc = wc
+                        .try_as_col_major_mut()
                         .expect("columns are contiguous")
-                        .as_slice_mut()
+                        .as_slice_mut();
+                    (c, st, wc)
                 })
                 .collect();
             let basis_ref = &basis;
-            (&mut h, &mut rot, &mut g, &mut active, &mut steps, wcols)
-                .into_par_iter()
-                .enumerate()
-                .for_each(|(c, (h, rot, g, active, steps, wc))| {
-                    crate::zeroupper();
-                    if !*active {
-                        wc.fill(0.0);
-                        return;
-                    }
-                    // Modified Gram–Schmidt, then a second pass (keeps the basis
-                    // orthogonal to round-off on ill-conditioned first-kind systems).
-                    let mut hc = vec![0.0; j + 2];
-                    for _pass in 0..2 {
-                        for (i, v) in basis_ref.iter().enumerate() {
-                            let vi = col(v, c);
-                            let d = dot(wc, vi);
-                            hc[i] += d;
-                            for (a, b) in wc.iter_mut().zip(vi) {
-                                *a -= d * b;
-                            }
-                        }
-                    }
-                    let hn = dot(wc, wc).sqrt();
-                    hc[j + 1] = hn;
-                    let s = if hn > 0.0 { 1.0 / hn } else { 0.0 };
-                    for a in wc.iter_mut() {
-                        *a *= s;
-                    }
-                    // Previous rotations, then a new one annihilating hc[j+1].
-                    for (i, (cs, sn)) in rot.iter().enumerate() {
-                        let (a, b) = (hc[i], hc[i + 1]);
-                        hc[i] = cs * a + sn * b;
-                        hc[i + 1] = -sn * a + cs * b;
-                    }
-                    let (a, b) = (hc[j], hc[j + 1]);
-                    let d = a.hypot(b);
-                    let (cs, sn) = if d > 0.0 { (a / d, b / d) } else { (1.0, 0.0) };
-                    hc[j] = d;
-                    hc[j + 1] = 0.0;
-                    rot.push((cs, sn));
-                    let gj = g[j];
-                    g[j] = cs * gj;
-                    g.push(-sn * gj);
-                    h.push(hc);
-                    *steps = j + 1;
-                    if g[j + 1].abs() <= 0.5 * opts.tol * bnorm[c] || hn == 0.0 {
-                        *active = false;
-                    }
-                });
+            let step = |(c, st, wc): (usize, &mut Arnoldi, &mut [f64])| {
+                crate::zeroupper();
+                st.step(
+                    j,
+                    wc,
+                    basis_ref.iter().map(|v| col(v, c)),
+                    opts.tol * bnorm[c],
+                );
+            };
+            if k > 1 {
+                work.into_par_iter().for_each(step);
+            } else {
+                work.into_iter().for_each(step);
+            }
             basis.push(w.clone());
         }
         // x += Z y, y from the triangular systems.
         let estimated = (0..k)
-            .map(|c| g[c].last().map_or(0.0, |v| v.abs()) / bnorm[c])
+            .map(|c| cols[c].g.last().map_or(0.0, |v| v.abs()) / bnorm[c])
             .fold(0.0, f64::max);
         for c in 0..k {
-            let s = steps[c];
+            let Arnoldi { steps: s, h, g, .. } = &cols[c];
+            let s = *s;
             let mut y = vec![0.0; s];
             for i in (0..s).rev() {
-                let mut acc = g[c][i];
+                let mut acc = g[i];
                 for (l, yl) in y.iter().enumerate().take(s).skip(i + 1) {
-                    acc -= h[c][l][i] * yl;
+                    acc -= h[l][i] * yl;
                 }
-                y[i] = acc / h[c][i][i];
+                y[i] = acc / h[i][i];
             }
             let mut dx = vec![0.0; n];
             for (i, yi) in y.iter().enumerate() {
