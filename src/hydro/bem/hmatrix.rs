@@ -12,7 +12,7 @@
 //!   the same distance-adapted quadrature and singular rule, `1/(8π)`
 //!   included), so that with a tight tolerance the H-matrix reproduces the
 //!   dense one (tested to 1e-10).
-//! * Cross approximation in 3×3 panel blocks: each step takes the three
+//! * Cross approximation in 3×3 panel blocks ([`super::lowrank::aca`]): each step takes the three
 //!   rows of a pivot panel and the three columns of the panel where their
 //!   residual is largest, and adds their cross `C P⁺ R` (rank ≤ 3, the 3×3
 //!   pivot block `P` pseudo-inverted by SVD); it stops when the new term's
@@ -284,207 +284,6 @@ fn dense_block<K: Kernel>(
     a
 }
 
-/// Cross approximation of one admissible block; `None` when it would not
-/// pay (dense is then cheaper).
-///
-/// Partially pivoted ACA (Bebendorf 2008, §3.4) with 3×3 pivots: each step
-/// takes the residual rows of one target panel, the residual columns of the
-/// source panel where those rows are largest, and adds the (up to three)
-/// terms of their pivot block's SVD. The terms are kept as the columns of
-/// two contiguous factors so that every residual is one matrix product
-/// (faer) instead of a loop over the terms: E. coli minicell, 8,082
-/// admissible blocks: 1.8 → 0.66 thread-seconds, the same ranks.
-fn aca<K: Kernel>(
-    k: &K,
-    panels: &[&Panel],
-    perm: &[usize],
-    rows: (usize, usize),
-    cols: (usize, usize),
-    tol: f64,
-    recompress_ranks: bool,
-) -> Option<(Mat<f64>, Mat<f64>)> {
-    use faer::linalg::matmul::matmul;
-    use faer::{Accum, Par};
-    let (m, n) = (rows.1 - rows.0, cols.1 - cols.0);
-    let (mr, nc) = (3 * m, 3 * n);
-    // Dearer than dense beyond this rank.
-    let max_rank = (mr * nc) / (mr + nc);
-    // Terms so far: the first `rank` columns of `uf` (length mr) and `vf`
-    // (length nc); the storage grows as terms come (a step adds at most 3,
-    // and the rank never passes max_rank + 3).
-    let mut cap = (max_rank + 3).min(24);
-    let mut uf = Mat::<f64>::zeros(mr, cap);
-    let mut vf = Mat::<f64>::zeros(nc, cap);
-    let mut rank = 0usize;
-    let mut used = vec![false; m];
-    let mut norm2 = 0.0f64;
-    let mut pivot = 0usize;
-    // Residual rows of the pivot panel, transposed (nc × 3), and residual
-    // columns of the chosen source panel (mr × 3).
-    let mut r = Mat::<f64>::zeros(nc, 3);
-    let mut cm = Mat::<f64>::zeros(mr, 3);
-    let mut dots = Mat::<f64>::zeros(max_rank + 3, 2);
-    loop {
-        used[pivot] = true;
-        let ti = perm[rows.0 + pivot];
-        for j in 0..n {
-            let e = entry(k, panels, ti, perm[cols.0 + j]);
-            for c in 0..3 {
-                for a in 0..3 {
-                    r[(3 * j + c, a)] = e[(a, c)];
-                }
-            }
-        }
-        if rank > 0 {
-            // R -= V U[pivot rows]ᵀ.
-            matmul(
-                r.as_mut(),
-                Accum::Add,
-                vf.get(.., ..rank),
-                uf.get(3 * pivot..3 * pivot + 3, ..rank).transpose(),
-                -1.0,
-                Par::Seq,
-            );
-        }
-        // Source panel where the residual rows are largest.
-        let (jbest, best) = (0..n)
-            .map(|j| {
-                let mut s = 0.0;
-                for c in 0..3 {
-                    for a in 0..3 {
-                        s += r[(3 * j + c, a)] * r[(3 * j + c, a)];
-                    }
-                }
-                (j, s)
-            })
-            .fold((0, -1.0), |a, b| if b.1 > a.1 { b } else { a });
-        let next_unused = |used: &[bool]| used.iter().position(|u| !u);
-        if best <= 0.0 || !best.is_finite() {
-            // These rows are already reproduced; try a row not yet seen.
-            match next_unused(&used) {
-                Some(p) if rank < max_rank => {
-                    pivot = p;
-                    continue;
-                }
-                _ => break,
-            }
-        }
-        // Residual columns of that panel.
-        let sj = perm[cols.0 + jbest];
-        for i in 0..m {
-            let e = entry(k, panels, perm[rows.0 + i], sj);
-            for a in 0..3 {
-                for c in 0..3 {
-                    cm[(3 * i + a, c)] = e[(a, c)];
-                }
-            }
-        }
-        if rank > 0 {
-            // C -= U V[source columns]ᵀ.
-            matmul(
-                cm.as_mut(),
-                Accum::Add,
-                uf.get(.., ..rank),
-                vf.get(3 * jbest..3 * jbest + 3, ..rank).transpose(),
-                -1.0,
-                Par::Seq,
-            );
-        }
-        // Pivot block P = R[:, jbest] (3×3), P = W Σ Zᵀ.
-        let mut p = Matrix3::zeros();
-        for a in 0..3 {
-            for c in 0..3 {
-                p[(a, c)] = r[(3 * jbest + c, a)];
-            }
-        }
-        crate::zeroupper();
-        let svd = p.svd(true, true);
-        let (w, zt) = (svd.u.unwrap(), svd.v_t.unwrap());
-        let smax = svd.singular_values.max();
-        let mut added = 0;
-        let mut term2 = 0.0;
-        let first = rank;
-        for q in 0..3 {
-            let s = svd.singular_values[q];
-            if s <= 1e-12 * smax || s <= 0.0 {
-                continue;
-            }
-            if rank == cap {
-                cap = (2 * cap).min(max_rank + 3);
-                uf.resize_with(mr, cap, |_, _| 0.0);
-                vf.resize_with(nc, cap, |_, _| 0.0);
-            }
-            // u = C z_q / s, v = R w_q.
-            for i in 0..mr {
-                uf[(i, rank)] = (0..3).map(|c| cm[(i, c)] * zt[(q, c)]).sum::<f64>() / s;
-            }
-            for j in 0..nc {
-                vf[(j, rank)] = (0..3).map(|a| r[(j, a)] * w[(a, q)]).sum::<f64>();
-            }
-            let (nu, nv) = (
-                uf.col(rank).squared_norm_l2(),
-                vf.col(rank).squared_norm_l2(),
-            );
-            // ‖S + u vᵀ‖² = ‖S‖² + 2 Σ (uᵢᵀu)(vᵢᵀv) + ‖u‖²‖v‖².
-            let cross = if rank > 0 {
-                matmul(
-                    dots.get_mut(..rank, 0).as_mat_mut(),
-                    Accum::Replace,
-                    uf.get(.., ..rank).transpose(),
-                    uf.get(.., rank..rank + 1),
-                    1.0,
-                    Par::Seq,
-                );
-                matmul(
-                    dots.get_mut(..rank, 1).as_mat_mut(),
-                    Accum::Replace,
-                    vf.get(.., ..rank).transpose(),
-                    vf.get(.., rank..rank + 1),
-                    1.0,
-                    Par::Seq,
-                );
-                (0..rank).map(|i| dots[(i, 0)] * dots[(i, 1)]).sum::<f64>()
-            } else {
-                0.0
-            };
-            norm2 += 2.0 * cross + nu * nv;
-            term2 += nu * nv;
-            rank += 1;
-            added += 1;
-        }
-        if rank > max_rank {
-            return None;
-        }
-        if added == 0 || term2.sqrt() <= tol * norm2.max(0.0).sqrt() {
-            break;
-        }
-        // Next pivot: the unused panel row where the new columns are largest.
-        let next = (0..m)
-            .filter(|i| !used[*i])
-            .map(|i| {
-                let mut s = 0.0;
-                for q in first..rank {
-                    for a in 0..3 {
-                        s += uf[(3 * i + a, q)] * uf[(3 * i + a, q)];
-                    }
-                }
-                (i, s)
-            })
-            .fold((usize::MAX, -1.0), |a, b| if b.1 > a.1 { b } else { a });
-        if next.0 == usize::MAX {
-            break;
-        }
-        pivot = next.0;
-    }
-    let u = uf.get(.., ..rank).to_owned();
-    let v = vf.get(.., ..rank).to_owned();
-    Some(if recompress_ranks {
-        super::lowrank::recompress(u, v, tol)
-    } else {
-        (u, v)
-    })
-}
-
 fn admissible(t: &super::cluster::Cluster, s: &super::cluster::Cluster, eta: f64) -> bool {
     let d = t.distance(s);
     d > 0.0 && t.diameter().min(s.diameter()) <= eta * d
@@ -558,7 +357,13 @@ impl HMatrix {
                 }
                 let st = |a: Mat<f64>| Store::new(a, opts.single);
                 let data = if adm {
-                    let d = match aca(kernel, panels, perm, rows, cols, opts.tol, opts.recompress) {
+                    let d = match super::lowrank::aca(
+                        |i, j| entry(kernel, panels, perm[rows.0 + i], perm[cols.0 + j]),
+                        rows.1 - rows.0,
+                        cols.1 - cols.0,
+                        opts.tol,
+                        opts.recompress,
+                    ) {
                         Some((u, v)) => Data::LowRank { u: st(u), v: st(v) },
                         None => Data::Dense(st(dense_block(kernel, panels, perm, rows, cols))),
                     };

@@ -1,8 +1,10 @@
-//! Recompression of a low-rank block `U Vᵀ` to its minimal rank at a
-//! tolerance: the cross approximation of [`super::hmatrix`] builds its
-//! terms one pivot at a time, not orthogonal, so its rank is not minimal.
+//! Low-rank blocks of the H-matrix ([`super::hmatrix`]): their cross
+//! approximation ([`aca`]), and its recompression to the minimal rank at a
+//! tolerance ([`recompress`]) — the cross approximation builds its terms
+//! one pivot at a time, not orthogonal, so its rank is not minimal.
 
 use faer::Mat;
+use nalgebra::Matrix3;
 
 /// The cross approximation's rank is not minimal (its terms are not
 /// orthogonal): orthogonalise both factors, SVD the small core, truncate
@@ -25,12 +27,8 @@ pub fn recompress(u: Mat<f64>, v: Mat<f64>, tol: f64) -> (Mat<f64>, Mat<f64>) {
         return (u, v);
     }
     let seq = faer::Par::Seq;
-    // Q-basis of a factor: (B = E_kept Λ_kept^{−1/2}, R = Λ^{1/2} Eᵀ) with Q = X B.
-    // The k × k eigen- and singular-value problems (k ≤ 93 here) go to
-    // nalgebra, whose small decompositions cost less than faer's set-up:
-    // measured on the minicell, the H-matrix build with recompression took
-    // 1.4 s with faer's, 1.0 s with nalgebra's (0.8 s without recompression).
-    let basis = |x: &Mat<f64>| -> Option<(Mat<f64>, Mat<f64>)> {
+    // The Gram matrix XᵀX of a factor (symmetrised), for nalgebra.
+    let gram = |x: &Mat<f64>| -> nalgebra::DMatrix<f64> {
         let mut g = Mat::<f64>::zeros(k, k);
         faer::linalg::matmul::matmul(
             g.as_mut(),
@@ -44,8 +42,15 @@ pub fn recompress(u: Mat<f64>, v: Mat<f64>, tol: f64) -> (Mat<f64>, Mat<f64>) {
         // register state before nalgebra's baseline-SSE code (see
         // [`crate::zeroupper`]).
         crate::zeroupper();
-        let gn = nalgebra::DMatrix::from_fn(k, k, |i, j| 0.5 * (g[(i, j)] + g[(j, i)]));
-        let eig = nalgebra::SymmetricEigen::try_new(gn, 1e-15, 200)?;
+        nalgebra::DMatrix::from_fn(k, k, |i, j| 0.5 * (g[(i, j)] + g[(j, i)]))
+    };
+    // Q-basis of a factor: (B = E_kept Λ_kept^{−1/2}, R = Λ^{1/2} Eᵀ) with Q = X B.
+    // The k × k eigen- and singular-value problems (k ≤ 93 here) go to
+    // nalgebra, whose small decompositions cost less than faer's set-up:
+    // measured on the minicell, the H-matrix build with recompression took
+    // 1.4 s with faer's, 1.0 s with nalgebra's (0.8 s without recompression).
+    let eigen = |g: nalgebra::DMatrix<f64>| -> Option<(Mat<f64>, Mat<f64>)> {
+        let eig = nalgebra::SymmetricEigen::try_new(g, 1e-15, 200)?;
         let (lam, e) = (&eig.eigenvalues, &eig.eigenvectors);
         let top = lam.iter().copied().fold(0.0, f64::max);
         let keep: Vec<usize> = (0..k).filter(|&i| lam[i] > 1e-14 * top).collect();
@@ -60,25 +65,14 @@ pub fn recompress(u: Mat<f64>, v: Mat<f64>, tol: f64) -> (Mat<f64>, Mat<f64>) {
     // 0.88–0.95 s; 51 of its 14,122 bases fell back to the eigenproblem).
     // When the scaled Gram matrix is close to singular (a pivot below
     // 1e-8: terms that nearly repeat one another, whose orthogonalisation
-    // would lose more than 8 digits) the eigen-decomposition above decides
-    // which directions are null.
-    let cholesky = |x: &Mat<f64>| -> Option<(Mat<f64>, Mat<f64>)> {
-        let mut g = Mat::<f64>::zeros(k, k);
-        faer::linalg::matmul::matmul(
-            g.as_mut(),
-            faer::Accum::Replace,
-            x.transpose(),
-            x.as_ref(),
-            1.0,
-            seq,
-        );
-        crate::zeroupper();
+    // would lose more than 8 digits) the eigen-decomposition decides which
+    // directions are null.
+    let cholesky = |g: &nalgebra::DMatrix<f64>| -> Option<(Mat<f64>, Mat<f64>)> {
         let d: Vec<f64> = (0..k).map(|i| g[(i, i)].sqrt()).collect();
         if d.iter().any(|&v| !(v > 0.0 && v.is_finite())) {
             return None;
         }
-        let sn =
-            nalgebra::DMatrix::from_fn(k, k, |i, j| 0.5 * (g[(i, j)] + g[(j, i)]) / (d[i] * d[j]));
+        let sn = nalgebra::DMatrix::from_fn(k, k, |i, j| g[(i, j)] / (d[i] * d[j]));
         let l = nalgebra::Cholesky::new(sn)?.unpack();
         if (0..k).any(|i| !l[(i, i)].is_finite() || l[(i, i)] * l[(i, i)] < 1e-8) {
             return None;
@@ -88,7 +82,10 @@ pub fn recompress(u: Mat<f64>, v: Mat<f64>, tol: f64) -> (Mat<f64>, Mat<f64>) {
         let r = Mat::from_fn(k, k, |i, j| l[(j, i)] * d[j]);
         Some((b, r))
     };
-    let basis = |x: &Mat<f64>| cholesky(x).or_else(|| basis(x));
+    let basis = |x: &Mat<f64>| {
+        let g = gram(x);
+        cholesky(&g).or_else(|| eigen(g))
+    };
     let (Some((bu, ru)), Some((bv, rv))) = (basis(&u), basis(&v)) else {
         return (u, v);
     };
@@ -150,6 +147,205 @@ pub fn recompress(u: Mat<f64>, v: Mat<f64>, tol: f64) -> (Mat<f64>, Mat<f64>) {
     );
     crate::zeroupper();
     (nu, nv)
+}
+
+/// Cross approximation of an `m × n` array of 3×3 blocks, `block(i, j)`
+/// the velocity at target panel `i` due to source panel `j` (an admissible
+/// block of [`super::hmatrix`]), to a relative accuracy `tol`, recompressed
+/// ([`recompress`]) when `recompress_ranks`: `Some((U, V))` with the block
+/// `≈ U Vᵀ`, `None` when it would not pay (dense is then cheaper).
+///
+/// Partially pivoted ACA (Bebendorf 2008, §3.4) with 3×3 pivots: each step
+/// takes the residual rows of one target panel, the residual columns of the
+/// source panel where those rows are largest, and adds the (up to three)
+/// terms of their pivot block's SVD. The terms are kept as the columns of
+/// two contiguous factors so that every residual is one matrix product
+/// (faer) instead of a loop over the terms: E. coli minicell, 8,082
+/// admissible blocks: 1.8 → 0.66 thread-seconds, the same ranks.
+pub fn aca(
+    block: impl Fn(usize, usize) -> Matrix3<f64>,
+    m: usize,
+    n: usize,
+    tol: f64,
+    recompress_ranks: bool,
+) -> Option<(Mat<f64>, Mat<f64>)> {
+    use faer::linalg::matmul::matmul;
+    use faer::{Accum, Par};
+    let (mr, nc) = (3 * m, 3 * n);
+    // Dearer than dense beyond this rank.
+    let max_rank = (mr * nc) / (mr + nc);
+    // Terms so far: the first `rank` columns of `uf` (length mr) and `vf`
+    // (length nc); the storage grows as terms come (a step adds at most 3,
+    // and the rank never passes max_rank + 3).
+    let mut cap = (max_rank + 3).min(24);
+    let mut uf = Mat::<f64>::zeros(mr, cap);
+    let mut vf = Mat::<f64>::zeros(nc, cap);
+    let mut rank = 0usize;
+    let mut used = vec![false; m];
+    let mut norm2 = 0.0f64;
+    let mut pivot = 0usize;
+    // Residual rows of the pivot panel, transposed (nc × 3), and residual
+    // columns of the chosen source panel (mr × 3).
+    let mut r = Mat::<f64>::zeros(nc, 3);
+    let mut cm = Mat::<f64>::zeros(mr, 3);
+    let mut dots = Mat::<f64>::zeros(max_rank + 3, 2);
+    loop {
+        used[pivot] = true;
+        for j in 0..n {
+            let e = block(pivot, j);
+            for c in 0..3 {
+                for a in 0..3 {
+                    r[(3 * j + c, a)] = e[(a, c)];
+                }
+            }
+        }
+        if rank > 0 {
+            // R -= V U[pivot rows]ᵀ.
+            matmul(
+                r.as_mut(),
+                Accum::Add,
+                vf.get(.., ..rank),
+                uf.get(3 * pivot..3 * pivot + 3, ..rank).transpose(),
+                -1.0,
+                Par::Seq,
+            );
+        }
+        // Source panel where the residual rows are largest.
+        let (jbest, best) = (0..n)
+            .map(|j| {
+                let mut s = 0.0;
+                for c in 0..3 {
+                    for a in 0..3 {
+                        s += r[(3 * j + c, a)] * r[(3 * j + c, a)];
+                    }
+                }
+                (j, s)
+            })
+            .fold((0, -1.0), |a, b| if b.1 > a.1 { b } else { a });
+        let next_unused = |used: &[bool]| used.iter().position(|u| !u);
+        if best <= 0.0 || !best.is_finite() {
+            // These rows are already reproduced; try a row not yet seen.
+            match next_unused(&used) {
+                Some(p) if rank < max_rank => {
+                    pivot = p;
+                    continue;
+                }
+                _ => break,
+            }
+        }
+        // Residual columns of that panel.
+        for i in 0..m {
+            let e = block(i, jbest);
+            for a in 0..3 {
+                for c in 0..3 {
+                    cm[(3 * i + a, c)] = e[(a, c)];
+                }
+            }
+        }
+        if rank > 0 {
+            // C -= U V[source columns]ᵀ.
+            matmul(
+                cm.as_mut(),
+                Accum::Add,
+                uf.get(.., ..rank),
+                vf.get(3 * jbest..3 * jbest + 3, ..rank).transpose(),
+                -1.0,
+                Par::Seq,
+            );
+        }
+        // Pivot block P = R[:, jbest] (3×3), P = W Σ Zᵀ.
+        let mut p = Matrix3::zeros();
+        for a in 0..3 {
+            for c in 0..3 {
+                p[(a, c)] = r[(3 * jbest + c, a)];
+            }
+        }
+        crate::zeroupper();
+        let svd = p.svd(true, true);
+        let (w, zt) = (svd.u.unwrap(), svd.v_t.unwrap());
+        let smax = svd.singular_values.max();
+        let mut added = 0;
+        let mut term2 = 0.0;
+        let first = rank;
+        for q in 0..3 {
+            let s = svd.singular_values[q];
+            if s <= 1e-12 * smax || s <= 0.0 {
+                continue;
+            }
+            if rank == cap {
+                cap = (2 * cap).min(max_rank + 3);
+                uf.resize_with(mr, cap, |_, _| 0.0);
+                vf.resize_with(nc, cap, |_, _| 0.0);
+            }
+            // u = C z_q / s, v = R w_q.
+            for i in 0..mr {
+                uf[(i, rank)] = (0..3).map(|c| cm[(i, c)] * zt[(q, c)]).sum::<f64>() / s;
+            }
+            for j in 0..nc {
+                vf[(j, rank)] = (0..3).map(|a| r[(j, a)] * w[(a, q)]).sum::<f64>();
+            }
+            let (nu, nv) = (
+                uf.col(rank).squared_norm_l2(),
+                vf.col(rank).squared_norm_l2(),
+            );
+            // ‖S + u vᵀ‖² = ‖S‖² + 2 Σ (uᵢᵀu)(vᵢᵀv) + ‖u‖²‖v‖².
+            let cross = if rank > 0 {
+                matmul(
+                    dots.get_mut(..rank, 0).as_mat_mut(),
+                    Accum::Replace,
+                    uf.get(.., ..rank).transpose(),
+                    uf.get(.., rank..rank + 1),
+                    1.0,
+                    Par::Seq,
+                );
+                matmul(
+                    dots.get_mut(..rank, 1).as_mat_mut(),
+                    Accum::Replace,
+                    vf.get(.., ..rank).transpose(),
+                    vf.get(.., rank..rank + 1),
+                    1.0,
+                    Par::Seq,
+                );
+                (0..rank).map(|i| dots[(i, 0)] * dots[(i, 1)]).sum::<f64>()
+            } else {
+                0.0
+            };
+            norm2 += 2.0 * cross + nu * nv;
+            term2 += nu * nv;
+            rank += 1;
+            added += 1;
+        }
+        if rank > max_rank {
+            return None;
+        }
+        if added == 0 || term2.sqrt() <= tol * norm2.max(0.0).sqrt() {
+            break;
+        }
+        // Next pivot: the unused panel row where the new columns are largest.
+        let next = (0..m)
+            .filter(|i| !used[*i])
+            .map(|i| {
+                let mut s = 0.0;
+                for q in first..rank {
+                    for a in 0..3 {
+                        s += uf[(3 * i + a, q)] * uf[(3 * i + a, q)];
+                    }
+                }
+                (i, s)
+            })
+            .fold((usize::MAX, -1.0), |a, b| if b.1 > a.1 { b } else { a });
+        if next.0 == usize::MAX {
+            break;
+        }
+        pivot = next.0;
+    }
+    let u = uf.get(.., ..rank).to_owned();
+    let v = vf.get(.., ..rank).to_owned();
+    Some(if recompress_ranks {
+        recompress(u, v, tol)
+    } else {
+        (u, v)
+    })
 }
 
 #[cfg(test)]
