@@ -149,6 +149,36 @@ pub fn recompress(u: Mat<f64>, v: Mat<f64>, tol: f64) -> (Mat<f64>, Mat<f64>) {
     (nu, nv)
 }
 
+/// A residual strip of the cross approximation: `dst` (`3 len × 3`) ←
+/// the 3×3 blocks `entry(l)` stacked, minus the terms so far `x yᵀ` (`x`:
+/// their factor along the strip, `y`: the other factor's three rows at the
+/// pivot; no terms yet when they have no columns).
+fn residual_strip(
+    dst: &mut Mat<f64>,
+    entry: impl Fn(usize) -> Matrix3<f64>,
+    x: faer::MatRef<'_, f64>,
+    y: faer::MatRef<'_, f64>,
+) {
+    for l in 0..dst.nrows() / 3 {
+        let e = entry(l);
+        for p in 0..3 {
+            for q in 0..3 {
+                dst[(3 * l + p, q)] = e[(p, q)];
+            }
+        }
+    }
+    if x.ncols() > 0 {
+        faer::linalg::matmul::matmul(
+            dst.as_mut(),
+            faer::Accum::Add,
+            x,
+            y.transpose(),
+            -1.0,
+            faer::Par::Seq,
+        );
+    }
+}
+
 /// Cross approximation of an `m × n` array of 3×3 blocks, `block(i, j)`
 /// the velocity at target panel `i` due to source panel `j` (an admissible
 /// block of [`super::hmatrix`]), to a relative accuracy `tol`, recompressed
@@ -191,25 +221,13 @@ pub fn aca(
     let mut dots = Mat::<f64>::zeros(max_rank + 3, 2);
     loop {
         used[pivot] = true;
-        for j in 0..n {
-            let e = block(pivot, j);
-            for c in 0..3 {
-                for a in 0..3 {
-                    r[(3 * j + c, a)] = e[(a, c)];
-                }
-            }
-        }
-        if rank > 0 {
-            // R -= V U[pivot rows]ᵀ.
-            matmul(
-                r.as_mut(),
-                Accum::Add,
-                vf.get(.., ..rank),
-                uf.get(3 * pivot..3 * pivot + 3, ..rank).transpose(),
-                -1.0,
-                Par::Seq,
-            );
-        }
+        // R = (the pivot panel's rows)ᵀ − V U[pivot rows]ᵀ.
+        residual_strip(
+            &mut r,
+            |j| block(pivot, j).transpose(),
+            vf.get(.., ..rank),
+            uf.get(3 * pivot..3 * pivot + 3, ..rank),
+        );
         // Source panel where the residual rows are largest.
         let (jbest, best) = (0..n)
             .map(|j| {
@@ -234,25 +252,13 @@ pub fn aca(
             }
         }
         // Residual columns of that panel.
-        for i in 0..m {
-            let e = block(i, jbest);
-            for a in 0..3 {
-                for c in 0..3 {
-                    cm[(3 * i + a, c)] = e[(a, c)];
-                }
-            }
-        }
-        if rank > 0 {
-            // C -= U V[source columns]ᵀ.
-            matmul(
-                cm.as_mut(),
-                Accum::Add,
-                uf.get(.., ..rank),
-                vf.get(3 * jbest..3 * jbest + 3, ..rank).transpose(),
-                -1.0,
-                Par::Seq,
-            );
-        }
+        // C = (the source panel's columns) − U V[source columns]ᵀ.
+        residual_strip(
+            &mut cm,
+            |i| block(i, jbest),
+            uf.get(.., ..rank),
+            vf.get(3 * jbest..3 * jbest + 3, ..rank),
+        );
         // Pivot block P = R[:, jbest] (3×3), P = W Σ Zᵀ.
         let mut p = Matrix3::zeros();
         for a in 0..3 {
