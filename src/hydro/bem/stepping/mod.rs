@@ -305,11 +305,11 @@ pub struct Stepper {
     preconditioner: Mutex<Vec<Kept>>,
     /// The wall-side basis of the last low-rank `A_ws` (channel).
     wall_basis: Mutex<Option<Mat<f64>>>,
-    /// The last motion solved: configuration, problem, densities in the
-    /// parts' own frames (body: `qᵀ f`, tail: `(q R_x(ψ))ᵀ f`) and free
-    /// components — the start of the next solve when that is within
-    /// [`NEARLY_SAME`] of it.
-    last_density: Mutex<Option<Solved>>,
+    /// The last [`HISTORY`] motions solved, the newest last: configuration,
+    /// problem, densities in the parts' own frames (body: `qᵀ f`, tail:
+    /// `(q R_x(ψ))ᵀ f`) and free components — the starts of later solves
+    /// ([`Stepper::predicted`]).
+    last_density: Mutex<std::collections::VecDeque<Solved>>,
 }
 
 /// A solved motion, its densities in the parts' own frames.
@@ -330,6 +330,24 @@ struct Solved {
 /// (the 8×8 rule's: ~1e-17). Base case in its channel, one period: assembly
 /// 3.0 → 2.7 s, the trajectory moved by ≤ 1.2e-13.
 pub const WALL_NEAR: [f64; 3] = [3.0, 12.0, 24.0];
+
+/// Motions remembered (densities in the parts' own frames, see
+/// [`Stepper::predicted`]) to start later motion solves from: a period of
+/// the base case takes 8 steps of 6 new stages each.
+const HISTORY: usize = 8;
+
+/// Solved motions interpolated in tail phase for the start of a solve with
+/// a kept preconditioner ([`Stepper::predicted`]). Base case in its
+/// channel, one period (57 configurations): 4.3 GMRES steps per
+/// configuration from the preconditioned right-hand side, 3.4 from 3 or 4
+/// points, 3.6 from 5 (the farther points spoil the extrapolation).
+const GUESS_POINTS: usize = 3;
+
+/// Largest Lagrange weight of an interpolated start: beyond it the phase
+/// lies far outside its points (the step's stage at `0.8 h` from those at
+/// `0, 0.2 h, 0.3 h`: weights 16, −20, 5) and the interpolant amplifies
+/// their errors; that configuration starts from `P⁻¹ b` instead.
+const MAX_WEIGHT: f64 = 10.0;
 
 /// Configurations remembered with their resistances.
 const REMEMBERED: usize = 4;
@@ -450,7 +468,7 @@ impl Stepper {
             last_motion: Mutex::new(std::collections::VecDeque::new()),
             preconditioner: Mutex::new(Vec::new()),
             wall_basis: Mutex::new(None),
-            last_density: Mutex::new(None),
+            last_density: Mutex::new(std::collections::VecDeque::new()),
         })
     }
 
@@ -599,6 +617,76 @@ impl Stepper {
             && (a.tail_phase - b.tail_phase).abs() <= tol
     }
 
+    /// A start for the motion solve of `config` (densities in the parts' own
+    /// frames, free components, and whether it is a nearly equal
+    /// configuration's solution): a configuration within [`NEARLY_SAME`]
+    /// solved before, else the [`GUESS_POINTS`] solutions of the same
+    /// problem nearest in tail phase, Lagrange-interpolated in phase.
+    ///
+    /// In the parts' own frames the densities and the free components are
+    /// smooth functions of the configuration and in free space of the tail
+    /// phase alone (the Oseen kernel is invariant under rigid motions); a
+    /// channel or a wall adds a slow dependence on where the swimmer is.
+    /// The integrator's stages and samples advance the phase by 0.07–0.4 rad
+    /// between solves, where the interpolated start's relative residual is
+    /// 4e-5..1.3e-4 against 4e-4..5e-3 from `P⁻¹ b` with the kept
+    /// preconditioner (base case in its channel and in free space).
+    fn predicted(
+        &self,
+        h: &std::collections::VecDeque<Solved>,
+        config: &Configuration,
+        p: &ForceFree,
+    ) -> Option<(Mat<f64>, Vec<f64>, bool)> {
+        let same: Vec<&Solved> = h.iter().filter(|s| s.problem == *p).collect();
+        if let Some(s) = same
+            .iter()
+            .rev()
+            .find(|s| self.within(&s.config, config, NEARLY_SAME))
+        {
+            return Some((s.f.clone(), s.q.clone(), true));
+        }
+        let k = GUESS_POINTS;
+        let psi = config.tail_phase;
+        let mut by: Vec<&Solved> = same;
+        by.sort_by(|a, b| {
+            (a.config.tail_phase - psi)
+                .abs()
+                .total_cmp(&(b.config.tail_phase - psi).abs())
+        });
+        let mut nodes: Vec<&Solved> = Vec::new();
+        for s in by {
+            if nodes
+                .iter()
+                .all(|n| (n.config.tail_phase - s.config.tail_phase).abs() > 1e-6)
+            {
+                nodes.push(s);
+            }
+            if nodes.len() == k {
+                break;
+            }
+        }
+        if nodes.len() < k.min(2) {
+            return None;
+        }
+        let phases: Vec<f64> = nodes.iter().map(|n| n.config.tail_phase).collect();
+        let w = lagrange_weights(&phases, psi);
+        if w.iter().any(|v| !v.is_finite() || v.abs() > MAX_WEIGHT) {
+            return None;
+        }
+        let mut f = Mat::<f64>::zeros(nodes[0].f.nrows(), nodes[0].f.ncols());
+        let mut q = vec![0.0; nodes[0].q.len()];
+        for (n, wi) in nodes.iter().zip(&w) {
+            if n.f.nrows() != f.nrows() || n.q.len() != q.len() {
+                return None;
+            }
+            f += &n.f * faer::Scale(*wi);
+            for (a, b) in q.iter_mut().zip(&n.q) {
+                *a += wi * b;
+            }
+        }
+        Some((f, q, false))
+    }
+
     /// The body and tail panels moved to a configuration, with the body's
     /// and the tail's rotations and the body centre (lab frame); the
     /// clearance checked.
@@ -645,6 +733,20 @@ impl Stepper {
         }
         Ok(GrandResistance(big.transpose() * lab * big))
     }
+}
+
+/// Weights `w_i = Π_{j≠i} (x − x_j)/(x_i − x_j)` of the Lagrange polynomial
+/// through the distinct nodes `x_i` at `x`: `Σ w_i y_i` interpolates any
+/// values `y_i`, exactly for a polynomial of degree below the node count.
+fn lagrange_weights(nodes: &[f64], x: f64) -> Vec<f64> {
+    (0..nodes.len())
+        .map(|i| {
+            (0..nodes.len())
+                .filter(|&j| j != i)
+                .map(|j| (x - nodes[j]) / (nodes[i] - nodes[j]))
+                .product()
+        })
+        .collect()
 }
 
 /// The panels of one configuration (lab frame).
@@ -738,18 +840,15 @@ impl Stepper {
             (0..12).map(|k| big[(k, i)] * w[(k, j)]).sum::<f64>()
         });
         let h = Mat::from_fn(m, n, |i, j| wsw[(free[i], j)] + wsw[(6 + free[i], j)]);
-        let guess = self.last_density.lock().ok().and_then(|last| {
-            let last = last.as_ref()?;
-            if last.problem != *p || !self.within(&last.config, config, NEARLY_SAME) {
-                return None;
-            }
-            let mut f = last.f.clone();
-            turn_parts(f.as_mut(), nb, &placed.q, &placed.tail_rot, false);
-            Some(motion::Guess {
-                f,
-                q: last.q.clone(),
-            })
-        });
+        let guess = self
+            .last_density
+            .lock()
+            .ok()
+            .and_then(|h| self.predicted(&h, config, p))
+            .map(|(mut f, q, nearly_same)| {
+                turn_parts(f.as_mut(), nb, &placed.q, &placed.tail_rot, false);
+                motion::Guess { f, q, nearly_same }
+            });
         let (f, qf) = self.solve_motion(
             &sw,
             nb,
@@ -764,10 +863,13 @@ impl Stepper {
                 guess,
             },
         )?;
-        if let Ok(mut last) = self.last_density.lock() {
+        if let Ok(mut h) = self.last_density.lock() {
             let mut f0 = f.clone();
             turn_parts(f0.as_mut(), nb, &placed.q, &placed.tail_rot, true);
-            *last = Some(Solved {
+            if h.len() >= HISTORY {
+                h.pop_front();
+            }
+            h.push_back(Solved {
                 config: *config,
                 problem: *p,
                 f: f0,
@@ -784,5 +886,31 @@ impl Stepper {
             return Err(Error::NonFinite("time-stepping motion".into()));
         }
         Ok(Motion { q: qv, wrench })
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::lagrange_weights;
+
+    #[test]
+    fn lagrange_weights_reproduce_a_quadratic_inside_and_outside_the_nodes() {
+        // Three nodes reproduce a quadratic exactly (rounding only, ~1e-15
+        // of the values here) at an interior point and in extrapolation, as
+        // the stepper uses them; the weights sum to one (constants).
+        let y = |x: f64| 0.7 - 1.3 * x + 2.1 * x * x;
+        let nodes = [0.63, 0.24, 0.16];
+        for x in [0.39, 0.70, 0.79] {
+            let w = lagrange_weights(&nodes, x);
+            let sum: f64 = w.iter().sum();
+            assert!((sum - 1.0).abs() < 1e-14, "{sum}");
+            let p: f64 = w.iter().zip(&nodes).map(|(w, n)| w * y(*n)).sum();
+            assert!((p - y(x)).abs() < 1e-14, "{x}: {p} vs {}", y(x));
+        }
+        // A cubic is not reproduced: the test can tell.
+        let c = |x: f64| x * x * x;
+        let w = lagrange_weights(&nodes, 0.79);
+        let p: f64 = w.iter().zip(&nodes).map(|(w, n)| w * c(*n)).sum();
+        assert!((p - c(0.79)).abs() > 1e-3);
     }
 }

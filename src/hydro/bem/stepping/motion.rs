@@ -62,11 +62,13 @@ pub(super) struct MotionSystem {
 }
 
 /// A starting point for the motion solve: the densities `f` (lab frame,
-/// this placement) and the free components `q` of a nearly equal
-/// configuration solved just before.
+/// this placement) and the free components `q`, of a nearly equal
+/// configuration solved just before (`nearly_same`) or interpolated in tail
+/// phase from the last ones solved.
 pub(super) struct Guess {
     pub f: Mat<f64>,
     pub q: Vec<f64>,
+    pub nearly_same: bool,
 }
 
 /// `[f; q̂] ↦ [S f − Ĝ q̂; Ĥ f]`.
@@ -170,7 +172,7 @@ impl Stepper {
             .map(|i| sys.h.row(i).norm_l2())
             .map(|v| if v > 0.0 { v } else { 1.0 })
             .collect();
-        self.with_preconditioner(s, coupling, nb, q, qt, |pm, unit, steps| {
+        self.with_preconditioner(s, coupling, nb, q, qt, |pm, unit, steps, fresh| {
             let t0 = Instant::now();
             // M⁻¹ [G | ω g] without a solve: the preconditioner built at
             // placement k is M⁻¹ = R S_k⁻¹ Rᵀ (R turning the body's and the
@@ -229,10 +231,14 @@ impl Stepper {
             let mut b = Mat::<f64>::zeros(n + m, 1);
             b.as_mut().subrows_mut(0, n).copy_from(&sys.drive);
             // x₀: the solution of a configuration just solved and nearly
-            // the same, else P⁻¹ b from M⁻¹ ω g (the last column of y).
+            // the same, or with a kept preconditioner the solutions nearest
+            // in phase interpolated; else P⁻¹ b from M⁻¹ ω g (the last column
+            // of y). A preconditioner built for this placement makes P⁻¹ b
+            // the better start (relative residual ~1e-7 against 1e-5..1e-4
+            // interpolated; base case in its channel).
             let mut x = Mat::<f64>::zeros(n + m, 1);
             match &sys.guess {
-                Some(gs) if gs.q.len() == m => {
+                Some(gs) if gs.q.len() == m && (gs.nearly_same || !fresh) => {
                     x.as_mut().subrows_mut(0, n).copy_from(&gs.f);
                     for j in 0..m {
                         x[(n + j, 0)] = gs.q[j] * gnorm[j];

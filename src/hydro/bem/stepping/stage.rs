@@ -113,7 +113,7 @@ impl Stepper {
         qt: &Matrix3<f64>,
     ) -> Result<Mat<f64>> {
         let op = self.schur_operator(s, coupling);
-        self.with_preconditioner(s, coupling, nb, q, qt, |m, _, steps| {
+        self.with_preconditioner(s, coupling, nb, q, qt, |m, _, steps, _| {
             self.refine(&op, m, rhs, steps)
         })
     }
@@ -131,8 +131,8 @@ impl Stepper {
         SchurOperator { s, wall }
     }
 
-    /// Run `attempt` (a GMRES solve with the given preconditioner and step
-    /// limit) with the single-precision LU of the Schur complement — the
+    /// Run `attempt` (a GMRES solve with the given preconditioner, step
+    /// limit and whether the preconditioner was built for this placement) with the single-precision LU of the Schur complement — the
     /// kept one nearest in tail phase, turned to the current placement,
     /// while the tail has turned less than `mixed.reuse_phase` relative to
     /// the body since and `attempt` converges within
@@ -145,7 +145,7 @@ impl Stepper {
         nb: usize,
         q: &Matrix3<f64>,
         qt: &Matrix3<f64>,
-        attempt: impl Fn(&Turned<'_>, &OnceLock<Mat<f64>>, usize) -> Result<T>,
+        attempt: impl Fn(&Turned<'_>, &OnceLock<Mat<f64>>, usize, bool) -> Result<T>,
     ) -> Result<T> {
         let mut kept = self.preconditioner.lock().map_err(|_| {
             Error::NonFinite("time-stepping preconditioner (a solve panicked)".into())
@@ -168,7 +168,7 @@ impl Stepper {
                 body: q * k.q.transpose(),
                 tail: qt * k.qt.transpose(),
             };
-            match attempt(&m, &k.unit, self.mixed.reuse_max_iterations) {
+            match attempt(&m, &k.unit, self.mixed.reuse_max_iterations, false) {
                 Ok(x) => {
                     self.counters.reused.fetch_add(1, Ordering::Relaxed);
                     return Ok(x);
@@ -195,7 +195,7 @@ impl Stepper {
             tail: Matrix3::identity(),
         };
         let unit = OnceLock::new();
-        let x = attempt(&m, &unit, self.mixed.max_iterations)?;
+        let x = attempt(&m, &unit, self.mixed.max_iterations, true)?;
         kept.push(Kept {
             lu,
             psi,
