@@ -179,9 +179,10 @@ fn the_new_stepper_follows_the_old_trajectory_over_a_period() {
     let solve_only = largest_difference(&old, &mixed, l);
     eprintln!("mixed solve, same steps: largest relative difference {solve_only:.2e}");
     // The solves agree to ~1e-12 at a residual of 1e-11 and ~1e-10 at the
-    // motion's 1e-9 (`MOTION_TOL`; tests below); the wall's 4×4 rule from 3
-    // panel sizes on differs from the 8×8 one by ≲ 1e-8 of an entry
-    // (`stepping::WALL_NEAR`), which bounds the change (measured on this
+    // motion's 1e-9 (`MOTION_TOL`; tests below); the wall's 4×4 and 3×3
+    // rules (from 3 and 5 half-diagonals on) differ from the 8×8 one by
+    // ≲ 1e-7 of an entry (`stepping::WALL_NEAR`), and the wall's part of
+    // the operator is small, which bounds the change (measured on this
     // mesh: 9.4e-10 with the motion solved to 1e-11, 5.6e-9 to 1e-9).
     assert!(solve_only < 1e-8, "{solve_only:e}");
     // 2. The new stepper: the steps the tolerance allows, the samples from

@@ -54,8 +54,8 @@ pub struct Panel {
     /// Largest distance from the collocation point to a corner.
     pub size: f64,
     /// Tensor Gauss rules (points, weights including the surface Jacobian)
-    /// with 2, 4 and 8 points per direction.
-    pub rules: [Vec<(Vector3<f64>, f64)>; 3],
+    /// with 2, 3, 4 and 8 points per direction.
+    pub rules: [Vec<(Vector3<f64>, f64)>; 4],
     /// Singular rule for the panel's own collocation point: four Duffy
     /// triangles from the centre to the cell corners, 8 × 8 Gauss points each
     /// (the Duffy Jacobian cancels the `1/r` singularity of the Stokeslet).
@@ -80,11 +80,7 @@ impl Panel {
             moment: rot * self.moment + shift * self.area,
             size: self.size,
             corners: self.corners.map(|c| rot * c + shift),
-            rules: [
-                map(&self.rules[0]),
-                map(&self.rules[1]),
-                map(&self.rules[2]),
-            ],
+            rules: self.rules.each_ref().map(|r| map(r)),
             singular: map(&self.singular),
         }
     }
@@ -263,13 +259,9 @@ pub fn panels(p: &dyn Patch, h: f64) -> Vec<Panel> {
             crate::zeroupper();
             let (ua, ub, va, vb) = cell;
             let point = p.point(0.5 * (ua + ub), 0.5 * (va + vb));
-            let rules = [
-                tensor_rule(p, cell, 2),
-                tensor_rule(p, cell, 4),
-                tensor_rule(p, cell, 8),
-            ];
-            let area = rules[2].iter().map(|(_, w)| w).sum();
-            let moment = rules[2].iter().map(|(y, w)| y * *w).sum();
+            let rules = [2, 3, 4, 8].map(|n| tensor_rule(p, cell, n));
+            let area = rules[3].iter().map(|(_, w)| w).sum();
+            let moment = rules[3].iter().map(|(y, w)| y * *w).sum();
             let corners = [(ua, va), (ub, va), (ub, vb), (ua, vb)].map(|(u, v)| p.point(u, v));
             let size = corners
                 .iter()

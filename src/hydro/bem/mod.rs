@@ -174,12 +174,13 @@ impl<K: Kernel> Scene<K> {
     }
 }
 
-/// Distance-to-size ratios below which the 8×8, 4×4 and 2×2 Gauss rules are
-/// used (beyond the last, the one-point rule). Chosen so that the quadrature
-/// error (measured on the translating sphere, whose exact density is
-/// constant, hence reproduced exactly by the discretisation) stays below
-/// 1e-4 relative at every resolution.
-pub const NEAR: [f64; 3] = [6.0, 12.0, 24.0];
+/// Distance-to-size ratios below which the 8×8, 4×4, 3×3 and 2×2 Gauss
+/// rules are used (beyond the last, the one-point rule); the 3×3 rule only
+/// where a ratio lies between the second and the third. Chosen so that the
+/// quadrature error (measured on the translating sphere, whose exact
+/// density is constant, hence reproduced exactly by the discretisation)
+/// stays below 1e-4 relative at every resolution; no 3×3 tier.
+pub const NEAR: [f64; 4] = [6.0, 12.0, 12.0, 24.0];
 
 /// `∫_panel G(x, y) dS_y` with the rule appropriate to the distance.
 pub fn panel_integral<K: Kernel>(
@@ -197,17 +198,19 @@ pub fn panel_integral_near<K: Kernel>(
     x: &Vector3<f64>,
     p: &Panel,
     is_self: bool,
-    near: &[f64; 3],
+    near: &[f64; 4],
 ) -> nalgebra::Matrix3<f64> {
     let rule: &[(Vector3<f64>, f64)] = if is_self {
         &p.singular
     } else {
         let ratio = kernel.near_distance(x, &p.point) / p.size.max(1e-300);
         if ratio < near[0] {
-            &p.rules[2]
+            &p.rules[3]
         } else if ratio < near[1] {
-            &p.rules[1]
+            &p.rules[2]
         } else if ratio < near[2] {
+            &p.rules[1]
+        } else if ratio < near[3] {
             &p.rules[0]
         } else {
             return kernel.green(x, &p.point) * p.area;
@@ -273,7 +276,7 @@ pub fn assemble_block_near<K: Kernel>(
     targets: &[&Panel],
     sources: &[&Panel],
     same: bool,
-    near: &[f64; 3],
+    near: &[f64; 4],
 ) -> Mat<f64> {
     let mut a = Mat::<f64>::zeros(3 * targets.len(), 3 * sources.len());
     assemble_block_into(kernel, targets, sources, same, near, a.as_mut());
@@ -287,7 +290,7 @@ pub fn assemble_block_into<K: Kernel>(
     targets: &[&Panel],
     sources: &[&Panel],
     same: bool,
-    near: &[f64; 3],
+    near: &[f64; 4],
     dst: faer::MatMut<'_, f64>,
 ) {
     assert_eq!(
