@@ -305,6 +305,8 @@ pub struct Stepper {
     preconditioner: Mutex<Vec<Kept>>,
     /// The wall-side basis of the last low-rank `A_ws` (channel).
     wall_basis: Mutex<Option<Mat<f64>>>,
+    /// The last configuration's blocks, to be overwritten by the next.
+    store: Mutex<stage::BlockStore>,
     /// The last [`HISTORY`] motions solved, the newest last: configuration,
     /// problem, densities in the parts' own frames (body: `qᵀ f`, tail:
     /// `(q R_x(ψ))ᵀ f`) and free components — the starts of later solves
@@ -476,6 +478,7 @@ impl Stepper {
             last_motion: Mutex::new(std::collections::VecDeque::new()),
             preconditioner: Mutex::new(Vec::new()),
             wall_basis: Mutex::new(None),
+            store: Mutex::new(stage::BlockStore::default()),
             last_density: Mutex::new(std::collections::VecDeque::new()),
         })
     }

@@ -148,7 +148,9 @@ impl Stepper {
         let (s, coupling) = self.blocks(sw, nb, q, qt);
         SolveCounters::time(&self.counters.assembly_ns, t0);
         self.counters.solves.fetch_add(1, Ordering::Relaxed);
-        self.motion_mixed(&s, coupling.as_ref(), nb, q, qt, sys)
+        let x = self.motion_mixed(&s, coupling.as_ref(), nb, q, qt, sys);
+        self.recycle(s, coupling);
+        x
     }
 
     fn motion_mixed(

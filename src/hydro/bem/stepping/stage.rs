@@ -9,7 +9,7 @@ use crate::error::{Error, Result};
 use crate::geometry::mesh::Panel;
 use crate::hydro::bem::gmres::{GmresOptions, Operator, gmres};
 use crate::hydro::bem::mixed::{Lu32, Turned, low_rank_rows_from, subtract_product, to_f32};
-use crate::hydro::bem::{Oseen, assemble_block, assemble_block_near};
+use crate::hydro::bem::{Kernel, NEAR, Oseen, assemble_block_into};
 use faer::Mat;
 use nalgebra::Matrix3;
 use std::sync::OnceLock;
@@ -23,7 +23,8 @@ impl Stepper {
     /// The swimmer's single-layer blocks: `A_ss` with the surroundings'
     /// kernel and, with a channel, `A_sw` and `A_ws` (Oseen). `nb` body
     /// panels come first in `sw`; `q` and `qt` turn the body and the tail
-    /// from their reference placement.
+    /// from their reference placement. Written into the storage the last
+    /// configuration gave back ([`Self::recycle`]).
     pub(super) fn blocks(
         &self,
         sw: &[&Panel],
@@ -31,32 +32,61 @@ impl Stepper {
         q: &Matrix3<f64>,
         qt: &Matrix3<f64>,
     ) -> (SwimmerMatrix<'_>, Option<Coupling>) {
+        let mut store = self
+            .store
+            .lock()
+            .map(|mut s| std::mem::take(&mut *s))
+            .unwrap_or_default();
         let ss = match (&self.surroundings, &self.own) {
-            (Surroundings::Wall(w), _) => SwimmerMatrix::Full(assemble_block(w, sw, sw, true)),
-            (_, None) => SwimmerMatrix::Full(assemble_block(&Oseen, sw, sw, true)),
+            (Surroundings::Wall(w), _) => {
+                SwimmerMatrix::Full(assembled(w, sw, sw, true, &NEAR, store.full.take()))
+            }
+            (_, None) => {
+                SwimmerMatrix::Full(assembled(&Oseen, sw, sw, true, &NEAR, store.full.take()))
+            }
             (_, Some(own)) => {
                 let (b, t) = sw.split_at(nb);
                 SwimmerMatrix::Parts {
                     own,
                     q: *q,
                     qt: *qt,
-                    bt: assemble_block(&Oseen, b, t, false),
-                    tb: assemble_block(&Oseen, t, b, false),
+                    bt: assembled(&Oseen, b, t, false, &NEAR, store.bt.take()),
+                    tb: assembled(&Oseen, t, b, false, &NEAR, store.tb.take()),
                 }
             }
         };
         match &self.surroundings {
             Surroundings::Channel(c) => {
                 let wall: Vec<&Panel> = c.panels.iter().collect();
+                let sw_near = &self.wall_near;
                 (
                     ss,
                     Some((
-                        assemble_block_near(&Oseen, sw, &wall, false, &self.wall_near),
-                        assemble_block(&Oseen, &wall, sw, false),
+                        assembled(&Oseen, sw, &wall, false, sw_near, store.sw.take()),
+                        assembled(&Oseen, &wall, sw, false, &NEAR, store.ws.take()),
                     )),
                 )
             }
             _ => (ss, None),
+        }
+    }
+
+    /// Give a configuration's blocks back for the next one to be written
+    /// into ([`Self::blocks`]).
+    pub(super) fn recycle(&self, s: SwimmerMatrix<'_>, coupling: Option<Coupling>) {
+        let Ok(mut store) = self.store.lock() else {
+            return;
+        };
+        match s {
+            SwimmerMatrix::Full(m) => store.full = Some(m),
+            SwimmerMatrix::Parts { bt, tb, .. } => {
+                store.bt = Some(bt);
+                store.tb = Some(tb);
+            }
+        }
+        if let Some((a_sw, a_ws)) = coupling {
+            store.sw = Some(a_sw);
+            store.ws = Some(a_ws);
         }
     }
 
@@ -78,6 +108,7 @@ impl Stepper {
             match self.solve_mixed(&s, coupling.as_ref(), rhs, nb, q, qt) {
                 Ok(x) => {
                     *rhs = x;
+                    self.recycle(s, coupling);
                     return Ok(());
                 }
                 Err(Error::Singular(_) | Error::NoConvergence(_)) => {
@@ -286,6 +317,42 @@ impl Stepper {
         }
         Lu32::factor(s32)
     }
+}
+
+/// Storage of the blocks assembled at every configuration, kept from one
+/// to the next: each is tens of megabytes (base case in its channel: the
+/// body–tail blocks 8 MB each, `A_sw` and `A_ws` 11 MB each), and freshly
+/// allocated they came back from the operating system as untouched pages,
+/// faulted in one at a time as the assembly wrote them (one period:
+/// 279,000 page faults, assembly 1.35–1.40 s; without the allocator giving
+/// the memory back between configurations 63,000 and 0.75–0.78 s).
+#[derive(Default)]
+pub(super) struct BlockStore {
+    full: Option<Mat<f64>>,
+    bt: Option<Mat<f64>>,
+    tb: Option<Mat<f64>>,
+    sw: Option<Mat<f64>>,
+    ws: Option<Mat<f64>>,
+}
+
+/// The block `targets × sources` assembled ([`assemble_block_into`]) into
+/// `spare` when it has the shape (every entry is overwritten), else into a
+/// new matrix.
+fn assembled<K: Kernel>(
+    kernel: &K,
+    targets: &[&Panel],
+    sources: &[&Panel],
+    same: bool,
+    near: &[f64; 4],
+    spare: Option<Mat<f64>>,
+) -> Mat<f64> {
+    let (r, c) = (3 * targets.len(), 3 * sources.len());
+    let mut m = match spare {
+        Some(m) if (m.nrows(), m.ncols()) == (r, c) => m,
+        _ => Mat::zeros(r, c),
+    };
+    assemble_block_into(kernel, targets, sources, same, near, m.as_mut());
+    m
 }
 
 /// Rank of the wall coupling kept in the single-precision preconditioner
