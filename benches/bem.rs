@@ -18,6 +18,10 @@ use heliswim::analysis::period_average;
 use heliswim::io::presets;
 use std::hint::black_box;
 
+/// As the CLI: large matrices on huge pages (`heliswim::alloc`).
+#[global_allocator]
+static ALLOC: heliswim::alloc::HugePages = heliswim::alloc::HugePages;
+
 fn benches(c: &mut Criterion) {
     let mut g = c.benchmark_group("bem");
     g.sample_size(10);

@@ -13,6 +13,10 @@ use heliswim::app::flow::{FlowRequest, Plane, PlaneGrid, flow};
 use heliswim::app::{self, BemOverrides, Overrides, Silent, Source};
 use std::hint::black_box;
 
+/// As the CLI: large matrices on huge pages (`heliswim::alloc`).
+#[global_allocator]
+static ALLOC: heliswim::alloc::HugePages = heliswim::alloc::HugePages;
+
 fn benches(c: &mut Criterion) {
     let mut g = c.benchmark_group("flow");
     g.sample_size(10);

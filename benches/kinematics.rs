@@ -23,6 +23,10 @@ use heliswim::kinematics::{Sampling, Tolerances, TrajectoryOptions, simulate};
 use heliswim::swim::{DofMask, solve};
 use std::hint::black_box;
 
+/// As the CLI: large matrices on huge pages (`heliswim::alloc`).
+#[global_allocator]
+static ALLOC: heliswim::alloc::HugePages = heliswim::alloc::HugePages;
+
 fn benches(c: &mut Criterion) {
     let p = presets::get("e-coli-minicell")
         .unwrap()

@@ -10,6 +10,10 @@ use heliswim::app::bem::{BemRequest, bem_time_stepping};
 use heliswim::app::{Overrides, Silent, Source, load};
 use std::hint::black_box;
 
+/// As the CLI: large matrices on huge pages (`heliswim::alloc`).
+#[global_allocator]
+static ALLOC: heliswim::alloc::HugePages = heliswim::alloc::HugePages;
+
 fn benches(c: &mut Criterion) {
     let mut g = c.benchmark_group("wall");
     g.sample_size(10);

@@ -65,6 +65,7 @@
 //!   velocities are rad/s (rad per time unit) internally; values in Hz are
 //!   labelled so. Plots scale axes to readable units ([`io::units`]).
 
+pub mod alloc;
 pub mod analysis;
 pub mod app;
 pub mod error;

@@ -15,6 +15,11 @@ use pyo3::exceptions::{PyKeyboardInterrupt, PyRuntimeError, PyValueError};
 use pyo3::prelude::*;
 use pyo3::types::{PyBool, PyDict, PyFloat, PyInt, PyList, PyString, PyTuple};
 
+/// As the CLI: large matrices on huge pages (`heliswim::alloc`); the
+/// extension's own allocations only (Python's are its own).
+#[global_allocator]
+static ALLOC: heliswim::alloc::HugePages = heliswim::alloc::HugePages;
+
 create_exception!(
     _heliswim,
     ConfigError,

@@ -11,6 +11,10 @@ use heliswim::{Error, Result};
 use std::process::ExitCode;
 use std::sync::Mutex;
 
+/// Large matrices on huge pages ([`heliswim::alloc`]).
+#[global_allocator]
+static ALLOC: heliswim::alloc::HugePages = heliswim::alloc::HugePages;
+
 /// Progress on stderr: a bar for counted work, a spinner for one long step
 /// (indicatif hides both when stderr is not a terminal).
 struct Bar(Mutex<Option<indicatif::ProgressBar>>);
