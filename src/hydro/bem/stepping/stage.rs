@@ -279,7 +279,8 @@ impl Stepper {
     }
 
     /// The Schur complement formed (the wall term through a low-rank `A_ws`
-    /// when it is accurate to [`WALL_RANK_TOL`]) and LU-factored in `f32`.
+    /// of a rank in [`WALL_RANKS`] when it is accurate to [`WALL_RANK_TOL`])
+    /// and LU-factored in `f32`.
     fn build_preconditioner(
         &self,
         s: &SwimmerMatrix<'_>,
@@ -295,7 +296,10 @@ impl Stepper {
             let mut basis = self.wall_basis.lock().map_err(|_| {
                 Error::NonFinite("time-stepping wall basis (a solve panicked)".into())
             })?;
-            let found = low_rank_rows_from(a_ws, basis.as_ref(), WALL_RANK, WALL_RANK_TOL);
+            // The smallest rank of WALL_RANKS that meets the tolerance.
+            let found = WALL_RANKS
+                .iter()
+                .find_map(|&k| low_rank_rows_from(a_ws, basis.as_ref(), k, WALL_RANK_TOL));
             let found = found.map(|(q, p, b)| {
                 *basis = Some(b);
                 (q, p)
@@ -355,16 +359,22 @@ fn assembled<K: Kernel>(
     m
 }
 
-/// Rank of the wall coupling kept in the single-precision preconditioner
-/// (the channel wall is far from the swimmer, so `A_ws` is numerically low
-/// rank: for the base case in its 10 × 10 channel, 101 singular values above
-/// 1e-6 of the largest among 600).
-const WALL_RANK: usize = 160;
+/// Ranks of the wall coupling tried in the single-precision preconditioner,
+/// the smallest first (the channel wall is far from the swimmer, so `A_ws`
+/// is numerically low rank: for the base case in its 10 × 10 channel, 101
+/// singular values above 1e-6 of the largest among 600); when none meets
+/// [`WALL_RANK_TOL`], the wall term is formed whole.
+const WALL_RANKS: [usize; 2] = [64, 160];
 
 /// Relative Frobenius error of the low-rank `A_ws` accepted in the
-/// preconditioner: comparable with the single-precision LU's own error
-/// (κ·u₃₂ ≈ 1e-5), so GMRES still refines in one or two steps.
-const WALL_RANK_TOL: f64 = 1e-6;
+/// preconditioner. The wall's part of the Schur complement is small, so
+/// its error here is a far smaller part of the preconditioner's than the
+/// single-precision LU's own. Base case in its channel, one period (9
+/// preconditioners built): the same 193 GMRES steps at 1e-6 (rank 160),
+/// 1e-4 (rank 64) and 1e-3 (rank 48); factorisations 1.26 → 1.00 s from
+/// 1e-6 to 1e-4 (one CLI run each, 2-core AMD EPYC), every CSV column moved
+/// by ≤ 1.6e-11 of its largest value (the solves' tolerance).
+const WALL_RANK_TOL: f64 = 1e-4;
 
 /// Preconditioners kept, the oldest dropped first: the integrator's stages
 /// and the samples between them visit phases out of order (a step's stages
