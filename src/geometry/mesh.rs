@@ -69,6 +69,21 @@ pub struct Panel {
 impl Panel {
     /// The panel moved rigidly: `y ↦ rot·y + shift`.
     pub fn transformed(&self, rot: &nalgebra::Matrix3<f64>, shift: &Vector3<f64>) -> Panel {
+        self.moved(rot, shift, true)
+    }
+
+    /// [`Panel::transformed`], the singular rule moved too only when
+    /// `singular` (otherwise left empty: the moved panel's integral over
+    /// itself is not available). Of a panel's 349 quadrature points the
+    /// singular rule holds 256; the time stepper's moved panels never meet
+    /// themselves in free space or a channel (their own blocks are turned
+    /// from the reference ones), so it skips them.
+    pub fn moved(
+        &self,
+        rot: &nalgebra::Matrix3<f64>,
+        shift: &Vector3<f64>,
+        singular: bool,
+    ) -> Panel {
         let map = |v: &[(Vector3<f64>, f64)]| {
             v.iter()
                 .map(|(y, w)| (rot * y + shift, *w))
@@ -81,7 +96,11 @@ impl Panel {
             size: self.size,
             corners: self.corners.map(|c| rot * c + shift),
             rules: self.rules.each_ref().map(|r| map(r)),
-            singular: map(&self.singular),
+            singular: if singular {
+                map(&self.singular)
+            } else {
+                Vec::new()
+            },
         }
     }
 }

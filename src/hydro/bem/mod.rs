@@ -201,6 +201,10 @@ pub fn panel_integral_near<K: Kernel>(
     near: &[f64; 4],
 ) -> nalgebra::Matrix3<f64> {
     let rule: &[(Vector3<f64>, f64)] = if is_self {
+        debug_assert!(
+            !p.singular.is_empty(),
+            "a panel moved without its singular rule"
+        );
         &p.singular
     } else {
         let ratio = kernel.near_distance(x, &p.point) / p.size.max(1e-300);

@@ -705,11 +705,14 @@ impl Stepper {
         let q: Matrix3<f64> = config.orientation.to_rotation_matrix().into_inner();
         let r = config.position;
         let tail_rot = q * rot_x(config.tail_phase);
-        let body: Vec<Panel> = self.body.iter().map(|p| p.transformed(&q, &r)).collect();
+        // The singular rules only where the swimmer's whole matrix is
+        // assembled at each placement (above a plane wall).
+        let own = self.own.is_none();
+        let body: Vec<Panel> = self.body.iter().map(|p| p.moved(&q, &r, own)).collect();
         let tail: Vec<Panel> = self
             .tail0
             .iter()
-            .map(|p| p.transformed(&tail_rot, &r))
+            .map(|p| p.moved(&tail_rot, &r, own))
             .collect();
         let placed = Placed {
             body,
