@@ -20,7 +20,7 @@
 //!
 //! Binaries opt in (the CLI, the benchmarks, the Python extension):
 //!
-//! ```ignore
+//! ```text
 //! #[global_allocator]
 //! static ALLOC: heliswim::alloc::HugePages = heliswim::alloc::HugePages;
 //! ```
