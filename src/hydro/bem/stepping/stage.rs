@@ -163,8 +163,9 @@ impl Stepper {
     }
 
     /// Run `attempt` (a GMRES solve with the given preconditioner, step
-    /// limit and whether the preconditioner was built for this placement) with the single-precision LU of the Schur complement — the
-    /// kept one nearest in tail phase, turned to the current placement,
+    /// limit and whether the preconditioner was built for this placement)
+    /// with the single-precision LU of the Schur complement — the kept one
+    /// nearest in tail phase, turned to the current placement,
     /// while the tail has turned less than `mixed.reuse_phase` relative to
     /// the body since and `attempt` converges within
     /// `mixed.reuse_max_iterations`; a new one otherwise (then kept).
