@@ -350,3 +350,49 @@ fn a_motion_solve_that_does_not_converge_falls_back_to_the_resistance() {
     let diff = (got.velocity - want.velocity).norm() / want.velocity.norm();
     assert!(diff < 1e-13, "{diff:e}");
 }
+
+/// The interpolated start of the motion solves (`mixed.guess_points`)
+/// changes where GMRES starts, not where it stops: over a period of the
+/// coarse channel case the trajectory equals the one started from the
+/// preconditioned right-hand side to the solves' tolerance (both stop at a
+/// relative residual of 1e-9, κ ≈ 10³: ≲ 1e-6; measured 3.9e-9; bar 1e-7),
+/// on the same integrator steps, in fewer GMRES steps.
+#[test]
+fn the_interpolated_start_changes_the_steps_not_the_trajectory() {
+    let p = coarse_channel_case();
+    let opts = TrajectoryOptions {
+        duration: 0.9321523039471663,
+        intervals: 16,
+        tolerances: Tolerances {
+            rtol: 1e-5,
+            atol: 1e-8,
+        },
+        length_scale: p.swimmer.body.axial_length(),
+        sampling: Sampling::Interpolated,
+    };
+    let run = |s: &Stepper| simulate(s, &p.actuation, &p.dofs, &opts, &mut |_, _| {}).unwrap();
+    let mut plain = stepper(&p);
+    plain.mixed.guess_points = 0;
+    let a = run(&plain);
+    let guessed = stepper(&p);
+    assert_eq!(
+        guessed.mixed.guess_points,
+        heliswim::hydro::bem::stepping::GUESS_POINTS
+    );
+    let b = run(&guessed);
+    assert_eq!(a.stats, b.stats, "the integrator took the same steps");
+    let worst = largest_difference(&a, &b, opts.length_scale);
+    let (sa, sb) = (plain.summary(), guessed.summary());
+    eprintln!(
+        "GMRES steps {} -> {} ({} and {} solves); largest relative difference {worst:.2e}",
+        sa.gmres_steps, sb.gmres_steps, sa.solves, sb.solves
+    );
+    assert_eq!(sa.solves, sb.solves);
+    assert!(worst < 1e-7, "{worst:e}");
+    assert!(
+        sb.gmres_steps < sa.gmres_steps,
+        "{} vs {}",
+        sb.gmres_steps,
+        sa.gmres_steps
+    );
+}

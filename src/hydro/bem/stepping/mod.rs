@@ -53,6 +53,7 @@ use faer::Mat;
 use nalgebra::{Matrix3, Vector3};
 pub use stage::KEPT;
 use stage::Kept;
+pub use start::GUESS_POINTS;
 use start::Solved;
 use std::sync::Mutex;
 use std::sync::atomic::{AtomicU64, AtomicUsize, Ordering};
@@ -92,7 +93,7 @@ pub const MOTION_TOL: f64 = 1e-9;
 
 /// Settings of the mixed-precision solve (defaults: [`MIXED_TOL`],
 /// [`MOTION_TOL`], [`MIXED_MAX_ITERATIONS`], [`REUSE_PHASE`],
-/// [`REUSE_MAX_ITERATIONS`]).
+/// [`REUSE_MAX_ITERATIONS`], [`GUESS_POINTS`]).
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct MixedOptions {
     /// Relative residual GMRES reaches in every column (resistances).
@@ -107,6 +108,11 @@ pub struct MixedOptions {
     pub reuse_phase: f64,
     /// GMRES steps with a kept preconditioner before a new one is built.
     pub reuse_max_iterations: usize,
+    /// Solved motions interpolated in tail phase for the start of a motion
+    /// solve with a kept preconditioner (`stepping/start.rs`; 0: start from
+    /// the preconditioned right-hand side, or from a nearly equal
+    /// configuration solved just before).
+    pub guess_points: usize,
 }
 
 impl Default for MixedOptions {
@@ -117,6 +123,7 @@ impl Default for MixedOptions {
             max_iterations: MIXED_MAX_ITERATIONS,
             reuse_phase: REUSE_PHASE,
             reuse_max_iterations: REUSE_MAX_ITERATIONS,
+            guess_points: GUESS_POINTS,
         }
     }
 }

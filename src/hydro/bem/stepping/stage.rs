@@ -423,3 +423,29 @@ impl Operator for SchurOperator<'_> {
         crate::zeroupper();
     }
 }
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::geometry::Body;
+    use crate::geometry::mesh::body_surface;
+
+    #[test]
+    fn a_block_written_into_kept_storage_equals_a_fresh_one() {
+        // Every entry is overwritten: storage full of NaN gives the fresh
+        // assembly bit for bit; storage of the wrong shape is replaced.
+        let a = body_surface(&Body::sphere(1.0).unwrap(), 0.4);
+        let b: Vec<Panel> = a
+            .iter()
+            .map(|p| p.transformed(&Matrix3::identity(), &nalgebra::Vector3::new(2.0, 0.1, 0.0)))
+            .collect();
+        let (a, b): (Vec<&Panel>, Vec<&Panel>) = (a.iter().collect(), b.iter().collect());
+        let fresh = assembled(&Oseen, &a, &b, false, &NEAR, None);
+        let (r, c) = (3 * a.len(), 3 * b.len());
+        let nan = Mat::from_fn(r, c, |_, _| f64::NAN);
+        assert_eq!(assembled(&Oseen, &a, &b, false, &NEAR, Some(nan)), fresh);
+        let wrong = Mat::from_fn(r + 3, c, |_, _| f64::NAN);
+        assert_eq!(assembled(&Oseen, &a, &b, false, &NEAR, Some(wrong)), fresh);
+        assert!(fresh.norm_l2() > 0.0 && fresh.norm_l2().is_finite());
+    }
+}

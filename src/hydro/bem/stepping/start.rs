@@ -27,7 +27,7 @@ const HISTORY: usize = 8;
 /// channel, one period (57 configurations): 4.3 GMRES steps per
 /// configuration from the preconditioned right-hand side, 3.4 from 3 or 4
 /// points, 3.6 from 5 (the farther points spoil the extrapolation).
-const GUESS_POINTS: usize = 3;
+pub const GUESS_POINTS: usize = 3;
 
 /// Largest Lagrange weight of an interpolated start: beyond it the phase
 /// lies far outside its points (the step's stage at `0.8 h` from those at
@@ -101,7 +101,7 @@ impl Stepper {
     /// A start for the motion solve of `config` (densities in the parts' own
     /// frames, free components, and whether it is a nearly equal
     /// configuration's solution): a configuration within [`NEARLY_SAME`]
-    /// solved before, else the [`GUESS_POINTS`] solutions of the same
+    /// solved before, else the `mixed.guess_points` solutions of the same
     /// problem nearest in tail phase, Lagrange-interpolated in phase.
     ///
     /// In the parts' own frames the densities and the free components are
@@ -126,7 +126,10 @@ impl Stepper {
         {
             return Some((s.f.clone(), s.q.clone(), true));
         }
-        let k = GUESS_POINTS;
+        let k = self.mixed.guess_points;
+        if k == 0 {
+            return None;
+        }
         let psi = config.tail_phase;
         let mut by: Vec<&Solved> = same;
         by.sort_by(|a, b| {
