@@ -362,3 +362,34 @@ fn unknown_preset_and_missing_file() {
     assert_eq!(out.status.code(), Some(2));
     assert!(String::from_utf8_lossy(&out.stderr).contains("--preset"));
 }
+
+#[test]
+fn dry_run_gives_the_plan_of_the_solve_asked_for() {
+    // The one-solve plan and, with --time-stepping, the stepper's own (the
+    // one it checks before meshing): the same panels, different memory.
+    let one = json(&heliswim(&[
+        "bem",
+        "--preset",
+        "base-case",
+        "--dry-run",
+        "--json",
+    ]));
+    let step = json(&heliswim(&[
+        "bem",
+        "--preset",
+        "base-case",
+        "--time-stepping",
+        "--dry-run",
+        "--json",
+    ]));
+    assert_eq!(one["unknowns"], 2916);
+    assert_eq!(step["unknowns"], 2916);
+    assert!(step["solver"].as_str().unwrap().contains("time stepping"));
+    let bytes = |v: &serde_json::Value| v["memory_bytes"].as_u64().unwrap();
+    assert!(
+        bytes(&step) > bytes(&one),
+        "{} vs {}",
+        bytes(&step),
+        bytes(&one)
+    );
+}

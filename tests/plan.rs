@@ -6,7 +6,7 @@ use heliswim::hydro::bem::plan::{ResourcePlan, limit, set_limit};
 #[test]
 fn the_memory_limit_refuses_and_throttles() {
     let input = app::load(&Source::Preset("base-case".into()), &Overrides::default()).unwrap();
-    let plan = app::bem::plan_report(&input, &Default::default()).unwrap();
+    let plan = app::bem::plan_report(&input, &Default::default(), false).unwrap();
     // The base case in its channel: 972 panels (README: 2916 unknowns), by
     // the mixed-precision dense solve `auto` picks: the 68 MB matrix and its
     // 34 MB single-precision LU.
@@ -23,7 +23,7 @@ fn the_memory_limit_refuses_and_throttles() {
         "{e}"
     );
     assert!(
-        !app::bem::plan_report(&input, &Default::default())
+        !app::bem::plan_report(&input, &Default::default(), false)
             .unwrap()
             .fits
     );
@@ -54,10 +54,19 @@ fn the_memory_limit_refuses_and_throttles() {
     assert!(e.contains("too large"), "{e}");
     // Time stepping has its own plan (the swimmer's matrix in two precisions,
     // the kept factorisations, the wall's blocks): for the base case in its
-    // channel within 30 % of the 285–314 MB peak measured with /usr/bin/time.
+    // channel 249 MB, within 30 % of the 209–228 MB peak measured with
+    // /usr/bin/time (2026-12-18; 285–314 MB before the blocks' storage was
+    // kept between configurations). `--dry-run --time-stepping` reports it.
     let step = ResourcePlan::stepping(plan.plan.panels, heliswim::hydro::bem::stepping::KEPT);
     let mb = step.memory_bytes as f64 / 1e6;
-    assert!((205.0..380.0).contains(&mb), "{mb} MB");
+    assert!((0.7 * 228.0..1.3 * 209.0).contains(&mb), "{mb} MB");
+    let dry = app::bem::plan_report(&input, &Default::default(), true).unwrap();
+    assert_eq!(dry.plan.memory_bytes, step.memory_bytes);
+    assert!(
+        dry.plan.solver.contains("time stepping"),
+        "{}",
+        dry.plan.solver
+    );
     set_limit(Some(step.memory_bytes - 1));
     let req = app::bem::BemRequest {
         periods: 1,

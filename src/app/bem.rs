@@ -460,11 +460,23 @@ impl PlanReport {
 }
 
 /// The resource plan of the boundary-integral solve of `input` (with the
-/// overrides), without meshing or solving: `--dry-run`.
-pub fn plan_report(input: &Loaded, overrides: &BemOverrides) -> Result<PlanReport> {
+/// overrides), without meshing or solving: `--dry-run`; with
+/// `time_stepping`, the time stepper's plan (the one it checks before it
+/// meshes: [`crate::hydro::bem::plan::ResourcePlan::stepping`]).
+pub fn plan_report(
+    input: &Loaded,
+    overrides: &BemOverrides,
+    time_stepping: bool,
+) -> Result<PlanReport> {
     let config = configured(input, overrides)?;
     let p = super::problem(&config)?;
-    let plan = crate::hydro::bem::swimmer::plan(&p.swimmer, &p.mesh, p.channel.as_ref())?;
+    let mut plan = crate::hydro::bem::swimmer::plan(&p.swimmer, &p.mesh, p.channel.as_ref())?;
+    if time_stepping {
+        plan = crate::hydro::bem::plan::ResourcePlan::stepping(
+            plan.panels,
+            crate::hydro::bem::stepping::KEPT,
+        );
+    }
     let (limit_bytes, limit_source) = crate::hydro::bem::plan::limit();
     Ok(PlanReport {
         source: input.source.clone(),

@@ -230,10 +230,10 @@ fn ring_panels(p: &dyn Patch, h: f64, a: f64, b: f64) -> usize {
     ((p.circumference(u) / (h * p.grading(u))).round() as usize).max(3)
 }
 
-/// Bytes one panel holds: its fields and its quadrature points (2², 4² and
-/// 8² tensor rules and the 4 × 8² Duffy rule).
-pub const PANEL_BYTES: usize =
-    std::mem::size_of::<Panel>() + (4 + 16 + 64 + 256) * std::mem::size_of::<(Vector3<f64>, f64)>();
+/// Bytes one panel holds: its fields and its quadrature points (2², 3², 4²
+/// and 8² tensor rules and the 4 × 8² Duffy rule).
+pub const PANEL_BYTES: usize = std::mem::size_of::<Panel>()
+    + (4 + 9 + 16 + 64 + 256) * std::mem::size_of::<(Vector3<f64>, f64)>();
 
 /// The number of panels [`panels`] would cut `p` into at spacing `h`,
 /// computed from the ring layout alone (nothing meshed); `None` when it would

@@ -84,7 +84,14 @@ fn run(cmd: &Command) -> Result<()> {
         app::bem::set_max_memory(b.max_memory.as_deref())?;
         if b.dry_run {
             let input = cmd.input().expect("BEM commands have an input");
-            let r = app::bem::plan_report(&input.load()?, &b.overrides())?;
+            let stepping = matches!(
+                cmd,
+                Command::Bem {
+                    time_stepping: true,
+                    ..
+                }
+            );
+            let r = app::bem::plan_report(&input.load()?, &b.overrides(), stepping)?;
             return emit(&r, cmd.json(), |r| r.human());
         }
     }
