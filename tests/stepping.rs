@@ -124,6 +124,22 @@ fn coarse_channel_case() -> Problem {
     config.problem().unwrap()
 }
 
+/// One period of the relative rotation (the base case turns its tail at
+/// about 1.07 f relative to the body; 0.93 time units) in the CLI's 16
+/// samples, at the CLI's tolerance.
+fn one_period(p: &Problem, sampling: Sampling) -> TrajectoryOptions {
+    TrajectoryOptions {
+        duration: 0.9321523039471663,
+        intervals: 16,
+        tolerances: Tolerances {
+            rtol: 1e-5,
+            atol: 1e-8,
+        },
+        length_scale: p.swimmer.body.axial_length(),
+        sampling,
+    }
+}
+
 /// Largest difference between two trajectories' samples: positions
 /// relative to the body length, orientation and phase absolute (rad),
 /// velocity relative.
@@ -151,18 +167,7 @@ fn the_new_stepper_follows_the_old_trajectory_over_a_period() {
     d.solve = StepSolve::Double;
     d.wall_near = heliswim::hydro::bem::NEAR;
     let s = stepper(&p);
-    // One period of the relative rotation (the base case turns its tail at
-    // about 1.07 f relative to the body; 0.93 time units).
-    let mut opts = TrajectoryOptions {
-        duration: 0.9321523039471663,
-        intervals: 16,
-        tolerances: Tolerances {
-            rtol: 1e-5,
-            atol: 1e-8,
-        },
-        length_scale: p.swimmer.body.axial_length(),
-        sampling: Sampling::OnSteps,
-    };
+    let mut opts = one_period(&p, Sampling::OnSteps);
     let l = opts.length_scale;
     let run = |s: &Stepper, o: &TrajectoryOptions| {
         simulate(s, &p.actuation, &p.dofs, o, &mut |_, _| {}).unwrap()
@@ -360,16 +365,7 @@ fn a_motion_solve_that_does_not_converge_falls_back_to_the_resistance() {
 #[test]
 fn the_interpolated_start_changes_the_steps_not_the_trajectory() {
     let p = coarse_channel_case();
-    let opts = TrajectoryOptions {
-        duration: 0.9321523039471663,
-        intervals: 16,
-        tolerances: Tolerances {
-            rtol: 1e-5,
-            atol: 1e-8,
-        },
-        length_scale: p.swimmer.body.axial_length(),
-        sampling: Sampling::Interpolated,
-    };
+    let opts = one_period(&p, Sampling::Interpolated);
     let run = |s: &Stepper| simulate(s, &p.actuation, &p.dofs, &opts, &mut |_, _| {}).unwrap();
     let mut plain = stepper(&p);
     plain.mixed.guess_points = 0;
