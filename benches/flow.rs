@@ -9,7 +9,7 @@
 //!   profile body at the sphere's volume, panels 0.06 D, dense solve).
 
 use criterion::{Criterion, criterion_group, criterion_main};
-use heliswim::app::flow::{FlowRequest, Plane, PlaneGrid, flow};
+use heliswim::app::flow::{FlowRequest, Plane, flow};
 use heliswim::app::{self, BemOverrides, Overrides, Silent, Source};
 use std::hint::black_box;
 
@@ -22,12 +22,7 @@ fn benches(c: &mut Criterion) {
     g.sample_size(10);
     let l = app::load(&Source::Preset("base-case".into()), &Overrides::default()).unwrap();
     let req = FlowRequest {
-        grid: Some(PlaneGrid {
-            plane: Plane::Xy,
-            extent: None,
-            resolution: 120,
-            offset: 0.0,
-        }),
+        plane: Some(Plane::Xy),
         overrides: BemOverrides {
             free_space: true,
             ..Default::default()

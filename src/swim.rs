@@ -25,7 +25,7 @@ use nalgebra::{SMatrix, SVector, Vector3, Vector6};
 use serde::{Deserialize, Serialize};
 
 /// Where the tail's spin rate `ω` is prescribed.
-#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize, Default)]
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize, Default, clap::ValueEnum)]
 #[serde(rename_all = "lowercase")]
 pub enum ActuationFrame {
     /// Tail spins at `ω` about `x` in the lab frame; body counter-rotation free (default).

@@ -84,7 +84,7 @@ fn capsule_validation_does_not_solve_and_reports_are_finite() {
     // `prepare` does it once, after which it is cached.
     app::prepare(&p, &Silent).unwrap();
     assert!(!heliswim::hydro::body::needs_solve(&p.swimmer.body));
-    let r = app::rft::rft(&from(&c), 64, &Silent).unwrap();
+    let r = app::rft::rft(&from(&c), &app::rft::RftRequest { phases: 64 }, &Silent).unwrap();
     assert!(r.mean_velocity[0].is_finite() && r.mean_velocity[0] != 0.0);
 }
 
@@ -139,7 +139,9 @@ fn bem_overrides_use_options_not_nan_markers() {
 fn counts_are_checked_before_work() {
     let l = preset("e-coli-minicell");
     for phases in [0, 3, usize::MAX] {
-        let e = app::rft::rft(&l, phases, &Silent).unwrap_err().to_string();
+        let e = app::rft::rft(&l, &app::rft::RftRequest { phases }, &Silent)
+            .unwrap_err()
+            .to_string();
         assert!(e.contains("--phases"), "{e}");
     }
     let req = app::rft::TrajectoryRequest {

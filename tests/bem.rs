@@ -529,7 +529,15 @@ fn hi_coefficients_of_the_base_case() {
     // Table VI in the channel and in free space, each coefficient converged
     // under one refinement (bar 2 %; measured ≤ 0.73 %).
     let input = app::load(&Source::Preset("base-case".into()), &Overrides::default()).unwrap();
-    let report = app::hi::hi(&input, &Default::default(), 64, false, &Silent).unwrap();
+    let report = app::hi::hi(
+        &input,
+        &app::hi::HiRequest {
+            quick: false,
+            ..Default::default()
+        },
+        &Silent,
+    )
+    .unwrap();
     let free = report
         .free_space
         .expect("free-space comparison of a channel case");
@@ -571,7 +579,15 @@ fn hi_coefficients_of_the_base_case() {
 #[test]
 fn improved_rft_trajectory_is_closer_to_the_boundary_integral_than_classic() {
     let input = app::load(&Source::Preset("base-case".into()), &Overrides::default()).unwrap();
-    let v = app::compare::compare(&input, 3, None, &Silent).unwrap();
+    let v = app::compare::compare(
+        &input,
+        &app::compare::CompareRequest {
+            periods: 3,
+            plot: None,
+        },
+        &Silent,
+    )
+    .unwrap();
     let d = |i: usize| v.runs[i].distance_from_boundary_integral;
     // Measured over 3 periods: classic 0.087 D, improved 0.038 D from the BEM end point.
     assert!(d(1) < 0.6 * d(0), "improved {} vs classic {}", d(1), d(0));

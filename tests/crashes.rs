@@ -288,3 +288,52 @@ fn bad_walls_and_wall_only_flags() {
         "--plot",
     );
 }
+
+#[test]
+fn a_part_header_naming_zero_shards_is_refused() {
+    // Once a division by zero (exit 101) in `sweep merge`.
+    let part = tmp("zero-shards.csv");
+    std::fs::write(
+        &part,
+        "# heliswim sweep part 0/0; fingerprint 0123456789abcdef; cases 2\ncase,status\n0,ok\n",
+    )
+    .unwrap();
+    let out = tmp("zero-merged.csv");
+    refused(
+        &[
+            "sweep",
+            "merge",
+            part.to_str().unwrap(),
+            "--out",
+            out.to_str().unwrap(),
+        ],
+        "0 shards",
+    );
+    // The library refuses such a shard too.
+    assert!(heliswim::analysis::sweep::Shard::new(0, 0).is_err());
+    assert!(heliswim::analysis::sweep::Shard::new(2, 2).is_err());
+}
+
+#[test]
+fn more_points_than_the_plane_cap_are_refused() {
+    // One more point than a plane may have: refused while reading, before
+    // any solve (the cap of `flow --plane` holds for `--points` too).
+    let n = heliswim::app::flow::MAX_GRID_POINTS + 1;
+    let mut text = String::with_capacity(12 * n + 8);
+    text.push_str("x,y,z\n");
+    for i in 0..n {
+        text.push_str(&format!("{},0,5\n", i % 7));
+    }
+    let points = tmp("too-many-points.csv");
+    std::fs::write(&points, text).unwrap();
+    refused(
+        &[
+            "flow",
+            "--preset",
+            "base-case",
+            "--points",
+            points.to_str().unwrap(),
+        ],
+        "250000 points",
+    );
+}

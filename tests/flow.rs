@@ -2,18 +2,16 @@
 //! of the free and the dragged swimmer, no-slip on the body, points inside
 //! the parts, frames, bad input.
 
-use heliswim::app::flow::{
-    FlowFrame, FlowReport, FlowRequest, Plane, PlaneGrid, flow, read_points,
-};
+use heliswim::app::flow::{FlowFrame, FlowReport, FlowRequest, Plane, flow, read_points};
 use heliswim::app::{self, BemOverrides, Overrides, Silent, Source};
 
 fn run(points: Vec<[f64; 3]>, tail_not_rotating: bool, frame: FlowFrame) -> FlowReport {
     let l = app::load(&Source::Preset("base-case".into()), &Overrides::default()).unwrap();
     let req = FlowRequest {
         points,
-        tail_not_rotating,
+        tail_rotating: !tail_not_rotating,
         phase: 0.3,
-        frame,
+        flow_frame: frame,
         overrides: BemOverrides {
             free_space: true,
             ..Default::default()
@@ -143,12 +141,10 @@ fn base() -> app::Loaded {
 
 fn plane_request(plane: Plane, extent: Option<[f64; 4]>, resolution: usize) -> FlowRequest {
     FlowRequest {
-        grid: Some(PlaneGrid {
-            plane,
-            extent,
-            resolution,
-            offset: 0.2,
-        }),
+        plane: Some(plane),
+        extent,
+        resolution,
+        offset: 0.2,
         phase: 0.3,
         overrides: BemOverrides {
             free_space: true,
@@ -234,7 +230,7 @@ fn bad_planes_are_clear_errors() {
     r.vtk = Some("x.vtk".into());
     assert!(err(r).contains("--vtk"));
     let mut r = plane_request(Plane::Xy, None, 10);
-    r.grid = None;
+    r.plane = None;
     r.points = vec![[5.0, 0.0, 0.0]];
     r.plot = Some("x.png".into());
     assert!(err(r).contains("--plot"));

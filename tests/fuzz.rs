@@ -127,7 +127,7 @@ fn exercise(text: &str) -> bool {
         &Overrides::default(),
     )
     .unwrap();
-    match app::rft::rft(&input, 16, &Silent) {
+    match app::rft::rft(&input, &app::rft::RftRequest { phases: 16 }, &Silent) {
         Ok(r) => {
             assert!(
                 r.mean_velocity.iter().all(|v| v.is_finite()),

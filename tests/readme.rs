@@ -39,7 +39,9 @@ fn readme_tables_are_the_commands_output() {
         "refinement study",
     );
     check(
-        &app::validate::validate(1.0, &Silent).unwrap().human(),
+        &app::validate::validate(&Default::default(), &Silent)
+            .unwrap()
+            .human(),
         &readme,
         "validation",
     );

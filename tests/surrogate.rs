@@ -43,8 +43,17 @@ fn surrogate_beats_classic_rft_on_held_out_amplitudes() {
         let mut geo = base.clone();
         geo.tail.amplitude = b0;
         let speed = |r: app::AverageReport| r.mean_velocity[0];
-        let classic = speed(app::rft::rft(&loaded(&geo), 64, &Silent).unwrap());
-        let surrogate = speed(app::rft::rft(&loaded(&with_table(&geo)), 64, &Silent).unwrap());
+        let classic = speed(
+            app::rft::rft(&loaded(&geo), &app::rft::RftRequest { phases: 64 }, &Silent).unwrap(),
+        );
+        let surrogate = speed(
+            app::rft::rft(
+                &loaded(&with_table(&geo)),
+                &app::rft::RftRequest { phases: 64 },
+                &Silent,
+            )
+            .unwrap(),
+        );
         let bem = speed(app::bem::bem(&loaded(&geo), &Default::default(), &Silent).unwrap());
         // The surrogate at least halves classic RFT's speed error (README).
         // Measured: B₀ = 0.0875 classic −0.0541, surrogate −0.0389, BEM −0.0286
@@ -54,7 +63,15 @@ fn surrogate_beats_classic_rft_on_held_out_amplitudes() {
             "B0 {b0}: {classic} {surrogate} {bem}"
         );
         // Lateral-force phase: the surrogate's φ against the BEM's own; classic RFT has φ = 0.
-        let hi = app::hi::hi(&loaded(&geo), &Default::default(), 64, true, &Silent).unwrap();
+        let hi = app::hi::hi(
+            &loaded(&geo),
+            &app::hi::HiRequest {
+                quick: true,
+                ..Default::default()
+            },
+            &Silent,
+        )
+        .unwrap();
         let phi_bem = hi.main.hi.phase_angle;
         let table_rows = heliswim::analysis::surrogate::HiTable::read(&t)
             .unwrap()
@@ -74,9 +91,13 @@ fn surrogate_beats_classic_rft_on_held_out_amplitudes() {
     // Outside the table's range: a clear error naming the key, exit 2 from the CLI.
     let mut out_of_range = with_table(&base);
     out_of_range.tail.amplitude = 0.3;
-    let e = app::rft::rft(&loaded(&out_of_range), 64, &Silent)
-        .unwrap_err()
-        .to_string();
+    let e = app::rft::rft(
+        &loaded(&out_of_range),
+        &app::rft::RftRequest { phases: 64 },
+        &Silent,
+    )
+    .unwrap_err()
+    .to_string();
     assert!(e.contains("tail.amplitude"), "{e}");
     let p = dir.join("out.toml");
     std::fs::write(&p, out_of_range.to_toml()).unwrap();

@@ -338,7 +338,7 @@ fn failed_cases_are_recorded_and_survive_shards_and_merge() {
     );
     let mut parts = Vec::new();
     for k in 0..2 {
-        let shard = Shard { index: k, count: 2 };
+        let shard = Shard::new(k, 2).unwrap();
         let r = run(
             &base,
             &axes,

@@ -19,14 +19,22 @@ fn v_alginolyticus_row_is_converged_and_consistent() {
         &Overrides::default(),
     )
     .unwrap();
-    let rft = app::rft::rft(&input, 64, &Silent).unwrap();
+    let rft = app::rft::rft(&input, &app::rft::RftRequest { phases: 64 }, &Silent).unwrap();
     assert_eq!(r.rft_lab_frame.speed, rft.mean_velocity[0].abs());
     // the BEM factors as `heliswim hi --quick` extracts them,
-    let hi = app::hi::hi(&input, &Default::default(), 64, true, &Silent).unwrap();
+    let hi = app::hi::hi(
+        &input,
+        &app::hi::HiRequest {
+            quick: true,
+            ..Default::default()
+        },
+        &Silent,
+    )
+    .unwrap();
     assert_eq!(r.bem_extracted.upsilon_t_x, hi.main.hi.upsilon_t_x);
     assert_eq!(r.bem_extracted.upsilon_r_x, hi.main.hi.upsilon_r_x);
     // and the calibrated factors reproduce the observation (to the 1e-10 tolerance).
-    let cal = app::rft::calibrate(&input, None, None, 1e-10, &Silent).unwrap();
+    let cal = app::rft::calibrate(&input, &Default::default(), &Silent).unwrap();
     assert_eq!(r.calibrated.upsilon_t_x, cal.upsilon_t_x);
     assert!((cal.speed / r.observed.speed - 1.0).abs() < 1e-9);
     // Signed errors are (model − observed)/observed.

@@ -185,7 +185,7 @@ fn body_resistance_above_a_wall_is_the_exact_sphere_wall_one() {
     // wall: h/a = 2. Default mesh (0.1 D): the sphere test's 0.03 % error at
     // h/a = 2, so 0.5 % bars every entry.
     let l = preset("base-case-near-wall");
-    let r = resistance(&l, &BemOverrides::default(), Part::Body, &Silent).unwrap();
+    let r = resistance(&l, &BemOverrides::default(), Part::Body, 0.0, &Silent).unwrap();
     let m = &r.matrix;
     let e = sphere_wall(2.0).unwrap();
     let (mu, a) = (100.0, 0.5);
@@ -209,7 +209,7 @@ fn body_resistance_above_a_wall_is_the_exact_sphere_wall_one() {
     assert!(r.wall.is_some() && r.unknowns == 3 * 320);
     // The whole swimmer: 12×12, symmetric (reciprocal theorem) to the
     // discretisation's 1e-3.
-    let s = resistance(&l, &BemOverrides::default(), Part::Swimmer, &Silent).unwrap();
+    let s = resistance(&l, &BemOverrides::default(), Part::Swimmer, 0.0, &Silent).unwrap();
     let m = nalgebra::DMatrix::from_fn(12, 12, |i, j| s.matrix[i][j]);
     assert!((&m - m.transpose()).norm() < 1e-3 * m.norm());
 }

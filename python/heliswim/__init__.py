@@ -11,7 +11,10 @@ Conventions (the same as the CLI's, see the crate docs):
 * Swimmer frame: origin at the body centre, x along the body axis, tail on
   +x. Velocities, forces and torques are in this frame, about its origin.
 * Lab frame: coincides with the swimmer frame at t = 0; the orientation
-  quaternion (qw, qx, qy, qz) maps swimmer to lab components.
+  quaternion (qw, qx, qy, qz) -- scalar first -- maps swimmer to lab
+  components. SciPy's order is scalar last:
+  ``Rotation.from_quat(np.column_stack([qx, qy, qz, qw]))`` (or
+  ``Rotation.from_quat(..., scalar_first=True)`` with SciPy >= 1.14).
 * Signs: forces and torques are those the fluid exerts; a resistance R gives
   F = -R U.
 * Units: any consistent system; presets use SI (m, s, Pa s). Angular
@@ -19,29 +22,71 @@ Conventions (the same as the CLI's, see the crate docs):
 
 Configs are dicts with the TOML schema (``preset()`` gives one to start
 from); wherever a config is expected a preset name may be given instead.
-Bad input raises :class:`ConfigError` (a ``ValueError``) whose message names
-the field, exactly as the CLI prints it.
+Reports are dicts with the keys of the CLI's ``--json``; every vector and
+matrix in them is a float64 ``numpy.ndarray``. Keyword arguments default to
+the CLI's defaults (``defaults()`` lists them).
+
+Errors derive from :class:`HeliswimError`: bad input raises
+:class:`ConfigError` (also a ``ValueError``) whose message names the field,
+exactly as the CLI prints it; a problem too large for the memory limit
+:class:`ResourceError` (also a ``MemoryError``); a failed computation
+:class:`SolverError` (also a ``RuntimeError``); a failed write
+:class:`OutputError` (also an ``OSError``).
 """
 
-from . import _heliswim
-from ._heliswim import (
-    ConfigError,
-    Model,
-    __version__,
-    bem,
-    calibrate,
-    compare,
-    dumps,
-    hi,
-    load,
-    loads,
-    preset,
-    presets,
-    report,
-    resistance,
-    rft,
-    trajectory,
+import functools as _functools
+import inspect as _inspect
+
+from ._errors import ConfigError, HeliswimError, OutputError, ResourceError, SolverError
+from .types import (
+    AverageReport,
+    CalibrationReport,
+    ChannelSpec,
+    CompareReport,
+    Config,
+    ConfigLike,
+    Conventions,
+    FlowReport,
+    HiReport,
+    Path,
+    SteppingReport,
+    Vec,
 )
+from . import _heliswim
+from ._heliswim import Model, __version__, defaults, dumps, load, loads, preset, presets
+
+# Option defaults from the library's request structs (the CLI's too).
+_D = _heliswim.defaults()
+
+
+def _documented(native, command):
+    """``native`` with the defaults that its Rust signature takes from the
+    request struct of ``command`` shown in its signature (``help()``,
+    ``inspect``): the native function computes them from the same structs and
+    shows only ``...``."""
+
+    @_functools.wraps(native)
+    def call(*args, **kwargs):
+        return native(*args, **kwargs)
+
+    sig = _inspect.signature(native)
+    call.__signature__ = sig.replace(
+        parameters=[
+            p.replace(default=_D[command][p.name]) if p.default is Ellipsis else p
+            for p in sig.parameters.values()
+        ]
+    )
+    return call
+
+
+rft = _documented(_heliswim.rft, "rft")
+trajectory = _documented(_heliswim.trajectory, "trajectory")
+calibrate = _documented(_heliswim.calibrate, "calibrate")
+bem = _documented(_heliswim.bem, "bem")
+resistance = _documented(_heliswim.resistance, "resistance")
+hi = _documented(_heliswim.hi, "hi")
+compare = _documented(_heliswim.compare, "compare")
+report = _documented(_heliswim.report, "report")
 
 
 def flow(
@@ -49,16 +94,17 @@ def flow(
     points=None,
     plane=None,
     extent=None,
-    resolution=120,
-    offset=0.0,
-    tail_rotating=True,
-    phase=0.0,
-    frame="lab",
+    resolution=_D["flow"]["resolution"],
+    offset=_D["flow"]["offset"],
+    tail_rotating=_D["flow"]["tail_rotating"],
+    phase=_D["flow"]["phase"],
+    flow_frame=_D["flow"]["flow_frame"],
     plot=None,
     vtk=None,
     mesh=None,
     free_space=False,
     solver=None,
+    channel_diameter=None,
 ):
     """Fluid velocity around the swimmer, the swimmer at tail phase ``phase``
     with its force-free velocities from the boundary-integral model.
@@ -75,7 +121,7 @@ def flow(
     ``a``, ``b`` (the grid's coordinates, 1-D) and ``velocity_grid``
     (``(nb, na, 3)``, so ``velocity_grid[j, i]`` is at ``(a[i], b[j])``).
     ``tail_rotating=False`` drags the swimmer with its swimming velocities
-    and the tail not spinning (the paper's Fig. 5(a)); ``frame="swimmer"``
+    and the tail not spinning (the paper's Fig. 5(a)); ``flow_frame="swimmer"``
     subtracts the body's translation. ``plot`` (.png/.svg, planes only) draws
     speed and streamlines; ``vtk`` (``F.vtu``) writes the field and
     ``F.surface.vtu`` (the solved surfaces) for ParaView.
@@ -95,15 +141,16 @@ def flow(
         offset=offset,
         tail_rotating=tail_rotating,
         phase=phase,
-        frame=frame,
+        flow_frame=flow_frame,
         plot=None if plot is None else str(plot),
         vtk=None if vtk is None else str(vtk),
         mesh=mesh,
         free_space=free_space,
         solver=solver,
+        channel_diameter=channel_diameter,
     )
     d["points"] = np.asarray(d["points"], dtype=float).reshape(-1, 3)
-    d["velocity"] = np.array([v if v is not None else [np.nan] * 3 for v in d["velocity"]], dtype=float).reshape(-1, 3)
+    d["velocity"] = np.array([[np.nan] * 3 if v is None else v for v in d["velocity"]], dtype=float).reshape(-1, 3)
     g = d.get("grid")
     if g is not None:
         na, nb = g["na"], g["nb"]
@@ -114,7 +161,13 @@ def flow(
     return d
 
 
-def optimize_body(modes=3, spacing=0.06, max_iterations=120, plot=None):
+def optimize_body(
+    modes=_D["optimize_body"]["modes"],
+    spacing=_D["optimize_body"]["spacing"],
+    max_iterations=_D["optimize_body"]["max_iterations"],
+    plot=None,
+    tolerance=_D["optimize_body"]["tolerance"],
+):
     """The axisymmetric body of least axial Stokes drag at the volume of a
     unit-diameter sphere (Pironneau 1973), by heliswim's boundary-integral
     solver and Nelder–Mead over ``modes`` Legendre modes of the meridian's
@@ -126,7 +179,13 @@ def optimize_body(modes=3, spacing=0.06, max_iterations=120, plot=None):
     """
     import numpy as np
 
-    d = _heliswim.optimize_body(modes=modes, spacing=spacing, max_iterations=max_iterations, plot=None if plot is None else str(plot))
+    d = _heliswim.optimize_body(
+        modes=modes,
+        spacing=spacing,
+        max_iterations=max_iterations,
+        plot=None if plot is None else str(plot),
+        tolerance=tolerance,
+    )
     d["profile"] = np.asarray(d["profile"], dtype=float).reshape(-1, 2)
     return d
 
@@ -164,11 +223,16 @@ def sweep(cfg, vary, model="rft", client=None):
 
 __all__ = [
     "ConfigError",
+    "HeliswimError",
     "Model",
+    "OutputError",
+    "ResourceError",
+    "SolverError",
     "__version__",
     "bem",
     "calibrate",
     "compare",
+    "defaults",
     "dumps",
     "flow",
     "hi",

@@ -1,21 +1,67 @@
-"""Type stubs of heliswim (see the module docstring for frames, signs and units)."""
+"""Type stubs of heliswim (see the module docstring for frames, signs and units).
+
+Reports are dicts with the keys of the CLI's ``--json``; every vector and
+matrix in them is a float64 ``numpy.ndarray`` (``Vec``), scalars are Python
+floats and ints. Keyword defaults are the CLI's (``defaults()``); a test
+checks these stubs against them.
+"""
 
 from os import PathLike
-from typing import Any, Dict, List, Mapping, Optional, Sequence, Union
+from typing import Any, Dict, List, Literal, Mapping, Optional, Sequence, overload
 
 import numpy as np
 import numpy.typing as npt
 
+from ._errors import ConfigError as ConfigError
+from ._errors import HeliswimError as HeliswimError
+from ._errors import OutputError as OutputError
+from ._errors import ResourceError as ResourceError
+from ._errors import SolverError as SolverError
+
+from typing import final
+
 __version__: str
+__all__ = [
+    "ConfigError",
+    "HeliswimError",
+    "Model",
+    "OutputError",
+    "ResourceError",
+    "SolverError",
+    "__version__",
+    "bem",
+    "calibrate",
+    "compare",
+    "defaults",
+    "dumps",
+    "flow",
+    "hi",
+    "load",
+    "loads",
+    "optimize_body",
+    "preset",
+    "presets",
+    "report",
+    "resistance",
+    "rft",
+    "sweep",
+    "trajectory",
+]
 
-Config = Dict[str, Any]
-"""A config dict with the TOML schema: cfg["tail"]["amplitude"], ..."""
-
-ConfigLike = Union[str, Mapping[str, Any]]
-"""A config dict, or the name of a preset."""
-
-class ConfigError(ValueError):
-    """Invalid input; the message names the field (e.g. `tail.radius`)."""
+from .types import (
+    Vec as Vec,
+    Config as Config,
+    ConfigLike as ConfigLike,
+    Path as Path,
+    Conventions as Conventions,
+    ChannelSpec as ChannelSpec,
+    AverageReport as AverageReport,
+    SteppingReport as SteppingReport,
+    CalibrationReport as CalibrationReport,
+    HiReport as HiReport,
+    FlowReport as FlowReport,
+    CompareReport as CompareReport,
+)
 
 def presets() -> List[str]:
     """Names of the built-in presets (every case of the paper), as `heliswim presets list`."""
@@ -23,7 +69,7 @@ def presets() -> List[str]:
 def preset(name: str) -> Config:
     """A preset as a config dict (SI units)."""
 
-def load(path: Union[str, "PathLike[str]"]) -> Config:
+def load(path: Path) -> Config:
     """Read a TOML config file into a dict (checked against the schema)."""
 
 def loads(text: str) -> Config:
@@ -32,140 +78,137 @@ def loads(text: str) -> Config:
 def dumps(cfg: Mapping[str, Any]) -> str:
     """A config dict as TOML text."""
 
-def rft(cfg: ConfigLike, phases: int = 64) -> Dict[str, Any]:
-    """Period-averaged RFT swimming: the dict of `heliswim rft --json`.
+def defaults() -> Dict[str, Dict[str, Any]]:
+    """Every command's option defaults ``{command: {option: value}}``, from
+    the library's request structs (the CLI's ``--help`` shows the same)."""
 
-    Keys include ``mean_velocity`` [U_x, U_y, U_z] (swimmer frame, length/time),
-    ``mean_angular_velocity`` (rad/time), ``mean_body_rotation_hz``, ``period``,
-    ``motor_power_mean`` and ``net_velocity_lab`` (lab frame, screw axis).
-    """
+def rft(cfg: ConfigLike, phases: int = 64) -> AverageReport:
+    """Period-averaged RFT swimming: the dict of `heliswim rft --json`."""
 
 def flow(
     cfg: ConfigLike,
-    points: Optional[Any] = None,
-    plane: Optional[str] = None,
+    points: Optional[npt.ArrayLike] = None,
+    plane: Optional[Literal["xy", "xz", "yz"]] = None,
     extent: Optional[Sequence[float]] = None,
     resolution: int = 120,
     offset: float = 0.0,
     tail_rotating: bool = True,
     phase: float = 0.0,
-    frame: str = "lab",
-    plot: Optional[Union[str, "PathLike[str]"]] = None,
-    vtk: Optional[Union[str, "PathLike[str]"]] = None,
+    flow_frame: Literal["lab", "swimmer"] = "lab",
+    plot: Optional[Path] = None,
+    vtk: Optional[Path] = None,
     mesh: Optional[float] = None,
     free_space: bool = False,
     solver: Optional[str] = None,
-) -> Dict[str, Any]:
+    channel_diameter: Optional[float] = None,
+) -> FlowReport:
     """Fluid velocity at ``points`` ((n, 3), swimmer frame) or on a ``plane``
-    ("xy", "xz", "yz" at ``offset``, over ``extent``, ``resolution`` points
-    along the longer side) around the swimmer at tail phase ``phase``: the
-    dict of `heliswim flow --json` with ``points`` and ``velocity`` as (n, 3)
-    arrays (NaN rows inside a part; ``inside`` names it), and for a plane
-    ``a``, ``b`` and ``velocity_grid`` (nb, na, 3). ``tail_rotating=False``
-    drags the swimmer (Fig. 5(a)); ``frame="swimmer"`` subtracts the body's
-    translation; ``plot`` draws speed and streamlines; ``vtk`` writes
-    ``F.vtu`` and ``F.surface.vtu``."""
-    ...
+    around the swimmer at tail phase ``phase``: the dict of `heliswim flow --json`."""
 
 def optimize_body(
     modes: int = 3,
     spacing: float = 0.06,
     max_iterations: int = 120,
-    plot: Optional[Union[str, "PathLike[str]"]] = None,
+    plot: Optional[Path] = None,
+    tolerance: float = 2e-06,
 ) -> Dict[str, Any]:
     """The least-drag axisymmetric body at the volume of a unit-diameter
     sphere: the dict of `heliswim optimize-body --json` with ``profile`` an
     (n, 2) array of ``[x, r]``."""
-    ...
 
-def report(out_dir: Union[str, "PathLike[str]"], quick: bool = False) -> Dict[str, Any]:
+def report(out_dir: Path = "heliswim-report", quick: bool = False) -> Dict[str, Any]:
     """Reproduce the paper's covered tables and figures into ``out_dir``
     (``index.html``, PNG figures, ``report.json``): the dict of
-    `heliswim report --json`. ``quick`` drops refinements, the joint table
-    and the robots' channel (about 30 s instead of a few minutes)."""
-    ...
+    `heliswim report --json`."""
 
+@overload
 def bem(
     cfg: ConfigLike,
     mesh: Optional[float] = None,
     free_space: bool = False,
     channel_diameter: Optional[float] = None,
-    time_stepping: bool = False,
+    time_stepping: Literal[False] = False,
     periods: int = 1,
     compare_free_space: bool = False,
     solver: Optional[str] = None,
-) -> Dict[str, Any]:
-    """Boundary-integral swimming: the dict of `heliswim bem --json`.
-
-    ``solver`` overrides ``mesh.solver``: ``"auto"`` (mixed-precision dense
-    solve up to 6,000 unknowns, H-matrix + GMRES above), ``"dense"`` (the
-    double-precision LU, the reference), ``"mixed"`` or ``"hmatrix"``.
-
-    ``mesh`` refines the panels (2 = half as large); ``time_stepping`` moves the
-    swimmer over ``periods`` relative to free space, its channel or a plane
-    ``[wall]`` (the trajectory summary; with a wall also ``wall``: distance,
-    ``turning_rate``, ``circling``, ``radius_of_curvature``, drift). A config
-    with a wall needs ``time_stepping=True``; ``compare_free_space`` also runs
-    the same swimmer without the wall (key ``wall_free_space``). Time
-    stepping also reports ``linear_solves``: ``method`` (``"mixed"``),
-    ``solves``, ``preconditioners_built``, ``gmres_steps``, ``fallbacks``
-    and the seconds spent in ``assembly_seconds``,
-    ``factorisation_seconds`` and ``gmres_seconds``. Its integrator lands on
-    every second sample; the sample between is interpolated (fourth order)
-    and solved.
-    Assembly and dense LU take seconds to a minute; the GIL is released.
-    """
-
-def hi(cfg: ConfigLike, quick: bool = False, samples: int = 64) -> Dict[str, Any]:
-    """HI coefficients of eqs. (15)-(19): the dict of `heliswim hi --json`
-    (``upsilon_t_x``, ``upsilon_t_lateral``, ``upsilon_r_x``, ``phase_angle`` in rad).
-    Without ``quick`` also the mesh-refined, free-space and ramp checks."""
+    phases: int = 64,
+    rtol: float = 1e-05,
+) -> AverageReport: ...
+@overload
+def bem(
+    cfg: ConfigLike,
+    mesh: Optional[float] = None,
+    free_space: bool = False,
+    channel_diameter: Optional[float] = None,
+    *,
+    time_stepping: Literal[True],
+    periods: int = 1,
+    compare_free_space: bool = False,
+    solver: Optional[str] = None,
+    phases: int = 64,
+    rtol: float = 1e-05,
+) -> SteppingReport: ...
+def hi(
+    cfg: ConfigLike,
+    quick: bool = False,
+    samples: int = 64,
+    mesh: Optional[float] = None,
+    free_space: bool = False,
+    channel_diameter: Optional[float] = None,
+    solver: Optional[str] = None,
+) -> HiReport:
+    """HI coefficients of eqs. (15)-(19): the dict of `heliswim hi --json`."""
 
 def calibrate(
     cfg: ConfigLike,
     observed_speed: Optional[float] = None,
     observed_rotation_hz: Optional[float] = None,
     tol: float = 1e-10,
-) -> Dict[str, Any]:
+) -> CalibrationReport:
     """Υ_T,x and Υ_R,x that make RFT reproduce an observed speed (length/time)
-    and body rotation (Hz): the dict of `heliswim calibrate --json`. A species
-    preset supplies its Table III observation."""
+    and body rotation (Hz): the dict of `heliswim calibrate --json`."""
 
 def resistance(
-    cfg: ConfigLike, part: str = "swimmer", model: str = "rft"
-) -> npt.NDArray[np.float64]:
-    """Resistance at tail phase 0, about the body centre, fluid wrench = -R·motion.
-
-    ``part``: "swimmer" → (12, 12) ordered [body U, body Ω, tail U, tail Ω];
-    "body" or "tail" → (6, 6) ordered [U, Ω]. ``model``: "rft", "improved-rft" or "bem".
-    """
+    cfg: ConfigLike,
+    part: Literal["swimmer", "body", "tail"] = "swimmer",
+    model: Literal["rft", "improved-rft", "bem"] = "bem",
+    phase: float = 0.0,
+    mesh: Optional[float] = None,
+    free_space: bool = False,
+    channel_diameter: Optional[float] = None,
+    solver: Optional[str] = None,
+) -> Vec:
+    """Resistance at tail phase ``phase`` (rad), about the body centre, fluid
+    wrench = -R·motion: (12, 12) ordered [body U, body Ω, tail U, tail Ω]
+    for "swimmer", (6, 6) ordered [U, Ω] for "body" or "tail"."""
 
 def trajectory(
     cfg: ConfigLike,
-    periods: int = 5,
+    periods: int = 3,
     samples_per_period: int = 64,
-    rtol: float = 1e-9,
+    rtol: float = 1e-09,
     atol: float = 1e-12,
-) -> Dict[str, npt.NDArray[np.float64]]:
+) -> Dict[str, Vec]:
     """RFT trajectory over whole periods: 1-D arrays named like the CSV columns
-    (t, x, y, z, qw, qx, qy, qz, tail_phase, u_x, ..., motor_power)."""
+    (t, x, y, z, qw, qx, qy, qz, tail_phase, u_x, ..., motor_power). The
+    quaternion is scalar first; SciPy's ``Rotation.from_quat`` wants
+    ``np.column_stack([qx, qy, qz, qw])``."""
 
-def compare(cfg: ConfigLike, periods: int = 10) -> Dict[str, Any]:
+def compare(cfg: ConfigLike, periods: int = 10) -> CompareReport:
     """Classic RFT, improved RFT (BEM-extracted HI) and boundary integral in
     6 DOF, free space: the dict of `heliswim compare --json`."""
 
 def sweep(
     cfg: ConfigLike,
     vary: Mapping[str, Sequence[float]],
-    model: str = "rft",
+    model: Literal["rft", "bem", "hi"] = "rft",
     client: Optional[Any] = None,
 ) -> Dict[str, npt.NDArray[Any]]:
     """Grid over dotted config keys (last key fastest): float columns of the
-    varied keys then the results (e.g. ``mean_velocity_x``; NaN where a case
-    failed), and text columns ``status`` ("ok"/"failed") and ``error``.
-    ``model``: "rft", "bem" or "hi". With a ``dask.distributed.Client`` each
-    case is a task on the cluster; the result equals the local sweep's."""
+    varied keys then the results (NaN where a case failed), and text columns
+    ``status`` ("ok"/"failed") and ``error``."""
 
+@final
 class Model:
     """A validated swimmer and its hydrodynamic model, built once.
 
@@ -173,11 +216,19 @@ class Model:
     "rft", "improved-rft" or "bem" (assembles and solves once).
     """
 
-    def __init__(self, cfg: ConfigLike, kind: Optional[str] = None) -> None: ...
+    def __new__(cls, cfg: ConfigLike, kind: Optional[str] = None) -> "Model": ...
     @property
     def kind(self) -> str: ...
-    def velocity(self, phase: float) -> npt.NDArray[np.float64]:
-        """(6,) [U_x, U_y, U_z, Ω_x, Ω_y, Ω_z] of the body at tail phase ``phase``
-        (rad): swimmer frame, about the body centre."""
-    def resistance(self, phase: float) -> npt.NDArray[np.float64]:
-        """(12, 12) grand resistance at tail phase ``phase`` (rad)."""
+    @overload
+    def velocity(self, phase: float) -> Vec: ...
+    @overload
+    def velocity(self, phase: npt.ArrayLike) -> Vec:
+        """[U_x, U_y, U_z, Ω_x, Ω_y, Ω_z] of the body at tail phase ``phase``
+        (rad): (6,) for a float, (n, 6) for an array of n phases; swimmer
+        frame, about the body centre."""
+    @overload
+    def resistance(self, phase: float) -> Vec: ...
+    @overload
+    def resistance(self, phase: npt.ArrayLike) -> Vec:
+        """The 12×12 grand resistance at tail phase ``phase`` (rad): (12, 12)
+        for a float, (n, 12, 12) for an array of n phases."""

@@ -88,15 +88,15 @@ def test_trajectory_columns_match_csv_and_are_consistent(tmp_path):
     dt = np.diff(tr["t"])
     assert np.allclose(dt, dt[0], rtol=1e-12)
     # Mean lab velocity = end displacement / duration, as the JSON summary says.
-    assert_same_numbers(summary["final_position"], [tr["x"][-1], tr["y"][-1], tr["z"][-1]])
+    assert_same_numbers(np.array([tr["x"][-1], tr["y"][-1], tr["z"][-1]]), summary["final_position"])
 
 
 def test_resistance_shapes_and_exact_sphere():
     cfg = hs.preset("e-coli-minicell")
-    r = hs.resistance(cfg)
+    r = hs.resistance(cfg, model="rft")
     assert r.shape == (12, 12) and r.dtype == np.float64
-    body = hs.resistance(cfg, part="body")
-    tail = hs.resistance(cfg, part="tail")
+    body = hs.resistance(cfg, part="body", model="rft")
+    tail = hs.resistance(cfg, part="tail", model="rft")
     assert body.shape == (6, 6) and tail.shape == (6, 6)
     assert np.array_equal(body, r[:6, :6]) and np.array_equal(tail, r[6:, 6:])
     assert np.array_equal(r[:6, 6:], np.zeros((6, 6)))  # RFT: no body–tail coupling

@@ -17,9 +17,9 @@ def test_flow_equals_cli_and_marks_inside_points(tmp_path):
     csv.write_text("x,y,z\n" + "\n".join(",".join(str(v) for v in p) for p in pts) + "\n")
     c = cli("flow", "--preset", "base-case", "--free-space", "--phase", "0.3", "--points", str(csv), "--json")
     for k in (1, 2):
-        assert_same_numbers(list(d["velocity"][k]), c["velocity"][k], rel=1e-12)
+        assert_same_numbers(d["velocity"][k], c["velocity"][k], rel=1e-12)
     # The swimmer frame subtracts the body's translation.
-    s = hs.flow("base-case", pts, phase=0.3, free_space=True, frame="swimmer")
+    s = hs.flow("base-case", pts, phase=0.3, free_space=True, flow_frame="swimmer")
     np.testing.assert_allclose(s["velocity"][2], d["velocity"][2] - np.array(d["body_velocity"]), rtol=0, atol=1e-15)
 
 
@@ -27,7 +27,7 @@ def test_flow_equals_cli_and_marks_inside_points(tmp_path):
     "kwargs, field",
     [
         (dict(points=np.zeros((2, 2))), "points"),
-        (dict(points=np.zeros((1, 3)), frame="body"), "frame"),
+        (dict(points=np.zeros((1, 3)), flow_frame="body"), "flow_frame"),
         (dict(points=np.zeros((0, 3))), "--points"),
         (dict(points=np.array([[np.nan, 0.0, 0.0]])), "--points (row 1)"),
     ],

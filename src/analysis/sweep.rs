@@ -176,12 +176,34 @@ pub type CaseResult = std::result::Result<serde_json::Value, String>;
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
 pub struct Shard {
     /// `K`, from 0.
-    pub index: usize,
-    /// `N`.
-    pub count: usize,
+    index: usize,
+    /// `N ≥ 1`.
+    count: usize,
 }
 
 impl Shard {
+    /// Part `index` of `count` (`0 ≤ index < count`); anything else is an
+    /// input error naming `--shard`, so that `contains` never divides by 0.
+    pub fn new(index: usize, count: usize) -> Result<Self> {
+        if count == 0 || index >= count {
+            return Err(Error::input(
+                "--shard",
+                format!("`{index}/{count}`: expected K/N with 0 ≤ K < N"),
+            ));
+        }
+        Ok(Shard { index, count })
+    }
+
+    /// `K`, from 0.
+    pub fn index(&self) -> usize {
+        self.index
+    }
+
+    /// `N`.
+    pub fn count(&self) -> usize {
+        self.count
+    }
+
     /// Parse `K/N` with `0 ≤ K < N`.
     pub fn parse(s: &str) -> Result<Self> {
         let bad = || Error::input("--shard", format!("`{s}`: expected K/N with 0 ≤ K < N"));
@@ -193,7 +215,7 @@ impl Shard {
         if count == 0 || index >= count {
             return Err(bad());
         }
-        Ok(Shard { index, count })
+        Self::new(index, count)
     }
 
     /// Whether case `i` belongs to this part.
@@ -581,6 +603,12 @@ pub fn merge(parts: &[std::path::PathBuf], out: &Path) -> Result<MergeSummary> {
             Some((n, fp, total))
         };
         let (n, fp, total) = parse().ok_or_else(|| bad("damaged part header".into()))?;
+        if n == 0 {
+            return Err(bad(format!(
+                "damaged part header: `{}` names 0 shards (expected K/N with N ≥ 1)",
+                fields.first().copied().unwrap_or("")
+            )));
+        }
         match &meta {
             None => meta = Some((fp, n, total, path.clone())),
             Some((f0, n0, t0, p0)) => {

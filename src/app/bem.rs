@@ -18,13 +18,15 @@ use serde::Serialize;
 use std::path::PathBuf;
 
 /// Options of the `bem` command.
-#[derive(Debug, Clone)]
+#[derive(Debug, Clone, Serialize)]
 pub struct BemRequest {
     /// Mesh and channel overrides.
+    #[serde(flatten)]
     pub overrides: BemOverrides,
     /// Phase samples per period for the averages.
     pub phases: usize,
     /// Write a time series over whole periods to this CSV file.
+    #[serde(skip)]
     pub out: Option<PathBuf>,
     /// Periods of the time series (and of the time stepping).
     pub periods: usize,
@@ -32,9 +34,11 @@ pub struct BemRequest {
     pub rtol: f64,
     /// Time stepping: plot the trajectory (above a wall: the path seen from
     /// the fluid side, the heading and the distance).
+    #[serde(skip)]
     pub plot: Option<PathBuf>,
     /// Time stepping above a wall: also run the same swimmer in free space
     /// and report its motion relative to the same plane.
+    #[serde(rename = "compare_free_space")]
     pub free_space_reference: bool,
 }
 
@@ -253,7 +257,7 @@ pub fn bem_time_stepping(
 }
 
 /// Which part's resistance to compute.
-#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize)]
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, clap::ValueEnum)]
 #[serde(rename_all = "lowercase")]
 pub enum Part {
     /// The body alone (6×6).
@@ -340,14 +344,17 @@ impl ResistanceReport {
     }
 }
 
-/// `heliswim resistance`: the boundary-integral resistance of the body, the
-/// tail, or both, about the body centre (the channel, if any, held fixed).
+/// `heliswim resistance --model bem`: the boundary-integral resistance of
+/// the body, the tail, or both at tail phase `psi` (rad), about the body
+/// centre (the channel or wall, if any, held fixed).
 pub fn resistance(
     input: &Loaded,
     overrides: &BemOverrides,
     part: Part,
+    psi: f64,
     progress: &dyn Progress,
 ) -> Result<ResistanceReport> {
+    crate::error::finite("--phase", psi)?;
     let config = configured(input, overrides)?;
     let p = super::problem(&config)?;
     progress.begin(1, "assembling and solving the boundary-integral problem");
@@ -358,13 +365,24 @@ pub fn resistance(
         Part::Tail => &[Role::Tail],
     };
     let res = match (part, &p.wall) {
-        (_, Some(w)) => {
-            crate::hydro::bem::swimmer::wall_resistance(&p.swimmer, p.viscosity, &p.mesh, w, roles)
-        }
-        (Part::Swimmer, None) => p.bem_model().map(|m| {
+        (_, Some(w)) => crate::hydro::bem::swimmer::wall_resistance(
+            &p.swimmer,
+            p.viscosity,
+            &p.mesh,
+            w,
+            roles,
+            psi,
+        ),
+        // The model's one solve at phase 0, turned to `psi` by its rotation
+        // symmetry (free space or a coaxial channel).
+        (Part::Swimmer, None) => p.bem_model().and_then(|m| {
+            let r = crate::hydro::Hydrodynamics::resistance(
+                &m,
+                &crate::hydro::Configuration::at_phase(psi),
+            )?;
             let mut d = nalgebra::DMatrix::zeros(12, 12);
-            d.copy_from(&m.r0);
-            (d, m.unknowns)
+            d.copy_from(&r.0);
+            Ok((d, m.unknowns))
         }),
         (Part::Body, None) => BemModel::single_part(
             &p.swimmer,
@@ -372,6 +390,7 @@ pub fn resistance(
             &p.mesh,
             p.channel.as_ref(),
             Role::Body,
+            psi,
         ),
         (Part::Tail, None) => BemModel::single_part(
             &p.swimmer,
@@ -379,6 +398,7 @@ pub fn resistance(
             &p.mesh,
             p.channel.as_ref(),
             Role::Tail,
+            psi,
         ),
     };
     progress.finish();

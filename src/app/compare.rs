@@ -49,13 +49,32 @@ pub struct CompareReport {
     pub plot: Option<PathBuf>,
 }
 
-/// `heliswim compare`: the three models' 6-DOF trajectories over `periods`.
+/// Options of the `compare` command.
+#[derive(Debug, Clone, Serialize)]
+pub struct CompareRequest {
+    /// Periods (of the boundary-integral model's relative rotation).
+    pub periods: usize,
+    /// Plot the three lab paths together (.svg or .png).
+    #[serde(skip)]
+    pub plot: Option<PathBuf>,
+}
+
+impl Default for CompareRequest {
+    fn default() -> Self {
+        CompareRequest {
+            periods: 10,
+            plot: None,
+        }
+    }
+}
+
+/// `heliswim compare`: the three models' 6-DOF trajectories over `req.periods`.
 pub fn compare(
     input: &Loaded,
-    periods: usize,
-    plot: Option<PathBuf>,
+    req: &CompareRequest,
     progress: &dyn Progress,
 ) -> Result<CompareReport> {
+    let (periods, plot) = (req.periods, req.plot.clone());
     let n = super::rft::intervals(periods, 64)?;
     if let Some(path) = &plot {
         crate::io::plot::check_format(path)?;

@@ -28,7 +28,7 @@ use serde::Serialize;
 use std::fmt::Write as _;
 
 /// Frame of the reported velocities.
-#[derive(Debug, Clone, Copy, PartialEq, Eq, Default, Serialize)]
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Default, Serialize, clap::ValueEnum)]
 #[serde(rename_all = "lowercase")]
 pub enum FlowFrame {
     /// The fluid's velocity (at rest far away).
@@ -39,7 +39,7 @@ pub enum FlowFrame {
 }
 
 /// A coordinate plane of the swimmer frame.
-#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize)]
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, clap::ValueEnum)]
 #[serde(rename_all = "lowercase")]
 pub enum Plane {
     /// `z = offset`; in-plane components `(u, v)`.
@@ -122,25 +122,67 @@ pub struct PanelSample {
 }
 
 /// What to compute.
-#[derive(Debug, Clone, Default)]
+#[derive(Debug, Clone, Serialize)]
 pub struct FlowRequest {
-    /// Points in the swimmer frame (origin at the body centre); ignored when
-    /// `grid` is given.
+    /// Points in the swimmer frame (origin at the body centre); not with `plane`.
+    #[serde(skip)]
     pub points: Vec<[f64; 3]>,
-    /// A plane grid instead of the points.
-    pub grid: Option<PlaneGrid>,
+    /// A grid on this coordinate plane instead of the points.
+    #[serde(skip)]
+    pub plane: Option<Plane>,
+    /// `[a0, a1, b0, b1]` of the plane's in-plane coordinates (swimmer
+    /// frame); `None`: the swimmer's bounding box with half a body length around it.
+    #[serde(skip)]
+    pub extent: Option<[f64; 4]>,
+    /// Grid points along the plane's longer side (the other in proportion, ≥ 2).
+    pub resolution: usize,
+    /// Value of the plane's third coordinate (z for xy, y for xz, x for yz).
+    pub offset: f64,
     /// The tail spins (the swimming case) or not (dragged, Fig. 5(a)).
-    pub tail_not_rotating: bool,
+    pub tail_rotating: bool,
     /// Tail phase `ψ` (rad).
     pub phase: f64,
     /// Frame of the velocities.
-    pub frame: FlowFrame,
+    pub flow_frame: FlowFrame,
     /// Mesh, channel and solver overrides.
+    #[serde(flatten)]
     pub overrides: BemOverrides,
-    /// Plot of the plane (`.svg`/`.png`; needs `grid`).
+    /// Plot of the plane (`.svg`/`.png`; needs `plane`).
+    #[serde(skip)]
     pub plot: Option<std::path::PathBuf>,
     /// VTK output: the field (`F.vtu`) and the surfaces (`F.surface.vtu`).
+    #[serde(skip)]
     pub vtk: Option<std::path::PathBuf>,
+}
+
+impl Default for FlowRequest {
+    fn default() -> Self {
+        FlowRequest {
+            points: Vec::new(),
+            plane: None,
+            extent: None,
+            resolution: 120,
+            offset: 0.0,
+            tail_rotating: true,
+            phase: 0.0,
+            flow_frame: FlowFrame::Lab,
+            overrides: BemOverrides::default(),
+            plot: None,
+            vtk: None,
+        }
+    }
+}
+
+impl FlowRequest {
+    /// The plane grid asked for, if any.
+    pub fn grid(&self) -> Option<PlaneGrid> {
+        self.plane.map(|plane| PlaneGrid {
+            plane,
+            extent: self.extent,
+            resolution: self.resolution,
+            offset: self.offset,
+        })
+    }
 }
 
 /// The flow at the points (JSON of `heliswim flow`).
@@ -279,14 +321,21 @@ fn inside_tail(h: &crate::geometry::Helix, psi: f64, x: &Vector3<f64>) -> bool {
 pub fn flow(input: &Loaded, req: &FlowRequest, progress: &dyn Progress) -> Result<FlowReport> {
     let t = std::time::Instant::now();
     crate::error::finite("--phase", req.phase)?;
-    if req.grid.is_none() && req.points.is_empty() {
+    let grid_request = req.grid();
+    if grid_request.is_some() && !req.points.is_empty() {
+        return Err(Error::input(
+            "--plane",
+            "give either points or a plane, not both",
+        ));
+    }
+    if grid_request.is_none() && req.points.is_empty() {
         return Err(Error::input(
             "--points",
             "no points given (give --points P.csv or --plane xy|xz|yz)",
         ));
     }
     if let Some(path) = &req.plot {
-        if req.grid.is_none() {
+        if grid_request.is_none() {
             return Err(Error::input(
                 "--plot",
                 "needs a plane (--plane xy|xz|yz): scattered points are not plotted",
@@ -296,6 +345,15 @@ pub fn flow(input: &Loaded, req: &FlowRequest, progress: &dyn Progress) -> Resul
     }
     if let Some(path) = &req.vtk {
         crate::io::vtk::check_extension(path, "vtu", "--vtk")?;
+    }
+    if req.points.len() > MAX_GRID_POINTS {
+        return Err(Error::input(
+            "--points",
+            format!(
+                "{} points exceed {MAX_GRID_POINTS} (the plane cap: each point is one sum over the panels); split the file",
+                req.points.len()
+            ),
+        ));
     }
     for (i, p) in req.points.iter().enumerate() {
         if p.iter().any(|v| !v.is_finite()) {
@@ -308,7 +366,7 @@ pub fn flow(input: &Loaded, req: &FlowRequest, progress: &dyn Progress) -> Resul
     let mut config = input.config.clone();
     req.overrides.apply(&mut config)?;
     let p = super::problem(&config)?;
-    let (points, grid) = match &req.grid {
+    let (points, grid) = match &grid_request {
         None => (req.points.clone(), None),
         Some(g) => {
             let extent = match g.extent {
@@ -352,10 +410,10 @@ pub fn flow(input: &Loaded, req: &FlowRequest, progress: &dyn Progress) -> Resul
     let (r, unknowns) = solved?;
     let st = crate::swim::solve(&r, &p.actuation, &p.dofs)?;
     let body = (st.velocity, st.angular_velocity);
-    let tail = if req.tail_not_rotating {
-        body
-    } else {
+    let tail = if req.tail_rotating {
         (st.velocity, st.tail_angular_velocity)
+    } else {
+        body
     };
     // The fluid's force on the parts for these motions: −R · motion.
     let mut m = nalgebra::SVector::<f64, 12>::zeros();
@@ -407,7 +465,7 @@ pub fn flow(input: &Loaded, req: &FlowRequest, progress: &dyn Progress) -> Resul
     let u = sol.velocity_at(p.viscosity, &fluid);
     let f = &sol.densities;
     progress.finish();
-    let shift = match req.frame {
+    let shift = match req.flow_frame {
         FlowFrame::Lab => Vector3::zeros(),
         FlowFrame::Swimmer => st.velocity,
     };
@@ -450,8 +508,8 @@ pub fn flow(input: &Loaded, req: &FlowRequest, progress: &dyn Progress) -> Resul
         source: input.source.clone(),
         units: input.units.clone(),
         phase: req.phase,
-        tail_rotating: !req.tail_not_rotating,
-        frame: req.frame,
+        tail_rotating: req.tail_rotating,
+        frame: req.flow_frame,
         body_velocity: v3(&st.velocity),
         body_angular_velocity: v3(&st.angular_velocity),
         tail_angular_velocity: v3(&tail.1),
@@ -723,6 +781,14 @@ pub fn read_points(path: &std::path::Path) -> Result<Vec<[f64; 3]>> {
             *v = s.parse().map_err(|_| {
                 Error::input(&field, format!("row {}: `{s}` is not a number", i + 2))
             })?;
+        }
+        if out.len() == MAX_GRID_POINTS {
+            return Err(Error::input(
+                &field,
+                format!(
+                    "more than {MAX_GRID_POINTS} points (the plane cap: each point is one sum over the panels); split the file"
+                ),
+            ));
         }
         out.push(p);
     }

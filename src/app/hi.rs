@@ -129,16 +129,33 @@ pub(crate) fn run(p: &Problem, samples: usize, progress: &dyn Progress) -> Resul
     })
 }
 
+/// Options of the `hi` command.
+#[derive(Debug, Clone, Serialize)]
+pub struct HiRequest {
+    /// Mesh and channel overrides.
+    #[serde(skip)]
+    pub overrides: BemOverrides,
+    /// Samples per period.
+    pub samples: usize,
+    /// Skip the mesh-convergence and free-space/ramp comparisons (one solve).
+    pub quick: bool,
+}
+
+impl Default for HiRequest {
+    fn default() -> Self {
+        HiRequest {
+            overrides: BemOverrides::default(),
+            samples: 64,
+            quick: false,
+        }
+    }
+}
+
 /// `heliswim hi`: HI coefficients from the boundary-integral model; unless
 /// `quick`, also under mesh refinement ×1.5, in free space (for a channel
 /// case) and at two other ramp fractions.
-pub fn hi(
-    input: &Loaded,
-    overrides: &BemOverrides,
-    samples: usize,
-    quick: bool,
-    progress: &dyn Progress,
-) -> Result<HiReport> {
+pub fn hi(input: &Loaded, req: &HiRequest, progress: &dyn Progress) -> Result<HiReport> {
+    let (overrides, samples, quick) = (&req.overrides, req.samples, req.quick);
     super::count(
         "--samples",
         samples,
@@ -321,9 +338,10 @@ impl HiReport {
 }
 
 /// Options of `hi-study`.
-#[derive(Debug, Clone)]
+#[derive(Debug, Clone, Serialize)]
 pub struct HiStudyRequest {
     /// Mesh and channel overrides.
+    #[serde(skip)]
     pub overrides: BemOverrides,
     /// Directory for the CSV tables and plots.
     pub out_dir: PathBuf,
@@ -331,6 +349,17 @@ pub struct HiStudyRequest {
     pub format: String,
     /// Samples per period.
     pub samples: usize,
+}
+
+impl Default for HiStudyRequest {
+    fn default() -> Self {
+        HiStudyRequest {
+            overrides: BemOverrides::default(),
+            out_dir: PathBuf::from("hi-study"),
+            format: "svg".into(),
+            samples: 32,
+        }
+    }
 }
 
 /// One study of `hi-study`: the grid, its table and plot.

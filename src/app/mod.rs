@@ -218,8 +218,8 @@ pub fn largest_plan(configs: &[Config]) -> Result<u64> {
 }
 
 /// Boundary-integral overrides of a configuration (`--mesh`,
-/// `--channel-diameter`, `--channel-length`, `--free-space`).
-#[derive(Debug, Clone, Copy, Default)]
+/// `--channel-diameter`, `--channel-length`, `--free-space`, `--solver`).
+#[derive(Debug, Clone, Copy, Default, serde::Serialize)]
 pub struct BemOverrides {
     /// `mesh.refine`.
     pub mesh: Option<f64>,
@@ -297,4 +297,32 @@ pub fn count(field: &str, value: usize, min: usize, max: usize, why: &str) -> Re
         ));
     }
     Ok(value)
+}
+
+/// Every command's option defaults, as `{command: {option: value}}`, read
+/// from the request structs' `Default`s: the one place a default lives. The
+/// CLI's flags (`default_value_t = …::default().field`) and the Python
+/// keyword arguments take theirs from the same structs; the names are the
+/// CLI flags with `_` for `-` and the Python keywords (`heliswim.defaults()`
+/// returns this; a test compares it with `heliswim CMD --help`).
+pub fn defaults() -> serde_json::Value {
+    fn of<T: serde::Serialize>(v: T) -> serde_json::Value {
+        serde_json::to_value(v).unwrap_or(serde_json::Value::Null)
+    }
+    serde_json::json!({
+        "rft": of(rft::RftRequest::default()),
+        "trajectory": of(rft::TrajectoryRequest::default()),
+        "calibrate": of(rft::CalibrateRequest::default()),
+        "bem": of(bem::BemRequest::default()),
+        "resistance": of(model::ResistanceRequest::default()),
+        "flow": of(flow::FlowRequest::default()),
+        "optimize_body": of(optimize::OptimizeRequest::default()),
+        "report": of(paper::PaperRequest::default()),
+        "hi": of(hi::HiRequest::default()),
+        "hi_study": of(hi::HiStudyRequest::default()),
+        "sweep": of(sweep::SweepRequest::default()),
+        "compare": of(compare::CompareRequest::default()),
+        "validate": of(validate::ValidateRequest::default()),
+        "table3": of(table3::Table3Request::default()),
+    })
 }

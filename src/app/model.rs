@@ -8,6 +8,34 @@ use crate::error::{Result, all_finite};
 use crate::hydro::{Configuration, Hydrodynamics, Matrix12};
 use crate::problem::{ModelSpec, Problem};
 use crate::swim::{SwimState, solve};
+use rayon::prelude::*;
+use serde::Serialize;
+
+/// Most phases one [`ModelHandle::velocities`] call takes (48 bytes of
+/// output each: 480 MB).
+pub const MAX_VELOCITY_BATCH: usize = 10_000_000;
+/// Most phases one [`ModelHandle::resistances`] call takes (1,152 bytes of
+/// output each: 1.15 GB).
+pub const MAX_RESISTANCE_BATCH: usize = 1_000_000;
+
+fn check_batch(phases: &[f64], max: usize) -> Result<()> {
+    if phases.len() > max {
+        return Err(crate::Error::input(
+            "phase",
+            format!(
+                "{} phases exceed {max} in one call; split the array",
+                phases.len()
+            ),
+        ));
+    }
+    if let Some(i) = phases.iter().position(|p| !p.is_finite()) {
+        return Err(crate::Error::input(
+            format!("phase[{i}]"),
+            format!("must be finite (got {})", phases[i]),
+        ));
+    }
+    Ok(())
+}
 
 /// A problem and its hydrodynamic model, built once.
 pub struct ModelHandle {
@@ -92,6 +120,24 @@ impl ModelHandle {
         ])
     }
 
+    /// [`Self::velocity`] at every phase of `phases` (rad), in order; the
+    /// force-free solves run in parallel when the symmetry shortcut does not
+    /// apply. Each row equals the scalar call's bit for bit.
+    pub fn velocities(&self, phases: &[f64]) -> Result<Vec<[f64; 6]>> {
+        check_batch(phases, MAX_VELOCITY_BATCH)?;
+        if self.symmetric_q0.is_some() {
+            phases.iter().map(|&p| self.velocity(p)).collect()
+        } else {
+            phases.par_iter().map(|&p| self.velocity(p)).collect()
+        }
+    }
+
+    /// [`Self::resistance`] at every phase of `phases` (rad), in parallel.
+    pub fn resistances(&self, phases: &[f64]) -> Result<Vec<Matrix12>> {
+        check_batch(phases, MAX_RESISTANCE_BATCH)?;
+        phases.par_iter().map(|&p| self.resistance(p)).collect()
+    }
+
     /// Whether [`Self::velocity`] uses the symmetry shortcut.
     pub fn uses_symmetry(&self) -> bool {
         self.symmetric_q0.is_some()
@@ -107,23 +153,47 @@ impl ModelHandle {
     }
 }
 
-/// Resistance of a part at tail phase 0 from any model: RFT gives the
-/// blocks of eqs. (3) and (7)/(19) (no body–tail coupling); the boundary
+/// Options of the `resistance` command.
+#[derive(Debug, Clone, Serialize)]
+pub struct ResistanceRequest {
+    /// Mesh, channel and solver overrides (boundary integral only).
+    #[serde(flatten)]
+    pub overrides: BemOverrides,
+    /// Which part: the body or the tail alone in the fluid, or the swimmer (12×12).
+    pub part: Part,
+    /// Which model: `rft`, `improved-rft` or `bem` (boundary integral).
+    pub model: String,
+    /// Tail phase `ψ` (rad).
+    pub phase: f64,
+}
+
+impl Default for ResistanceRequest {
+    fn default() -> Self {
+        ResistanceRequest {
+            overrides: BemOverrides::default(),
+            part: Part::Swimmer,
+            model: "bem".into(),
+            phase: 0.0,
+        }
+    }
+}
+
+/// Resistance of a part at tail phase `req.phase` from any model: RFT gives
+/// the blocks of eqs. (3) and (7)/(19) (no body–tail coupling); the boundary
 /// integral solves the part alone ([`super::bem::resistance`]).
 pub fn resistance(
     input: &Loaded,
-    part: Part,
-    kind: &str,
-    overrides: &BemOverrides,
+    req: &ResistanceRequest,
     progress: &dyn Progress,
 ) -> Result<ResistanceReport> {
+    let (part, kind) = (req.part, req.model.as_str());
     let spec = ModelSpec::parse("model", kind)?;
     if spec == ModelSpec::Bem {
-        return super::bem::resistance(input, overrides, part, progress);
+        return super::bem::resistance(input, &req.overrides, part, req.phase, progress);
     }
     let t = std::time::Instant::now();
     let m = ModelHandle::new(input, Some(kind))?;
-    let r = m.resistance(0.0)?;
+    let r = m.resistance(req.phase)?;
     let (range, ordering) = match part {
         Part::Body => (0..6, "[U, Ω]"),
         Part::Tail => (6..12, "[U, Ω]"),

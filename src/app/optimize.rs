@@ -11,11 +11,13 @@ use serde::Serialize;
 use std::path::PathBuf;
 
 /// What to run.
-#[derive(Debug, Clone, Default)]
+#[derive(Debug, Clone, Default, Serialize)]
 pub struct OptimizeRequest {
     /// Search settings.
+    #[serde(flatten)]
     pub options: OptimalBodyOptions,
     /// Plot of the meridians (optimum, best spheroid, sphere).
+    #[serde(skip)]
     pub plot: Option<PathBuf>,
 }
 

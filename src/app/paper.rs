@@ -13,7 +13,7 @@
 //! `quick` drops the mesh refinements, the joint table and the robot tails'
 //! channel (≈ 1 minute instead of ≈ 4).
 
-use super::flow::{FlowFrame, FlowRequest, Plane, PlaneGrid, flow};
+use super::flow::{FlowFrame, FlowRequest, Plane, flow};
 use super::hi::{HiReport, HiStudyReport, HiStudyRequest};
 use super::table3::Table3Report;
 use super::{BemOverrides, Overrides, Progress, Source, check_cancel, load};
@@ -29,12 +29,21 @@ use std::f64::consts::PI;
 use std::path::{Path, PathBuf};
 
 /// What to reproduce.
-#[derive(Debug, Clone)]
+#[derive(Debug, Clone, Serialize)]
 pub struct PaperRequest {
     /// Output folder (created).
     pub out_dir: PathBuf,
     /// Skip refinements, the joint table and the robots' channel.
     pub quick: bool,
+}
+
+impl Default for PaperRequest {
+    fn default() -> Self {
+        PaperRequest {
+            out_dir: PathBuf::from("heliswim-report"),
+            quick: false,
+        }
+    }
 }
 
 /// Figs. 4 and 7: one period of the base case in its channel.
@@ -308,9 +317,9 @@ fn flow_figures(dir: &Path, phase: f64, progress: &dyn Progress) -> Result<FlowF
         for rotating in [false, true] {
             check_cancel(progress)?;
             let base = FlowRequest {
-                tail_not_rotating: !rotating,
+                tail_rotating: rotating,
                 phase,
-                frame: FlowFrame::Lab,
+                flow_frame: FlowFrame::Lab,
                 overrides: BemOverrides {
                     free_space: true,
                     ..Default::default()
@@ -324,12 +333,8 @@ fn flow_figures(dir: &Path, phase: f64, progress: &dyn Progress) -> Result<FlowF
                 if rotating { "rotating" } else { "dragged" }
             );
             let pic = FlowRequest {
-                grid: Some(PlaneGrid {
-                    plane: Plane::Xy,
-                    extent: None,
-                    resolution: 140,
-                    offset: 0.0,
-                }),
+                plane: Some(Plane::Xy),
+                resolution: 140,
                 plot: Some(dir.join(&plot)),
                 ..base.clone()
             };
@@ -452,7 +457,14 @@ pub fn report(req: &PaperRequest, progress: &dyn Progress) -> Result<PaperReport
         ],
     )?;
     let base = load(&Source::Preset("base-case".into()), &Overrides::default())?;
-    let table6 = super::hi::hi(&base, &BemOverrides::default(), 64, req.quick, progress)?;
+    let table6 = super::hi::hi(
+        &base,
+        &super::hi::HiRequest {
+            quick: req.quick,
+            ..Default::default()
+        },
+        progress,
+    )?;
     let base_case = base_case_series(dir, progress)?;
     let flow = flow_figures(dir, base_case.phase_of_zero_vy, progress)?;
     let study = super::hi::hi_study(

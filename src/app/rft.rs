@@ -12,6 +12,7 @@ use crate::io::plot::plot_trajectory;
 use crate::kinematics::{Sampling, Tolerances, TrajectoryOptions, simulate};
 use crate::problem::Problem;
 use crate::swim::{Actuation, ActuationFrame};
+use serde::Serialize;
 use std::path::PathBuf;
 
 /// Largest number of phase samples per period: the phase quadrature
@@ -52,10 +53,23 @@ pub fn averages(
     Ok((avg, net))
 }
 
+/// Options of the `rft` command.
+#[derive(Debug, Clone, Serialize)]
+pub struct RftRequest {
+    /// Phase samples per period for the averages.
+    pub phases: usize,
+}
+
+impl Default for RftRequest {
+    fn default() -> Self {
+        RftRequest { phases: 64 }
+    }
+}
+
 /// `heliswim rft`: period averages, net lab-frame motion and the same
 /// averages under the other actuation convention, from RFT.
-pub fn rft(input: &Loaded, phases: usize, progress: &dyn Progress) -> Result<AverageReport> {
-    check_phases("--phases", phases)?;
+pub fn rft(input: &Loaded, req: &RftRequest, progress: &dyn Progress) -> Result<AverageReport> {
+    let phases = check_phases("--phases", req.phases)?;
     let p = super::problem(&input.config)?;
     super::prepare(&p, progress)?;
     let model = p.rft_model()?;
@@ -93,7 +107,7 @@ pub fn rft(input: &Loaded, phases: usize, progress: &dyn Progress) -> Result<Ave
 }
 
 /// Options of the `trajectory` command.
-#[derive(Debug, Clone)]
+#[derive(Debug, Clone, Serialize)]
 pub struct TrajectoryRequest {
     /// Whole periods of the tail's rotation relative to the body.
     pub periods: usize,
@@ -104,8 +118,10 @@ pub struct TrajectoryRequest {
     /// Absolute tolerance (positions in body lengths).
     pub atol: f64,
     /// Write the time series to this CSV file.
+    #[serde(skip)]
     pub out: Option<PathBuf>,
     /// Plot to this .svg or .png file.
+    #[serde(skip)]
     pub plot: Option<PathBuf>,
 }
 
@@ -252,16 +268,40 @@ pub fn trajectory(
     Ok(r)
 }
 
+/// Options of the `calibrate` command.
+#[derive(Debug, Clone, Copy, Serialize)]
+pub struct CalibrateRequest {
+    /// Observed forward speed (length/time); default the preset's observation.
+    pub observed_speed: Option<f64>,
+    /// Observed body rotation rate (Hz); default the preset's observation.
+    pub observed_rotation_hz: Option<f64>,
+    /// Relative tolerance on both targets.
+    pub tol: f64,
+}
+
+impl Default for CalibrateRequest {
+    fn default() -> Self {
+        CalibrateRequest {
+            observed_speed: None,
+            observed_rotation_hz: None,
+            tol: 1e-10,
+        }
+    }
+}
+
 /// `heliswim calibrate`: the `Υ_T,x`, `Υ_R,x` that make RFT reproduce an
 /// observed speed and body rotation (Table III); the observation defaults to
 /// the preset's.
 pub fn calibrate(
     input: &Loaded,
-    observed_speed: Option<f64>,
-    observed_rotation_hz: Option<f64>,
-    tol: f64,
+    req: &CalibrateRequest,
     progress: &dyn Progress,
 ) -> Result<CalibrationReport> {
+    let CalibrateRequest {
+        observed_speed,
+        observed_rotation_hz,
+        tol,
+    } = *req;
     positive("--tol", tol)?;
     let p = super::problem(&input.config)?;
     super::prepare(&p, progress)?;

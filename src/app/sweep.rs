@@ -13,7 +13,7 @@ use serde::Serialize;
 use std::path::PathBuf;
 
 /// What each case computes.
-#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize)]
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, clap::ValueEnum)]
 #[serde(rename_all = "lowercase")]
 pub enum SweepModel {
     /// Period averages from RFT.
@@ -40,22 +40,39 @@ impl SweepModel {
 }
 
 /// Options of a sweep.
-#[derive(Debug, Clone)]
+#[derive(Debug, Clone, Serialize)]
 pub struct SweepRequest {
     /// Axes of the grid (`key=a:b:n` or `key=v1,v2,…` each).
+    #[serde(skip)]
     pub axes: Vec<Axis>,
     /// What to compute per case.
     pub model: SweepModel,
     /// Result table (CSV), written atomically when the sweep completes; no
     /// table and no journal when `None`.
+    #[serde(skip)]
     pub out: Option<PathBuf>,
     /// Journal of finished cases (default `OUT.journal.jsonl`).
+    #[serde(skip)]
     pub journal: Option<PathBuf>,
     /// Compute at most this many new cases, then stop.
     pub max_cases: Option<usize>,
     /// Compute only this part of the grid (a job-array task); `out` is then
     /// a partial table for [`merge`].
+    #[serde(skip)]
     pub shard: Option<Shard>,
+}
+
+impl Default for SweepRequest {
+    fn default() -> Self {
+        SweepRequest {
+            axes: Vec::new(),
+            model: SweepModel::Rft,
+            out: None,
+            journal: None,
+            max_cases: None,
+            shard: None,
+        }
+    }
 }
 
 /// The result of a sweep.
@@ -188,7 +205,7 @@ pub fn sweep(base: &Config, req: &SweepRequest, progress: &dyn Progress) -> Resu
         base.to_toml()
     );
     let signature = match req.shard {
-        Some(k) => format!("{whole}|shard {}/{}", k.index, k.count),
+        Some(k) => format!("{whole}|shard {}/{}", k.index(), k.count()),
         None => whole.clone(),
     };
     let grid = sweep::case_count(&req.axes)?;
@@ -261,7 +278,7 @@ pub fn sweep(base: &Config, req: &SweepRequest, progress: &dyn Progress) -> Resu
         journal,
         failed: status.iter().filter(|s| *s == "failed").count(),
         fingerprint: fp,
-        shard: req.shard.map(|k| format!("{}/{}", k.index, k.count)),
+        shard: req.shard.map(|k| format!("{}/{}", k.index(), k.count())),
         columns,
         status,
         errors,

@@ -106,6 +106,15 @@ fn motion(u: f64, w: f64) -> Motion {
 /// The species of Table III.
 pub const SPECIES: [&str; 3] = ["v-alginolyticus", "c-crescentus", "e-coli-minicell"];
 
+/// Options of the `table3` command.
+#[derive(Debug, Clone, Default, Serialize)]
+pub struct Table3Request {
+    /// Species (presets) to compute; empty: all three of [`SPECIES`].
+    pub species: Vec<String>,
+    /// Skip the mesh-refinement check (one boundary-integral solve per species).
+    pub quick: bool,
+}
+
 /// Compute Table III for `species` (default: all three); with `refine`, the
 /// boundary-integral prediction is repeated with the mesh refined ×1.5.
 pub fn table3(species: &[&str], refine: bool, progress: &dyn Progress) -> Result<Table3Report> {

@@ -15,8 +15,22 @@ pub struct ValidationReport {
     pub rows: Vec<ValidationRow>,
 }
 
-/// `heliswim validate`: every validation case at mesh refinement `refine`.
-pub fn validate(refine: f64, progress: &dyn Progress) -> Result<ValidationReport> {
+/// Options of the `validate` command.
+#[derive(Debug, Clone, Copy, Serialize)]
+pub struct ValidateRequest {
+    /// Mesh refinement factor.
+    pub mesh: f64,
+}
+
+impl Default for ValidateRequest {
+    fn default() -> Self {
+        ValidateRequest { mesh: 1.0 }
+    }
+}
+
+/// `heliswim validate`: every validation case at mesh refinement `req.mesh`.
+pub fn validate(req: &ValidateRequest, progress: &dyn Progress) -> Result<ValidationReport> {
+    let refine = req.mesh;
     positive("--mesh", refine)?;
     progress.begin(9, "validation cases");
     let mut cancelled = Ok(());

@@ -12,7 +12,7 @@ use serde::{Deserialize, Serialize};
 use std::f64::consts::PI;
 
 /// Which local resistance coefficients to use for the tail.
-#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize, Default)]
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize, Default, clap::ValueEnum)]
 #[serde(rename_all = "kebab-case")]
 pub enum CoefficientSet {
     /// Lighthill (1976), eqs. (5)–(6) of the paper:

@@ -1,8 +1,9 @@
 //! Command-line arguments (clap) and their conversion into the library's
 //! inputs. No computation.
 
-use clap::{Args, Parser, Subcommand, ValueEnum};
+use clap::{Args, Parser, Subcommand};
 use heliswim::app::{self, BemOverrides, Loaded, Overrides, Source};
+use heliswim::hydro::bem::fast::Solver;
 use heliswim::hydro::rft::CoefficientSet;
 use heliswim::swim::ActuationFrame;
 use heliswim::{Error, Result};
@@ -26,7 +27,7 @@ pub(crate) enum Command {
         #[command(flatten)]
         input: Input,
         /// Phase samples per period for the averages.
-        #[arg(long, default_value_t = 64)]
+        #[arg(long, default_value_t = app::rft::RftRequest::default().phases)]
         phases: usize,
         /// Print JSON instead of a table.
         #[arg(long)]
@@ -37,16 +38,16 @@ pub(crate) enum Command {
         #[command(flatten)]
         input: Input,
         /// Whole periods (of the tail's rotation relative to the body) to simulate.
-        #[arg(long, default_value_t = 3)]
+        #[arg(long, default_value_t = app::rft::TrajectoryRequest::default().periods)]
         periods: usize,
         /// Output samples per period.
-        #[arg(long, default_value_t = 64)]
+        #[arg(long, default_value_t = app::rft::TrajectoryRequest::default().samples_per_period)]
         samples_per_period: usize,
         /// Relative tolerance of the integrator.
-        #[arg(long, default_value_t = 1e-9)]
+        #[arg(long, default_value_t = app::rft::TrajectoryRequest::default().rtol)]
         rtol: f64,
         /// Absolute tolerance (positions in units of the body length; quaternion and phase as is).
-        #[arg(long, default_value_t = 1e-12)]
+        #[arg(long, default_value_t = app::rft::TrajectoryRequest::default().atol)]
         atol: f64,
         /// Write the time series to this CSV file.
         #[arg(long)]
@@ -69,7 +70,7 @@ pub(crate) enum Command {
         #[arg(long, allow_negative_numbers = true)]
         observed_rotation_hz: Option<f64>,
         /// Relative tolerance on both targets.
-        #[arg(long, default_value_t = 1e-10)]
+        #[arg(long, default_value_t = app::rft::CalibrateRequest::default().tol)]
         tol: f64,
         /// Print JSON instead of a table.
         #[arg(long)]
@@ -82,13 +83,13 @@ pub(crate) enum Command {
         #[command(flatten)]
         bem: BemArgs,
         /// Phase samples per period for the averages.
-        #[arg(long, default_value_t = 64)]
+        #[arg(long, default_value_t = app::bem::BemRequest::default().phases)]
         phases: usize,
         /// Write a time series over whole periods to this CSV file.
         #[arg(long)]
         out: Option<PathBuf>,
         /// Periods of the time series written with --out (and of --time-stepping).
-        #[arg(long, default_value_t = 1)]
+        #[arg(long, default_value_t = app::bem::BemRequest::default().periods)]
         periods: usize,
         /// Move the swimmer in time relative to its surroundings (the paper's
         /// moving-mesh run): free space, a channel (its wall factored once) or
@@ -96,7 +97,7 @@ pub(crate) enum Command {
         #[arg(long)]
         time_stepping: bool,
         /// Relative tolerance of the time stepping.
-        #[arg(long, default_value_t = 1e-5)]
+        #[arg(long, default_value_t = app::bem::BemRequest::default().rtol)]
         rtol: f64,
         /// With --time-stepping above a wall: plot (.svg/.png) the path seen
         /// from the fluid side, the direction of travel and the wall distance.
@@ -110,15 +111,21 @@ pub(crate) enum Command {
         #[arg(long)]
         json: bool,
     },
-    /// Resistance matrix of the body, the tail, or both (boundary-integral solver).
+    /// Resistance matrix of the body, the tail, or both at a tail phase (boundary integral by default, or RFT).
     Resistance {
         #[command(flatten)]
         input: Input,
         #[command(flatten)]
         bem: BemArgs,
         /// Which part: body, tail (alone in the fluid), or swimmer (12×12).
-        #[arg(long, value_enum, default_value_t = PartArg::Swimmer)]
-        part: PartArg,
+        #[arg(long, value_enum, default_value_t = app::model::ResistanceRequest::default().part)]
+        part: app::bem::Part,
+        /// Which model: rft, improved-rft or bem (boundary integral).
+        #[arg(long, default_value_t = app::model::ResistanceRequest::default().model)]
+        model: String,
+        /// Tail phase ψ (rad).
+        #[arg(long, default_value_t = app::model::ResistanceRequest::default().phase, allow_negative_numbers = true)]
+        phase: f64,
         /// Print JSON instead of a table.
         #[arg(long)]
         json: bool,
@@ -134,7 +141,7 @@ pub(crate) enum Command {
         points: Option<std::path::PathBuf>,
         /// A grid on a coordinate plane of the swimmer frame instead of points.
         #[arg(long, value_enum)]
-        plane: Option<PlaneArg>,
+        plane: Option<app::flow::Plane>,
         /// Extent of the plane a0,a1,b0,b1 in its two coordinates (default: the swimmer with half a body length around it).
         #[arg(
             long,
@@ -144,12 +151,12 @@ pub(crate) enum Command {
         )]
         extent: Option<Vec<f64>>,
         /// Grid points along the plane's longer side (the other in proportion).
-        #[arg(long, default_value_t = 120, requires = "plane")]
+        #[arg(long, default_value_t = app::flow::FlowRequest::default().resolution, requires = "plane")]
         resolution: usize,
         /// Value of the plane's third coordinate (z for xy, y for xz, x for yz).
         #[arg(
             long,
-            default_value_t = 0.0,
+            default_value_t = app::flow::FlowRequest::default().offset,
             allow_negative_numbers = true,
             requires = "plane"
         )]
@@ -161,14 +168,14 @@ pub(crate) enum Command {
         #[arg(long)]
         vtk: Option<std::path::PathBuf>,
         /// Whether the tail spins (false: swimming velocities imposed with the tail not rotating, a dragged swimmer as in the paper's Fig. 5(a)).
-        #[arg(long, default_value_t = true, action = clap::ArgAction::Set)]
+        #[arg(long, default_value_t = app::flow::FlowRequest::default().tail_rotating, action = clap::ArgAction::Set)]
         tail_rotating: bool,
         /// Tail phase ψ (rad).
-        #[arg(long, default_value_t = 0.0, allow_negative_numbers = true)]
+        #[arg(long, default_value_t = app::flow::FlowRequest::default().phase, allow_negative_numbers = true)]
         phase: f64,
         /// Frame of the velocities: lab (the fluid's) or swimmer (the body's translation subtracted). Named so because `--frame` sets the actuation frame.
-        #[arg(long, value_enum, default_value_t = FlowFrameArg::Lab)]
-        flow_frame: FlowFrameArg,
+        #[arg(long, value_enum, default_value_t = app::flow::FlowRequest::default().flow_frame)]
+        flow_frame: app::flow::FlowFrame,
         /// Print JSON instead of a table.
         #[arg(long)]
         json: bool,
@@ -176,14 +183,17 @@ pub(crate) enum Command {
     /// The axisymmetric body of least axial Stokes drag at the volume of a unit-diameter sphere (Pironneau 1973), by the boundary-integral solver and Nelder–Mead.
     OptimizeBody {
         /// Legendre modes of the meridian's tangent angle.
-        #[arg(long, default_value_t = 3)]
+        #[arg(long, default_value_t = app::optimize::OptimizeRequest::default().options.modes)]
         modes: usize,
         /// Panel size in units of the equal-volume sphere's diameter.
-        #[arg(long, default_value_t = 0.06)]
+        #[arg(long, default_value_t = app::optimize::OptimizeRequest::default().options.spacing)]
         spacing: f64,
         /// Nelder–Mead iterations at most.
-        #[arg(long, default_value_t = 120)]
+        #[arg(long, default_value_t = app::optimize::OptimizeRequest::default().options.max_iterations)]
         max_iterations: u64,
+        /// Stop when the simplex's drag ratios differ by less than this.
+        #[arg(long, default_value_t = app::optimize::OptimizeRequest::default().options.tolerance)]
+        tolerance: f64,
         /// Plot of the meridians (optimum, best spheroid, sphere): .svg or .png.
         #[arg(long)]
         plot: Option<std::path::PathBuf>,
@@ -194,7 +204,7 @@ pub(crate) enum Command {
     /// Reproduce the paper: every covered table and figure, the paper's values beside heliswim's, into a folder (index.html, figures, report.json).
     Report {
         /// Output folder.
-        #[arg(long, default_value = "heliswim-report")]
+        #[arg(long, default_value_os_t = app::paper::PaperRequest::default().out_dir)]
         out_dir: std::path::PathBuf,
         /// No mesh refinements, no joint table, robot tails in free space (about a minute).
         #[arg(long)]
@@ -210,7 +220,7 @@ pub(crate) enum Command {
         #[command(flatten)]
         bem: BemArgs,
         /// Samples per period.
-        #[arg(long, default_value_t = 64)]
+        #[arg(long, default_value_t = app::hi::HiRequest::default().samples)]
         samples: usize,
         /// Skip the mesh-convergence and free-space/ramp comparisons (one solve).
         #[arg(long)]
@@ -226,13 +236,13 @@ pub(crate) enum Command {
         #[command(flatten)]
         bem: BemArgs,
         /// Directory for hi_waves.csv, hi_amplitude.csv and the plots.
-        #[arg(long, default_value = "hi-study")]
+        #[arg(long, default_value_os_t = app::hi::HiStudyRequest::default().out_dir)]
         out_dir: PathBuf,
         /// Plot format: svg or png.
-        #[arg(long, default_value = "svg")]
+        #[arg(long, default_value_t = app::hi::HiStudyRequest::default().format)]
         format: String,
         /// Samples per period.
-        #[arg(long, default_value_t = 32)]
+        #[arg(long, default_value_t = app::hi::HiStudyRequest::default().samples)]
         samples: usize,
         /// Print JSON instead of a table.
         #[arg(long)]
@@ -250,8 +260,8 @@ pub(crate) enum Command {
         #[arg(long, required = true)]
         vary: Vec<String>,
         /// What to compute per case.
-        #[arg(long, value_enum, default_value_t = SweepModel::Rft)]
-        model: SweepModel,
+        #[arg(long, value_enum, default_value_t = app::sweep::SweepRequest::default().model)]
+        model: app::sweep::SweepModel,
         /// Result table (CSV), written atomically when the sweep completes
         /// (with --shard: the part's table, to merge).
         #[arg(long, required = true)]
@@ -278,7 +288,7 @@ pub(crate) enum Command {
         #[command(flatten)]
         input: Input,
         /// Periods (of the boundary-integral model's relative rotation).
-        #[arg(long, default_value_t = 10)]
+        #[arg(long, default_value_t = app::compare::CompareRequest::default().periods)]
         periods: usize,
         /// Plot the three lab paths together (.svg or .png).
         #[arg(long)]
@@ -290,7 +300,7 @@ pub(crate) enum Command {
     /// The paper's validation cases (sections III.B–D) with the boundary-integral solver.
     Validate {
         /// Mesh refinement factor.
-        #[arg(long, default_value_t = 1.0)]
+        #[arg(long, default_value_t = app::validate::ValidateRequest::default().mesh)]
         mesh: f64,
         /// Instead: the refinement study on isolated bodies with exact resistances.
         #[arg(long)]
@@ -348,23 +358,6 @@ pub(crate) enum SweepAction {
     },
 }
 
-#[derive(Clone, Copy, ValueEnum, Debug)]
-pub(crate) enum SweepModel {
-    /// Period averages from RFT.
-    Rft,
-    /// Period averages from the boundary-integral solver.
-    Bem,
-    /// HI coefficients from the boundary-integral solver.
-    Hi,
-}
-
-#[derive(Clone, Copy, ValueEnum)]
-pub(crate) enum PartArg {
-    Body,
-    Tail,
-    Swimmer,
-}
-
 #[derive(Args)]
 pub(crate) struct BemArgs {
     /// Mesh refinement factor (overrides mesh.refine; 2 = panels half as large).
@@ -372,7 +365,7 @@ pub(crate) struct BemArgs {
     mesh: Option<f64>,
     /// Linear solver (overrides mesh.solver): auto (mixed-precision dense solve up to 6,000 unknowns, H-matrix + GMRES above), dense (double-precision LU, the reference), mixed, hmatrix.
     #[arg(long, value_enum)]
-    solver: Option<SolverArg>,
+    solver: Option<Solver>,
     /// Put the swimmer in a coaxial channel of this diameter (overrides [channel]).
     #[arg(long)]
     channel_diameter: Option<f64>,
@@ -397,47 +390,9 @@ impl BemArgs {
             channel_diameter: self.channel_diameter,
             channel_length: self.channel_length,
             free_space: self.free_space,
-            solver: self.solver.map(|s| match s {
-                SolverArg::Auto => heliswim::hydro::bem::fast::Solver::Auto,
-                SolverArg::Dense => heliswim::hydro::bem::fast::Solver::Dense,
-                SolverArg::Hmatrix => heliswim::hydro::bem::fast::Solver::Hmatrix,
-                SolverArg::Mixed => heliswim::hydro::bem::fast::Solver::Mixed,
-            }),
+            solver: self.solver,
         }
     }
-}
-
-#[derive(Clone, Copy, ValueEnum)]
-pub(crate) enum PlaneArg {
-    Xy,
-    Xz,
-    Yz,
-}
-
-#[derive(Clone, Copy, ValueEnum)]
-pub(crate) enum FlowFrameArg {
-    Lab,
-    Swimmer,
-}
-
-#[derive(Clone, Copy, ValueEnum)]
-pub(crate) enum SolverArg {
-    Auto,
-    Dense,
-    Hmatrix,
-    Mixed,
-}
-
-#[derive(Clone, Copy, ValueEnum)]
-pub(crate) enum FrameArg {
-    Lab,
-    Body,
-}
-
-#[derive(Clone, Copy, ValueEnum)]
-pub(crate) enum CoeffArg {
-    Lighthill,
-    GrayHancock,
 }
 
 #[derive(Args)]
@@ -450,13 +405,13 @@ pub(crate) struct Input {
     config: Option<PathBuf>,
     /// Override actuation.frame.
     #[arg(long, value_enum)]
-    frame: Option<FrameArg>,
+    frame: Option<ActuationFrame>,
     /// Override model.dofs ("6", "4", or e.g. "tx,ty,tz,rx").
     #[arg(long)]
     dofs: Option<String>,
     /// Override model.coefficients.
     #[arg(long, value_enum)]
-    coefficients: Option<CoeffArg>,
+    coefficients: Option<CoefficientSet>,
 }
 
 impl Input {
@@ -472,15 +427,9 @@ impl Input {
             }
         };
         let overrides = Overrides {
-            frame: self.frame.map(|f| match f {
-                FrameArg::Lab => ActuationFrame::Lab,
-                FrameArg::Body => ActuationFrame::Body,
-            }),
+            frame: self.frame,
             dofs: self.dofs.clone(),
-            coefficients: self.coefficients.map(|c| match c {
-                CoeffArg::Lighthill => CoefficientSet::Lighthill,
-                CoeffArg::GrayHancock => CoefficientSet::GrayHancock,
-            }),
+            coefficients: self.coefficients,
         };
         app::load(&source, &overrides)
     }

@@ -4,7 +4,7 @@
 
 mod args;
 
-use args::{Cli, Command, FlowFrameArg, PartArg, PlaneArg, PresetAction, SweepAction, SweepModel};
+use args::{Cli, Command, PresetAction, SweepAction};
 use clap::Parser;
 use heliswim::app::{self, Progress};
 use heliswim::{Error, Result};
@@ -102,7 +102,7 @@ fn run(cmd: &Command) -> Result<()> {
             json,
         } => {
             let l = input.load()?;
-            let r = app::rft::rft(&l, *phases, &bar)?;
+            let r = app::rft::rft(&l, &app::rft::RftRequest { phases: *phases }, &bar)?;
             emit(&r, *json, |r| r.human(l.preset.as_ref()))
         }
         Command::Trajectory {
@@ -133,13 +133,12 @@ fn run(cmd: &Command) -> Result<()> {
             tol,
             json,
         } => {
-            let r = app::rft::calibrate(
-                &input.load()?,
-                *observed_speed,
-                *observed_rotation_hz,
-                *tol,
-                &bar,
-            )?;
+            let req = app::rft::CalibrateRequest {
+                observed_speed: *observed_speed,
+                observed_rotation_hz: *observed_rotation_hz,
+                tol: *tol,
+            };
+            let r = app::rft::calibrate(&input.load()?, &req, &bar)?;
             emit(&r, *json, |r| r.human())
         }
         Command::Bem {
@@ -176,14 +175,17 @@ fn run(cmd: &Command) -> Result<()> {
             input,
             bem,
             part,
+            model,
+            phase,
             json,
         } => {
-            let part = match part {
-                PartArg::Body => app::bem::Part::Body,
-                PartArg::Tail => app::bem::Part::Tail,
-                PartArg::Swimmer => app::bem::Part::Swimmer,
+            let req = app::model::ResistanceRequest {
+                overrides: bem.overrides(),
+                part: *part,
+                model: model.clone(),
+                phase: *phase,
             };
-            let r = app::bem::resistance(&input.load()?, &bem.overrides(), part, &bar)?;
+            let r = app::model::resistance(&input.load()?, &req, &bar)?;
             emit(&r, *json, |r| r.human())
         }
         Command::Flow {
@@ -207,30 +209,20 @@ fn run(cmd: &Command) -> Result<()> {
                     format!("expected a0,a1,b0,b1 (4 numbers), got {}", e.len()),
                 ));
             }
-            let grid = plane.map(|pl| app::flow::PlaneGrid {
-                plane: match pl {
-                    PlaneArg::Xy => app::flow::Plane::Xy,
-                    PlaneArg::Xz => app::flow::Plane::Xz,
-                    PlaneArg::Yz => app::flow::Plane::Yz,
-                },
-                extent: extent.as_ref().map(|e| [e[0], e[1], e[2], e[3]]),
-                resolution: *resolution,
-                offset: *offset,
-            });
             let req = app::flow::FlowRequest {
                 points: match points {
                     Some(p) => app::flow::read_points(p)?,
                     None => Vec::new(),
                 },
-                grid,
+                plane: *plane,
+                extent: extent.as_ref().map(|e| [e[0], e[1], e[2], e[3]]),
+                resolution: *resolution,
+                offset: *offset,
                 plot: plot.clone(),
                 vtk: vtk.clone(),
-                tail_not_rotating: !*tail_rotating,
+                tail_rotating: *tail_rotating,
                 phase: *phase,
-                frame: match flow_frame {
-                    FlowFrameArg::Lab => app::flow::FlowFrame::Lab,
-                    FlowFrameArg::Swimmer => app::flow::FlowFrame::Swimmer,
-                },
+                flow_frame: *flow_frame,
                 overrides: bem.overrides(),
             };
             let r = app::flow::flow(&input.load()?, &req, &bar)?;
@@ -252,6 +244,7 @@ fn run(cmd: &Command) -> Result<()> {
             modes,
             spacing,
             max_iterations,
+            tolerance,
             plot,
             json,
         } => {
@@ -260,7 +253,7 @@ fn run(cmd: &Command) -> Result<()> {
                     modes: *modes,
                     spacing: *spacing,
                     max_iterations: *max_iterations,
-                    ..Default::default()
+                    tolerance: *tolerance,
                 },
                 plot: plot.clone(),
             };
@@ -274,7 +267,12 @@ fn run(cmd: &Command) -> Result<()> {
             quick,
             json,
         } => {
-            let r = app::hi::hi(&input.load()?, &bem.overrides(), *samples, *quick, &bar)?;
+            let req = app::hi::HiRequest {
+                overrides: bem.overrides(),
+                samples: *samples,
+                quick: *quick,
+            };
+            let r = app::hi::hi(&input.load()?, &req, &bar)?;
             emit(&r, *json, |r| r.human())
         }
         Command::HiStudy {
@@ -318,11 +316,7 @@ fn run(cmd: &Command) -> Result<()> {
                     .iter()
                     .map(|v| heliswim::analysis::sweep::Axis::parse(v))
                     .collect::<Result<_>>()?,
-                model: match model {
-                    SweepModel::Rft => app::sweep::SweepModel::Rft,
-                    SweepModel::Bem => app::sweep::SweepModel::Bem,
-                    SweepModel::Hi => app::sweep::SweepModel::Hi,
-                },
+                model: *model,
                 out: out.clone(),
                 journal: journal.clone(),
                 max_cases: *max_cases,
@@ -341,7 +335,11 @@ fn run(cmd: &Command) -> Result<()> {
             plot,
             json,
         } => {
-            let r = app::compare::compare(&input.load()?, *periods, plot.clone(), &bar)?;
+            let req = app::compare::CompareRequest {
+                periods: *periods,
+                plot: plot.clone(),
+            };
+            let r = app::compare::compare(&input.load()?, &req, &bar)?;
             emit(&r, *json, |r| r.human())
         }
         Command::Validate {
@@ -353,7 +351,7 @@ fn run(cmd: &Command) -> Result<()> {
             emit(&r, *json, |r| r.human())
         }
         Command::Validate { mesh, json, .. } => {
-            let r = app::validate::validate(*mesh, &bar)?;
+            let r = app::validate::validate(&app::validate::ValidateRequest { mesh: *mesh }, &bar)?;
             emit(&r, *json, |r| r.human())
         }
         Command::Table3 {

@@ -30,7 +30,7 @@ use serde::{Deserialize, Serialize};
 
 /// Linear solver of the boundary-integral system (`mesh.solver`): `auto`,
 /// `dense`, `mixed` or `hmatrix`.
-#[derive(Debug, Clone, Copy, PartialEq, Eq, Default, Serialize, Deserialize)]
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Default, Serialize, Deserialize, clap::ValueEnum)]
 #[serde(rename_all = "lowercase")]
 pub enum Solver {
     /// The fast solve above [`AUTO_THRESHOLD`] unknowns when the channel

@@ -477,28 +477,31 @@ impl BemModel {
         mesh: &MeshOptions,
         channel: Option<&ChannelSpec>,
         part: Role,
+        psi: f64,
     ) -> Result<(nalgebra::DMatrix<f64>, usize)> {
         positive("fluid.viscosity", mu)?;
-        let mut s = scene(swimmer, mesh, channel, 0.0)?;
+        let mut s = scene(swimmer, mesh, channel, psi)?;
         s.surfaces
             .retain(|x| x.role == part || x.role == Role::ChannelWall);
         s.resistance(&[part], mu)
     }
 }
 
-/// Resistance of the parts `moving` (body, tail or both, at tail phase 0,
-/// about the body centre) above a plane wall held fixed (Blake's kernel; no
-/// wall mesh): `6m × 6m` with "fluid wrench = −R · motions", and the unknowns.
+/// Resistance of the parts `moving` (body, tail or both, at tail phase
+/// `psi`, about the body centre) above a plane wall held fixed (Blake's
+/// kernel; no wall mesh): `6m × 6m` with "fluid wrench = −R · motions", and
+/// the unknowns.
 pub fn wall_resistance(
     swimmer: &Swimmer,
     mu: f64,
     mesh: &MeshOptions,
     wall: &WallSpec,
     moving: &[Role],
+    psi: f64,
 ) -> Result<(nalgebra::DMatrix<f64>, usize)> {
     positive("fluid.viscosity", mu)?;
     let kernel = check_wall(swimmer, wall)?;
-    let mut surfaces = surfaces(swimmer, mesh, None, 0.0)?;
+    let mut surfaces = surfaces(swimmer, mesh, None, psi)?;
     surfaces.retain(|x| moving.contains(&x.role));
     let scene = Scene {
         surfaces,
