@@ -15,7 +15,8 @@
 
 use criterion::{Criterion, criterion_group, criterion_main};
 use heliswim::analysis::period_average;
-use heliswim::io::presets;
+use heliswim::config::presets;
+use heliswim::problem::Problem;
 use std::hint::black_box;
 
 /// As the CLI: large matrices on huge pages (`heliswim::alloc`).
@@ -31,7 +32,7 @@ fn benches(c: &mut Criterion) {
         ("base_case_channel_dense", 1.0, Solver::Dense),
         ("base_case_channel_refined", 1.5, Solver::Auto),
     ] {
-        let mut p = presets::get("base-case").unwrap().config.problem().unwrap();
+        let mut p = Problem::from_config(&presets::get("base-case").unwrap().config, None).unwrap();
         p.mesh.refine = refine;
         p.mesh.solver = solver;
         g.bench_function(name, |b| {
@@ -61,11 +62,9 @@ fn benches(c: &mut Criterion) {
             heliswim::hydro::bem::fast::Solver::Dense,
         ),
     ] {
-        let mut p = presets::get("e-coli-minicell-cfd")
-            .unwrap()
-            .config
-            .problem()
-            .unwrap();
+        let mut p =
+            Problem::from_config(&presets::get("e-coli-minicell-cfd").unwrap().config, None)
+                .unwrap();
         p.mesh.solver = solver;
         g.bench_function(name, |b| {
             b.iter(|| {

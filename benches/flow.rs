@@ -11,6 +11,7 @@
 use criterion::{Criterion, criterion_group, criterion_main};
 use heliswim::app::flow::{FlowRequest, Plane, flow};
 use heliswim::app::{self, BemOverrides, Overrides, Silent, Source};
+use heliswim::problem::Problem;
 use std::hint::black_box;
 
 /// As the CLI: large matrices on huge pages (`heliswim::alloc`).
@@ -40,7 +41,7 @@ fn benches(c: &mut Criterion) {
         .iter()
         .map(|v| v.map(|v| (v[0] * v[0] + v[1] * v[1] + v[2] * v[2]).sqrt()))
         .collect();
-    let field = heliswim::io::plot::flow::PlaneField {
+    let field = heliswim::output::plot::flow::PlaneField {
         extent: gr.extent,
         na: gr.na,
         nb: gr.nb,
@@ -51,15 +52,17 @@ fn benches(c: &mut Criterion) {
     };
     let sep = (gr.extent[1] - gr.extent[0]).max(gr.extent[3] - gr.extent[2]) / 24.0;
     g.bench_function("streamlines_plane", |b| {
-        b.iter(|| black_box(heliswim::io::plot::flow::streamlines(&field, sep).unwrap()))
+        b.iter(|| black_box(heliswim::output::plot::flow::streamlines(&field, sep).unwrap()))
     });
-    let body = heliswim::io::presets::get("base-case-streamlined")
-        .unwrap()
-        .config
-        .problem()
-        .unwrap()
-        .swimmer
-        .body;
+    let body = Problem::from_config(
+        &heliswim::config::presets::get("base-case-streamlined")
+            .unwrap()
+            .config,
+        None,
+    )
+    .unwrap()
+    .swimmer
+    .body;
     g.bench_function("profile_body_drag", |b| {
         b.iter(|| black_box(heliswim::analysis::optimal_body::axial_drag(&body, 0.06).unwrap()))
     });

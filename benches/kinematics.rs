@@ -16,10 +16,11 @@
 
 use criterion::{Criterion, criterion_group, criterion_main};
 use heliswim::analysis::period_average;
+use heliswim::config::presets;
 use heliswim::hydro::GrandResistance;
 use heliswim::hydro::rft::{TailQuadrature, tail_resistance};
-use heliswim::io::presets;
 use heliswim::kinematics::{Sampling, Tolerances, TrajectoryOptions, simulate};
+use heliswim::problem::Problem;
 use heliswim::swim::{DofMask, solve};
 use std::hint::black_box;
 
@@ -28,11 +29,7 @@ use std::hint::black_box;
 static ALLOC: heliswim::alloc::HugePages = heliswim::alloc::HugePages;
 
 fn benches(c: &mut Criterion) {
-    let p = presets::get("e-coli-minicell")
-        .unwrap()
-        .config
-        .problem()
-        .unwrap();
+    let p = Problem::from_config(&presets::get("e-coli-minicell").unwrap().config, None).unwrap();
     let model = p.rft_model().unwrap();
     let quad = TailQuadrature::default();
     let tail = p.swimmer.tail.clone();

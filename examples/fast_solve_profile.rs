@@ -8,11 +8,11 @@
 //! `--dense` also solves densely (the reference; 18 s and 1.3 GB for the
 //! minicell) and prints the relative differences.
 use heliswim::analysis::period_average;
+use heliswim::config::presets;
 use heliswim::hydro::Matrix12;
 use heliswim::hydro::bem::fast::Solver;
 use heliswim::hydro::bem::swimmer::{self, BemModel};
 use heliswim::hydro::bem::{Role, Scene};
-use heliswim::io::presets;
 use heliswim::problem::Problem;
 
 fn velocities(p: &Problem, s: &Scene) -> heliswim::Result<(f64, f64, f64)> {
@@ -50,7 +50,7 @@ fn main() -> heliswim::Result<()> {
         .next()
         .cloned()
         .unwrap_or_else(|| "e-coli-minicell-cfd".into());
-    let p = presets::get(&name)?.config.problem()?;
+    let p = Problem::from_config(&presets::get(&name)?.config, None)?;
     let mut s = swimmer::scene(&p.swimmer, &p.mesh, p.channel.as_ref(), 0.0)?;
     if let Some(t) = pos.next() {
         s.fast.h.tol = t.parse().expect("h_tol");

@@ -5,7 +5,8 @@
 //! Run: `cargo run --release --example table3`
 
 use heliswim::analysis::{Observation, calibrate, period_average};
-use heliswim::io::presets;
+use heliswim::config::presets;
+use heliswim::problem::Problem;
 use heliswim::swim::{Actuation, ActuationFrame};
 use std::f64::consts::PI;
 
@@ -17,7 +18,7 @@ fn main() -> heliswim::Result<()> {
     for name in ["v-alginolyticus", "c-crescentus", "e-coli-minicell"] {
         let preset = presets::get(name)?;
         let t3 = preset.table3.expect("species presets carry Table III");
-        let problem = preset.config.problem()?;
+        let problem = Problem::from_config(&preset.config, None)?;
         let model = problem.rft_model()?;
         for frame in [ActuationFrame::Lab, ActuationFrame::Body] {
             let act = Actuation {

@@ -7,7 +7,7 @@
 //!
 //! ## Data flow
 //! ```text
-//! io::config / io::presets ─► geometry::Swimmer ─► hydro::Hydrodynamics
+//! config / config::presets ─► geometry::Swimmer ─► hydro::Hydrodynamics
 //!         (RFT, improved RFT, boundary integral: one solve per period, or time stepping in a channel)
 //!     ─► swim::solve (force-free, DOF mask, actuation) ─► kinematics::simulate (DP5(4))
 //!     ─► analysis (period averages, net motion, calibration, HI coefficients, studies, sweeps,
@@ -21,9 +21,10 @@
 //! ## Example
 //! ```
 //! use heliswim::analysis::period_average;
-//! use heliswim::io::presets;
+//! use heliswim::config::presets;
+//! use heliswim::problem::Problem;
 //!
-//! let problem = presets::get("e-coli-minicell")?.config.problem()?;
+//! let problem = Problem::from_config(&presets::get("e-coli-minicell")?.config, None)?;
 //! let model = problem.rft_model()?;
 //! let avg = period_average(&model, &problem.actuation, &problem.dofs, 64)?;
 //! // Body-first swimming toward −x at roughly 15 µm/s (SI units).
@@ -68,11 +69,12 @@
 pub mod alloc;
 pub mod analysis;
 pub mod app;
+pub mod config;
 pub mod error;
 pub mod geometry;
 pub mod hydro;
-pub mod io;
 pub mod kinematics;
+pub mod output;
 pub mod problem;
 pub mod quadrature;
 pub mod swim;

@@ -1,17 +1,17 @@
 //! The validated domain object ([`Problem`]) and the model factory
 //! ([`ModelSpec`] → `Box<dyn Hydrodynamics>`).
 //!
-//! Data flows one way: [`Config`] (the TOML schema, [`crate::io::config`]) →
+//! Data flows one way: [`Config`] (the TOML schema, [`crate::config`]) →
 //! [`Problem`] (every field checked, geometry built) → a hydrodynamic model
 //! ([`Problem::model`]) → the force-free solve and the analyses. Validation
 //! performs no I/O and no boundary-integral solve.
 
+use crate::config::{Config, ModelKind, ShapeName};
 use crate::error::{Error, Result, positive};
 use crate::geometry::{Body, Helix, Swimmer};
 use crate::hydro::Hydrodynamics;
 use crate::hydro::bem::swimmer::{BemModel, ChannelSpec, MeshOptions, WallSpec};
 use crate::hydro::rft::{RftModel, RftOptions};
-use crate::io::config::{Config, ModelKind, ShapeName};
 use crate::swim::{Actuation, DofMask};
 use serde::Serialize;
 use std::f64::consts::PI;
@@ -247,18 +247,10 @@ impl Problem {
     }
 }
 
-impl Config {
-    /// Validate into a [`Problem`] (see [`Problem::from_config`]). A config
-    /// with `model.hi_table` needs the table loaded: use [`crate::app::problem`].
-    pub fn problem(&self) -> Result<Problem> {
-        Problem::from_config(self, None)
-    }
-}
-
 /// The body of a `[body]` table: `diameter` required for the closed
 /// shapes; a profile's `length` and `diameter` derived and, if given, equal
 /// to the derived ones within 1e-6 (relative).
-fn body_from_config(b: &crate::io::config::BodyConfig) -> Result<Body> {
+fn body_from_config(b: &crate::config::BodyConfig) -> Result<Body> {
     let need_d = || {
         b.diameter.ok_or_else(|| {
             Error::input(

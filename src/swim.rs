@@ -19,21 +19,10 @@
 //! frozen degree of freedom has zero velocity and an external constraint
 //! force or torque equal to `−W` in that component.
 
+pub use crate::config::ActuationFrame;
 use crate::error::{Error, Result, all_finite};
 use crate::hydro::{Configuration, ForceFree, GrandResistance, Hydrodynamics, Matrix6, Motion};
 use nalgebra::{SMatrix, SVector, Vector3, Vector6};
-use serde::{Deserialize, Serialize};
-
-/// Where the tail's spin rate `ω` is prescribed.
-#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize, Default, clap::ValueEnum)]
-#[serde(rename_all = "lowercase")]
-pub enum ActuationFrame {
-    /// Tail spins at `ω` about `x` in the lab frame; body counter-rotation free (default).
-    #[default]
-    Lab,
-    /// Tail spins at `ω` relative to the body (motor rate).
-    Body,
-}
 
 /// Actuation of the tail.
 #[derive(Debug, Clone, Copy, PartialEq)]

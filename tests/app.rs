@@ -3,7 +3,8 @@
 
 use heliswim::app::model::ModelHandle;
 use heliswim::app::{self, Loaded, Overrides, Silent, Source};
-use heliswim::io::config::Config;
+use heliswim::config::Config;
+use heliswim::problem::Problem;
 use heliswim::swim::ActuationFrame;
 
 fn preset(name: &str) -> Loaded {
@@ -36,7 +37,7 @@ fn symmetric_velocity_equals_the_direct_solve() {
                 c.model.dofs = dofs.into();
                 for improved in [false, true] {
                     if improved {
-                        c.model.kind = heliswim::io::config::ModelKind::ImprovedRft;
+                        c.model.kind = heliswim::config::ModelKind::ImprovedRft;
                         c.model.phase_angle_pi = Some(1.17);
                         c.model.upsilon_t = [2.24, 0.51, 0.51];
                     }
@@ -79,7 +80,7 @@ fn capsule_validation_does_not_solve_and_reports_are_finite() {
     // Validation of a capsule robot is instant: no boundary-integral solve.
     let mut c = preset("robot-tail-3").config;
     c.body.length = Some(c.body.length.unwrap() * 1.2345);
-    let p = c.problem().unwrap();
+    let p = Problem::from_config(&c, None).unwrap();
     assert!(heliswim::hydro::body::needs_solve(&p.swimmer.body));
     // `prepare` does it once, after which it is cached.
     app::prepare(&p, &Silent).unwrap();
@@ -91,10 +92,10 @@ fn capsule_validation_does_not_solve_and_reports_are_finite() {
 #[test]
 fn hi_table_is_loaded_only_explicitly() {
     let mut c = preset("base-case").config;
-    c.model.kind = heliswim::io::config::ModelKind::ImprovedRft;
+    c.model.kind = heliswim::config::ModelKind::ImprovedRft;
     c.model.hi_table = Some("/nonexistent/hi.csv".into());
     // Plain validation does no I/O and says how to load the table.
-    let e = c.problem().unwrap_err().to_string();
+    let e = Problem::from_config(&c, None).unwrap_err().to_string();
     assert!(e.contains("model.hi_table") && e.contains("loaded"), "{e}");
     // The application layer reads it (and names the file when it cannot).
     let e = app::problem(&c).unwrap_err().to_string();
@@ -109,7 +110,7 @@ fn bem_overrides_use_options_not_nan_markers() {
         ..Default::default()
     };
     o.apply(&mut c).unwrap();
-    let e = c.problem().unwrap_err().to_string();
+    let e = Problem::from_config(&c, None).unwrap_err().to_string();
     assert!(
         e.contains("channel.diameter") && e.contains("finite"),
         "{e}"

@@ -11,6 +11,7 @@ use heliswim::hydro::bem::swimmer::{BemModel, ChannelSpec, MeshOptions, surfaces
 use heliswim::hydro::bem::{Role, Surface, resistance};
 use heliswim::hydro::body::body_resistance;
 use heliswim::hydro::{Configuration, Hydrodynamics};
+use heliswim::problem::Problem;
 use std::f64::consts::PI;
 use std::process::Command;
 
@@ -342,7 +343,7 @@ fn cli_bem_and_resistance_json() {
     let rows: Vec<csv::StringRecord> = rd.records().map(|r| r.unwrap()).collect();
     assert_eq!(rows.len(), 65);
     let col = |name: &str| {
-        heliswim::io::output::CSV_HEADER
+        heliswim::output::csv::CSV_HEADER
             .iter()
             .position(|h| *h == name)
             .unwrap()
@@ -733,8 +734,8 @@ fn time_stepping_stops_at_the_channel_end_and_keeps_what_it_computed() {
     use heliswim::geometry::mesh::body_surface;
     // The base case swims body-first (−x) at about 0.034 D per period; put
     // the channel's −x end just ahead of the body's clearance margin.
-    let mut config = heliswim::io::presets::get("base-case").unwrap().config;
-    let p = config.problem().unwrap();
+    let mut config = heliswim::config::presets::get("base-case").unwrap().config;
+    let p = Problem::from_config(&config, None).unwrap();
     let ch = p.channel.unwrap();
     let probe =
         heliswim::hydro::bem::stepping::ChannelStepper::new(&p.swimmer, p.viscosity, &p.mesh, &ch)

@@ -3,8 +3,9 @@
 mod common;
 
 use heliswim::analysis::{Observation, calibrate, period_average};
+use heliswim::config::presets;
 use heliswim::hydro::rft::RftModel;
-use heliswim::io::presets;
+use heliswim::problem::Problem;
 use heliswim::swim::{Actuation, ActuationFrame};
 use std::f64::consts::PI;
 
@@ -13,7 +14,7 @@ fn calibration_reproduces_observations() {
     for name in ["v-alginolyticus", "c-crescentus", "e-coli-minicell"] {
         let pr = presets::get(name).unwrap();
         let t3 = pr.table3.unwrap();
-        let p = pr.config.problem().unwrap();
+        let p = Problem::from_config(&pr.config, None).unwrap();
         let c = calibrate(
             &p.swimmer,
             p.viscosity,
@@ -78,7 +79,7 @@ fn impossible_observation_is_a_clear_error() {
     // no positive factors reach 14 µm/s together with 31 Hz.
     let pr = presets::get("e-coli-minicell").unwrap();
     let t3 = pr.table3.unwrap();
-    let p = pr.config.problem().unwrap();
+    let p = Problem::from_config(&pr.config, None).unwrap();
     let act = Actuation {
         frame: ActuationFrame::Body,
         ..p.actuation

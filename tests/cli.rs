@@ -144,7 +144,7 @@ fn trajectory_writes_csv_and_plots() {
     let mut rd = csv::Reader::from_path(&csv_path).unwrap();
     assert_eq!(
         rd.headers().unwrap().len(),
-        heliswim::io::output::CSV_HEADER.len()
+        heliswim::output::csv::CSV_HEADER.len()
     );
     let rows: Vec<csv::StringRecord> = rd.records().map(|r| r.unwrap()).collect();
     assert_eq!(rows.len(), 33);

@@ -112,8 +112,8 @@ fn damaged_tables_and_journals() {
     )
     .unwrap();
     let cfg = tmp("with-table.toml");
-    let mut c = heliswim::io::presets::get("base-case").unwrap().config;
-    c.model.kind = heliswim::io::config::ModelKind::ImprovedRft;
+    let mut c = heliswim::config::presets::get("base-case").unwrap().config;
+    c.model.kind = heliswim::config::ModelKind::ImprovedRft;
     c.model.hi_table = Some(table.to_str().unwrap().into());
     std::fs::write(&cfg, c.to_toml()).unwrap();
     refused(

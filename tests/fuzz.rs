@@ -9,7 +9,7 @@
 //! (seed `HELISWIM_FUZZ_SEED`, default 20261214).
 
 use heliswim::app::{self, Overrides, Silent, Source};
-use heliswim::io::config::Config;
+use heliswim::config::Config;
 use proptest::prelude::*;
 use proptest::test_runner::{
     Config as RunnerConfig, FileFailurePersistence, RngAlgorithm, TestRng, TestRunner,
@@ -148,7 +148,7 @@ fn mutated_configs_never_panic() {
         .ok()
         .and_then(|v| v.parse().ok())
         .unwrap_or(400);
-    let presets: Vec<String> = heliswim::io::presets::all()
+    let presets: Vec<String> = heliswim::config::presets::all()
         .iter()
         .map(|p| p.config.to_toml())
         .collect();

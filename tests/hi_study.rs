@@ -2,7 +2,7 @@
 //! solver: which of its qualitative findings hold.
 
 use heliswim::analysis::study::{StudyParameter, paper_grid, run};
-use heliswim::io::presets;
+use heliswim::config::presets;
 
 #[test]
 #[ignore = "slow tier (scripts/test-all runs it): heavy boundary-integral work"]

@@ -7,12 +7,13 @@ mod common;
 use heliswim::app::{self, Overrides, Silent, Source};
 use heliswim::geometry::TubeEnd;
 use heliswim::geometry::mesh::{tail_surface, total_area};
+use heliswim::problem::Problem;
 use std::f64::consts::PI;
 
 fn base_with(end: TubeEnd) -> heliswim::problem::Problem {
-    let mut c = heliswim::io::presets::get("base-case").unwrap().config;
+    let mut c = heliswim::config::presets::get("base-case").unwrap().config;
     c.tail.end = Some(end);
-    c.problem().unwrap()
+    Problem::from_config(&c, None).unwrap()
 }
 
 #[test]
@@ -57,28 +58,28 @@ fn flat_ends_swim_and_bad_ends_are_refused() {
         a.velocity.x, b.velocity.x
     );
     assert!(dv > 1e-4 && dv < 0.05, "{dv}");
-    let mut c = heliswim::io::presets::get("base-case").unwrap().config;
+    let mut c = heliswim::config::presets::get("base-case").unwrap().config;
     let mut t = toml::to_string(&c).unwrap();
     t = t.replace("[tail]\n", "[tail]\nend = \"square\"\n");
-    let e = heliswim::io::config::Config::from_toml(&t, "test")
+    let e = heliswim::config::Config::from_toml(&t, "test")
         .unwrap_err()
         .to_string();
     assert!(e.contains("end") && e.contains("flat"), "{e}");
     // The amplitude ramp tilts the tube's start (dB/ds = B₀/(ramp L) = 0.5
     // here), so a flat end's disk leans toward the body: at a clearance of
     // r_t/10 on a capsule its rim cuts the body, which the round end clears.
-    c.body.shape = heliswim::io::config::ShapeName::Capsule;
+    c.body.shape = heliswim::config::ShapeName::Capsule;
     c.body.length = Some(2.0);
     c.body.diameter = Some(1.0);
     c.tail.gap = Some(0.005);
     c.tail.end = Some(TubeEnd::Round);
-    let ok = c.problem();
+    let ok = Problem::from_config(&c, None);
     assert!(ok.is_ok(), "{:?}", ok.err());
     c.tail.end = Some(TubeEnd::Flat);
-    let e = c.problem().unwrap_err().to_string();
+    let e = Problem::from_config(&c, None).unwrap_err().to_string();
     assert!(e.contains("tail.gap"), "{e}");
     c.tail.gap = Some(0.05);
-    assert!(c.problem().is_ok());
+    assert!(Problem::from_config(&c, None).is_ok());
 }
 
 #[test]

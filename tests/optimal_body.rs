@@ -6,18 +6,16 @@
 use heliswim::analysis::optimal_body::{
     OptimalBodyOptions, axial_drag, best_spheroid, optimize, profile_of,
 };
+use heliswim::config::presets::{self, STREAMLINED_MODES};
 use heliswim::geometry::Body;
-use heliswim::io::presets::{self, STREAMLINED_MODES};
+use heliswim::problem::Problem;
 use std::f64::consts::PI;
 use std::sync::Arc;
 
 #[test]
 fn the_streamlined_preset_has_the_spheres_volume_and_less_drag_than_any_spheroid() {
-    let p = presets::get("base-case-streamlined")
-        .unwrap()
-        .config
-        .problem()
-        .unwrap();
+    let p =
+        Problem::from_config(&presets::get("base-case-streamlined").unwrap().config, None).unwrap();
     let b = &p.swimmer.body;
     assert_eq!(b.shape_name(), "profile");
     // The base case's sphere has D = 1: volume π/6 (Simpson and Gauss: 1e-9).

@@ -7,6 +7,7 @@ mod common;
 use heliswim::geometry::Body;
 use heliswim::geometry::body::Profile;
 use heliswim::hydro::body::body_resistance;
+use heliswim::problem::Problem;
 use std::sync::Arc;
 
 /// A prolate spheroid of semi-axes `a` (along x), `b`, sampled at `n + 1`
@@ -42,12 +43,12 @@ fn a_spheroid_given_as_a_profile_has_the_exact_spheroid_resistance() {
 
 #[test]
 fn the_base_case_with_its_sphere_given_as_a_profile_swims_the_same() {
-    let mut cfg = heliswim::io::presets::get("base-case").unwrap().config;
-    let sphere = cfg.problem().unwrap();
-    cfg.body.shape = heliswim::io::config::ShapeName::Profile;
+    let mut cfg = heliswim::config::presets::get("base-case").unwrap().config;
+    let sphere = Problem::from_config(&cfg, None).unwrap();
+    cfg.body.shape = heliswim::config::ShapeName::Profile;
     cfg.body.profile = Some(spheroid_points(80, 0.5, 0.5));
     cfg.body.length = None;
-    let prof = cfg.problem().unwrap();
+    let prof = Problem::from_config(&cfg, None).unwrap();
     let run = common::bem_state_at_phase_0;
     let (s, q) = (run(&sphere), run(&prof));
     let du = (s.velocity - q.velocity).norm() / s.velocity.norm();
@@ -61,7 +62,7 @@ fn the_base_case_with_its_sphere_given_as_a_profile_swims_the_same() {
 #[test]
 fn profile_configs_parse_and_bad_ones_name_the_field() {
     let toml_body = |body: &str| -> String {
-        let mut cfg = heliswim::io::presets::get("base-case").unwrap().config;
+        let mut cfg = heliswim::config::presets::get("base-case").unwrap().config;
         cfg.body.diameter = None;
         cfg.body.length = None;
         let mut t = toml::to_string(&cfg).unwrap();
@@ -74,7 +75,8 @@ fn profile_configs_parse_and_bad_ones_name_the_field() {
         t
     };
     let parse = |body: &str| {
-        heliswim::io::config::Config::from_toml(&toml_body(body), "test").and_then(|c| c.problem())
+        heliswim::config::Config::from_toml(&toml_body(body), "test")
+            .and_then(|c| Problem::from_config(&c, None))
     };
     let ok = parse("shape = \"profile\"\nprofile = [[-0.5, 0.0], [-0.3, 0.35], [0.0, 0.45], [0.4, 0.3], [0.6, 0.0]]").unwrap();
     assert_eq!(ok.swimmer.body.shape_name(), "profile");

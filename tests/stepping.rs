@@ -115,13 +115,13 @@ fn a_repeated_configuration_is_solved_once() {
 /// Coarse mesh: the equality of the two linear solves does not depend on
 /// the resolution, and a period of channel stepping then takes seconds.
 fn coarse_channel_case() -> Problem {
-    let mut config = heliswim::io::presets::get("base-case").unwrap().config;
+    let mut config = heliswim::config::presets::get("base-case").unwrap().config;
     let mesh = config.mesh.get_or_insert_with(Default::default);
     mesh.body_spacing = 0.2;
     mesh.tail_around = 6;
     mesh.tail_aspect = 3.0;
     mesh.wall_spacing = 0.5;
-    config.problem().unwrap()
+    Problem::from_config(&config, None).unwrap()
 }
 
 /// One period of the relative rotation (the base case turns its tail at

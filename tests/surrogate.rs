@@ -5,7 +5,7 @@
 
 use heliswim::analysis::sweep::Axis;
 use heliswim::app::{self, Loaded, Overrides, Silent, Source};
-use heliswim::io::config::{Config, ModelKind};
+use heliswim::config::{Config, ModelKind};
 use std::f64::consts::PI;
 
 fn loaded(c: &Config) -> Loaded {
@@ -22,7 +22,7 @@ fn surrogate_beats_classic_rft_on_held_out_amplitudes() {
     std::fs::create_dir_all(&dir).unwrap();
     let table = dir.join("hi.csv");
     let t = table.to_str().unwrap().to_string();
-    let base = heliswim::io::presets::get("base-case").unwrap().config;
+    let base = heliswim::config::presets::get("base-case").unwrap().config;
     let req = app::sweep::SweepRequest {
         axes: vec![Axis::parse("tail.amplitude=0.05:0.2:7").unwrap()],
         model: app::sweep::SweepModel::Hi,

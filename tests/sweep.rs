@@ -283,18 +283,18 @@ fn failed_cases_are_recorded_and_survive_shards_and_merge() {
     use heliswim::error::Error;
     let d = dir().join("failures");
     std::fs::create_dir_all(&d).unwrap();
-    let base = heliswim::io::presets::get("e-coli-minicell")
+    let base = heliswim::config::presets::get("e-coli-minicell")
         .unwrap()
         .config;
     let axes = vec![Axis::parse("tail.amplitude=1e-7,1.5e-7,2e-7,2.5e-7,3e-7").unwrap()];
     // A computation that fails for one case, with a message holding a comma.
-    let compute = |c: &heliswim::io::config::Config| -> heliswim::Result<serde_json::Value> {
+    let compute = |c: &heliswim::config::Config| -> heliswim::Result<serde_json::Value> {
         if c.tail.amplitude == 2e-7 {
             return Err(Error::Singular("no unique solution, by design".into()));
         }
         Ok(serde_json::json!({"amplitude_twice": 2.0 * c.tail.amplitude}))
     };
-    let ok = |_: &heliswim::io::config::Config| Ok(());
+    let ok = |_: &heliswim::config::Config| Ok(());
     let tick = || Ok(());
     let sig = "test-failures";
     let journal = d.join("whole.journal");
@@ -360,7 +360,7 @@ fn failed_cases_are_recorded_and_survive_shards_and_merge() {
     assert_eq!((s.cases, s.failed), (5, 1));
     assert_eq!(std::fs::read_to_string(&merged).unwrap(), text);
     // An interruption is not a failure: it stops the run.
-    let stop = |_: &heliswim::io::config::Config| -> heliswim::Result<serde_json::Value> {
+    let stop = |_: &heliswim::config::Config| -> heliswim::Result<serde_json::Value> {
         Err(Error::Cancelled)
     };
     assert!(matches!(

@@ -145,9 +145,9 @@ fn viscosity_does_not_change_velocities() {
 #[test]
 fn zero_amplitude_does_not_swim() {
     for name in ["e-coli-minicell", "base-case"] {
-        let mut c = heliswim::io::presets::get(name).unwrap().config;
+        let mut c = heliswim::config::presets::get(name).unwrap().config;
         c.tail.amplitude = 0.0;
-        let p = c.problem().unwrap();
+        let p = Problem::from_config(&c, None).unwrap();
         for frame in [ActuationFrame::Lab, ActuationFrame::Body] {
             let act = Actuation {
                 frame,

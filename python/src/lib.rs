@@ -10,7 +10,7 @@
 //! `RuntimeError`, never an abort.
 
 use heliswim::app::{self, BemOverrides, Loaded, Overrides, Progress, Source};
-use heliswim::io::config::Config;
+use heliswim::config::Config;
 use numpy::ndarray::{Array2, Array3, ArrayD, IxDyn};
 use numpy::{IntoPyArray, PyArray1, PyArray2, PyArrayMethods};
 use pyo3::exceptions::{PyKeyboardInterrupt, PyRuntimeError};
@@ -368,7 +368,7 @@ fn presets() -> Vec<&'static str> {
 /// A preset as a config dict (the TOML schema).
 #[pyfunction]
 fn preset(py: Python<'_>, name: &str) -> PyResult<Py<PyAny>> {
-    let p = heliswim::io::presets::get(name).map_err(to_py)?;
+    let p = heliswim::config::presets::get(name).map_err(to_py)?;
     Ok(plain(py, &p.config)?.unbind())
 }
 
@@ -738,7 +738,7 @@ fn trajectory(
     };
     let cols = compute(py, |p| {
         let r = app::rft::trajectory(&l, &req, p)?;
-        heliswim::io::output::columns(&r.trajectory)
+        heliswim::output::csv::columns(&r.trajectory)
     })?;
     let d = PyDict::new(py);
     for (name, v) in cols {

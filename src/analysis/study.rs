@@ -3,8 +3,9 @@
 //! against the wave amplitude `B₀`.
 
 use super::hi::{HiCoefficients, hi_of_problem};
+use crate::config::Config;
 use crate::error::Result;
-use crate::io::config::Config;
+use crate::problem::Problem;
 use rayon::prelude::*;
 use serde::Serialize;
 
@@ -65,7 +66,7 @@ pub fn run(
     let rows: Result<Vec<StudyRow>> = values
         .par_iter()
         .map(|&v| {
-            let p = case(base, param, v).problem()?;
+            let p = Problem::from_config(&case(base, param, v), None)?;
             let (hi, unknowns, _) = hi_of_problem(&p, samples)?;
             progress();
             Ok(StudyRow {

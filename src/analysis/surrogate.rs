@@ -6,8 +6,8 @@
 //! are interpolated linearly, 2-D grids bilinearly. `φ` is interpolated on
 //! the circle (each neighbour unwrapped to within π of the first).
 
+use crate::config::Config;
 use crate::error::{Error, Result};
-use crate::io::config::Config;
 use std::f64::consts::PI;
 
 /// Interpolated coefficients (the problem's HI values).

@@ -14,8 +14,8 @@
 //! never half-written. Output is ordered by case index whatever the order
 //! of completion.
 
+use crate::config::Config;
 use crate::error::{Error, Result};
-use crate::io::config::Config;
 use rayon::prelude::*;
 use std::collections::BTreeMap;
 use std::io::{BufRead, Write};

@@ -2,8 +2,9 @@
 //! boundary-integral model (and RFT beside it).
 
 use super::averages::period_average;
+use crate::config::presets;
 use crate::error::Result;
-use crate::io::presets;
+use crate::problem::Problem;
 use serde::Serialize;
 use std::f64::consts::PI;
 
@@ -65,7 +66,7 @@ pub fn run_cases(
     for (i, (name, in_channel)) in cases.iter().enumerate() {
         progress(i, cases.len(), name);
         let preset = presets::get(name)?;
-        let mut problem = preset.config.problem()?;
+        let mut problem = Problem::from_config(&preset.config, None)?;
         problem.mesh.refine = refine;
         if !in_channel {
             problem.channel = None;

@@ -158,6 +158,48 @@ pub fn wall_motion(traj: &Trajectory, wall: &PlaneWall, per_period: usize) -> Op
     })
 }
 
+/// The three series of a wall plot of one run (`(x, y)` points): the path
+/// projected on the wall, seen from the fluid side (in-plane axes `e₁`
+/// along the lab `x` projected on the wall, or `y` if `x` is nearly normal,
+/// and `e₂ = n × e₁`, so counter-clockwise in the picture is the right-hand
+/// turn about `n`); the direction of travel per whole period
+/// (`heading_per_period`, mrad, at the period's middle time); and the
+/// body-centre distance to the wall over time.
+pub fn wall_series(
+    traj: &Trajectory,
+    motion: &WallMotion,
+    wall: &PlaneWall,
+) -> [Vec<(f64, f64)>; 3] {
+    let n = wall.normal;
+    let mut e1 = Vector3::x() - n * n.x;
+    if e1.norm() < 1e-6 {
+        e1 = Vector3::y() - n * n.y;
+    }
+    let e1 = e1.normalize();
+    let e2 = n.cross(&e1);
+    let on_wall = traj
+        .samples
+        .iter()
+        .map(|s| (s.position.dot(&e1), s.position.dot(&e2)))
+        .collect();
+    let per = (traj.samples.len() - 1) / motion.periods.max(1);
+    let heading = motion
+        .heading_per_period
+        .iter()
+        .enumerate()
+        .map(|(k, th)| {
+            let mid = 0.5 * (traj.samples[k * per].time + traj.samples[(k + 1) * per].time);
+            (mid, th * 1e3)
+        })
+        .collect();
+    let distance = traj
+        .samples
+        .iter()
+        .map(|s| (s.time, wall.height(&s.position)))
+        .collect();
+    [on_wall, heading, distance]
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;

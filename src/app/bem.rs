@@ -5,15 +5,15 @@ use super::report::reference_json;
 use super::report::{AverageReport, BemInfo, Conventions, TailReport, TrajectoryReport};
 use super::rft::{check_phases, intervals, run_trajectory};
 use super::{BemOverrides, Loaded, Progress};
+use crate::config::Config;
 use crate::error::{Error, Result, all_finite, positive};
 use crate::hydro::bem::Role;
 use crate::hydro::bem::plan::{ResourcePlan, human_bytes};
 use crate::hydro::bem::stepping::Stepper;
 use crate::hydro::bem::swimmer::{BemModel, ChannelSpec, WallSpec};
 use crate::hydro::{Configuration, Hydrodynamics};
-use crate::io::config::Config;
-use crate::io::output::write_csv_file;
 use crate::kinematics::{Sampling, Tolerances, TrajectoryOptions, simulate};
+use crate::output::csv::write_csv_file;
 use serde::Serialize;
 use std::path::PathBuf;
 
@@ -147,7 +147,7 @@ pub fn bem_time_stepping(
     let n = intervals(req.periods, samples)?;
     positive("--rtol", req.rtol)?;
     if let Some(path) = &req.plot {
-        crate::io::plot::check_format(path)?;
+        crate::output::plot::check_format(path)?;
     }
     let config = configured(input, &req.overrides)?;
     let p = super::problem(&config)?;
@@ -229,26 +229,29 @@ pub fn bem_time_stepping(
             None
         };
         if let (Some(path), Some(m)) = (&req.plot, &report.wall) {
-            let mut runs: Vec<crate::io::plot::WallRun<'_>> =
-                vec![("above the wall", &report.trajectory, m)];
+            use crate::analysis::wall::wall_series;
+            let mut series = vec![("above the wall", wall_series(&report.trajectory, m, w))];
             if let Some((t, m)) = &free {
-                runs.push(("free space", t, m));
+                series.push(("free space", wall_series(t, m, w)));
             }
-            crate::io::plot::plot_wall(
+            let runs: Vec<crate::output::plot::WallRun<'_>> = series
+                .iter()
+                .map(|(l, [a, b, c])| (*l, [a.as_slice(), b.as_slice(), c.as_slice()]))
+                .collect();
+            crate::output::plot::plot_wall(
                 path,
                 &format!("{} — swimming near a plane wall", input.source),
-                crate::io::units::System::from_label(&input.units),
-                w,
+                crate::output::units::System::from_label(&input.units),
                 &runs,
             )?;
             report.written[1] = Some(path.clone());
         }
     } else if let Some(path) = &req.plot {
-        crate::io::plot::plot_trajectory(
+        crate::output::plot::plot_trajectory(
             &report.trajectory,
             path,
             &format!("heliswim {} — {}", stepper.name(), input.source),
-            crate::io::units::System::from_label(&input.units),
+            crate::output::units::System::from_label(&input.units),
         )?;
         report.written[1] = Some(path.clone());
     }

@@ -8,8 +8,8 @@ use crate::analysis::period_average;
 use crate::error::{Error, Result};
 use crate::hydro::Hydrodynamics;
 use crate::hydro::rft::{RftModel, RftOptions};
-use crate::io::output::check_json_finite;
 use crate::kinematics::{Sampling, Tolerances, Trajectory, TrajectoryOptions, simulate};
+use crate::output::csv::check_json_finite;
 use crate::swim::DofMask;
 use serde::Serialize;
 use std::fmt::Write as _;
@@ -77,7 +77,7 @@ pub fn compare(
     let (periods, plot) = (req.periods, req.plot.clone());
     let n = super::rft::intervals(periods, 64)?;
     if let Some(path) = &plot {
-        crate::io::plot::check_format(path)?;
+        crate::output::plot::check_format(path)?;
     }
     let mut p = super::problem(&input.config)?;
     super::prepare(&p, progress)?;
@@ -124,13 +124,13 @@ pub fn compare(
     progress.finish();
     if let Some(path) = &plot {
         let runs: Vec<(&str, &Trajectory)> = trajs.iter().map(|(n, t)| (*n, t)).collect();
-        crate::io::plot::plot_compare(
+        crate::output::plot::plot_compare(
             path,
             &format!(
                 "6-DOF trajectories over {periods} periods — {}",
                 input.source
             ),
-            crate::io::units::System::from_label(&input.units),
+            crate::output::units::System::from_label(&input.units),
             &runs,
         )?;
     }

@@ -341,10 +341,10 @@ pub fn flow(input: &Loaded, req: &FlowRequest, progress: &dyn Progress) -> Resul
                 "needs a plane (--plane xy|xz|yz): scattered points are not plotted",
             ));
         }
-        crate::io::plot::check_format(path)?;
+        crate::output::plot::check_format(path)?;
     }
     if let Some(path) = &req.vtk {
-        crate::io::vtk::check_extension(path, "vtu", "--vtk")?;
+        crate::output::vtk::check_extension(path, "vtu", "--vtk")?;
     }
     if req.points.len() > MAX_GRID_POINTS {
         return Err(Error::input(
@@ -570,7 +570,7 @@ fn plot(r: &FlowReport, body: &crate::geometry::Body, path: &std::path::Path) ->
         .collect();
     let outlines: Vec<Vec<(f64, f64)>> =
         body_outline(body, g.plane, g.offset).into_iter().collect();
-    let field = crate::io::plot::flow::PlaneField {
+    let field = crate::output::plot::flow::PlaneField {
         extent: g.extent,
         na: g.na,
         nb: g.nb,
@@ -598,17 +598,17 @@ fn plot(r: &FlowReport, body: &crate::geometry::Body, path: &std::path::Path) ->
         },
         r.phase
     );
-    crate::io::plot::flow::plot_flow(
+    crate::output::plot::flow::plot_flow(
         path,
         &title,
-        crate::io::units::System::from_label(&r.units),
+        crate::output::units::System::from_label(&r.units),
         &field,
     )
 }
 
 /// Write the field (`path`) and the surfaces (`path` with `.surface.vtu`).
 fn write_vtk(r: &FlowReport, path: &std::path::Path) -> Result<Vec<std::path::PathBuf>> {
-    use crate::io::vtk::{Attach, Cells, DataArray, write_unstructured};
+    use crate::output::vtk::{Attach, Cells, DataArray, write_unstructured};
     let nan = [f64::NAN; 3];
     let vel: Vec<f64> = r.velocity.iter().flat_map(|v| v.unwrap_or(nan)).collect();
     let speed: Vec<f64> = r

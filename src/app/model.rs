@@ -61,8 +61,8 @@ impl ModelHandle {
         let mut config = input.config.clone();
         if let Some(k @ ("rft" | "improved-rft")) = kind {
             config.model.kind = match k {
-                "rft" => crate::io::config::ModelKind::Rft,
-                _ => crate::io::config::ModelKind::ImprovedRft,
+                "rft" => crate::config::ModelKind::Rft,
+                _ => crate::config::ModelKind::ImprovedRft,
             };
         }
         let problem = super::problem(&config)?;

@@ -6,7 +6,7 @@
 use super::Progress;
 use crate::analysis::optimal_body::{self, OptimalBody, OptimalBodyOptions};
 use crate::error::{Error, Result};
-use crate::io::units::System;
+use crate::output::units::System;
 use serde::Serialize;
 use std::path::PathBuf;
 
@@ -41,7 +41,7 @@ pub struct OptimizeReport {
 pub fn optimize_body(req: &OptimizeRequest, progress: &dyn Progress) -> Result<OptimizeReport> {
     let t = std::time::Instant::now();
     if let Some(p) = &req.plot {
-        crate::io::plot::check_format(p)?;
+        crate::output::plot::check_format(p)?;
     }
     progress.begin(
         req.options.max_iterations * 2,
@@ -92,7 +92,7 @@ fn plot(o: &OptimalBody, path: &std::path::Path) -> Result<()> {
         "least-drag body of the sphere's volume: drag {:.4} (best spheroid {:.4}), tip {:.0}°",
         o.drag_ratio, o.best_spheroid_drag_ratio, o.tip_angle_deg
     );
-    crate::io::plot::plot_outlines(
+    crate::output::plot::plot_outlines(
         path,
         &title,
         System::Dimensionless,

@@ -1,7 +1,7 @@
 //! The `presets` command: every case of the paper as a named configuration.
 
+use crate::config::presets;
 use crate::error::Result;
-use crate::io::presets;
 use serde::Serialize;
 
 /// One preset in the list.
@@ -30,15 +30,7 @@ pub fn list() -> Vec<PresetInfo> {
         .collect()
 }
 
-/// `heliswim presets show NAME`: the preset as a commented TOML config.
+/// `heliswim presets show NAME`: the preset's file (a commented TOML config).
 pub fn show(name: &str) -> Result<String> {
-    let p = presets::get(name)?;
-    Ok(format!(
-        "# heliswim preset `{}`: {}\n# source: {}\n# units: {}\n{}",
-        p.name,
-        p.description,
-        p.source,
-        p.units,
-        p.config.to_toml()
-    ))
+    Ok(presets::get(name)?.text.to_string())
 }

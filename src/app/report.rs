@@ -2,10 +2,10 @@
 //! their human-readable tables.
 
 use crate::analysis::{Calibration, NetMotion, PeriodAverage};
+use crate::config::presets::Preset;
 use crate::error::{Error, Result, all_finite};
-use crate::io::output::check_json_finite;
-use crate::io::presets::Preset;
 use crate::kinematics::{Stats, Trajectory};
+use crate::output::csv::check_json_finite;
 use crate::problem::Problem;
 use nalgebra::Vector3;
 use serde::Serialize;

@@ -7,9 +7,9 @@ use super::{Loaded, Progress, count};
 use crate::analysis::{Observation, net_motion, period_average};
 use crate::error::{Error, Result, positive};
 use crate::hydro::Hydrodynamics;
-use crate::io::output::write_csv_file;
-use crate::io::plot::plot_trajectory;
 use crate::kinematics::{Sampling, Tolerances, TrajectoryOptions, simulate};
+use crate::output::csv::write_csv_file;
+use crate::output::plot::plot_trajectory;
 use crate::problem::Problem;
 use crate::swim::{Actuation, ActuationFrame};
 use serde::Serialize;
@@ -228,7 +228,7 @@ pub fn trajectory(
     positive("--rtol", req.rtol)?;
     positive("--atol", req.atol)?;
     if let Some(path) = &req.plot {
-        crate::io::plot::check_format(path)?;
+        crate::output::plot::check_format(path)?;
     }
     let p = super::problem(&input.config)?;
     super::prepare(&p, progress)?;
@@ -253,7 +253,7 @@ pub fn trajectory(
             &traj,
             path,
             &format!("heliswim {} — {}", model.name(), input.source),
-            crate::io::units::System::from_label(&input.units),
+            crate::output::units::System::from_label(&input.units),
         )?;
     }
     let stats = traj.stats;

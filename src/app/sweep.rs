@@ -7,8 +7,8 @@ use crate::analysis::period_average;
 use crate::analysis::sweep::{
     self, Axis, MergeSummary, Shard, columns, fingerprint, read_journal, write_part, write_table,
 };
+use crate::config::Config;
 use crate::error::{Error, Result};
-use crate::io::config::Config;
 use serde::Serialize;
 use std::path::PathBuf;
 

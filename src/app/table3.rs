@@ -234,7 +234,7 @@ pub fn table3(species: &[&str], refine: bool, progress: &dyn Progress) -> Result
     }
     progress.finish();
     let report = Table3Report { rows, notes: NOTES };
-    crate::io::output::check_json_finite(
+    crate::output::csv::check_json_finite(
         &serde_json::to_value(&report.rows).map_err(|e| Error::Output(e.to_string()))?,
     )?;
     Ok(report)

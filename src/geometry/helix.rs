@@ -16,19 +16,9 @@
 //!
 //! All lengths are in the user's length unit.
 
+pub use crate::config::{Handedness, TubeEnd};
 use crate::error::{Error, Result, non_negative, positive};
 use nalgebra::{Matrix3, Vector3};
-use serde::{Deserialize, Serialize};
-
-/// Handedness of the helix.
-#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize)]
-#[serde(rename_all = "lowercase")]
-pub enum Handedness {
-    /// Left-handed (the paper's eq. 4; normal flagella of E. coli).
-    Left,
-    /// Right-handed (mirror image).
-    Right,
-}
 
 impl Handedness {
     /// `h` in the phase `ψ + h k s`: `-1` left, `+1` right.
@@ -51,20 +41,6 @@ impl Handedness {
 /// Most helical turns (`L/λ`) a tail may have: quadrature and meshes grow
 /// with the turns, and no swimmer tail comes near.
 pub const MAX_WAVES: f64 = 10_000.0;
-
-/// How the tail's tube ends.
-#[derive(Debug, Clone, Copy, PartialEq, Eq, Default, serde::Serialize, serde::Deserialize)]
-#[serde(rename_all = "lowercase")]
-pub enum TubeEnd {
-    /// Hemispherical caps of radius `r_t` beyond the centreline's ends (the
-    /// tube is a swept sphere); the centreline starts `gap + r_t` from the body.
-    #[default]
-    Round,
-    /// Flat disks perpendicular to the centreline at its ends (a swept disk,
-    /// as CAD sweeps and FEM meshes make it); the centreline starts `gap`
-    /// from the body.
-    Flat,
-}
 
 /// Geometry of a helical tail with a linear amplitude ramp at its start.
 #[derive(Debug, Clone, PartialEq)]

@@ -4,27 +4,12 @@
 
 use super::body::{BodyResistance, body_resistance};
 use super::{Configuration, GrandResistance, Hydrodynamics, Matrix6, rot_x, rotate6, skew};
+pub use crate::config::{CoefficientSet, TailQuadrature};
 use crate::error::{Error, Result, positive};
 use crate::geometry::{Helix, Swimmer};
 use crate::quadrature::GaussLegendre;
 use nalgebra::{Matrix3, Vector3};
-use serde::{Deserialize, Serialize};
 use std::f64::consts::PI;
-
-/// Which local resistance coefficients to use for the tail.
-#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize, Default, clap::ValueEnum)]
-#[serde(rename_all = "kebab-case")]
-pub enum CoefficientSet {
-    /// Lighthill (1976), eqs. (5)–(6) of the paper:
-    /// `c_t = 2πμ / ln(0.18 λ/(α r_t))`, `c_{n,b} = 4πμ / (ln(0.18 λ/(α r_t)) + 1/2)`.
-    /// `λ/α` is the wavelength measured along the filament.
-    #[default]
-    Lighthill,
-    /// Gray & Hancock (1955, J. Exp. Biol. 32, 802):
-    /// `c_t = 2πμ / (ln(2λ/r_t) − 1/2)`, `c_{n,b} = 4πμ / (ln(2λ/r_t) + 1/2)`,
-    /// with `λ` the axial wavelength.
-    GrayHancock,
-}
 
 /// Local drag coefficients per unit length (force/(length·velocity)).
 #[derive(Debug, Clone, Copy, PartialEq)]
@@ -76,33 +61,6 @@ impl LocalCoefficients {
     /// `R C Rᵀ = c_n I + (c_t − c_n) t tᵀ` for unit tangent `t` (C = diag(c_t, c_n, c_n)).
     pub fn local_matrix(&self, t: &Vector3<f64>) -> Matrix3<f64> {
         Matrix3::identity() * self.normal + (t * t.transpose()) * (self.tangential - self.normal)
-    }
-}
-
-/// Composite Gauss–Legendre quadrature along the tail.
-///
-/// The interval is split at the end of the amplitude ramp (`s = ramp·L`,
-/// where `dB/ds` jumps); each piece is cut into panels no longer than
-/// `λ / panels_per_wavelength` axially, each integrated with
-/// `nodes_per_panel` Gauss points. The integrand is analytic on each piece,
-/// so the error falls exponentially with `nodes_per_panel`.
-#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
-#[serde(deny_unknown_fields)]
-pub struct TailQuadrature {
-    /// Gauss points per panel.
-    pub nodes_per_panel: usize,
-    /// Panels per axial wavelength.
-    pub panels_per_wavelength: usize,
-}
-
-impl Default for TailQuadrature {
-    /// 8 points × 4 panels per wavelength: converged to ~1e-13 relative for the
-    /// paper's geometries (see the convergence test).
-    fn default() -> Self {
-        TailQuadrature {
-            nodes_per_panel: 8,
-            panels_per_wavelength: 4,
-        }
     }
 }
 

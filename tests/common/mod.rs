@@ -1,12 +1,12 @@
 //! Shared helpers of the integration tests.
 #![allow(dead_code)]
 
-use heliswim::io::presets;
+use heliswim::config::presets;
 use heliswim::problem::Problem;
 
 /// Validated problem of a preset.
 pub fn preset_problem(name: &str) -> Problem {
-    presets::get(name).unwrap().config.problem().unwrap()
+    Problem::from_config(&presets::get(name).unwrap().config, None).unwrap()
 }
 
 /// Relative difference `|a − b| / max(|b|, floor)`.

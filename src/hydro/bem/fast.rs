@@ -22,32 +22,12 @@ use super::cluster::ClusterTree;
 use super::gmres::{GmresOptions, GmresStats, Preconditioner, gmres};
 use super::hmatrix::{HMatrix, HOptions, HStats};
 use super::plan::human_bytes;
+pub use crate::config::Solver;
 use crate::error::{Error, Result};
 use crate::geometry::mesh::Panel;
 use faer::{Mat, MatMut, MatRef};
 use rayon::prelude::*;
-use serde::{Deserialize, Serialize};
-
-/// Linear solver of the boundary-integral system (`mesh.solver`): `auto`,
-/// `dense`, `mixed` or `hmatrix`.
-#[derive(Debug, Clone, Copy, PartialEq, Eq, Default, Serialize, Deserialize, clap::ValueEnum)]
-#[serde(rename_all = "lowercase")]
-pub enum Solver {
-    /// The fast solve above [`AUTO_THRESHOLD`] unknowns when the channel
-    /// wall holds at most [`AUTO_WALL_SHARE`] of the panels; the
-    /// mixed-precision dense solve ([`Solver::Mixed`]) otherwise.
-    #[default]
-    Auto,
-    /// Dense LU in double precision (the reference).
-    Dense,
-    /// H-matrix, GMRES and overlapping Schwarz ([`solve`]).
-    Hmatrix,
-    /// Dense LU in single precision preconditioning GMRES on the
-    /// double-precision matrix, to a relative residual of
-    /// [`super::mixed::DENSE_TOL`] ([`super::mixed::solve_dense`]); the
-    /// double-precision LU when that fails.
-    Mixed,
-}
+use serde::Serialize;
 
 /// Unknowns above which [`Solver::Auto`] uses the fast solve. Below it
 /// the dense LU is faster on 2 cores (base case in its channel, 2,916
@@ -64,20 +44,6 @@ pub const AUTO_THRESHOLD: usize = 6000;
 pub const AUTO_WALL_SHARE: f64 = 0.25;
 
 impl Solver {
-    /// Parse `auto`, `dense` or `hmatrix` (the field is named in the error).
-    pub fn parse(field: &str, s: &str) -> Result<Self> {
-        match s {
-            "auto" => Ok(Solver::Auto),
-            "dense" => Ok(Solver::Dense),
-            "hmatrix" => Ok(Solver::Hmatrix),
-            "mixed" => Ok(Solver::Mixed),
-            _ => Err(Error::input(
-                field,
-                format!("`{s}`: expected auto, dense, mixed or hmatrix"),
-            )),
-        }
-    }
-
     /// Whether a scene of `panels` panels, `wall` of them on a channel
     /// wall, is solved the fast way.
     pub fn is_fast(self, panels: usize, wall: usize) -> bool {
@@ -374,12 +340,12 @@ pub fn solve<K: Kernel>(
 mod tests {
     use super::*;
     use crate::hydro::bem::{Role, swimmer};
-    use crate::io::presets;
 
-    fn base_case_scene() -> (crate::problem::Problem, crate::hydro::bem::Scene) {
-        let p = presets::get("base-case").unwrap().config.problem().unwrap();
-        let s = swimmer::scene(&p.swimmer, &p.mesh, p.channel.as_ref(), 0.4).unwrap();
-        (p, s)
+    /// The base case in its channel at tail phase 0.4, and its viscosity.
+    fn base_case_scene() -> (f64, crate::hydro::bem::Scene) {
+        let (sw, mu, mesh, channel) = swimmer::preset_swimmer("base-case");
+        let s = swimmer::scene(&sw, &mesh, channel.as_ref(), 0.4).unwrap();
+        (mu, s)
     }
 
     /// With tight tolerances (H-matrix blocks to 1e-12 in double
@@ -390,16 +356,16 @@ mod tests {
     /// permutations, Schwarz blocks, GMRES) changes the answer.
     #[test]
     fn fast_solve_equals_the_dense_lu_at_tight_tolerances() {
-        let (p, mut s) = base_case_scene();
+        let (mu, mut s) = base_case_scene();
         let parts = [Role::Body, Role::Tail];
         s.solver = Solver::Dense;
-        let (dense, n, none, _) = s.resistance_stats(&parts, p.viscosity).unwrap();
+        let (dense, n, none, _) = s.resistance_stats(&parts, mu).unwrap();
         assert!(none.is_none());
         s.solver = Solver::Hmatrix;
         s.fast.h.tol = 1e-12;
         s.fast.h.single = false;
         s.fast.gmres.tol = 1e-12;
-        let (fast, n2, st, _) = s.resistance_stats(&parts, p.viscosity).unwrap();
+        let (fast, n2, st, _) = s.resistance_stats(&parts, mu).unwrap();
         assert_eq!(n, n2);
         let st = st.expect("the fast solve ran");
         let err = (&fast - &dense).norm() / dense.norm();
@@ -413,12 +379,12 @@ mod tests {
     /// stores fewer numbers than the dense matrix.
     #[test]
     fn default_fast_solve_is_close_to_the_dense_lu() {
-        let (p, mut s) = base_case_scene();
+        let (mu, mut s) = base_case_scene();
         let parts = [Role::Body, Role::Tail];
         s.solver = Solver::Dense;
-        let (dense, _, _, _) = s.resistance_stats(&parts, p.viscosity).unwrap();
+        let (dense, _, _, _) = s.resistance_stats(&parts, mu).unwrap();
         s.solver = Solver::Hmatrix;
-        let (fast, _, st, _) = s.resistance_stats(&parts, p.viscosity).unwrap();
+        let (fast, _, st, _) = s.resistance_stats(&parts, mu).unwrap();
         let st = st.unwrap();
         let err = (&fast - &dense).norm() / dense.norm();
         assert!(err < 1e-4, "relative difference {err:e} ({st:?})");

@@ -577,7 +577,6 @@ mod tests {
     use super::*;
     use crate::hydro::bem::gmres::Operator;
     use crate::hydro::bem::{Oseen, assemble, swimmer};
-    use crate::io::presets;
 
     /// The H-matrix applied to vectors equals the dense matrix to its
     /// tolerance (each block is within `tol` of its own norm, so the whole
@@ -588,14 +587,9 @@ mod tests {
     fn reproduces_the_dense_operator_to_its_tolerance() {
         // The E. coli minicell (a long tail: a well-compressible scene) in
         // free space on a coarse mesh.
-        let p = presets::get("e-coli-minicell-cfd")
-            .unwrap()
-            .config
-            .problem()
-            .unwrap();
-        let mut mesh = p.mesh;
+        let (sw, _, mut mesh, _) = swimmer::preset_swimmer("e-coli-minicell-cfd");
         mesh.refine = 0.75;
-        let s = swimmer::scene(&p.swimmer, &mesh, None, 0.3).unwrap();
+        let s = swimmer::scene(&sw, &mesh, None, 0.3).unwrap();
         let refs: Vec<_> = s.surfaces.iter().collect();
         let panels: Vec<&Panel> = s.surfaces.iter().flat_map(|x| x.panels.iter()).collect();
         let a = assemble(&Oseen, &refs);

@@ -136,7 +136,7 @@ impl ResourcePlan {
 
     /// The plan of one solve of `panels` (body, tail, wall) with `rhs`
     /// right-hand sides by the solver `solver` picks for them.
-    pub fn for_solver(solver: super::fast::Solver, panels: [usize; 3], rhs: usize) -> Self {
+    pub fn for_solver(solver: crate::config::Solver, panels: [usize; 3], rhs: usize) -> Self {
         let total = panels.iter().fold(0usize, |a, b| a.saturating_add(*b));
         if solver.is_fast(total, panels[2]) {
             Self::hierarchical(panels, rhs)

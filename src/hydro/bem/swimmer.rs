@@ -3,6 +3,7 @@
 
 use super::plan::{MAX_PANELS, ResourcePlan};
 use super::{Oseen, PlaneWall, Role, Scene, Surface, Symmetry};
+pub use crate::config::{ChannelSpec, MeshOptions, WallSpec};
 use crate::error::{Error, Result, positive};
 use crate::geometry::Swimmer;
 use crate::geometry::mesh::{
@@ -11,138 +12,6 @@ use crate::geometry::mesh::{
 };
 use crate::hydro::{Configuration, GrandResistance, Hydrodynamics, Matrix12, rot_x};
 use nalgebra::Matrix3;
-use serde::{Deserialize, Serialize};
-
-fn one() -> f64 {
-    1.0
-}
-fn body_spacing() -> f64 {
-    0.1
-}
-fn tail_around() -> usize {
-    8
-}
-fn tail_aspect() -> f64 {
-    2.0
-}
-fn wall_spacing() -> f64 {
-    0.25
-}
-
-/// Mesh resolution (`[mesh]` table). Panel sizes are relative to the part
-/// they cover, then divided by `refine`.
-#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
-#[serde(deny_unknown_fields)]
-pub struct MeshOptions {
-    /// Global refinement factor (2 = panels half as large).
-    #[serde(default = "one")]
-    pub refine: f64,
-    /// Body panel size / body diameter `D_{y,z}` (default 0.1: 320 panels on a sphere).
-    #[serde(default = "body_spacing")]
-    pub body_spacing: f64,
-    /// Panels around the tail's circumference (default 8; at least 6).
-    #[serde(default = "tail_around")]
-    pub tail_around: usize,
-    /// Tail panel length along the tube / width around it (default 2).
-    #[serde(default = "tail_aspect")]
-    pub tail_aspect: f64,
-    /// Wall panel size near the swimmer / channel radius (default 0.25).
-    #[serde(default = "wall_spacing")]
-    pub wall_spacing: f64,
-    /// Growth of wall panels with axial distance from the swimmer, per radius
-    /// (default 0: uniform; coarse far panels let flux leak through the wall).
-    #[serde(default)]
-    pub wall_growth: f64,
-    /// Linear solver: `"auto"` (default: the fast H-matrix solve above
-    /// [`super::fast::AUTO_THRESHOLD`] unknowns unless a channel wall holds
-    /// more than [`super::fast::AUTO_WALL_SHARE`] of the panels, the
-    /// mixed-precision dense solve otherwise), `"dense"` (the
-    /// double-precision LU, the reference), `"mixed"` or `"hmatrix"`.
-    #[serde(default)]
-    pub solver: super::fast::Solver,
-}
-
-impl Default for MeshOptions {
-    fn default() -> Self {
-        MeshOptions {
-            refine: 1.0,
-            body_spacing: body_spacing(),
-            tail_around: tail_around(),
-            tail_aspect: tail_aspect(),
-            wall_spacing: wall_spacing(),
-            wall_growth: 0.0,
-            solver: Default::default(),
-        }
-    }
-}
-
-impl MeshOptions {
-    /// Validate (a mesh too coarse to resolve the parts is an error).
-    pub fn validate(&self) -> Result<()> {
-        positive("mesh.refine", self.refine)?;
-        positive("mesh.body_spacing", self.body_spacing)?;
-        positive("mesh.tail_aspect", self.tail_aspect)?;
-        positive("mesh.wall_spacing", self.wall_spacing)?;
-        crate::error::non_negative("mesh.wall_growth", self.wall_growth)?;
-        if self.body_spacing / self.refine > 0.35 {
-            return Err(Error::input(
-                "mesh.body_spacing",
-                "too coarse to resolve the body: body_spacing/refine must be ≤ 0.35",
-            ));
-        }
-        if (self.tail_around as f64 * self.refine) < 6.0 {
-            return Err(Error::input(
-                "mesh.tail_around",
-                "too coarse to resolve the tube: need tail_around × refine ≥ 6 panels around the filament",
-            ));
-        }
-        if self.tail_aspect > 6.0 {
-            return Err(Error::input(
-                "mesh.tail_aspect",
-                "panels longer than 6 × their width do not resolve the tube",
-            ));
-        }
-        if self.wall_spacing / self.refine > 1.0 {
-            return Err(Error::input(
-                "mesh.wall_spacing",
-                "too coarse: wall_spacing/refine must be ≤ 1",
-            ));
-        }
-        Ok(())
-    }
-}
-
-/// A cylindrical channel (`[channel]` table), axis parallel to `x`.
-#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
-#[serde(deny_unknown_fields)]
-pub struct ChannelSpec {
-    /// Diameter `2R_ch`.
-    pub diameter: f64,
-    /// Length `L_ch`.
-    pub length: f64,
-    /// Axial position of the channel's middle in the swimmer frame
-    /// (default: the middle of the swimmer's axial extent).
-    #[serde(default, skip_serializing_if = "Option::is_none")]
-    pub center: Option<f64>,
-    /// Axis offset `[y, z]` (default coaxial).
-    #[serde(default)]
-    pub offset: [f64; 2],
-    /// Close both ends with flat disks (a sealed container, like the
-    /// paper's experiment); default open ends.
-    #[serde(default)]
-    pub capped: bool,
-}
-
-/// A no-slip plane wall (`[wall]` table), fixed in the lab frame (the
-/// swimmer frame at `t = 0`).
-#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
-#[serde(deny_unknown_fields)]
-pub struct WallSpec {
-    /// Normal from the wall into the fluid (normalised; any orientation).
-    pub normal: [f64; 3],
-    /// Distance from the body centre at `t = 0` to the plane.
-    pub distance: f64,
-}
 
 impl WallSpec {
     /// The wall's Green's function: the plane through `−distance · n̂` with normal `n̂`.
@@ -640,4 +509,31 @@ pub fn flow_field(
     points: &[nalgebra::Vector3<f64>],
 ) -> Result<Vec<nalgebra::Vector3<f64>>> {
     Ok(flow_solution(swimmer, mu, mesh, channel, None, psi, body, tail)?.velocity_at(mu, points))
+}
+
+/// A preset's swimmer, viscosity, mesh and channel built from its config
+/// without [`crate::problem::Problem`] (which sits above this module), for
+/// the unit tests of the boundary-integral solver. Sphere bodies only.
+#[cfg(test)]
+pub(crate) fn preset_swimmer(name: &str) -> (Swimmer, f64, MeshOptions, Option<ChannelSpec>) {
+    let c = crate::config::presets::get(name).unwrap().config;
+    let t = &c.tail;
+    let tail = crate::geometry::Helix::new(
+        t.amplitude,
+        t.wavelength,
+        t.length,
+        t.radius,
+        t.handedness,
+        t.ramp,
+        0.0,
+    )
+    .unwrap();
+    let body = crate::geometry::Body::sphere(c.body.diameter.unwrap()).unwrap();
+    let swimmer = Swimmer::new(body, tail, t.gap.unwrap_or(t.radius)).unwrap();
+    (
+        swimmer,
+        c.fluid.viscosity,
+        c.mesh.unwrap_or_default(),
+        c.channel,
+    )
 }

@@ -12,7 +12,7 @@
 
 use super::{Figure, oerr, render, tick};
 use crate::error::{Error, Result};
-use crate::io::units::{Quantity, System, scale};
+use crate::output::units::{Quantity, System, scale};
 use plotters::coord::Shift;
 use plotters::prelude::*;
 use plotters::style::colors::colormaps::ViridisRGB;

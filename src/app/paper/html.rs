@@ -1,9 +1,9 @@
-//! The page of `heliswim report` ([`super::paper`]): the paper's values
+//! The page of `heliswim report` ([`super`]): the paper's values
 //! beside heliswim's, section by section.
 
-use super::paper::{FIG3_PAPER_ERRORS, PaperReport};
+use super::{FIG3_PAPER_ERRORS, PaperReport};
 use crate::geometry::TubeEnd;
-use crate::io::html::Page;
+use crate::output::html::Page;
 
 fn f(v: f64, d: usize) -> String {
     format!("{v:.d$}")

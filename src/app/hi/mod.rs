@@ -2,14 +2,16 @@
 //! Table VI, with its mesh, free-space and ramp checks) and `hi-study`
 //! (Figs. 8–10).
 
+pub mod joint;
+
 use super::{BemOverrides, Loaded, Progress, check_cancel};
 use crate::analysis::hi::{HiCoefficients, hi_of_problem};
 use crate::analysis::study::{self, StudyParameter, StudyRow, paper_grid, to_csv};
 use crate::error::{Error, Result};
 use crate::hydro::bem::swimmer::ChannelSpec;
-use crate::io::output::check_json_finite;
-use crate::io::plot::axis;
-use crate::io::units::Quantity;
+use crate::output::csv::check_json_finite;
+use crate::output::plot::axis;
+use crate::output::units::Quantity;
 use crate::problem::Problem;
 use serde::Serialize;
 use std::collections::BTreeMap;
@@ -108,7 +110,7 @@ pub struct HiReport {
     pub ramp_sensitivity: Option<BTreeMap<String, HiRun>>,
     /// Clearance × tube-end table (not with `quick`).
     #[serde(skip_serializing_if = "Option::is_none")]
-    pub joint: Option<super::joint::JointTable>,
+    pub joint: Option<joint::JointTable>,
     /// Estimated memory of the main run's solve (bytes); the ×1.5 refined
     /// run needs about 1.5⁴ ≈ 5 times as much.
     pub memory_bytes: u64,
@@ -172,9 +174,9 @@ pub fn hi(input: &Loaded, req: &HiRequest, progress: &dyn Progress) -> Result<Hi
     let solves = if quick {
         1
     } else if p.channel.is_some() {
-        6 + super::joint::SOLVES
+        6 + joint::SOLVES
     } else {
-        4 + super::joint::SOLVES
+        4 + joint::SOLVES
     };
     progress.begin(solves, "boundary-integral HI extraction");
     let main = run(&p, samples, progress)?;
@@ -231,7 +233,7 @@ pub fn hi(input: &Loaded, req: &HiRequest, progress: &dyn Progress) -> Result<Hi
             );
         }
         report.ramp_sensitivity = Some(ramps);
-        report.joint = Some(super::joint::joint_table(
+        report.joint = Some(joint::joint_table(
             &config,
             report.paper,
             samples,
@@ -437,7 +439,7 @@ pub fn hi_study(
         std::fs::write(&csv, to_csv(name, &rows))
             .map_err(|e| Error::Output(format!("{}: {e}", csv.display())))?;
         let x: Vec<f64> = rows.iter().map(|r| r.value).collect();
-        let system = crate::io::units::System::from_label(&input.units);
+        let system = crate::output::units::System::from_label(&input.units);
         let xq = match param {
             StudyParameter::Amplitude => Quantity::Length,
             _ => Quantity::Number,
@@ -463,7 +465,7 @@ pub fn hi_study(
             pane("φ/π", |h| h.phase_angle_over_pi),
         ];
         let plot = req.out_dir.join(format!("hi_{name}.{}", req.format));
-        crate::io::plot::plot_grid(
+        crate::output::plot::plot_grid(
             &plot,
             &format!("HI coefficients against {label} — {}", input.source),
             system,

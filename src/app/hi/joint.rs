@@ -4,11 +4,11 @@
 //! radius". Rows: clearance `r_t/2`, `r_t`, `2 r_t` × tube ends round/flat,
 //! each at the configured mesh and refined ×1.5.
 
-use super::Progress;
-use super::hi::{HiRun, MeshChange, PaperHi};
+use super::{HiRun, MeshChange, PaperHi};
+use crate::app::Progress;
+use crate::config::Config;
 use crate::error::Result;
 use crate::geometry::TubeEnd;
-use crate::io::config::Config;
 use serde::Serialize;
 use std::fmt::Write as _;
 
@@ -58,11 +58,11 @@ pub fn joint_table(
             let mut cfg = config.clone();
             cfg.tail.gap = Some(c * cfg.tail.radius);
             cfg.tail.end = Some(end);
-            let p = super::problem(&cfg)?;
-            let run = super::hi::run(&p, samples, progress)?;
+            let p = crate::app::problem(&cfg)?;
+            let run = super::run(&p, samples, progress)?;
             let mut q = p.clone();
             q.mesh.refine *= 1.5;
-            let refined = super::hi::run(&q, samples, progress)?;
+            let refined = super::run(&q, samples, progress)?;
             let lateral_distance_to_paper = paper.map(|t| {
                 let phi = t.phase_angle_over_pi * std::f64::consts::PI;
                 (refined.hi.upsilon_t_lateral - t.upsilon_t_lateral).abs() / t.upsilon_t_lateral

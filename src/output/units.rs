@@ -6,7 +6,7 @@
 //!
 //! The unit system is read from the loaded input's description
 //! ([`crate::app::Loaded::units`]): presets state `SI: …` or
-//! `dimensionless: …` (see [`crate::io::presets`]); a config's units are
+//! `dimensionless: …` (see [`crate::config::presets`]); a config's units are
 //! whatever consistent system its author used, so its axes carry no unit.
 
 /// The unit system of an input.

@@ -34,11 +34,21 @@
 //! # phase_angle_pi = 1.17     # improved-rft only: phi / pi
 //! ```
 
+pub mod actuation;
+pub mod boundary;
+pub mod mesh;
+pub mod model;
+pub mod presets;
+pub mod tail;
+
+pub use actuation::ActuationFrame;
+pub use boundary::{ChannelSpec, WallSpec};
+pub use mesh::{MeshOptions, Solver};
+pub use model::{CoefficientSet, TailQuadrature};
+pub use presets::Preset;
+pub use tail::{Handedness, TubeEnd};
+
 use crate::error::{Error, Result};
-use crate::geometry::Handedness;
-use crate::hydro::bem::swimmer::{ChannelSpec, MeshOptions, WallSpec};
-use crate::hydro::rft::{CoefficientSet, TailQuadrature};
-use crate::swim::ActuationFrame;
 use serde::{Deserialize, Serialize};
 
 /// The whole configuration file.
@@ -144,7 +154,7 @@ pub struct TailConfig {
     /// Tube ends: `"round"` (hemispherical caps, the default) or `"flat"`
     /// (end faces perpendicular to the centreline).
     #[serde(default, skip_serializing_if = "Option::is_none")]
-    pub end: Option<crate::geometry::TubeEnd>,
+    pub end: Option<TubeEnd>,
 }
 
 /// `[actuation]`.

@@ -13,6 +13,8 @@
 //! `quick` drops the mesh refinements, the joint table and the robot tails'
 //! channel (≈ 1 minute instead of ≈ 4).
 
+mod html;
+
 use super::flow::{FlowFrame, FlowRequest, Plane, flow};
 use super::hi::{HiReport, HiStudyReport, HiStudyRequest};
 use super::table3::Table3Report;
@@ -21,8 +23,8 @@ use crate::analysis::hi::{HiCoefficients, extract, series};
 use crate::analysis::validation::{ValidationRow, run_cases};
 use crate::error::{Error, Result};
 use crate::geometry::Body;
-use crate::io::plot::{Panel, axis, plot_grid};
-use crate::io::units::{Quantity, System};
+use crate::output::plot::{Panel, axis, plot_grid};
+use crate::output::units::{Quantity, System};
 use nalgebra::Vector3;
 use serde::Serialize;
 use std::f64::consts::PI;
@@ -141,7 +143,7 @@ pub const FIG3_PAPER_ERRORS: &str = "paper (section III.B): CFD vs experiments, 
 
 fn save_json(path: &Path, r: &PaperReport) -> Result<()> {
     let v = serde_json::to_value(r).map_err(|e| Error::Output(e.to_string()))?;
-    crate::io::output::check_json_finite(&v)?;
+    crate::output::csv::check_json_finite(&v)?;
     let s = serde_json::to_string_pretty(&v).map_err(|e| Error::Output(e.to_string()))?;
     std::fs::write(path, s).map_err(|e| Error::Output(format!("{}: {e}", path.display())))
 }
@@ -496,7 +498,7 @@ pub fn report(req: &PaperRequest, progress: &dyn Progress) -> Result<PaperReport
         seconds: t.elapsed().as_secs_f64(),
     };
     save_json(&dir.join("report.json"), &r)?;
-    let html = super::paper_html::page(&r);
+    let html = html::page(&r);
     let index = dir.join("index.html");
     std::fs::write(&index, html).map_err(|e| Error::Output(format!("{}: {e}", index.display())))?;
     Ok(r)

@@ -1,7 +1,7 @@
 //! SVG/PNG plots: trajectories, comparisons, HI studies, runs near a wall
 //! and (in [`flow`]) flow fields.
 //!
-//! Axes carry readable units ([`crate::io::units`]): SI presets in prefixed
+//! Axes carry readable units ([`crate::output::units`]): SI presets in prefixed
 //! units chosen from the data (µm, µm/s, ms), dimensionless presets in `D`
 //! and `f`, a config of unstated units plain numbers. Text uses the embedded
 //! DejaVu Sans font (assets/, Bitstream Vera licence) through plotters'
@@ -10,8 +10,8 @@
 pub mod flow;
 
 use crate::error::{Error, Result};
-use crate::io::units::{Quantity, System, scale};
 use crate::kinematics::Trajectory;
+use crate::output::units::{Quantity, System, scale};
 use plotters::coord::Shift;
 use plotters::prelude::*;
 use std::path::Path;
@@ -535,71 +535,18 @@ pub fn plot_compare(
     )
 }
 
-/// One run for [`plot_wall`]: a label, the trajectory and its motion
-/// relative to the wall.
-pub type WallRun<'a> = (
-    &'a str,
-    &'a Trajectory,
-    &'a crate::analysis::wall::WallMotion,
-);
+/// One run for [`plot_wall`]: a label and its three series, as
+/// `(x, y)` points: the path projected on the wall (in-plane axes e₁, e₂
+/// seen from the fluid side), the direction of travel per period (time,
+/// mrad) and the body-centre distance to the wall (time, length).
+pub type WallRun<'a> = (&'a str, [&'a [(f64, f64)]; 3]);
 
 /// Plot runs above a plane wall: the path seen from the fluid side, the
 /// direction of travel per period, and the distance to the wall.
-pub fn plot_wall(
-    path: &Path,
-    title: &str,
-    system: System,
-    wall: &crate::hydro::bem::PlaneWall,
-    runs: &[WallRun<'_>],
-) -> Result<()> {
-    use nalgebra::Vector3;
-    // In-plane axes seen from the fluid side: n toward the viewer, so the
-    // picture's counter-clockwise is the right-hand turn about n.
-    let n = wall.normal;
-    let mut e1 = Vector3::x() - n * n.x;
-    if e1.norm() < 1e-6 {
-        e1 = Vector3::y() - n * n.y;
-    }
-    let e1 = e1.normalize();
-    let e2 = n.cross(&e1);
-    let on_wall: Vec<(&str, Vec<(f64, f64)>)> = runs
-        .iter()
-        .map(|(l, t, _)| {
-            let pts = t
-                .samples
-                .iter()
-                .map(|s| (s.position.dot(&e1), s.position.dot(&e2)))
-                .collect();
-            (*l, pts)
-        })
-        .collect();
-    let heading: Vec<(&str, Vec<(f64, f64)>)> = runs
-        .iter()
-        .map(|(l, t, m)| {
-            let per = (t.samples.len() - 1) / m.periods.max(1);
-            let pts = m
-                .heading_per_period
-                .iter()
-                .enumerate()
-                .map(|(k, th)| {
-                    let mid = 0.5 * (t.samples[k * per].time + t.samples[(k + 1) * per].time);
-                    (mid, th * 1e3)
-                })
-                .collect();
-            (*l, pts)
-        })
-        .collect();
-    let dist: Vec<(&str, Vec<(f64, f64)>)> = runs
-        .iter()
-        .map(|(l, t, _)| {
-            let pts = t
-                .samples
-                .iter()
-                .map(|s| (s.time, wall.height(&s.position)))
-                .collect();
-            (*l, pts)
-        })
-        .collect();
+pub fn plot_wall(path: &Path, title: &str, system: System, runs: &[WallRun<'_>]) -> Result<()> {
+    let series = |k: usize| -> Vec<(&str, Vec<(f64, f64)>)> {
+        runs.iter().map(|(l, s)| (*l, s[k].to_vec())).collect()
+    };
     let len = Quantity::Length;
     plot_grid(
         path,
@@ -610,19 +557,19 @@ pub fn plot_wall(
                 "path on the wall, seen from the fluid side",
                 axis("along e₁", len),
                 axis("along e₂", len),
-                on_wall,
+                series(0),
             ),
             (
                 "direction of travel about the normal (< 0 clockwise)",
                 axis("t", Quantity::Time),
                 axis("heading (mrad)", Quantity::Number),
-                heading,
+                series(1),
             ),
             (
                 "body-centre distance to the wall",
                 axis("t", Quantity::Time),
                 axis("distance", len),
-                dist,
+                series(2),
             ),
         ],
     )

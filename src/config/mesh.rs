@@ -1,0 +1,145 @@
+//! `[mesh]`: the boundary-integral resolution and linear solver. Plain
+//! validated data: the boundary-integral model takes it as it is.
+
+use crate::error::{Error, Result, positive};
+use serde::{Deserialize, Serialize};
+
+fn one() -> f64 {
+    1.0
+}
+
+fn body_spacing() -> f64 {
+    0.1
+}
+
+fn tail_around() -> usize {
+    8
+}
+
+fn tail_aspect() -> f64 {
+    2.0
+}
+
+fn wall_spacing() -> f64 {
+    0.25
+}
+
+/// Mesh resolution (`[mesh]` table). Panel sizes are relative to the part
+/// they cover, then divided by `refine`.
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct MeshOptions {
+    /// Global refinement factor (2 = panels half as large).
+    #[serde(default = "one")]
+    pub refine: f64,
+    /// Body panel size / body diameter `D_{y,z}` (default 0.1: 320 panels on a sphere).
+    #[serde(default = "body_spacing")]
+    pub body_spacing: f64,
+    /// Panels around the tail's circumference (default 8; at least 6).
+    #[serde(default = "tail_around")]
+    pub tail_around: usize,
+    /// Tail panel length along the tube / width around it (default 2).
+    #[serde(default = "tail_aspect")]
+    pub tail_aspect: f64,
+    /// Wall panel size near the swimmer / channel radius (default 0.25).
+    #[serde(default = "wall_spacing")]
+    pub wall_spacing: f64,
+    /// Growth of wall panels with axial distance from the swimmer, per radius
+    /// (default 0: uniform; coarse far panels let flux leak through the wall).
+    #[serde(default)]
+    pub wall_growth: f64,
+    /// Linear solver: `"auto"` (default: the fast H-matrix solve above
+    /// [`crate::hydro::bem::fast::AUTO_THRESHOLD`] unknowns unless a channel wall holds
+    /// more than [`crate::hydro::bem::fast::AUTO_WALL_SHARE`] of the panels, the
+    /// mixed-precision dense solve otherwise), `"dense"` (the
+    /// double-precision LU, the reference), `"mixed"` or `"hmatrix"`.
+    #[serde(default)]
+    pub solver: Solver,
+}
+
+impl Default for MeshOptions {
+    fn default() -> Self {
+        MeshOptions {
+            refine: 1.0,
+            body_spacing: body_spacing(),
+            tail_around: tail_around(),
+            tail_aspect: tail_aspect(),
+            wall_spacing: wall_spacing(),
+            wall_growth: 0.0,
+            solver: Default::default(),
+        }
+    }
+}
+
+impl MeshOptions {
+    /// Validate (a mesh too coarse to resolve the parts is an error).
+    pub fn validate(&self) -> Result<()> {
+        positive("mesh.refine", self.refine)?;
+        positive("mesh.body_spacing", self.body_spacing)?;
+        positive("mesh.tail_aspect", self.tail_aspect)?;
+        positive("mesh.wall_spacing", self.wall_spacing)?;
+        crate::error::non_negative("mesh.wall_growth", self.wall_growth)?;
+        if self.body_spacing / self.refine > 0.35 {
+            return Err(Error::input(
+                "mesh.body_spacing",
+                "too coarse to resolve the body: body_spacing/refine must be ≤ 0.35",
+            ));
+        }
+        if (self.tail_around as f64 * self.refine) < 6.0 {
+            return Err(Error::input(
+                "mesh.tail_around",
+                "too coarse to resolve the tube: need tail_around × refine ≥ 6 panels around the filament",
+            ));
+        }
+        if self.tail_aspect > 6.0 {
+            return Err(Error::input(
+                "mesh.tail_aspect",
+                "panels longer than 6 × their width do not resolve the tube",
+            ));
+        }
+        if self.wall_spacing / self.refine > 1.0 {
+            return Err(Error::input(
+                "mesh.wall_spacing",
+                "too coarse: wall_spacing/refine must be ≤ 1",
+            ));
+        }
+        Ok(())
+    }
+}
+
+/// Linear solver of the boundary-integral system (`mesh.solver`): `auto`,
+/// `dense`, `mixed` or `hmatrix`.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Default, Serialize, Deserialize, clap::ValueEnum)]
+#[serde(rename_all = "lowercase")]
+pub enum Solver {
+    /// The fast solve above [`crate::hydro::bem::fast::AUTO_THRESHOLD`] unknowns when the channel
+    /// wall holds at most [`crate::hydro::bem::fast::AUTO_WALL_SHARE`] of the panels; the
+    /// mixed-precision dense solve ([`Solver::Mixed`]) otherwise.
+    #[default]
+    Auto,
+    /// Dense LU in double precision (the reference).
+    Dense,
+    /// H-matrix, GMRES and overlapping Schwarz ([`crate::hydro::bem::fast::solve`]).
+    Hmatrix,
+    /// Dense LU in single precision preconditioning GMRES on the
+    /// double-precision matrix, to a relative residual of
+    /// [`crate::hydro::bem::mixed::DENSE_TOL`] ([`crate::hydro::bem::mixed::solve_dense`]); the
+    /// double-precision LU when that fails.
+    Mixed,
+}
+
+impl Solver {
+    /// Parse `auto`, `dense`, `mixed` or `hmatrix` (the field is named in the error).
+    pub fn parse(field: &str, s: &str) -> Result<Self> {
+        match s {
+            "auto" => Ok(Solver::Auto),
+            "dense" => Ok(Solver::Dense),
+            "hmatrix" => Ok(Solver::Hmatrix),
+            "mixed" => Ok(Solver::Mixed),
+            _ => Err(Error::input(
+                field,
+                format!("`{s}`: expected auto, dense, mixed or hmatrix"),
+            )),
+        }
+    }
+}
