@@ -80,3 +80,49 @@ fn an_unknown_preset_lists_the_known_ones() {
         "{e}"
     );
 }
+
+#[test]
+fn a_config_states_its_units_with_one_key() {
+    use heliswim::app::{self, Overrides, Source};
+    use heliswim::config::{Config, Units};
+    let mut c = presets::get("e-coli-minicell").unwrap().config;
+    assert_eq!(c.units, Some(Units::Si));
+    let label = |c: &Config| {
+        app::load(
+            &Source::Config(Box::new(c.clone()), "dict".into()),
+            &Overrides::default(),
+        )
+        .unwrap()
+        .units
+    };
+    // A copied preset keeps its units (once only a comment of `presets show`).
+    assert!(label(&c).starts_with("SI"), "{}", label(&c));
+    c.units = None;
+    assert_eq!(label(&c), heliswim::config::UNSTATED_UNITS);
+    // The units change labels, never numbers.
+    let with = presets::get("e-coli-minicell").unwrap();
+    let a = app::rft::rft(
+        &app::load(&Source::Preset(with.name.into()), &Overrides::default()).unwrap(),
+        &Default::default(),
+        &app::Silent,
+    )
+    .unwrap();
+    let b = app::rft::rft(
+        &app::load(
+            &Source::Config(Box::new(c.clone()), "dict".into()),
+            &Overrides::default(),
+        )
+        .unwrap(),
+        &Default::default(),
+        &app::Silent,
+    )
+    .unwrap();
+    assert_eq!(a.mean_velocity, b.mean_velocity);
+    // A bad value is one message naming the key.
+    let text = format!("units = \"imperial\"\n{}", c.to_toml());
+    let e = Config::from_toml(&text, "f.toml").unwrap_err().to_string();
+    assert!(e.contains("`units`") && e.contains("imperial"), "{e}");
+    // Written back, the key comes before the tables.
+    c.units = Some(Units::Dimensionless);
+    assert!(c.to_toml().starts_with("units = \"dimensionless\""));
+}

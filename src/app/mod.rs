@@ -120,7 +120,7 @@ pub fn load(source: &Source, overrides: &Overrides) -> Result<Loaded> {
             Loaded {
                 config: p.config.clone(),
                 source: format!("preset {name}"),
-                units: p.units.to_string(),
+                units: String::new(),
                 preset: Some(p),
             }
         }
@@ -128,15 +128,17 @@ pub fn load(source: &Source, overrides: &Overrides) -> Result<Loaded> {
             config: Config::from_file(path)?,
             preset: None,
             source: format!("config {}", path.display()),
-            units: "as given in the config (any consistent system)".into(),
+            units: String::new(),
         },
         Source::Config(c, label) => Loaded {
             config: (**c).clone(),
             preset: None,
             source: label.clone(),
-            units: "as given in the config (any consistent system)".into(),
+            units: String::new(),
         },
     };
+    // The unit system is the config's own `units` key (presets state theirs).
+    l.units = l.config.units_label().to_string();
     if let Some(f) = overrides.frame {
         l.config.actuation.frame = f;
     }

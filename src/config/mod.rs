@@ -48,13 +48,53 @@ pub use model::{CoefficientSet, TailQuadrature};
 pub use presets::Preset;
 pub use tail::{Handedness, TubeEnd};
 
+impl Config {
+    /// The unit system in words ([`Units::label`], or [`UNSTATED_UNITS`]).
+    pub fn units_label(&self) -> &'static str {
+        self.units.map_or(UNSTATED_UNITS, Units::label)
+    }
+}
+
 use crate::error::{Error, Result};
 use serde::{Deserialize, Serialize};
+
+/// The unit system of a config's numbers (`units = "si"` or
+/// `"dimensionless"`).
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize)]
+#[serde(rename_all = "lowercase")]
+pub enum Units {
+    /// m, s, Pa·s, Hz: outputs with SI prefixes (µm, µm/s, pN).
+    Si,
+    /// Lengths in body diameters `D`, times in periods `1/f`: outputs in `D`, `D·f`.
+    Dimensionless,
+}
+
+impl Units {
+    /// The system in words, as reports and plots label it (plots read it back
+    /// with [`crate::output::units::System::from_label`]).
+    pub fn label(self) -> &'static str {
+        match self {
+            Units::Si => "SI: m, Pa·s, Hz (speeds in m/s)",
+            Units::Dimensionless => "dimensionless: body diameter = 1, f = 1 (speeds in D·f)",
+        }
+    }
+}
+
+/// Label of a config that states no `units`.
+pub const UNSTATED_UNITS: &str = "as given in the config (any consistent system)";
 
 /// The whole configuration file.
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 #[serde(deny_unknown_fields)]
 pub struct Config {
+    /// `units`: the unit system of every number in the file, `"si"` (m,
+    /// Pa·s, Hz) or `"dimensionless"` (lengths in body diameters, times in
+    /// periods). Optional: without it the numbers may be in any consistent
+    /// system and outputs carry no units. It changes no computed number,
+    /// only how reports and plots label and scale them. A top-level key,
+    /// so it comes before the first `[table]`.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub units: Option<Units>,
     /// `[fluid]`.
     pub fluid: FluidConfig,
     /// `[body]`.

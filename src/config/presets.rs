@@ -8,8 +8,9 @@
 //! # heliswim preset: NAME
 //! # description: one line
 //! # source: where its numbers come from (the paper's tables)
-//! # units: its unit system
 //! ```
+//!
+//! and its `units` key states its unit system.
 //!
 //! Units: the species and robot presets are SI (m, Pa·s, Hz, so speeds come
 //! out in m/s); the CFD cases are dimensionless as in the paper (body
@@ -191,13 +192,20 @@ fn parse(name: &'static str, text: &'static str) -> Result<Preset> {
             message: "the file names another preset".into(),
         });
     }
+    let config = Config::from_toml(text, &format!("preset {name}"))?;
+    if config.units.is_none() {
+        return Err(Error::ConfigFile {
+            path: format!("preset {name}"),
+            message: "a preset states its `units`".into(),
+        });
+    }
     Ok(Preset {
         name,
         description: field("description")?,
         source: field("source")?,
-        units: field("units")?,
+        units: config.units_label(),
         text,
-        config: Config::from_toml(text, &format!("preset {name}"))?,
+        config,
         table3: table3(name),
         table6: table6(name),
         cfd: cfd(name),
