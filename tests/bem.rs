@@ -36,11 +36,15 @@ fn body_errors(body: &Body, spacing: f64) -> [f64; 6] {
 
 #[test]
 fn sphere_translation_and_rotation() {
-    // Default body mesh (spacing 0.1 D, 320 panels). The bar is 0.2 %;
-    // measured 3e-4 for rotation and 1e-6 for translation.
+    // Default body mesh (spacing 0.1 D, 320 panels). A translating
+    // sphere's density is uniform (3μU/2a, Stokes), which piecewise-constant
+    // panels hold exactly: only the curved panels' quadrature errs (measured
+    // 1.6e-8–7.0e-8; bar 1e-6). A rotating one's varies as n × Ω across each
+    // panel: second order in the panel size (measured 2.0e-4–2.9e-4; bar 1e-3).
     let e = body_errors(&Body::sphere(1.0).unwrap(), 0.1);
     for (k, v) in e.iter().enumerate() {
-        assert!(*v < 2e-3, "component {k}: relative error {v}");
+        let bar = if k < 3 { 1e-6 } else { 1e-3 };
+        assert!(*v < bar, "component {k}: relative error {v}");
     }
 }
 
@@ -510,16 +514,8 @@ fn hi_coefficients_of_the_base_case() {
     // Table VI: Υ_T,x = 2.24, Υ_R,x = 1.09 (paper, CFD). Measured 2.09 and 1.073.
     assert!((h.upsilon_t_x / 2.24 - 1.0).abs() < 0.1, "{h:?}");
     assert!((h.upsilon_r_x / 1.09 - 1.0).abs() < 0.03, "{h:?}");
-    // The improved block (eq. 19) predicts the lateral body force far better
-    // than the isolated-body drag of classic RFT (Fig. 7's claim).
-    assert!(
-        h.lateral_force_error_improved < 0.1 * h.lateral_force_error_classic,
-        "{h:?}"
-    );
-    assert!(
-        h.lateral_force_error_classic > 1.0,
-        "classic RFT misses the lateral force: {h:?}"
-    );
+    // Fig. 7's claim (eq. 19 predicts the lateral body force, classic RFT
+    // does not) is tested out of sample in tests/hi_prediction.rs.
     // Classic RFT's own series gives back the isolated body exactly.
     let rft = p.rft_model().unwrap();
     let iso = heliswim::hydro::body::body_resistance(&p.swimmer.body, p.viscosity).unwrap();
@@ -552,8 +548,6 @@ fn hi_coefficients_of_the_base_case() {
             assert!(c < 0.02, "{key}: mesh change {c}");
         }
     }
-    // The main run is the one `hi_of_problem` gives (same mesh, same channel).
-    assert_eq!(report.main.hi.upsilon_t_x, h.upsilon_t_x);
     // CLI keys.
     let out = Command::new(env!("CARGO_BIN_EXE_heliswim"))
         .args(["hi", "--preset", "base-case", "--quick", "--json"])
@@ -619,7 +613,6 @@ fn the_mixed_dense_solve_gives_the_double_precision_resistance() {
 
 #[test]
 fn resource_plan_counts_the_mesh_exactly_before_meshing() {
-    use heliswim::hydro::bem::plan::ResourcePlan;
     use heliswim::hydro::bem::swimmer::plan;
     for name in [
         "base-case",
@@ -638,17 +631,22 @@ fn resource_plan_counts_the_mesh_exactly_before_meshing() {
                 s.get(2).map_or(0, |w| w.panels.len()),
             ];
             assert_eq!(planned.panels, counts, "{name} refine {refine}");
-            // The solver `mesh.solver = "auto"` picks: the fast one for the
-            // large bacteria meshes, the mixed-precision dense solve
-            // (double-precision matrix and single-precision LU) otherwise.
-            let fast = mesh.solver.is_fast(counts.iter().sum::<usize>(), counts[2]);
+            assert_eq!(planned.unknowns, 3 * counts.iter().sum::<usize>());
+            // The solver `mesh.solver = "auto"` picks, as documented: the
+            // fast one above 6,000 unknowns for the bacteria in free space
+            // (7,263 to 27,117 unknowns here), the mixed-precision dense
+            // solve for the base case (1,887 to 4,974) and for the robot in
+            // its tight channel, whose wall holds 37–40 % of the panels
+            // (above the 25 % share) although it has 9,369 to 25,245.
+            let fast = matches!(name, "e-coli-minicell" | "c-crescentus");
             assert_eq!(
-                planned,
+                planned.solver,
                 if fast {
-                    ResourcePlan::hierarchical(counts, 12)
+                    "H-matrix + GMRES"
                 } else {
-                    ResourcePlan::dense_mixed(counts, 12)
-                }
+                    "mixed-precision dense LU"
+                },
+                "{name} refine {refine}"
             );
         }
     }

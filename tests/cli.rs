@@ -96,8 +96,11 @@ fn calibrate_json_reproduces_observation() {
     ]));
     assert!(v["upsilon_t_x"].as_f64().unwrap() > 1.0);
     assert!(v["upsilon_r_x"].as_f64().unwrap() > 0.0);
-    assert!(v["residual"].as_f64().unwrap() < 1e-3);
-    assert!((v["speed"].as_f64().unwrap() / 14e-6 - 1.0).abs() < 1e-3);
+    // The solver stops within its relative tolerance (`--tol`, default
+    // 1e-10) of both targets; measured 2e-16 (4 Newton iterations).
+    assert!(v["residual"].as_f64().unwrap() < 1e-10);
+    assert!((v["speed"].as_f64().unwrap() / 14e-6 - 1.0).abs() < 1e-10);
+    assert!((v["rotation_hz"].as_f64().unwrap() / 31.0 - 1.0).abs() < 1e-10);
     // Presets supply their own observations and the paper's factors.
     let v = json(&heliswim(&[
         "calibrate",
@@ -106,7 +109,8 @@ fn calibrate_json_reproduces_observation() {
         "--json",
     ]));
     assert!(v["paper_upsilon_t_x"].is_number(), "contract key");
-    assert!((v["rotation_hz"].as_f64().unwrap() / 26.0 - 1.0).abs() < 1e-3);
+    // Measured 5e-16 of the observed 26 Hz (tolerance 1e-10).
+    assert!((v["rotation_hz"].as_f64().unwrap() / 26.0 - 1.0).abs() < 1e-10);
 }
 
 #[test]

@@ -53,13 +53,10 @@ fn the_memory_limit_refuses_and_throttles() {
     .to_string();
     assert!(e.contains("too large"), "{e}");
     // Time stepping has its own plan (the swimmer's matrix in two precisions,
-    // the kept factorisations, the wall's blocks): for the base case in its
-    // channel 249 MB, within 30 % of the 209–228 MB peak measured with
-    // /usr/bin/time (2026-12-18; 285–314 MB before the blocks' storage was
-    // kept between configurations). `--dry-run --time-stepping` reports it.
+    // the kept factorisations, the wall's blocks; `--dry-run --time-stepping`
+    // reports it), checked against the peak resident memory of a real run
+    // (below).
     let step = ResourcePlan::stepping(plan.plan.panels, heliswim::hydro::bem::stepping::KEPT);
-    let mb = step.memory_bytes as f64 / 1e6;
-    assert!((0.7 * 228.0..1.3 * 209.0).contains(&mb), "{mb} MB");
     let dry = app::bem::plan_report(&input, &Default::default(), true).unwrap();
     assert_eq!(dry.plan.memory_bytes, step.memory_bytes);
     assert!(
@@ -82,4 +79,57 @@ fn the_memory_limit_refuses_and_throttles() {
     set_limit(None);
     assert!(limit().0 > 1000);
     assert!(ResourcePlan::dense([1, 1, 1], 12).memory_bytes < limit().0);
+}
+
+/// The peak resident memory of a child process (`getrusage` of the children
+/// waited for: the largest one's), in bytes.
+#[cfg(target_os = "linux")]
+fn peak_rss_of_children() -> u64 {
+    // SAFETY: getrusage writes into the zeroed struct it is given.
+    let mut u: libc::rusage = unsafe { std::mem::zeroed() };
+    let rc = unsafe { libc::getrusage(libc::RUSAGE_CHILDREN, &mut u) };
+    assert_eq!(rc, 0);
+    u.ru_maxrss as u64 * 1024 // kilobytes on Linux
+}
+
+/// The stepper's plan against what a run really holds: one period of the
+/// base case in its channel by the CLI (a child process of its own, so its
+/// peak is its own). The plan must not be below the peak (it is what the
+/// memory limit refuses by) beyond the process's own baseline (binary,
+/// allocator, the panels' small vectors: 64 MB allowed; measured peak
+/// 209–228 MB against a 249 MB plan on 2026-12-18), nor more than twice it
+/// (a plan that refuses work it could do).
+#[cfg(target_os = "linux")]
+#[test]
+fn the_stepping_plan_bounds_the_peak_memory_of_a_run() {
+    let input = app::load(&Source::Preset("base-case".into()), &Overrides::default()).unwrap();
+    let dry = app::bem::plan_report(&input, &Default::default(), true).unwrap();
+    let out = std::process::Command::new(env!("CARGO_BIN_EXE_heliswim"))
+        .args([
+            "bem",
+            "--preset",
+            "base-case",
+            "--time-stepping",
+            "--periods",
+            "1",
+            "--json",
+        ])
+        .output()
+        .unwrap();
+    assert!(
+        out.status.success(),
+        "{}",
+        String::from_utf8_lossy(&out.stderr)
+    );
+    let peak = peak_rss_of_children();
+    let plan = dry.plan.memory_bytes;
+    eprintln!("stepping: plan {plan} B, peak {peak} B");
+    assert!(
+        peak <= plan + (64 << 20),
+        "peak {peak} B above the plan {plan} B"
+    );
+    assert!(
+        plan <= 2 * peak,
+        "plan {plan} B more than twice the peak {peak} B"
+    );
 }

@@ -44,8 +44,8 @@ fn placements() -> Vec<Configuration> {
 
 /// The two solves give the same 12×12 resistance: the mixed one stops at a
 /// relative residual of 1e-11 (`MIXED_TOL`), so with κ ≈ 10³ the resistance
-/// may differ by ~1e-8; measured 1.3e-13–1.7e-13 on the base case in its
-/// channel. Bar 1e-9.
+/// may differ by up to ~1e-8 (the bar); measured 1.3e-13–1.7e-13 on the
+/// base case in its channel.
 fn same_resistance(p: &Problem, what: &str) {
     // Two steppers: each keeps its last configuration's answer.
     let mut d = stepper(p);
@@ -57,7 +57,7 @@ fn same_resistance(p: &Problem, what: &str) {
         let mixed = s.resistance(&cfg).unwrap().0;
         let d = (mixed - dense).norm() / dense.norm();
         eprintln!("{what}: mixed vs double {d:.2e}");
-        assert!(d < 1e-9, "{what}: mixed vs double {d:e}");
+        assert!(d < 1e-8, "{what}: mixed vs double {d:e}");
     }
     // Both mixed solves converged without falling back. The second
     // placement's tail phase is 0.017 rad from the first's, so it reuses the

@@ -156,8 +156,21 @@ fn sweep_killed_with_sigkill_resumes_to_identical_results() {
         }
         std::thread::sleep(std::time::Duration::from_millis(20));
     }
-    let _ = child.kill();
-    let _ = child.wait();
+    // The kill must land while the sweep runs: it had not finished by
+    // itself, SIGKILL ended it, and its journal holds some of the 6 cases
+    // but not all (its first line is the sweep's header), with no table.
+    let finished_alone = child.try_wait().unwrap().is_some();
+    assert!(!finished_alone, "the sweep ended before the kill");
+    child.kill().unwrap();
+    let status = child.wait().unwrap();
+    use std::os::unix::process::ExitStatusExt;
+    assert_eq!(status.signal(), Some(9), "{status:?}");
+    let journaled = std::fs::read_to_string(&journal).unwrap().lines().count() - 1;
+    assert!(
+        (1..6).contains(&journaled),
+        "{journaled} cases journaled at the kill"
+    );
+    assert!(!killed.exists(), "a killed sweep wrote its table");
     let o = Command::new(env!("CARGO_BIN_EXE_heliswim"))
         .args(args(&killed))
         .output()

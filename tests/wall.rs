@@ -33,7 +33,7 @@ fn sphere_near_a_wall_matches_the_exact_solutions() {
     let s = sphere();
     // Measured errors at this mesh (0.07 D): ≤ 1.2 % at h/a = 1.1 (the gap
     // 0.1 a is one panel: the lubrication layer is barely resolved), ≤ 0.1 %
-    // from h/a = 1.25 on; 2 % is the bar. The coupling is 1e-3 of the
+    // from h/a = 1.25 on; bars 2 % and 0.3 %. The coupling is 1e-3 of the
     // diagonal at h/a = 5: its relative error grows with h (5 % bar up to
     // h/a = 5, the sign beyond).
     for (k, n) in [
@@ -62,8 +62,11 @@ fn sphere_near_a_wall_matches_the_exact_solutions() {
                 (4, 4, e.rotation, "rotation parallel (y)"),
                 (5, 5, e.spin, "rotation about the normal (Jeffery)"),
             ] {
+                // 2 % where the gap is one panel (h/a = 1.1), 0.3 % from
+                // h/a = 1.25 on (measured ≤ 0.1 %, see above).
+                let bar = if ha < 1.2 { 0.02 } else { 3e-3 };
                 assert!(
-                    err(r[(i, j)], want) < 0.02,
+                    err(r[(i, j)], want) < bar,
                     "normal {n:?} h/a {ha} {what}: {} vs {want}",
                     r[(i, j)]
                 );

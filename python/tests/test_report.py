@@ -37,10 +37,11 @@ def test_quick_report_writes_the_folder_with_checked_numbers(tmp_path):
     for case in d["flow"]["cases"]:
         f = np.linalg.norm(case["net_force"])
         assert (f < 1e-6) if case["tail_rotating"] else (f > 1.0), case
-    # Fig. 7: eq. (19) reproduces the BEM's lateral body force (one complex
-    # factor fits its single harmonic: 1e-15 measured); classic drag does not.
+    # Fig. 7: classic RFT's isolated-body drag misses the BEM's lateral body
+    # force (it has no fitted parameter: a prediction; measured error 5.5).
+    # That eq. (19) predicts it is tested out of sample in tests/hi_prediction.rs.
     hi = d["base_case"]["hi"]
-    assert hi["lateral_force_error_improved"] < 1e-9 and hi["lateral_force_error_classic"] > 0.5
+    assert hi["lateral_force_error_classic"] > 1.0
     # The pictures' instant has V_y = 0: an independent solve through hs.flow
     # (channel, as the series). Linear interpolation between 64 samples of a
     # sinusoid: ≤ (2π/64)²/8 ≈ 1.2e-3 of the amplitude.
@@ -55,6 +56,7 @@ def test_quick_report_writes_the_folder_with_checked_numbers(tmp_path):
 def test_report_into_a_file_is_an_error(tmp_path):
     f = tmp_path / "file"
     f.write_text("x")
-    with pytest.raises(Exception) as e:
+    with pytest.raises(hs.OutputError) as e:
         hs.report(f / "sub", quick=True)
-    assert "file" in str(e.value) or "Not a directory" in str(e.value)
+    # The message names the folder it could not make and why.
+    assert str(f / "sub") in str(e.value) and "Not a directory" in str(e.value)

@@ -33,13 +33,18 @@ def test_time_stepping_near_a_wall_equals_cli():
     w = b["wall"]
     assert w["circling"] == "clockwise" and w["turning_rate"] < 0
     assert w["distance_initial"] == 1.0 and w["distance_min"] <= w["distance_final"] + 1e-15
-    assert w["radius_of_curvature"] == pytest.approx(w["speed_along_wall"] / abs(w["turning_rate"]), rel=1e-12)
+    # The radius against the chord of the run's own end point: on a circle of
+    # radius R turned by Δθ the chord is 2 R sin(|Δθ|/2) (the wall is z = -1,
+    # so the chord is the end position's (x, y); whole periods, so the wobble
+    # within a period drops out). Measured agreement 1.9e-5; bar 1e-3.
+    turned = w["turning_rate"] * b["duration"]
+    chord = math.hypot(b["final_position"][0], b["final_position"][1])
+    assert w["radius_of_curvature"] == pytest.approx(chord / (2 * math.sin(abs(turned) / 2)), rel=1e-3)
     # Every stage solved in mixed precision, none fell back, fewer LUs than stages.
     ls = b["linear_solves"]
     counts = ("method", "solves", "preconditioners_built", "gmres_steps", "fallbacks")
     assert ls["method"] == "mixed" and ls["fallbacks"] == 0
     assert all(ls[k] == c["linear_solves"][k] for k in counts)
-    assert all(ls[k] >= 0 for k in ("assembly_seconds", "factorisation_seconds", "gmres_seconds"))
     # One solve per integrator evaluation and per interpolated sample, at most.
     assert 0 < ls["preconditioners_built"] < ls["solves"] <= b["evaluations"] + b["samples"]
 

@@ -104,15 +104,6 @@ pub fn extract(s: &HiSeries, iso: &BodyResistance) -> Result<HiCoefficients> {
         ));
     }
     let (cr, ci) = (num_re / den, num_im / den);
-    let mut resid = 0.0;
-    let mut classic = 0.0;
-    for (v, f) in s.velocity.iter().zip(&s.body_force) {
-        let pr = cr * v.y - ci * v.z;
-        let pi_ = cr * v.z + ci * v.y;
-        resid += (-f.y - pr).powi(2) + (-f.z - pi_).powi(2);
-        classic +=
-            (-f.y - iso.translation.y * v.y).powi(2) + (-f.z - iso.translation.z * v.z).powi(2);
-    }
     let mag = cr.hypot(ci);
     let mut phi = -ci.atan2(cr);
     if phi < 0.0 {
@@ -121,13 +112,13 @@ pub fn extract(s: &HiSeries, iso: &BodyResistance) -> Result<HiCoefficients> {
     let maxabs = |f: &dyn Fn(&Vector3<f64>) -> f64, v: &[Vector3<f64>]| {
         v.iter().map(|x| f(x).abs()).fold(0.0, f64::max)
     };
-    let out = HiCoefficients {
+    let mut out = HiCoefficients {
         upsilon_t_x: ut,
         upsilon_t_lateral: mag / iso.translation.y,
         upsilon_r_x: ur,
         phase_angle: phi,
         phase_angle_over_pi: phi / PI,
-        fit_residual: (resid / fnorm).sqrt(),
+        fit_residual: 0.0,
         upsilon_t_y_max: ratio(
             maxabs(&|x| x.y, &s.body_force),
             iso.translation.y * maxabs(&|x| x.y, &s.velocity),
@@ -136,9 +127,14 @@ pub fn extract(s: &HiSeries, iso: &BodyResistance) -> Result<HiCoefficients> {
             maxabs(&|x| x.z, &s.body_force),
             iso.translation.z * maxabs(&|x| x.z, &s.velocity),
         ),
-        lateral_force_error_classic: (classic / fnorm).sqrt(),
-        lateral_force_error_improved: (resid / fnorm).sqrt(),
+        lateral_force_error_classic: 0.0,
+        lateral_force_error_improved: 0.0,
     };
+    // In sample: the improved error is the fit's own residual.
+    let (classic, improved) = lateral_force_errors(s, iso, &out)?;
+    out.fit_residual = improved;
+    out.lateral_force_error_classic = classic;
+    out.lateral_force_error_improved = improved;
     all_finite(
         "HI coefficients",
         &[
@@ -153,6 +149,38 @@ pub fn extract(s: &HiSeries, iso: &BodyResistance) -> Result<HiCoefficients> {
             out.upsilon_t_z_max.unwrap_or(0.0),
         ],
     )?;
+    Ok(out)
+}
+
+/// Relative L2 errors `(classic, improved)` of the lateral body force of a
+/// series predicted from its velocities: classic RFT's isolated-body drag
+/// `−F⊥ = D_{T,y} V⊥`, and eq. (19)'s block with the coefficients `h`,
+/// `−F⊥ = Υ_{T,yz} D_{T,y} e^{−iφ} V⊥` (complex lateral form, module docs),
+/// each `‖−F⊥ − prediction‖ / ‖F⊥‖`. With `h` extracted from this same
+/// series the improved error is the fit's own residual; with `h` from
+/// another run (another mesh, channel or tail) it is a prediction.
+pub fn lateral_force_errors(
+    s: &HiSeries,
+    iso: &BodyResistance,
+    h: &HiCoefficients,
+) -> Result<(f64, f64)> {
+    let c = h.upsilon_t_lateral * iso.translation.y;
+    let (cr, ci) = (c * h.phase_angle.cos(), -c * h.phase_angle.sin());
+    let (mut classic, mut improved, mut fnorm) = (0.0, 0.0, 0.0);
+    for (v, f) in s.velocity.iter().zip(&s.body_force) {
+        let (dr, di) = (-f.y, -f.z);
+        fnorm += dr * dr + di * di;
+        let (pr, pi_) = (cr * v.y - ci * v.z, cr * v.z + ci * v.y);
+        improved += (dr - pr).powi(2) + (di - pi_).powi(2);
+        classic += (dr - iso.translation.y * v.y).powi(2) + (di - iso.translation.z * v.z).powi(2);
+    }
+    if fnorm == 0.0 {
+        return Err(Error::NonFinite(
+            "no lateral body force: the prediction error is undefined".into(),
+        ));
+    }
+    let out = ((classic / fnorm).sqrt(), (improved / fnorm).sqrt());
+    all_finite("lateral force errors", &[out.0, out.1])?;
     Ok(out)
 }
 
