@@ -9,6 +9,8 @@
 //! * `model_velocity`: `heliswim.Model.velocity` without Python: the phase-0
 //!   solve rotated (axial symmetry); `model_velocity_direct`: the rotated
 //!   phase-0 tail block, the grand resistance and the solve at the phase.
+//! * `vectorised/model_velocities_1e6`: `Model.velocity` over 10⁶ phases
+//!   in one call (the array form of the Python method).
 //! * `period_6dof_trajectory`: one whole period of a 6-DOF trajectory with
 //!   the default tolerances (rtol 1e-9), E. coli minicell (the RFT model's
 //!   axial symmetry: the phase-0 solution turned at each evaluation).
@@ -69,6 +71,17 @@ fn benches(c: &mut Criterion) {
     c.bench_function("model_velocity_direct", |b| {
         b.iter(|| handle.direct_velocity(black_box(0.7)).unwrap())
     });
+    // `Model.velocity(np.linspace(0, 2π, 10⁶))` without Python: the
+    // vectorised call over a million phases (the 0.3 s target).
+    let phases: Vec<f64> = (0..1_000_000)
+        .map(|k| 2.0 * std::f64::consts::PI * k as f64 / 999_999.0)
+        .collect();
+    let mut g = c.benchmark_group("vectorised");
+    g.sample_size(20);
+    g.bench_function("model_velocities_1e6", |b| {
+        b.iter(|| handle.velocities(black_box(&phases)).unwrap())
+    });
+    g.finish();
     let avg = period_average(&model, &p.actuation, &DofMask::ALL, 16).unwrap();
     let opts = TrajectoryOptions {
         duration: avg.period,

@@ -20,7 +20,7 @@ print(f"mean speed {abs(u) * 1e6:.2f} µm/s (body-first: U_x < 0), "
 
 # A model built once, evaluated at any tail phase (rad).
 model = hs.Model(cfg)
-v = np.array([model.velocity(p) for p in np.linspace(0, 2 * np.pi, 8, endpoint=False)])
+v = model.velocity(np.linspace(0, 2 * np.pi, 8, endpoint=False))   # (8, 6)
 print("U_x over the period (µm/s):", np.round(v[:, 0] * 1e6, 3))
 
 # A trajectory: a dict of numpy columns named like the CSV's.
