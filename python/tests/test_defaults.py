@@ -61,11 +61,9 @@ def test_cli_defaults_are_the_structs(command):
             assert same(shown.group(1), value), f"{command} --{flag}: CLI {shown.group(1)!r}, struct {value!r}"
 
 
-@pytest.mark.parametrize("command", sorted(DEFAULTS))
+@pytest.mark.parametrize("command", sorted(c for c in DEFAULTS if PYTHON_NAME.get(c, c)))
 def test_python_defaults_are_the_structs(command):
     name = PYTHON_NAME.get(command, command)
-    if name is None:
-        pytest.skip(f"{command} is a CLI command only")
     params = inspect.signature(getattr(hs, name)).parameters
     for field, value in DEFAULTS[command].items():
         if field in CLI_ONLY.get(command, ()) or field == "channel_length":
