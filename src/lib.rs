@@ -64,7 +64,7 @@
 //!   area the surface exerts on the fluid (the traction on it is minus that).
 //! * **Units**: any consistent system (SI or dimensionless). Angular
 //!   velocities are rad/s (rad per time unit) internally; values in Hz are
-//!   labelled so. Plots scale axes to readable units ([`io::units`]).
+//!   labelled so. Plots scale axes to readable units ([`output::units`]).
 
 pub mod alloc;
 pub mod analysis;

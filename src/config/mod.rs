@@ -1,7 +1,19 @@
-//! TOML configuration (unknown keys rejected): the schema of the input.
-//! Its validation into a [`crate::problem::Problem`] lives in [`crate::problem`].
+//! The input schema: every key a config file (or a Python dict) may hold,
+//! one struct per section with serde defaults and a doc per field (meaning,
+//! unit, frame, default), unknown keys rejected. This module depends on
+//! nothing but [`crate::error`]: its plain data types (the tail's
+//! [`Handedness`] and [`TubeEnd`], the [`ActuationFrame`], the RFT
+//! [`CoefficientSet`] and [`TailQuadrature`], [`MeshOptions`] and its
+//! [`Solver`], the [`ChannelSpec`] and [`WallSpec`]) are what geometry and
+//! hydro take once validated, so adding a key is one field here. Checks that
+//! need the built geometry (a tail through the body, a swimmer touching its
+//! channel) are made by [`crate::problem::Problem::from_config`], the one
+//! entry point from a config to a validated problem. Presets are config
+//! files ([`presets`]).
 //!
 //! ```toml
+//! units = "si"                # optional: "si" or "dimensionless" (labels and plot scales)
+//!
 //! [fluid]
 //! viscosity = 1.0e-3          # any consistent unit system
 //!
