@@ -7,11 +7,11 @@
 //!
 //! ## Data flow
 //! ```text
-//! config / config::presets ─► geometry::Swimmer ─► hydro::Hydrodynamics
+//! config (schema, presets) ─► problem::Problem ─► geometry::Swimmer ─► hydro::Hydrodynamics
 //!         (RFT, improved RFT, boundary integral: one solve per period, or time stepping in a channel)
 //!     ─► swim::solve (force-free, DOF mask, actuation) ─► kinematics::simulate (DP5(4))
 //!     ─► analysis (period averages, net motion, calibration, HI coefficients, studies, sweeps,
-//!        surrogate) ─► io::output (table, JSON, CSV, plot)
+//!        surrogate) ─► app (one report per command) ─► output (CSV, plots, VTK, HTML)
 //! ```
 //!
 //! Every model yields the 12×12 grand resistance of body and tail at a
