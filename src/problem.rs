@@ -133,16 +133,7 @@ impl Problem {
         }
         let body = body_from_config(&this.body)?;
         let t = &this.tail;
-        let tail = Helix::new(
-            t.amplitude,
-            t.wavelength,
-            t.length,
-            t.radius,
-            t.handedness,
-            t.ramp,
-            0.0,
-        )?
-        .with_end(t.end.unwrap_or_default());
+        let tail = Helix::of_tail(t)?;
         let gap = t.gap.unwrap_or(t.radius);
         let swimmer = Swimmer::new(body, tail, gap)?;
         let f = this.actuation.frequency;

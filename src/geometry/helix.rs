@@ -133,6 +133,22 @@ impl Helix {
         })
     }
 
+    /// The tail of a `[tail]` table: [`Helix::new`] with its amplitude,
+    /// wavelength, axial length, radius, handedness and ramp (phase 0), and
+    /// its tube ends (default round).
+    pub fn of_tail(t: &crate::config::TailConfig) -> Result<Self> {
+        Ok(Helix::new(
+            t.amplitude,
+            t.wavelength,
+            t.length,
+            t.radius,
+            t.handedness,
+            t.ramp,
+            0.0,
+        )?
+        .with_end(t.end.unwrap_or_default()))
+    }
+
     /// The same helix with tube ends `end`.
     pub fn with_end(mut self, end: TubeEnd) -> Self {
         self.end = end;

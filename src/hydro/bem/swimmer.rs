@@ -518,16 +518,7 @@ pub fn flow_field(
 pub(crate) fn preset_swimmer(name: &str) -> (Swimmer, f64, MeshOptions, Option<ChannelSpec>) {
     let c = crate::config::presets::get(name).unwrap().config;
     let t = &c.tail;
-    let tail = crate::geometry::Helix::new(
-        t.amplitude,
-        t.wavelength,
-        t.length,
-        t.radius,
-        t.handedness,
-        t.ramp,
-        0.0,
-    )
-    .unwrap();
+    let tail = crate::geometry::Helix::of_tail(t).unwrap();
     let body = crate::geometry::Body::sphere(c.body.diameter.unwrap()).unwrap();
     let swimmer = Swimmer::new(body, tail, t.gap.unwrap_or(t.radius)).unwrap();
     (
