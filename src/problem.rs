@@ -78,6 +78,20 @@ pub struct Problem {
     pub wall: Option<WallSpec>,
     /// Boundary-integral mesh.
     pub mesh: MeshOptions,
+    /// Thermal noise (`[thermal]`), if the config has it.
+    pub thermal: Option<Thermal>,
+}
+
+/// Validated `[thermal]` ([`crate::config::ThermalConfig`]).
+#[derive(Debug, Clone, Copy, PartialEq, Serialize)]
+pub struct Thermal {
+    /// `k_B T` (force × length in the config's units; J in SI).
+    #[serde(rename = "kT")]
+    pub kt: f64,
+    /// Seed of the random streams.
+    pub seed: u64,
+    /// Tumbles per unit time (0: none).
+    pub tumble_rate: f64,
 }
 
 impl Problem {
@@ -211,6 +225,15 @@ impl Problem {
             channel: this.channel,
             wall: this.wall,
             mesh: this.mesh.unwrap_or_default(),
+            thermal: match &this.thermal {
+                None => None,
+                Some(t) => Some(Thermal {
+                    kt: t
+                        .thermal_energy(this.units == Some(crate::config::Units::Dimensionless))?,
+                    seed: t.seed,
+                    tumble_rate: t.tumble_rate()?,
+                }),
+            },
         };
         problem.mesh.validate()?;
         if let Some(c) = &problem.channel {

@@ -3,6 +3,7 @@
 
 pub mod averages;
 pub mod calibrate;
+pub mod diffusion;
 pub mod hi;
 pub mod optimal_body;
 pub mod study;

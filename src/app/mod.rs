@@ -9,6 +9,7 @@
 //! | `trajectory` | [`rft::trajectory`] | [`TrajectoryReport`] |
 //! | `calibrate` | [`rft::calibrate`] | [`CalibrationReport`] |
 //! | `bem` | [`bem::bem`], [`bem::bem_time_stepping`] | [`AverageReport`], [`TrajectoryReport`] |
+//! | `brownian` | [`brownian::brownian`] | [`brownian::BrownianReport`] |
 //! | `resistance` | [`bem::resistance`] | [`bem::ResistanceReport`] |
 //! | `hi` | [`hi::hi`] | [`hi::HiReport`] |
 //! | `hi-study` | [`hi::hi_study`] | [`hi::HiStudyReport`] |
@@ -22,6 +23,7 @@
 //! between solves (the Python front uses this for Ctrl-C).
 
 pub mod bem;
+pub mod brownian;
 pub mod compare;
 pub mod flow;
 pub mod hi;
@@ -314,6 +316,7 @@ pub fn defaults() -> serde_json::Value {
         "trajectory": of(rft::TrajectoryRequest::default()),
         "calibrate": of(rft::CalibrateRequest::default()),
         "bem": of(bem::BemRequest::default()),
+        "brownian": of(brownian::BrownianRequest::default()),
         "resistance": of(model::ResistanceRequest::default()),
         "flow": of(flow::FlowRequest::default()),
         "optimize_body": of(optimize::OptimizeRequest::default()),

@@ -52,6 +52,7 @@ pub mod mesh;
 pub mod model;
 pub mod presets;
 pub mod tail;
+pub mod thermal;
 
 pub use actuation::ActuationFrame;
 pub use boundary::{ChannelSpec, WallSpec};
@@ -59,6 +60,7 @@ pub use mesh::{MeshOptions, Solver};
 pub use model::{CoefficientSet, TailQuadrature};
 pub use presets::Preset;
 pub use tail::{Handedness, TubeEnd};
+pub use thermal::ThermalConfig;
 
 impl Config {
     /// The unit system in words ([`Units::label`], or [`UNSTATED_UNITS`]).
@@ -129,6 +131,10 @@ pub struct Config {
     /// `[mesh]`: boundary-integral resolution.
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub mesh: Option<MeshOptions>,
+    /// `[thermal]`: thermal noise for Brownian ensembles
+    /// ([`ThermalConfig`]); other commands ignore it.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub thermal: Option<ThermalConfig>,
 }
 
 /// `[fluid]`.

@@ -38,6 +38,9 @@ impl System {
 pub enum Quantity {
     /// m.
     Length,
+    /// m² (mean-squared displacements): the prefix of the length whose
+    /// square it is (µm²).
+    Area,
     /// s.
     Time,
     /// m/s.
@@ -105,6 +108,7 @@ pub fn scale(system: System, q: Quantity, max_abs: f64) -> Scaled {
         System::Unstated => s(1.0, ""),
         System::Dimensionless => match q {
             Quantity::Length => s(1.0, "D"),
+            Quantity::Area => s(1.0, "D²"),
             Quantity::Time => s(1.0, "1/f"),
             Quantity::Speed => s(1.0, "D·f"),
             Quantity::AngularVelocity => s(1.0, "rad·f"),
@@ -114,8 +118,17 @@ pub fn scale(system: System, q: Quantity, max_abs: f64) -> Scaled {
             Quantity::Number => s(1.0, ""),
         },
         System::Si => {
+            if q == Quantity::Area {
+                let e = prefix_exponent(max_abs.sqrt());
+                let p = PREFIXES
+                    .iter()
+                    .find(|(k, _)| *k == e)
+                    .map_or("", |(_, p)| *p);
+                return s(10f64.powi(-2 * e), &format!("{p}m²"));
+            }
             let base = match q {
                 Quantity::Length => "m",
+                Quantity::Area => "m²",
                 Quantity::Time => "s",
                 Quantity::Speed => "m/s",
                 Quantity::Frequency => "Hz",
@@ -149,6 +162,10 @@ mod tests {
         assert_eq!(l.unit, "µm");
         assert!((l.factor * 3.2e-6 - 3.2).abs() < 1e-12);
         assert_eq!(scale(System::Si, Quantity::Speed, 3.6e-5).unit, "µm/s");
+        // 4e-10 m² = 400 µm²: the prefix of its square root (20 µm).
+        let a = scale(System::Si, Quantity::Area, 4e-10);
+        assert_eq!(a.unit, "µm²");
+        assert!((a.factor * 4e-10 - 400.0).abs() < 1e-9);
         assert_eq!(scale(System::Si, Quantity::Force, 4e-13).unit, "fN");
         assert_eq!(scale(System::Si, Quantity::Torque, 1.2e-18).unit, "aN·m");
         assert_eq!(scale(System::Si, Quantity::Frequency, 130.0).unit, "Hz");

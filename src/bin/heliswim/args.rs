@@ -130,6 +130,44 @@ pub(crate) enum Command {
         #[arg(long)]
         json: bool,
     },
+    /// Brownian ensembles: thermal noise (the config's [thermal]) on a swimmer or a passive body; MSD, orientation correlation and fitted diffusion coefficients.
+    Brownian {
+        #[command(flatten)]
+        input: Input,
+        /// What moves: swimmer (motor running), locked (motor stopped), body or tail alone.
+        #[arg(long, value_enum, default_value_t = app::brownian::BrownianRequest::default().part)]
+        part: app::brownian::BrownianPart,
+        /// Which model gives the resistance: rft, improved-rft or bem (boundary integral, free space).
+        #[arg(long, default_value_t = app::brownian::BrownianRequest::default().model)]
+        model: String,
+        /// Number of trajectories.
+        #[arg(long, default_value_t = app::brownian::BrownianRequest::default().trajectories)]
+        trajectories: usize,
+        /// Duration (time units; default: 20 decorrelation times of the swimmer axis).
+        #[arg(long)]
+        duration: Option<f64>,
+        /// Time step (default: the smallest of 1/16 tail period, 0.01/(kT tr M_ΩΩ), 0.01/tumble rate, the sample interval).
+        #[arg(long)]
+        dt: Option<f64>,
+        /// Output intervals per trajectory.
+        #[arg(long, default_value_t = app::brownian::BrownianRequest::default().samples)]
+        samples: usize,
+        /// Random seed (default: the config's thermal.seed).
+        #[arg(long)]
+        seed: Option<u64>,
+        /// Mesh refinement of the boundary-integral model (mesh.refine).
+        #[arg(long)]
+        mesh: Option<f64>,
+        /// Write every sample to this CSV file (trajectory, t, x, y, z, qw, qx, qy, qz).
+        #[arg(long)]
+        out: Option<PathBuf>,
+        /// Plot MSD and orientation correlation against lag to this .svg or .png file.
+        #[arg(long)]
+        plot: Option<PathBuf>,
+        /// Print JSON instead of a table.
+        #[arg(long)]
+        json: bool,
+    },
     /// Fluid velocity around the swimmer at given points (boundary-integral solver).
     Flow {
         #[command(flatten)]
@@ -456,6 +494,7 @@ impl Command {
             | Command::Calibrate { input, .. }
             | Command::Bem { input, .. }
             | Command::Resistance { input, .. }
+            | Command::Brownian { input, .. }
             | Command::Flow { input, .. }
             | Command::Hi { input, .. }
             | Command::HiStudy { input, .. }
@@ -473,6 +512,7 @@ impl Command {
             | Command::Calibrate { json, .. }
             | Command::Bem { json, .. }
             | Command::Resistance { json, .. }
+            | Command::Brownian { json, .. }
             | Command::Flow { json, .. }
             | Command::Hi { json, .. }
             | Command::HiStudy { json, .. }

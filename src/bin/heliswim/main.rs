@@ -188,6 +188,35 @@ fn run(cmd: &Command) -> Result<()> {
             let r = app::model::resistance(&input.load()?, &req, &bar)?;
             emit(&r, *json, |r| r.human())
         }
+        Command::Brownian {
+            input,
+            part,
+            model,
+            trajectories,
+            duration,
+            dt,
+            samples,
+            seed,
+            mesh,
+            out,
+            plot,
+            json,
+        } => {
+            let req = app::brownian::BrownianRequest {
+                part: *part,
+                model: model.clone(),
+                trajectories: *trajectories,
+                duration: *duration,
+                dt: *dt,
+                samples: *samples,
+                seed: *seed,
+                mesh: *mesh,
+                out: out.clone(),
+                plot: plot.clone(),
+            };
+            let r = app::brownian::brownian(&input.load()?, &req, &bar)?;
+            emit(&r, *json, |r| r.human())
+        }
         Command::Flow {
             input,
             bem,

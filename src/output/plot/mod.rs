@@ -7,7 +7,10 @@
 //! DejaVu Sans font (assets/, Bitstream Vera licence) through plotters'
 //! `ab_glyph` backend, so no system font libraries are needed.
 
+pub mod diffusion;
 pub mod flow;
+
+pub use diffusion::{DiffusionSeries, plot_diffusion};
 
 use crate::error::{Error, Result};
 use crate::kinematics::Trajectory;
