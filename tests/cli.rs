@@ -397,3 +397,58 @@ fn dry_run_gives_the_plan_of_the_solve_asked_for() {
         bytes(&one)
     );
 }
+
+#[test]
+fn brownian_json_csv_plot_and_errors() {
+    let cfg = format!("units = \"si\"\n{CONTRACT}\n[thermal]\ntemperature = 293.15\n");
+    let path = write_config("brownian.toml", &cfg);
+    let (csv, png) = (tmp("brownian.csv"), tmp("brownian.png"));
+    let j = json(&heliswim(&[
+        "brownian",
+        "--config",
+        path.to_str().unwrap(),
+        "--trajectories",
+        "12",
+        "--samples",
+        "10",
+        "--duration",
+        "2.0",
+        "--out",
+        csv.to_str().unwrap(),
+        "--plot",
+        png.to_str().unwrap(),
+        "--json",
+    ]));
+    for key in [
+        "lag",
+        "msd",
+        "orientation_correlation",
+        "translational_diffusion",
+        "rotational_diffusion",
+        "mean_speed",
+        "prediction",
+        "dt",
+        "steps_per_second",
+    ] {
+        assert!(j.get(key).is_some(), "missing `{key}`");
+    }
+    // k_B T at 293.15 K.
+    let kt = j["thermal"]["kT"].as_f64().unwrap();
+    assert!((kt - 1.380_649e-23 * 293.15).abs() < 1e-30);
+    // 12 trajectories × 11 samples + the header.
+    let text = std::fs::read_to_string(&csv).unwrap();
+    assert_eq!(text.lines().count(), 1 + 12 * 11);
+    assert!(text.starts_with("trajectory,t,x,y,z,qw,qx,qy,qz"));
+    assert!(std::fs::metadata(&png).unwrap().len() > 1000);
+    expect_error(
+        &["brownian"],
+        &format!("{CONTRACT}\n[thermal]\ntemperature = 300.0\nkT = 4e-21\n"),
+        "thermal.kT",
+    );
+    expect_error(
+        &["brownian", "--trajectories", "0"],
+        &format!("{CONTRACT}\n[thermal]\nkT = 4e-21\n"),
+        "trajectories",
+    );
+    expect_error(&["brownian"], CONTRACT, "thermal");
+}

@@ -40,6 +40,8 @@ import inspect as _inspect
 from ._errors import ConfigError, HeliswimError, OutputError, ResourceError, SolverError
 from .types import (
     AverageReport,
+    BrownianReport,
+    BrownianStatistics,
     CalibrationReport,
     ChannelSpec,
     CompareReport,
@@ -84,6 +86,35 @@ trajectory = _documented(_heliswim.trajectory, "trajectory")
 calibrate = _documented(_heliswim.calibrate, "calibrate")
 bem = _documented(_heliswim.bem, "bem")
 resistance = _documented(_heliswim.resistance, "resistance")
+brownian = _documented(_heliswim.brownian, "brownian")
+
+
+def brownian_statistics(t, position=None, quaternion=None):
+    """MSD, orientation correlation and fitted diffusion coefficients of
+    Brownian samples: ``t`` (n_t,) uniform times, ``position`` (N, n_t, 3)
+    and ``quaternion`` (N, n_t, 4, scalar first) -- or the dict that
+    :func:`brownian` returns as the one argument.
+
+    Returns ``lag``, ``msd``, ``orientation_correlation`` (arrays) and
+    ``translational_diffusion`` (long-lag MSD slope / 6),
+    ``rotational_diffusion`` (from ln C = a - 2 D_r lag), ``mean_speed``
+    (along the swimmer axis), with the fit ranges, as ``heliswim brownian
+    --json`` computes them.
+    """
+    import numpy as np
+
+    if isinstance(t, dict):
+        if position is not None or quaternion is not None:
+            raise ConfigError("invalid input `position`: give a brownian() result or the three arrays, not both")
+        t, position, quaternion = t["t"], t["position"], t["quaternion"]
+    for name, value in (("position", position), ("quaternion", quaternion)):
+        if value is None:
+            raise ConfigError(f"invalid input `{name}`: required with the array `t`")
+    return _heliswim.brownian_statistics(
+        np.ascontiguousarray(t, dtype=float),
+        np.ascontiguousarray(position, dtype=float),
+        np.ascontiguousarray(quaternion, dtype=float),
+    )
 hi = _documented(_heliswim.hi, "hi")
 compare = _documented(_heliswim.compare, "compare")
 report = _documented(_heliswim.report, "report")
@@ -230,6 +261,8 @@ __all__ = [
     "SolverError",
     "__version__",
     "bem",
+    "brownian",
+    "brownian_statistics",
     "calibrate",
     "compare",
     "defaults",

@@ -30,6 +30,8 @@ __all__ = [
     "SolverError",
     "__version__",
     "bem",
+    "brownian",
+    "brownian_statistics",
     "calibrate",
     "compare",
     "defaults",
@@ -56,6 +58,8 @@ from .types import (
     Conventions as Conventions,
     ChannelSpec as ChannelSpec,
     AverageReport as AverageReport,
+    BrownianReport as BrownianReport,
+    BrownianStatistics as BrownianStatistics,
     SteppingReport as SteppingReport,
     CalibrationReport as CalibrationReport,
     HiReport as HiReport,
@@ -181,6 +185,41 @@ def resistance(
     """Resistance at tail phase ``phase`` (rad), about the body centre, fluid
     wrench = -R·motion: (12, 12) ordered [body U, body Ω, tail U, tail Ω]
     for "swimmer", (6, 6) ordered [U, Ω] for "body" or "tail"."""
+
+def brownian(
+    cfg: ConfigLike,
+    part: Literal["swimmer", "locked", "body", "tail"] = "swimmer",
+    model: Literal["rft", "improved-rft", "bem"] = "rft",
+    trajectories: int = 1000,
+    duration: Optional[float] = None,
+    dt: Optional[float] = None,
+    samples: int = 200,
+    seed: Optional[int] = None,
+    mesh: Optional[float] = None,
+    out: Optional[Path] = None,
+    plot: Optional[Path] = None,
+) -> BrownianReport:
+    """Brownian ensemble of ``trajectories`` trajectories from the lab
+    origin (the config's ``[thermal]``: ``temperature`` or ``kT``, ``seed``,
+    ``tumble_rate``): overdamped Langevin dynamics with the rigid mobility of
+    ``model``, the motor running (``part="swimmer"``), stopped
+    (``"locked"``), or the body or tail alone. ``duration`` defaults to 20
+    decorrelation times of the axis, ``dt`` to the smallest of 1/16 of the
+    tail's relative period, 0.01/(kT tr M_ΩΩ), 0.01/tumble rate and the
+    sample interval. Returns the statistics (``lag``, ``msd``,
+    ``orientation_correlation``, fitted ``translational_diffusion``,
+    ``rotational_diffusion``, ``mean_speed``), the model's ``prediction``,
+    and the samples ``t`` (n_t,), ``position`` (N, n_t, 3), ``quaternion``
+    (N, n_t, 4). The same seed gives the same ensemble on any number of
+    threads."""
+
+def brownian_statistics(
+    t: Any,
+    position: Optional[npt.ArrayLike] = None,
+    quaternion: Optional[npt.ArrayLike] = None,
+) -> BrownianStatistics:
+    """Statistics of samples ``t`` (n_t,), ``position`` (N, n_t, 3),
+    ``quaternion`` (N, n_t, 4), or of the dict :func:`brownian` returns."""
 
 def trajectory(
     cfg: ConfigLike,

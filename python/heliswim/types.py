@@ -184,3 +184,52 @@ class CompareReport(TypedDict):
     duration: float
     hi: Dict[str, Any]
     runs: List[Dict[str, Any]]
+
+class BrownianStatistics(TypedDict):
+    """`heliswim.brownian_statistics(...)` (also part of a BrownianReport)."""
+
+    lag: Vec
+    """(n_lags,) lags τ (time units)."""
+    msd: Vec
+    """(n_lags,) ⟨|r(t+τ) − r(t)|²⟩ (length²)."""
+    orientation_correlation: Vec
+    """(n_lags,) ⟨e(t+τ)·e(t)⟩ of the swimmer axis."""
+    translational_diffusion: Optional[float]
+    """Long-lag MSD slope / 6 (length²/time)."""
+    rotational_diffusion: Optional[float]
+    """From ln C = a − 2 D_r τ (rad²/time)."""
+    mean_speed: float
+    """Along the axis (negative: body first)."""
+    translational_fit_lags: Vec
+    rotational_fit_lags: Vec
+    long_time_reached: bool
+    trajectories: int
+    origins: int
+
+class BrownianReport(BrownianStatistics):
+    """`heliswim brownian --json`, plus the samples ``t`` (n_t,),
+    ``position`` (N, n_t, 3) and ``quaternion`` (N, n_t, 4), lab frame,
+    scalar first."""
+
+    source: str
+    units: str
+    part: str
+    model: str
+    thermal: Dict[str, Any]
+    duration: float
+    dt: float
+    steps_per_sample: int
+    samples: int
+    steps: int
+    tumbles: int
+    memory_bytes: int
+    turned: bool
+    prediction: Dict[str, Any]
+    seconds: float
+    steps_per_second: float
+    threads: int
+    notes: List[str]
+    written: List[Optional[str]]
+    t: Vec
+    position: Vec
+    quaternion: Vec

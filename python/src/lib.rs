@@ -381,6 +381,122 @@ fn resistance<'py>(
     Ok(a.into_pyarray(py))
 }
 
+/// A Brownian ensemble: the dict of `heliswim brownian --json` (arrays for
+/// its vectors) with the samples `t` (n_t,), `position` (N, n_t, 3) and
+/// `quaternion` (N, n_t, 4) (lab frame, scalar first).
+#[pyfunction]
+#[pyo3(signature = (
+    cfg,
+    part = app::brownian::BrownianRequest::default().part.name().to_string(),
+    model = app::brownian::BrownianRequest::default().model,
+    trajectories = app::brownian::BrownianRequest::default().trajectories,
+    duration = None,
+    dt = None,
+    samples = app::brownian::BrownianRequest::default().samples,
+    seed = None,
+    mesh = None,
+    out = None,
+    plot = None,
+))]
+#[allow(clippy::too_many_arguments)]
+fn brownian(
+    py: Python<'_>,
+    cfg: &Bound<'_, PyAny>,
+    part: String,
+    model: String,
+    trajectories: usize,
+    duration: Option<f64>,
+    dt: Option<f64>,
+    samples: usize,
+    seed: Option<u64>,
+    mesh: Option<f64>,
+    out: Option<std::path::PathBuf>,
+    plot: Option<std::path::PathBuf>,
+) -> PyResult<Py<PyAny>> {
+    let l = loaded(cfg)?;
+    let req = app::brownian::BrownianRequest {
+        part: app::brownian::BrownianPart::parse("part", &part).map_err(to_py)?,
+        model,
+        trajectories,
+        duration,
+        dt,
+        samples,
+        seed,
+        mesh,
+        out,
+        plot,
+    };
+    let mut r = compute(py, |p| app::brownian::brownian(&l, &req, p))?;
+    let d = report(py, &r)?;
+    let e = std::mem::take(&mut r.ensemble.position);
+    let q = std::mem::take(&mut r.ensemble.quaternion);
+    let (n, n_t) = (r.ensemble.trajectories, r.ensemble.time.len());
+    let shape_err = |e: numpy::ndarray::ShapeError| PyRuntimeError::new_err(e.to_string());
+    let dict = d.bind(py).cast::<PyDict>()?;
+    dict.set_item("t", std::mem::take(&mut r.ensemble.time).into_pyarray(py))?;
+    dict.set_item(
+        "position",
+        numpy::ndarray::Array3::from_shape_vec((n, n_t, 3), e)
+            .map_err(shape_err)?
+            .into_pyarray(py),
+    )?;
+    dict.set_item(
+        "quaternion",
+        numpy::ndarray::Array3::from_shape_vec((n, n_t, 4), q)
+            .map_err(shape_err)?
+            .into_pyarray(py),
+    )?;
+    Ok(d)
+}
+
+/// Statistics of Brownian samples (`t` (n_t,), `position` (N, n_t, 3),
+/// `quaternion` (N, n_t, 4)): lag, msd, orientation_correlation and the fits.
+#[pyfunction]
+fn brownian_statistics(
+    py: Python<'_>,
+    t: numpy::PyReadonlyArrayDyn<'_, f64>,
+    position: numpy::PyReadonlyArrayDyn<'_, f64>,
+    quaternion: numpy::PyReadonlyArrayDyn<'_, f64>,
+) -> PyResult<Py<PyAny>> {
+    let (t, p, q) = (t.as_array(), position.as_array(), quaternion.as_array());
+    if t.ndim() != 1 {
+        return Err(input_err(
+            "t",
+            format!("must be 1-D (n_t,), got shape {:?}", t.shape()),
+        ));
+    }
+    let n_t = t.len();
+    for (name, a, last) in [("position", &p, 3usize), ("quaternion", &q, 4)] {
+        if a.ndim() != 3 || a.shape()[1] != n_t || a.shape()[2] != last {
+            return Err(input_err(
+                name,
+                format!(
+                    "must have shape (N, {n_t}, {last}) for {n_t} times, got {:?}",
+                    a.shape()
+                ),
+            ));
+        }
+    }
+    if p.shape()[0] != q.shape()[0] {
+        return Err(input_err(
+            "quaternion",
+            format!(
+                "{} trajectories, but position has {}",
+                q.shape()[0],
+                p.shape()[0]
+            ),
+        ));
+    }
+    let n = p.shape()[0];
+    let tv: Vec<f64> = t.iter().copied().collect();
+    let pv: Vec<f64> = p.iter().copied().collect();
+    let qv: Vec<f64> = q.iter().copied().collect();
+    let s = compute(py, |_| {
+        heliswim::analysis::diffusion::statistics(&tv, &pv, &qv, n)
+    })?;
+    report(py, &s)
+}
+
 /// RFT trajectory: a dict of 1-D arrays named like the CSV columns.
 #[pyfunction]
 #[pyo3(signature = (
@@ -548,6 +664,8 @@ fn _heliswim(m: &Bound<'_, PyModule>) -> PyResult<()> {
     m.add_function(wrap_pyfunction!(paper_report, m)?)?;
     m.add_function(wrap_pyfunction!(calibrate, m)?)?;
     m.add_function(wrap_pyfunction!(resistance, m)?)?;
+    m.add_function(wrap_pyfunction!(brownian, m)?)?;
+    m.add_function(wrap_pyfunction!(brownian_statistics, m)?)?;
     m.add_function(wrap_pyfunction!(trajectory, m)?)?;
     m.add_function(wrap_pyfunction!(compare, m)?)?;
     m.add_function(wrap_pyfunction!(sweep, m)?)?;

@@ -34,6 +34,36 @@ pub enum BrownianPart {
     Tail,
 }
 
+impl BrownianPart {
+    /// The name (`swimmer`, `locked`, `body`, `tail`).
+    pub fn name(self) -> &'static str {
+        match self {
+            BrownianPart::Swimmer => "swimmer",
+            BrownianPart::Locked => "locked",
+            BrownianPart::Body => "body",
+            BrownianPart::Tail => "tail",
+        }
+    }
+
+    /// Parse a name.
+    pub fn parse(field: &str, s: &str) -> Result<Self> {
+        [
+            BrownianPart::Swimmer,
+            BrownianPart::Locked,
+            BrownianPart::Body,
+            BrownianPart::Tail,
+        ]
+        .into_iter()
+        .find(|p| p.name() == s)
+        .ok_or_else(|| {
+            Error::input(
+                field,
+                format!("unknown part `{s}`; use swimmer, locked, body or tail"),
+            )
+        })
+    }
+}
+
 /// Options of `heliswim brownian`.
 #[derive(Debug, Clone, Serialize)]
 pub struct BrownianRequest {
@@ -546,10 +576,7 @@ impl BrownianReport {
         use std::fmt::Write as _;
         let p = &self.prediction;
         let s = &self.statistics;
-        let part = serde_json::to_value(self.part)
-            .ok()
-            .and_then(|v| v.as_str().map(String::from))
-            .unwrap_or_default();
+        let part = self.part.name();
         let opt = |v: Option<f64>| v.map_or("—".to_string(), |x| format!("{x:.4e}"));
         let mut o = format!(
             "heliswim brownian — {} — {part}, model {}\nunits: {}\n",
