@@ -459,3 +459,75 @@ fn bad_inputs_name_their_field() {
 fn presets_without_thermal() -> Loaded {
     app::load(&Source::Preset("base-case".into()), &Overrides::default()).unwrap()
 }
+
+#[test]
+fn sweeps_vary_thermal_keys() {
+    // Two temperatures: D_r ∝ kT exactly in the model's prediction; the
+    // ensembles (1,000 trajectories each, the command's default; D_r spread
+    // ~1.8 %) within 6 %.
+    let l = swimmer_with(0.025, "");
+    let kt = l.config.thermal.unwrap().kt.unwrap();
+    let axis = heliswim::analysis::sweep::Axis::parse(&format!("thermal.kT={kt:e},{:e}", 2.0 * kt))
+        .unwrap();
+    let req = app::sweep::SweepRequest {
+        axes: vec![axis],
+        model: app::sweep::SweepModel::Brownian,
+        ..Default::default()
+    };
+    let r = app::sweep::sweep(&l.config, &req, &Silent).unwrap();
+    let col = |name: &str| r.columns.iter().find(|(n, _)| n == name).unwrap().1.clone();
+    let (pred, fit) = (
+        col("predicted_rotational_diffusion"),
+        col("rotational_diffusion"),
+    );
+    assert!((pred[1] / pred[0] - 2.0).abs() < 1e-12, "{pred:?}");
+    for i in 0..2 {
+        assert!(
+            rel(fit[i], pred[i]) < 0.06,
+            "case {i}: {} vs {}",
+            fit[i],
+            pred[i]
+        );
+    }
+    assert_eq!(r.status, ["ok", "ok"]);
+}
+
+mod fuzz {
+    use super::*;
+    use proptest::prelude::*;
+
+    proptest! {
+        #![proptest_config(ProptestConfig { cases: 48, ..ProptestConfig::default() })]
+        /// Any kT, tumble rate, counts, duration and step: an answer with
+        /// finite statistics or one error, never a panic.
+        #[test]
+        fn never_panics(
+            kt in prop_oneof![Just(f64::NAN), Just(-1.0), Just(0.0), Just(1e300), 1e-6..10.0f64],
+            tumble in prop_oneof![Just(None), Just(Some(f64::INFINITY)), Just(Some(-1.0)), (0.0..1.0f64).prop_map(Some)],
+            trajectories in 0usize..4,
+            samples in 0usize..8,
+            duration in prop_oneof![Just(None), Just(Some(f64::NAN)), Just(Some(-2.0)), (0.1..5.0f64).prop_map(Some)],
+            dt_fraction in prop_oneof![Just(None), Just(Some(0.0)), Just(Some(2.0)), (1e-3..1.0f64).prop_map(Some)],
+            part in prop_oneof![Just(BrownianPart::Swimmer), Just(BrownianPart::Locked), Just(BrownianPart::Body), Just(BrownianPart::Tail)],
+        ) {
+            let extra = tumble.map_or(String::new(), |t| format!("tumble_rate = {t:e}"));
+            let text = format!(
+                "units = \"dimensionless\"\n[fluid]\nviscosity = 1.0\n[body]\nshape = \"sphere\"\ndiameter = 1.0\n[tail]\namplitude = 0.1\nwavelength = 0.6666666666666666\nlength = 2.0\nradius = 0.05\n[actuation]\nfrequency = 1.0\n[thermal]\nkT = {kt:e}\n{extra}\n"
+            );
+            let Ok(c) = Config::from_toml(&text, "fuzz") else { return Ok(()); };
+            let l = app::load(&Source::Config(Box::new(c), "fuzz".into()), &Overrides::default()).unwrap();
+            let req = BrownianRequest {
+                part,
+                trajectories,
+                samples,
+                duration,
+                dt: dt_fraction.map(|f| f * duration.unwrap_or(1.0)),
+                ..Default::default()
+            };
+            if let Ok(r) = brownian(&l, &req, &Silent) {
+                prop_assert!(r.statistics.msd.iter().all(|v| v.is_finite()));
+                prop_assert!(r.ensemble.position.iter().all(|v| v.is_finite()));
+            }
+        }
+    }
+}

@@ -236,7 +236,7 @@ def sweep(cfg, vary, model="rft", client=None):
     ``mean_velocity_x``; NaN where a case failed), ``status`` ("ok" or
     "failed") and ``error`` (the message of each failed case).
 
-    ``model``: "rft", "bem" or "hi". Without ``client`` the cases run in
+    ``model``: "rft", "bem", "hi" or "brownian" (an ensemble per case with the brownian defaults: the config's [thermal] keys can be varied). Without ``client`` the cases run in
     parallel on this machine. With a ``dask.distributed.Client`` every case is
     a task on the cluster's workers (each with one thread for its dense
     algebra), gathered in grid order, with dask's progress bar; the result is

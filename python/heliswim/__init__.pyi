@@ -240,7 +240,7 @@ def compare(cfg: ConfigLike, periods: int = 10) -> CompareReport:
 def sweep(
     cfg: ConfigLike,
     vary: Mapping[str, Sequence[float]],
-    model: Literal["rft", "bem", "hi"] = "rft",
+    model: Literal["rft", "bem", "hi", "brownian"] = "rft",
     client: Optional[Any] = None,
 ) -> Dict[str, npt.NDArray[Any]]:
     """Grid over dotted config keys (last key fastest): float columns of the

@@ -449,9 +449,16 @@ pub fn brownian(
     }
     let per = (interval / dt).ceil();
     if !(1.0..1e15).contains(&per) {
+        let whose = if req.dt.is_some() {
+            ""
+        } else {
+            "the default step "
+        };
         return Err(Error::input(
             "dt",
-            format!("{dt:e} gives {per:e} steps per sample interval"),
+            format!(
+                "{whose}{dt:e} gives {per:e} steps per sample interval {interval:e}: give a larger dt, more samples or a shorter duration"
+            ),
         ));
     }
     let steps_per_sample = per as usize;

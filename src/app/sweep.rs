@@ -22,18 +22,23 @@ pub enum SweepModel {
     Bem,
     /// HI coefficients from the boundary-integral solver.
     Hi,
+    /// A Brownian ensemble per case (RFT mobility, the `brownian`
+    /// command's defaults: 1,000 trajectories over 20 reorientation times;
+    /// the config's `[thermal]`, so thermal keys can be varied).
+    Brownian,
 }
 
 impl SweepModel {
-    /// Parse `rft`, `bem` or `hi`.
+    /// Parse `rft`, `bem`, `hi` or `brownian`.
     pub fn parse(field: &str, s: &str) -> Result<Self> {
         match s {
             "rft" => Ok(SweepModel::Rft),
             "bem" => Ok(SweepModel::Bem),
             "hi" => Ok(SweepModel::Hi),
+            "brownian" => Ok(SweepModel::Brownian),
             other => Err(Error::input(
                 field,
-                format!("unknown sweep model `{other}`; use rft, bem or hi"),
+                format!("unknown sweep model `{other}`; use rft, bem, hi or brownian"),
             )),
         }
     }
@@ -176,6 +181,22 @@ pub fn case_result(model: SweepModel, cfg: &Config) -> Result<serde_json::Value>
             v["unknowns"] = n.into();
             v
         }
+        SweepModel::Brownian => {
+            let l = super::load(
+                &super::Source::Config(Box::new(cfg.clone()), "sweep case".into()),
+                &super::Overrides::default(),
+            )?;
+            let b = super::brownian::brownian(&l, &Default::default(), &super::Silent)?;
+            let (s, m) = (&b.statistics, &b.prediction);
+            serde_json::json!({
+                "translational_diffusion": s.translational_diffusion,
+                "rotational_diffusion": s.rotational_diffusion,
+                "mean_speed": s.mean_speed,
+                "predicted_effective_diffusion": m.effective_diffusion,
+                "predicted_rotational_diffusion": m.rotational_diffusion,
+                "kT": b.thermal.kt,
+            })
+        }
     })
 }
 
@@ -200,6 +221,7 @@ pub fn sweep(base: &Config, req: &SweepRequest, progress: &dyn Progress) -> Resu
             SweepModel::Rft => "Rft",
             SweepModel::Bem => "Bem",
             SweepModel::Hi => "Hi",
+            SweepModel::Brownian => "Brownian",
         },
         req.axes,
         base.to_toml()
@@ -222,7 +244,7 @@ pub fn sweep(base: &Config, req: &SweepRequest, progress: &dyn Progress) -> Resu
     let model = req.model;
     // Boundary-integral cases in flight together must fit in memory.
     let pool = match model {
-        SweepModel::Rft => None,
+        SweepModel::Rft | SweepModel::Brownian => None,
         SweepModel::Bem | SweepModel::Hi => {
             let configs: Vec<Config> = sweep::cases(&req.axes)
                 .iter()
