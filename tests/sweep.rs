@@ -92,9 +92,32 @@ fn interrupted_sweep_resumes_to_identical_results() {
 fn bad_sweep_axes_are_clear_errors() {
     let d = dir();
     let out = d.join("bad.csv");
+    // An impossible value (ramp 1.5 > 1) is not the sweep's error but its
+    // case's: a failed row naming the key (issue #32), exit 0.
+    let o = heliswim(&[
+        "sweep",
+        "--preset",
+        "e-coli-minicell",
+        "--out",
+        out.to_str().unwrap(),
+        "--vary",
+        "tail.ramp=0.5:1.5:3",
+    ]);
+    assert_eq!(o.status.code(), Some(0));
+    assert!(String::from_utf8_lossy(&o.stdout).contains("1 failed"));
+    let table = std::fs::read_to_string(&out).unwrap();
+    let failed: Vec<&str> = table.lines().filter(|l| l.contains(",failed,")).collect();
+    assert_eq!(failed.len(), 1, "{table}");
+    assert!(
+        failed[0].starts_with("2,1.5,") && failed[0].contains("tail.ramp"),
+        "{table}"
+    );
+    let _ = std::fs::remove_file(&out);
+    let mut journal = out.clone().into_os_string();
+    journal.push(".journal.jsonl");
+    let _ = std::fs::remove_file(journal);
     for (vary, field) in [
         ("tail.wavelenth=1:2:3", "wavelenth"),
-        ("tail.ramp=0.5:1.5:3", "tail.ramp"),
         ("tail.length=1:2:x", "--vary"),
     ] {
         let o = heliswim(&[
@@ -307,7 +330,6 @@ fn failed_cases_are_recorded_and_survive_shards_and_merge() {
         }
         Ok(serde_json::json!({"amplitude_twice": 2.0 * c.tail.amplitude}))
     };
-    let ok = |_: &heliswim::config::Config| Ok(());
     let tick = || Ok(());
     let sig = "test-failures";
     let journal = d.join("whole.journal");
@@ -318,7 +340,6 @@ fn failed_cases_are_recorded_and_survive_shards_and_merge() {
         Some(&journal),
         None,
         None,
-        &ok,
         &compute,
         &tick,
     )
@@ -336,7 +357,6 @@ fn failed_cases_are_recorded_and_survive_shards_and_merge() {
         Some(&journal),
         None,
         None,
-        &ok,
         &|_| unreachable!(),
         &tick,
     )
@@ -352,18 +372,7 @@ fn failed_cases_are_recorded_and_survive_shards_and_merge() {
     let mut parts = Vec::new();
     for k in 0..2 {
         let shard = Shard::new(k, 2).unwrap();
-        let r = run(
-            &base,
-            &axes,
-            sig,
-            None,
-            Some(shard),
-            None,
-            &ok,
-            &compute,
-            &tick,
-        )
-        .unwrap();
+        let r = run(&base, &axes, sig, None, Some(shard), None, &compute, &tick).unwrap();
         let p = d.join(format!("part-{k}.csv"));
         write_part(&p, &axes, &r, shard, &fingerprint(sig)).unwrap();
         parts.push(p);
@@ -377,7 +386,7 @@ fn failed_cases_are_recorded_and_survive_shards_and_merge() {
         Err(Error::Cancelled)
     };
     assert!(matches!(
-        run(&base, &axes, sig, None, None, None, &ok, &stop, &tick),
+        run(&base, &axes, sig, None, None, None, &stop, &tick),
         Err(Error::Cancelled)
     ));
 }
@@ -390,4 +399,36 @@ fn slurm_script_is_valid_bash() {
     let text = std::fs::read_to_string(script).unwrap();
     assert!(text.contains("#SBATCH --array=0-7") && text.contains("--shard \"$K/$N\""));
     assert!(text.contains("heliswim sweep merge"));
+}
+
+#[test]
+fn an_impossible_case_is_a_failed_row_and_the_sweep_goes_on() {
+    // Issue #32: a negative amplitude among good ones (the whole grid used
+    // to be refused). Its row names the key; the others are computed; a
+    // misspelled key is still the whole sweep's error.
+    use heliswim::analysis::sweep::Axis;
+    let base = heliswim::config::presets::get("e-coli-minicell")
+        .unwrap()
+        .config;
+    let req = heliswim::app::sweep::SweepRequest {
+        axes: vec![Axis::parse("tail.amplitude=1e-7,-1e-7,2e-7").unwrap()],
+        ..Default::default()
+    };
+    let r = heliswim::app::sweep::sweep(&base, &req, &heliswim::app::Silent).unwrap();
+    assert_eq!(r.status, ["ok", "failed", "ok"]);
+    assert!(r.errors[1].contains("tail.amplitude"), "{}", r.errors[1]);
+    assert_eq!(r.failed, 1);
+    let u = &r
+        .columns
+        .iter()
+        .find(|(n, _)| n == "mean_velocity_x")
+        .unwrap()
+        .1;
+    assert!(u[0] < 0.0 && u[1].is_nan() && u[2] < 0.0, "{u:?}");
+    let bad = heliswim::app::sweep::SweepRequest {
+        axes: vec![Axis::parse("tail.amplitud=1e-7").unwrap()],
+        ..Default::default()
+    };
+    let e = heliswim::app::sweep::sweep(&base, &bad, &heliswim::app::Silent).unwrap_err();
+    assert!(e.to_string().contains("amplitud"), "{e}");
 }

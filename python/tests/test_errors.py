@@ -61,7 +61,6 @@ def test_same_message_as_cli(tmp_path):
         (lambda: hs.Model("e-coli-minicell", kind="magic"), "kind"),
         (lambda: hs.Model("e-coli-minicell").velocity(math.inf), "phase"),
         (lambda: hs.sweep("e-coli-minicell", vary={"tail.amplitude": []}), "tail.amplitude"),
-        (lambda: hs.sweep("e-coli-minicell", vary={"tail.amplitude": [-1e-7]}), "tail.amplitude"),
         (lambda: hs.sweep("e-coli-minicell", vary={"tail.nonsense": [1.0]}), "nonsense"),
         (lambda: hs.loads("[fluid]\nviscosity = 'x'"), "viscosity"),
         (lambda: hs.bem("e-coli-minicell", mesh=-1.0), "mesh.refine"),
@@ -73,6 +72,15 @@ def test_bad_calls(call, field):
     with pytest.raises(hs.ConfigError) as e:
         call()
     assert field in str(e.value)
+
+
+def test_an_impossible_sweep_case_is_a_failed_row():
+    # One negative amplitude among good ones: that row fails with the
+    # message naming the key, the others are computed (issue #32).
+    r = hs.sweep("e-coli-minicell", vary={"tail.amplitude": [1e-7, -1e-7, 2e-7]})
+    assert list(r["status"]) == ["ok", "failed", "ok"]
+    assert "tail.amplitude" in r["error"][1]
+    assert r["mean_velocity_x"][0] < 0 and r["mean_velocity_x"][2] < 0
 
 
 def test_interpreter_survives_and_still_works():

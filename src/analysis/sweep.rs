@@ -245,7 +245,6 @@ pub fn run(
     journal: Option<&Path>,
     shard: Option<Shard>,
     max_new: Option<usize>,
-    check: &(dyn Fn(&Config) -> Result<()> + Sync),
     compute: &(dyn Fn(&Config) -> Result<serde_json::Value> + Sync),
     progress: &(dyn Fn() -> Result<()> + Sync),
 ) -> Result<BTreeMap<usize, CaseResult>> {
@@ -253,9 +252,12 @@ pub fn run(
     let mine: Vec<usize> = (0..all.len())
         .filter(|i| shard.is_none_or(|s| s.contains(*i)))
         .collect();
-    // Validate every case up front: a bad value fails before any work.
+    // Every case's keys must exist (a misspelled key is the whole sweep's
+    // error, before any work); a case whose values make an impossible
+    // swimmer fails on its own, recorded as a failed row, and the sweep
+    // goes on.
     for &i in &mine {
-        check(&apply(base, axes, &all[i])?)?;
+        apply(base, axes, &all[i])?;
     }
     let mut done = match journal {
         Some(j) => read_journal(j, signature)?,

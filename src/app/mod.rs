@@ -208,11 +208,12 @@ pub fn pool_for(per_case: u64) -> Result<rayon::ThreadPool> {
         .map_err(|e| Error::Output(format!("thread pool: {e}")))
 }
 
-/// The largest resource plan over `configs` (boundary-integral cases).
+/// The largest resource plan over `configs` (boundary-integral cases); a
+/// case that is not a valid problem is skipped (it fails on its own).
 pub fn largest_plan(configs: &[Config]) -> Result<u64> {
     let mut most = 0u64;
     for c in configs {
-        let p = problem(c)?;
+        let Ok(p) = problem(c) else { continue };
         let plan = crate::hydro::bem::swimmer::plan(&p.swimmer, &p.mesh, p.channel.as_ref())?;
         most = most.max(plan.memory_bytes);
     }

@@ -263,7 +263,6 @@ pub fn sweep(base: &Config, req: &SweepRequest, progress: &dyn Progress) -> Resu
             journal.as_deref(),
             req.shard,
             req.max_cases,
-            &|c| super::problem(c).map(|_| ()),
             &|c| {
                 check_cancel(progress)?;
                 case_result(model, c)
@@ -326,16 +325,14 @@ impl MergeSummary {
 }
 
 /// The grid's cases as configs, in case order (for running them elsewhere,
-/// e.g. one task per case on a dask cluster); each is validated.
+/// e.g. one task per case on a dask cluster). The keys are checked; a case
+/// whose values make an impossible swimmer fails on its own
+/// ([`run_case`] returns its message), as in [`sweep`].
 pub fn plan(base: &Config, axes: &[Axis]) -> Result<Vec<Config>> {
     sweep::case_count(axes)?;
     sweep::cases(axes)
         .iter()
-        .map(|v| {
-            let c = sweep::apply(base, axes, v)?;
-            super::problem(&c)?;
-            Ok(c)
-        })
+        .map(|v| sweep::apply(base, axes, v))
         .collect()
 }
 
