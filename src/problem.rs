@@ -149,6 +149,21 @@ impl Problem {
         let t = &this.tail;
         let tail = Helix::of_tail(t)?;
         let gap = t.gap.unwrap_or(t.radius);
+        if gap == 0.0 {
+            return Err(Error::input(
+                "tail.gap",
+                "is 0: the tail tube would touch the body it turns against (a sliding contact, whose friction is not modelled and where the Stokes stresses diverge); give a clearance > 0 (default: the tail radius)",
+            ));
+        }
+        if t.ramp == 0.0 && t.amplitude > 0.0 {
+            return Err(Error::input(
+                "tail.ramp",
+                format!(
+                    "is 0: the tail's centreline would start {} off the axis, detached from the motor shaft there; give ramp > 0 (the paper's 0.1: the amplitude grows from 0 over ramp × length, eq. 4)",
+                    t.amplitude
+                ),
+            ));
+        }
         let swimmer = Swimmer::new(body, tail, gap)?;
         let f = this.actuation.frequency;
         if !f.is_finite() || f == 0.0 {

@@ -452,3 +452,28 @@ fn brownian_json_csv_plot_and_errors() {
     );
     expect_error(&["brownian"], CONTRACT, "thermal");
 }
+
+#[test]
+fn touching_or_detached_tails_and_ignored_options_are_refused() {
+    // Issue #32: gap = 0 (the tail touching the counter-rotating body) and
+    // ramp = 0 (the tail's start off the axis) ran without a word;
+    // `bem --coefficients` was accepted and ignored.
+    let gap0 = CONTRACT.replace("gap = 12e-9", "gap = 0.0");
+    expect_error(&["rft"], &gap0, "tail.gap");
+    let ramp0 = CONTRACT.replace("ramp = 0.1", "ramp = 0.0");
+    expect_error(&["rft"], &ramp0, "tail.ramp");
+    expect_error(&["bem", "--coefficients", "gray-hancock"], CONTRACT, "--coefficients");
+    expect_error(&["resistance", "--coefficients", "gray-hancock"], CONTRACT, "--coefficients");
+    // With RFT the option is the model's and still works.
+    let o = heliswim(&[
+        "resistance",
+        "--model",
+        "rft",
+        "--coefficients",
+        "gray-hancock",
+        "--config",
+        write_config("gh.toml", CONTRACT).to_str().unwrap(),
+        "--json",
+    ]);
+    assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
+}

@@ -40,8 +40,14 @@ def test_bem_grid_on_the_cluster_equals_local(client):
 
 
 def test_bad_input_fails_before_any_task(client):
+    # A misspelled key or model is the whole sweep's error; an impossible
+    # value is its case's failed row, as in the local sweep.
     with pytest.raises(hs.ConfigError) as e:
-        hs.sweep("e-coli-minicell", {"tail.ramp": [0.5, 1.5]}, client=client)
-    assert "tail.ramp" in str(e.value)
+        hs.sweep("e-coli-minicell", {"tail.rampp": [0.5]}, client=client)
+    assert "rampp" in str(e.value)
+    vary = {"tail.ramp": [0.5, 1.5]}
+    r = hs.sweep("e-coli-minicell", vary, client=client)
+    assert list(r["status"]) == ["ok", "failed"] and "tail.ramp" in r["error"][1]
+    same(r, hs.sweep("e-coli-minicell", vary))
     with pytest.raises(hs.ConfigError):
         hs.sweep("e-coli-minicell", {"tail.amplitude": [1e-7]}, model="magic", client=client)

@@ -453,6 +453,19 @@ pub(crate) struct Input {
 }
 
 impl Input {
+    /// Refuse `--coefficients` where the boundary-integral model runs: it
+    /// has no local drag coefficients (RFT's eq. 3 only), and an option
+    /// accepted and ignored would mislead.
+    pub(crate) fn refuse_coefficients(&self, why: &str) -> Result<()> {
+        match self.coefficients {
+            Some(_) => Err(Error::input(
+                "--coefficients",
+                format!("the boundary-integral model has no RFT drag coefficients ({why}); leave it out"),
+            )),
+            None => Ok(()),
+        }
+    }
+
     pub(crate) fn load(&self) -> Result<Loaded> {
         let source = match (&self.preset, &self.config) {
             (Some(name), None) => Source::Preset(name.clone()),

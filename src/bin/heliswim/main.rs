@@ -80,6 +80,18 @@ fn emit<T: serde::Serialize>(
 
 fn run(cmd: &Command) -> Result<()> {
     let bar = Bar::new();
+    match cmd {
+        Command::Bem { input, .. }
+        | Command::Flow { input, .. }
+        | Command::Hi { input, .. }
+        | Command::HiStudy { input, .. } => input.refuse_coefficients("this command solves Stokes flow on a mesh")?,
+        Command::Resistance { input, model, .. } | Command::Brownian { input, model, .. }
+            if model == "bem" =>
+        {
+            input.refuse_coefficients("--model bem")?
+        }
+        _ => {}
+    }
     if let Some(b) = cmd.bem_args() {
         app::bem::set_max_memory(b.max_memory.as_deref())?;
         if b.dry_run {
