@@ -462,8 +462,16 @@ fn touching_or_detached_tails_and_ignored_options_are_refused() {
     expect_error(&["rft"], &gap0, "tail.gap");
     let ramp0 = CONTRACT.replace("ramp = 0.1", "ramp = 0.0");
     expect_error(&["rft"], &ramp0, "tail.ramp");
-    expect_error(&["bem", "--coefficients", "gray-hancock"], CONTRACT, "--coefficients");
-    expect_error(&["resistance", "--coefficients", "gray-hancock"], CONTRACT, "--coefficients");
+    expect_error(
+        &["bem", "--coefficients", "gray-hancock"],
+        CONTRACT,
+        "--coefficients",
+    );
+    expect_error(
+        &["resistance", "--coefficients", "gray-hancock"],
+        CONTRACT,
+        "--coefficients",
+    );
     // With RFT the option is the model's and still works.
     let o = heliswim(&[
         "resistance",
@@ -476,4 +484,42 @@ fn touching_or_detached_tails_and_ignored_options_are_refused() {
         "--json",
     ]);
     assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
+}
+
+#[test]
+fn config_messages_name_the_right_table_and_suggest() {
+    // Issue #32: `[tial]` was reported "in [body]"; types were Rust words.
+    let tial = CONTRACT.replace("[tail]", "[tial]");
+    expect_error(&["rft"], &tial, "table `[tial]`");
+    let out = heliswim(&[
+        "rft",
+        "--config",
+        write_config("tial.toml", &tial).to_str().unwrap(),
+    ]);
+    let err = String::from_utf8_lossy(&out.stderr);
+    assert!(
+        err.contains("did you mean `tail`?") && !err.contains("[body]"),
+        "{err}"
+    );
+    let key = CONTRACT.replace("amplitude = 190e-9", "amplitud = 190e-9");
+    expect_error(&["rft"], &key, "tail.amplitud");
+    let out = heliswim(&[
+        "rft",
+        "--config",
+        write_config("amplitud.toml", &key).to_str().unwrap(),
+    ]);
+    assert!(String::from_utf8_lossy(&out.stderr).contains("did you mean `amplitude`?"));
+    let ty = CONTRACT.replace("viscosity = 1.0e-3", "viscosity = \"thick\"");
+    let out = heliswim(&[
+        "rft",
+        "--config",
+        write_config("thick.toml", &ty).to_str().unwrap(),
+    ]);
+    let err = String::from_utf8_lossy(&out.stderr);
+    assert!(
+        err.contains("`fluid.viscosity`")
+            && err.contains("expected a number")
+            && !err.contains("f64"),
+        "{err}"
+    );
 }

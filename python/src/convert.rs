@@ -100,7 +100,10 @@ pub(crate) fn to_toml(
     ))
 }
 
-/// A config dict → [`Config`] through TOML text, so that errors read as the CLI's.
+/// A config dict → [`Config`] through a TOML table (the schema's checks,
+/// every error naming its dotted key, e.g. `tail.wavelength`; no line
+/// numbers of a text the user never wrote). A key set to `None` is left
+/// out (its default applies, or it is reported missing).
 pub(crate) fn config_of(d: &Bound<'_, PyAny>) -> PyResult<Config> {
     if !d.is_instance_of::<PyDict>() {
         return Err(input_err("config", "must be a dict of tables"));
@@ -108,13 +111,25 @@ pub(crate) fn config_of(d: &Bound<'_, PyAny>) -> PyResult<Config> {
     let Some(toml::Value::Table(t)) = to_toml(d, "", 0)? else {
         return Err(input_err("config", "must be a dict of tables"));
     };
-    let text = toml::to_string(&t).map_err(|e| input_err("config", e.to_string()))?;
-    Config::from_toml(&text, "config dict").map_err(to_py)
+    Config::from_table(t).map_err(to_py)
 }
 
 /// `cfg`: a preset name (str) or a config dict.
 pub(crate) fn loaded(cfg: &Bound<'_, PyAny>) -> PyResult<Loaded> {
     let source = if let Ok(name) = cfg.extract::<String>() {
+        // A path is not a preset name: point to `load` instead of listing presets.
+        let looks_like_path = name.ends_with(".toml")
+            || name.contains('/')
+            || name.contains(std::path::MAIN_SEPARATOR)
+            || std::path::Path::new(&name).is_file();
+        if looks_like_path && heliswim::config::presets::get(&name).is_err() {
+            return Err(input_err(
+                "cfg",
+                format!(
+                    "`{name}` is a file, not a preset name: read it with heliswim.load(\"{name}\") and pass the dict"
+                ),
+            ));
+        }
         Source::Preset(name)
     } else if cfg.is_instance_of::<PyDict>() {
         Source::Config(Box::new(config_of(cfg)?), "config dict".into())

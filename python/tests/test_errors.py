@@ -88,3 +88,34 @@ def test_interpreter_survives_and_still_works():
         with pytest.raises(hs.ConfigError):
             hs.rft(bad(tail__radius=-1.0))
     assert hs.rft("e-coli-minicell")["mean_velocity"][0] < 0
+
+
+def test_dict_errors_name_the_key_without_line_numbers():
+    # Issue #32: errors from a dict cited lines of an internal TOML text.
+    cfg = hs.preset("base-case")
+    cfg["tail"]["wavelength"] = None
+    with pytest.raises(hs.ConfigError, match="`tail.wavelength`: missing key") as e:
+        hs.rft(cfg)
+    assert "line" not in str(e.value)
+    cfg = hs.preset("base-case")
+    cfg["tial"] = cfg.pop("tail")
+    with pytest.raises(hs.ConfigError, match="did you mean `tail`"):
+        hs.rft(cfg)
+    cfg = hs.preset("base-case")
+    cfg["tail"]["amplitude"] = "wide"
+    with pytest.raises(hs.ConfigError, match="`tail.amplitude`: .*expected a number"):
+        hs.rft(cfg)
+
+
+def test_a_path_is_pointed_to_load():
+    with pytest.raises(hs.ConfigError, match=r"heliswim.load\("):
+        hs.rft("mine.toml")
+
+
+def test_numpy_values_in_a_config():
+    import numpy as np
+
+    cfg = hs.preset("base-case")
+    cfg["tail"]["amplitude"] = np.float64(0.1)
+    cfg["model"]["upsilon_t"] = np.ones(3)
+    assert hs.rft(cfg)["mean_velocity"][0] == hs.rft("base-case")["mean_velocity"][0]

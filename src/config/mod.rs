@@ -323,6 +323,22 @@ impl Config {
                         (None, Some(k)) => Some(k.to_string()),
                         _ => None,
                     };
+                    let msg = explain(&msg);
+                    // The offending line is itself a table header (`[tial]`):
+                    // name that table, not the one before it.
+                    if let Some(header) = line_text
+                        .strip_prefix('[')
+                        .and_then(|l| l.split(']').next())
+                        .map(|h| h.trim_matches(['[', ' ']))
+                    {
+                        return Error::ConfigFile {
+                            path: origin.to_string(),
+                            message: format!(
+                                "line {line}, table `[{header}]`: {}",
+                                msg.replacen("unknown key", "unknown table", 1)
+                            ),
+                        };
+                    }
                     match (field, table) {
                         (Some(f), _) => format!("line {line}, `{f}`: {msg}"),
                         (None, Some(t)) => format!("line {line}, in {t}: {msg}"),
@@ -338,6 +354,27 @@ impl Config {
         })
     }
 
+    /// A config from a TOML table built in memory (e.g. from a Python
+    /// dict): every error names its dotted key (`tail.amplitude`), with no
+    /// line numbers of a text the user never saw.
+    pub fn from_table(t: toml::Table) -> Result<Self> {
+        serde_path_to_error::deserialize(toml::Value::Table(t)).map_err(|e| {
+            let path = e.path().to_string();
+            let raw = e.inner().message().replace('\n', " ");
+            // A missing key is reported at its table: name the key itself.
+            let field = match raw
+                .strip_prefix("missing field `")
+                .and_then(|r| r.split('`').next())
+            {
+                Some(k) if path == "." || path.is_empty() => k.to_string(),
+                Some(k) => format!("{path}.{k}"),
+                None if path == "." || path.is_empty() => "config".to_string(),
+                None => path,
+            };
+            Error::input(field, explain(&raw))
+        })
+    }
+
     /// Read and parse a TOML file.
     pub fn from_file(path: &std::path::Path) -> Result<Self> {
         let text = std::fs::read_to_string(path).map_err(|e| Error::ConfigFile {
@@ -350,5 +387,73 @@ impl Config {
     /// Serialize to TOML.
     pub fn to_toml(&self) -> String {
         toml::to_string(self).expect("config serializes")
+    }
+}
+
+/// A serde message in plain words (`expected a number`, not `expected
+/// f64`; `unknown key`), with the closest allowed name when it names an
+/// unknown key, table or value (`did you mean `tail`?`).
+pub fn explain(msg: &str) -> String {
+    let mut m = msg.to_string();
+    for (from, to) in [
+        ("expected f64", "expected a number"),
+        ("expected u64", "expected a whole number ≥ 0"),
+        ("expected usize", "expected a whole number ≥ 0"),
+        ("expected u32", "expected a whole number ≥ 0"),
+        ("expected i64", "expected a whole number"),
+        ("expected a boolean", "expected true or false"),
+        ("expected a sequence", "expected a list"),
+        ("expected a map", "expected a table"),
+        ("unknown field", "unknown key"),
+        ("missing field", "missing key"),
+        ("unknown variant", "unknown value"),
+    ] {
+        m = m.replace(from, to);
+    }
+    if let Some(s) = suggestion(msg) {
+        m.push_str(&format!("; did you mean `{s}`?"));
+    }
+    m
+}
+
+/// The allowed name closest to the unknown one in `unknown field `x`,
+/// expected one of `a`, `b`` (or `unknown variant`), if any is close: at
+/// most a third of its letters changed (Damerau–Levenshtein, `strsim`),
+/// at least one allowed.
+fn suggestion(msg: &str) -> Option<String> {
+    let rest = msg
+        .strip_prefix("unknown field `")
+        .or_else(|| msg.strip_prefix("unknown variant `"))?;
+    let (bad, rest) = rest.split_once('`')?;
+    let allowed: Vec<&str> = rest.split('`').skip(1).step_by(2).collect();
+    let best = allowed
+        .iter()
+        .map(|a| (strsim::damerau_levenshtein(bad, a), *a))
+        .min()?;
+    let limit = (bad.chars().count() / 3).max(1);
+    (best.0 <= limit && best.1 != bad).then(|| best.1.to_string())
+}
+
+#[cfg(test)]
+mod message_tests {
+    use super::*;
+
+    #[test]
+    fn misspellings_get_a_suggestion_and_plain_words() {
+        assert_eq!(
+            explain("unknown field `tial`, expected one of `fluid`, `body`, `tail`"),
+            "unknown key `tial`, expected one of `fluid`, `body`, `tail`; did you mean `tail`?"
+        );
+        assert!(
+            explain("unknown field `zzzz`, expected one of `fluid`, `tail`").ends_with("`tail`")
+        );
+        assert_eq!(
+            explain("invalid type: string \"x\", expected f64"),
+            "invalid type: string \"x\", expected a number"
+        );
+        assert!(
+            explain("unknown variant `lft`, expected `left` or `right`")
+                .ends_with("did you mean `left`?")
+        );
     }
 }

@@ -460,7 +460,9 @@ impl Input {
         match self.coefficients {
             Some(_) => Err(Error::input(
                 "--coefficients",
-                format!("the boundary-integral model has no RFT drag coefficients ({why}); leave it out"),
+                format!(
+                    "the boundary-integral model has no RFT drag coefficients ({why}); leave it out"
+                ),
             )),
             None => Ok(()),
         }

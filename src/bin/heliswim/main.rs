@@ -84,7 +84,9 @@ fn run(cmd: &Command) -> Result<()> {
         Command::Bem { input, .. }
         | Command::Flow { input, .. }
         | Command::Hi { input, .. }
-        | Command::HiStudy { input, .. } => input.refuse_coefficients("this command solves Stokes flow on a mesh")?,
+        | Command::HiStudy { input, .. } => {
+            input.refuse_coefficients("this command solves Stokes flow on a mesh")?
+        }
         Command::Resistance { input, model, .. } | Command::Brownian { input, model, .. }
             if model == "bem" =>
         {
