@@ -66,18 +66,34 @@ impl Error {
     }
 }
 
+/// A number as messages quote it: the shortest digits that read back to
+/// the same `f64` (Rust's formatting), in exponent form outside
+/// `[1e-3, 1e6)` (`1.2e-8`, not `0.000000012`; `78`, not `78.0000000002`
+/// unless those digits are in the value).
+pub fn num(v: f64) -> String {
+    let a = v.abs();
+    if v == 0.0 || !v.is_finite() || (1e-3..1e6).contains(&a) {
+        format!("{v}")
+    } else {
+        format!("{v:e}")
+    }
+}
+
 /// Result alias used throughout heliswim.
 pub type Result<T> = std::result::Result<T, Error>;
 
 /// Check that a scalar input is finite and strictly positive.
 pub fn positive(field: &str, value: f64) -> Result<f64> {
     if !value.is_finite() {
-        return Err(Error::input(field, format!("must be finite (got {value})")));
+        return Err(Error::input(
+            field,
+            format!("must be finite (got {})", num(value)),
+        ));
     }
     if value <= 0.0 {
         return Err(Error::input(
             field,
-            format!("must be positive (got {value})"),
+            format!("must be positive (got {})", num(value)),
         ));
     }
     Ok(value)
@@ -88,19 +104,25 @@ pub fn finite(field: &str, value: f64) -> Result<f64> {
     if value.is_finite() {
         Ok(value)
     } else {
-        Err(Error::input(field, format!("must be finite (got {value})")))
+        Err(Error::input(
+            field,
+            format!("must be finite (got {})", num(value)),
+        ))
     }
 }
 
 /// Check that a scalar input is finite and non-negative.
 pub fn non_negative(field: &str, value: f64) -> Result<f64> {
     if !value.is_finite() {
-        return Err(Error::input(field, format!("must be finite (got {value})")));
+        return Err(Error::input(
+            field,
+            format!("must be finite (got {})", num(value)),
+        ));
     }
     if value < 0.0 {
         return Err(Error::input(
             field,
-            format!("must be non-negative (got {value})"),
+            format!("must be non-negative (got {})", num(value)),
         ));
     }
     Ok(value)
@@ -112,5 +134,26 @@ pub fn all_finite(what: &str, values: &[f64]) -> Result<()> {
         Ok(())
     } else {
         Err(Error::NonFinite(what.to_string()))
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn numbers_in_messages_read_back_exactly() {
+        assert_eq!(num(-1.2e-8), "-1.2e-8");
+        assert_eq!(num(0.25), "0.25");
+        assert_eq!(num(78.0), "78");
+        assert_eq!(num(4.518321e-7), "4.518321e-7");
+        assert_eq!(num(2.5e7), "2.5e7");
+        for v in [1.0 / 3.0, 8.2e-7 * 1.0000001, -6.02e23] {
+            assert_eq!(num(v).parse::<f64>().unwrap(), v);
+        }
+        let e = positive("tail.radius", -0.000000012)
+            .unwrap_err()
+            .to_string();
+        assert!(e.ends_with("(got -1.2e-8)"), "{e}");
     }
 }

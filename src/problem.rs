@@ -169,7 +169,7 @@ impl Problem {
         if !f.is_finite() || f == 0.0 {
             return Err(Error::input(
                 "actuation.frequency",
-                format!("must be finite and non-zero (got {f})"),
+                format!("must be finite and non-zero (got {})", crate::error::num(f)),
             ));
         }
         let m = &this.model;
@@ -303,7 +303,9 @@ fn body_from_config(b: &crate::config::BodyConfig) -> Result<Body> {
                     return Err(Error::input(
                         "body.length",
                         format!(
-                            "a sphere needs length = diameter (got {l} and {d}); use shape = \"spheroid\""
+                            "a sphere needs length = diameter (got {} and {}); use shape = \"spheroid\"",
+                            crate::error::num(l),
+                            crate::error::num(d)
                         ),
                     ));
                 }

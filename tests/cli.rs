@@ -523,3 +523,51 @@ fn config_messages_name_the_right_table_and_suggest() {
         "{err}"
     );
 }
+
+#[test]
+fn headline_shows_speed_rotation_motor_and_power_with_the_frame() {
+    // Issue #32: the motor rate in Hz and the power beside the speed, in
+    // readable units, and what the actuation frame means, in one place.
+    let cfg = write_config("headline.toml", &format!("units = \"si\"\n{CONTRACT}"));
+    let out = heliswim(&["rft", "--config", cfg.to_str().unwrap()]);
+    let text = String::from_utf8_lossy(&out.stdout);
+    let line = text
+        .lines()
+        .find(|l| l.trim_start().starts_with("swims"))
+        .unwrap();
+    assert!(
+        line.contains("µm/s body first") && line.contains(" Hz") && line.contains("aW"),
+        "{line}"
+    );
+    assert!(
+        text.contains("actuation frame \"lab\": the tail's spin is held at f = 78.00 Hz"),
+        "{text}"
+    );
+    assert!(text.contains("with frame \"body\" instead"), "{text}");
+    let j = json(&heliswim(&[
+        "rft",
+        "--config",
+        cfg.to_str().unwrap(),
+        "--json",
+    ]));
+    let (w, hz) = (
+        j["motor_rate"].as_f64().unwrap(),
+        j["motor_rate_hz"].as_f64().unwrap(),
+    );
+    assert!((hz - w / (2.0 * std::f64::consts::PI)).abs() < 1e-12 * hz.abs());
+    // Under the body frame the motor runs at f exactly.
+    let body = j["other_frame"]["motor_rate_hz"].as_f64().unwrap();
+    assert!((body - 78.0).abs() < 1e-9, "{body}");
+    // `bem` reports the other frame too (it had none).
+    let b = json(&heliswim(&[
+        "bem",
+        "--preset",
+        "base-case",
+        "--free-space",
+        "--mesh",
+        "0.5",
+        "--json",
+    ]));
+    assert_eq!(b["other_frame"]["actuation_frame"], "body");
+    assert!((b["other_frame"]["motor_rate_hz"].as_f64().unwrap() - 1.0).abs() < 1e-9);
+}

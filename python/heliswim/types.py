@@ -48,6 +48,7 @@ class _AverageRequired(TypedDict):
     mean_body_rotation_hz: float
     period: float
     motor_rate: float
+    motor_rate_hz: float
     body_force_mean: Vec
     tail_force_mean: Vec
     body_torque_mean: Vec

@@ -99,6 +99,7 @@ pub fn bem(input: &Loaded, req: &BemRequest, progress: &dyn Progress) -> Result<
     progress.finish();
     let model = model?;
     let (avg, net) = super::rft::averages(&model, &p, req.phases)?;
+    let other = super::rft::other_frame(&model, &p, req.phases)?;
     let info = BemInfo {
         unknowns: model.unknowns,
         seconds: model.seconds,
@@ -115,7 +116,7 @@ pub fn bem(input: &Loaded, req: &BemRequest, progress: &dyn Progress) -> Result<
         &net,
         TailReport::of(&p, None),
         input.preset.as_ref().and_then(reference_json),
-        None,
+        Some(other),
         Some(info),
     )?;
     report.reynolds_number = p.reynolds_number(avg.velocity.norm());

@@ -31,7 +31,7 @@ fn check_batch(phases: &[f64], max: usize) -> Result<()> {
     if let Some(i) = phases.iter().position(|p| !p.is_finite()) {
         return Err(crate::Error::input(
             format!("phase[{i}]"),
-            format!("must be finite (got {})", phases[i]),
+            format!("must be finite (got {})", crate::error::num(phases[i])),
         ));
     }
     Ok(())

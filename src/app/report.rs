@@ -67,8 +67,10 @@ pub struct AverageReport {
     pub mean_body_rotation_hz: f64,
     /// Period of the tail's rotation relative to the body.
     pub period: f64,
-    /// Mean motor rate (rad/time).
+    /// Mean motor rate (rad/time): the tail's spin relative to the body.
     pub motor_rate: f64,
+    /// `motor_rate / 2π` (Hz when time is in s).
+    pub motor_rate_hz: f64,
     /// Mean fluid force on the body.
     pub body_force_mean: [f64; 3],
     /// Mean fluid force on the tail.
@@ -156,6 +158,10 @@ pub struct OtherFrame {
     pub mean_velocity: [f64; 3],
     /// Mean angular velocity.
     pub mean_angular_velocity: [f64; 3],
+    /// Its motor rate / 2π.
+    pub motor_rate_hz: f64,
+    /// Its mean motor power.
+    pub motor_power_mean: f64,
 }
 
 /// Derived tail geometry.
@@ -245,6 +251,7 @@ impl AverageReport {
             mean_body_rotation_hz: avg.angular_velocity.x / (2.0 * PI),
             period: avg.period,
             motor_rate: avg.motor_rate,
+            motor_rate_hz: avg.motor_rate / (2.0 * PI),
             body_force_mean: v3(&avg.body_force),
             tail_force_mean: v3(&avg.tail_force),
             body_torque_mean: v3(&avg.body_torque),
@@ -273,6 +280,48 @@ impl AverageReport {
         Ok(r)
     }
 
+    /// The lines a newcomer reads first: speed, body rotation, motor rate
+    /// and power together in readable units, what the actuation frame
+    /// means, and the same under the other frame.
+    pub fn headline(&self) -> String {
+        use crate::output::units::{Quantity as Q, System, readable};
+        let sys = System::from_label(&self.conventions.units);
+        let u = self.mean_velocity[0];
+        let way = if u < 0.0 {
+            "body first (−x)"
+        } else {
+            "tail first (+x)"
+        };
+        let mut s = format!(
+            "  swims {} {way}; body turns {}; motor {}; motor power {}\n",
+            readable(sys, Q::Speed, u.abs()),
+            readable(sys, Q::Frequency, self.mean_body_rotation_hz),
+            readable(sys, Q::Frequency, self.motor_rate_hz),
+            readable(sys, Q::Power, self.motor_power_mean),
+        );
+        let f = self.motor_rate_hz + self.mean_body_rotation_hz;
+        s.push_str(&match self.conventions.actuation_frame.as_str() {
+            "lab" => format!(
+                "  actuation frame \"lab\": the tail's spin is held at f = {} in the lab (the paper's CFD condition); the motor turns at f minus the body's rotation\n",
+                readable(sys, Q::Frequency, f)
+            ),
+            _ => format!(
+                "  actuation frame \"body\": the motor turns the tail at f = {} relative to the body\n",
+                readable(sys, Q::Frequency, self.motor_rate_hz)
+            ),
+        });
+        if let Some(o) = &self.other_frame {
+            s.push_str(&format!(
+                "  with frame \"{}\" instead: swims {}, motor {}, motor power {}\n",
+                o.actuation_frame,
+                readable(sys, Q::Speed, o.mean_velocity[0].abs()),
+                readable(sys, Q::Frequency, o.motor_rate_hz),
+                readable(sys, Q::Power, o.motor_power_mean),
+            ));
+        }
+        s
+    }
+
     /// Human-readable table.
     pub fn human(&self, preset: Option<&Preset>) -> String {
         let mut s = String::new();
@@ -284,6 +333,8 @@ impl AverageReport {
             c.actuation_frame, c.dofs, c.coefficients, c.handedness, c.units
         );
         let _ = writeln!(s, "  ({})", c.frames);
+        let _ = writeln!(s);
+        s.push_str(&self.headline());
         let _ = writeln!(s);
         let _ = writeln!(
             s,

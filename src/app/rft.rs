@@ -74,12 +74,35 @@ pub fn rft(input: &Loaded, req: &RftRequest, progress: &dyn Progress) -> Result<
     super::prepare(&p, progress)?;
     let model = p.rft_model()?;
     let (avg, net) = averages(&model, &p, phases)?;
+    let other = other_frame(&model, &p, phases)?;
+    let mut r = AverageReport::new(
+        input.source.clone(),
+        Conventions::of(&p, &model.name(), &input.units),
+        &avg,
+        &net,
+        TailReport::of(&p, Some(&model)),
+        input.preset.as_ref().and_then(reference_json),
+        Some(other),
+        None,
+    )?;
+    r.reynolds_number = p.reynolds_number(avg.velocity.norm());
+    Ok(r)
+}
+
+/// The period averages under the other actuation convention (`lab` ↔
+/// `body`) from the same model: the speed, motor rate and power a design
+/// would show under it.
+pub fn other_frame(
+    model: &dyn crate::hydro::Hydrodynamics,
+    p: &crate::problem::Problem,
+    phases: usize,
+) -> Result<OtherFrame> {
     let other = match p.actuation.frame {
         ActuationFrame::Lab => ActuationFrame::Body,
         ActuationFrame::Body => ActuationFrame::Lab,
     };
-    let other_avg = period_average(
-        &model,
+    let a = period_average(
+        model,
         &Actuation {
             frame: other,
             ..p.actuation
@@ -88,22 +111,13 @@ pub fn rft(input: &Loaded, req: &RftRequest, progress: &dyn Progress) -> Result<
         phases,
     )?;
     let v = |x: nalgebra::Vector3<f64>| [x.x, x.y, x.z];
-    let mut r = AverageReport::new(
-        input.source.clone(),
-        Conventions::of(&p, &model.name(), &input.units),
-        &avg,
-        &net,
-        TailReport::of(&p, Some(&model)),
-        input.preset.as_ref().and_then(reference_json),
-        Some(OtherFrame {
-            actuation_frame: format!("{other:?}").to_lowercase(),
-            mean_velocity: v(other_avg.velocity),
-            mean_angular_velocity: v(other_avg.angular_velocity),
-        }),
-        None,
-    )?;
-    r.reynolds_number = p.reynolds_number(avg.velocity.norm());
-    Ok(r)
+    Ok(OtherFrame {
+        actuation_frame: format!("{other:?}").to_lowercase(),
+        mean_velocity: v(a.velocity),
+        mean_angular_velocity: v(a.angular_velocity),
+        motor_rate_hz: a.motor_rate / (2.0 * std::f64::consts::PI),
+        motor_power_mean: a.motor_power,
+    })
 }
 
 /// Options of the `trajectory` command.

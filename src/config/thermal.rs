@@ -60,7 +60,7 @@ impl ThermalConfig {
             if !v.is_finite() || v < 0.0 {
                 Err(Error::input(
                     field,
-                    format!("must be a finite number ≥ 0 (got {v})"),
+                    format!("must be a finite number ≥ 0 (got {})", crate::error::num(v)),
                 ))
             } else {
                 Ok(v)
@@ -95,7 +95,7 @@ impl ThermalConfig {
             Some(r) if r.is_finite() && r >= 0.0 => Ok(r),
             Some(r) => Err(Error::input(
                 "thermal.tumble_rate",
-                format!("must be a finite rate ≥ 0 (got {r})"),
+                format!("must be a finite rate ≥ 0 (got {})", crate::error::num(r)),
             )),
         }
     }

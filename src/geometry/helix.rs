@@ -103,7 +103,10 @@ impl Helix {
         if !ramp.is_finite() || !(0.0..=1.0).contains(&ramp) {
             return Err(Error::input(
                 "tail.ramp",
-                format!("must lie in [0, 1] (fraction of the tail length), got {ramp}"),
+                format!(
+                    "must lie in [0, 1] (fraction of the tail length), got {}",
+                    crate::error::num(ramp)
+                ),
             ));
         }
         if !x_start.is_finite() {

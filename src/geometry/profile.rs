@@ -117,7 +117,10 @@ impl Profile {
             if points[i][1] > 1e-9 * rmax {
                 return Err(Error::input(
                     field(i),
-                    format!("r must be 0 at the poles (got {})", points[i][1]),
+                    format!(
+                        "r must be 0 at the poles (got {})",
+                        crate::error::num(points[i][1])
+                    ),
                 ));
             }
         }

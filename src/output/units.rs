@@ -53,6 +53,8 @@ pub enum Quantity {
     Force,
     /// N·m.
     Torque,
+    /// W (power: fW, aW for bacteria).
+    Power,
     /// A pure number (HI coefficients, ratios): never scaled.
     Number,
 }
@@ -115,6 +117,7 @@ pub fn scale(system: System, q: Quantity, max_abs: f64) -> Scaled {
             Quantity::Frequency => s(1.0, "f"),
             Quantity::Force => s(1.0, "μD²f"),
             Quantity::Torque => s(1.0, "μD³f"),
+            Quantity::Power => s(1.0, "μD³f²"),
             Quantity::Number => s(1.0, ""),
         },
         System::Si => {
@@ -134,6 +137,7 @@ pub fn scale(system: System, q: Quantity, max_abs: f64) -> Scaled {
                 Quantity::Frequency => "Hz",
                 Quantity::Force => "N",
                 Quantity::Torque => "N·m",
+                Quantity::Power => "W",
                 Quantity::AngularVelocity => return s(1.0, "rad/s"),
                 Quantity::Number => return s(1.0, ""),
             };
@@ -149,6 +153,30 @@ pub fn scale(system: System, q: Quantity, max_abs: f64) -> Scaled {
                 .unwrap_or("");
             s(10f64.powi(-e), &format!("{p}{base}"))
         }
+    }
+}
+
+/// `value` in readable units: the prefix of [`scale`] and four significant
+/// digits (`14.88 µm/s`, `105.8 Hz`, `201.5 aW`); a config of unstated
+/// units gets the number alone (`1.488e-5`).
+pub fn readable(system: System, q: Quantity, value: f64) -> String {
+    let sc = scale(system, q, value.abs());
+    let x = value * sc.factor;
+    let text = if system == System::Unstated || !(1e-3..1e4).contains(&x.abs()) {
+        if x == 0.0 {
+            "0".to_string()
+        } else {
+            format!("{x:.3e}")
+        }
+    } else {
+        let digits = x.abs().log10().floor() as i32;
+        let decimals = (3 - digits).clamp(0, 6) as usize;
+        format!("{x:.decimals$}")
+    };
+    if sc.unit.is_empty() {
+        text
+    } else {
+        format!("{text} {}", sc.unit)
     }
 }
 
@@ -175,6 +203,30 @@ mod tests {
         assert_eq!(scale(System::Si, Quantity::Length, 1e-3).unit, "mm");
         // Zero or no data: the base unit.
         assert_eq!(scale(System::Si, Quantity::Length, 0.0).unit, "m");
+    }
+
+    #[test]
+    fn readable_values_carry_four_digits_and_a_prefix() {
+        assert_eq!(
+            readable(System::Si, Quantity::Speed, -1.488128e-5),
+            "-14.88 µm/s"
+        );
+        assert_eq!(
+            readable(System::Si, Quantity::Frequency, 105.840618),
+            "105.8 Hz"
+        );
+        assert_eq!(
+            readable(System::Si, Quantity::Power, 2.015034e-16),
+            "201.5 aW"
+        );
+        assert_eq!(
+            readable(System::Dimensionless, Quantity::Speed, -0.0653058),
+            "-0.06531 D·f"
+        );
+        assert_eq!(
+            readable(System::Unstated, Quantity::Speed, -1.488128e-5),
+            "-1.488e-5"
+        );
     }
 
     #[test]
