@@ -565,7 +565,7 @@ fn headline_shows_speed_rotation_motor_and_power_with_the_frame() {
         "base-case",
         "--free-space",
         "--mesh",
-        "0.5",
+        "0.75",
         "--json",
     ]));
     assert_eq!(b["other_frame"]["actuation_frame"], "body");
