@@ -18,7 +18,7 @@
 //! `swimmer` frame the body's translation is subtracted (the co-moving view
 //! of the paper's figures); in the `lab` frame the velocities are the fluid's.
 
-use super::{BemOverrides, Loaded, Progress};
+use super::{BemOverrides, Loaded, Progress, check_cancel};
 use crate::error::{Error, Result};
 use crate::hydro::bem::Role;
 use crate::hydro::bem::swimmer::flow_solution;
@@ -425,7 +425,6 @@ pub fn flow(input: &Loaded, req: &FlowRequest, progress: &dyn Progress) -> Resul
     }
     let w = -(r.0 * m);
     let net_force = [w[0] + w[6], w[1] + w[7], w[2] + w[8]];
-    progress.begin(points.len() as u64, "evaluating the flow");
     let pts: Vec<Vector3<f64>> = points.iter().map(|p| Vector3::from(*p)).collect();
     let wall = p
         .wall
@@ -452,6 +451,8 @@ pub fn flow(input: &Loaded, req: &FlowRequest, progress: &dyn Progress) -> Resul
         .filter(|(_, i)| i.is_none())
         .map(|(x, _)| *x)
         .collect();
+    progress.finish();
+    progress.begin(1, "solving for the surface densities of this motion");
     let sol = flow_solution(
         &p.swimmer,
         p.viscosity,
@@ -461,8 +462,19 @@ pub fn flow(input: &Loaded, req: &FlowRequest, progress: &dyn Progress) -> Resul
         req.phase,
         body,
         tail,
-    )?;
-    let u = sol.velocity_at(p.viscosity, &fluid);
+    );
+    progress.finish();
+    let sol = sol?;
+    // The points in chunks (each evaluated in parallel), so that the bar
+    // moves and Ctrl-C is heard between them.
+    progress.begin(fluid.len() as u64, "evaluating the flow at the points");
+    let chunk = (fluid.len() / 100).max(256);
+    let mut u = Vec::with_capacity(fluid.len());
+    for part in fluid.chunks(chunk) {
+        check_cancel(progress)?;
+        u.extend(sol.velocity_at(p.viscosity, part));
+        progress.set(u.len() as u64);
+    }
     let f = &sol.densities;
     progress.finish();
     let shift = match req.flow_frame {
@@ -524,7 +536,7 @@ pub fn flow(input: &Loaded, req: &FlowRequest, progress: &dyn Progress) -> Resul
         surfaces,
     };
     if let Some(path) = &req.plot {
-        plot(&report, &p.swimmer.body, path)?;
+        plot(&report, &p.swimmer.body, &p.swimmer.tail, path)?;
         report.written.push(path.clone());
     }
     if let Some(path) = &req.vtk {
@@ -556,7 +568,12 @@ fn body_outline(body: &crate::geometry::Body, plane: Plane, c: f64) -> Option<Ve
     Some(o)
 }
 
-fn plot(r: &FlowReport, body: &crate::geometry::Body, path: &std::path::Path) -> Result<()> {
+fn plot(
+    r: &FlowReport,
+    body: &crate::geometry::Body,
+    tail: &crate::geometry::Helix,
+    path: &std::path::Path,
+) -> Result<()> {
     let g = r
         .grid
         .as_ref()
@@ -570,6 +587,13 @@ fn plot(r: &FlowReport, body: &crate::geometry::Body, path: &std::path::Path) ->
         .collect();
     let outlines: Vec<Vec<(f64, f64)>> =
         body_outline(body, g.plane, g.offset).into_iter().collect();
+    let (ia, ib, _) = g.plane.axes();
+    let centreline: Vec<(f64, f64)> = (0..=400)
+        .map(|i| {
+            let x = tail.position(tail.length * i as f64 / 400.0, r.phase);
+            (x[ia], x[ib])
+        })
+        .collect();
     let field = crate::output::plot::flow::PlaneField {
         extent: g.extent,
         na: g.na,
@@ -578,6 +602,8 @@ fn plot(r: &FlowReport, body: &crate::geometry::Body, path: &std::path::Path) ->
         velocity: &vel,
         speed: &speed,
         outlines: &outlines,
+        tail: &centreline,
+        tail_radius: tail.radius,
     };
     let title = format!(
         "{} — flow on the {} plane, tail {}, {} frame, ψ = {:.3}",
@@ -711,8 +737,31 @@ fn write_vtk(r: &FlowReport, path: &std::path::Path) -> Result<Vec<std::path::Pa
 }
 
 impl FlowReport {
-    /// Human-readable table.
+    /// The human output: the table of points and velocities, or, when the
+    /// field went to a plot or a VTK file, a summary naming them (a
+    /// 10,000-row table is not what a plot's user wants on the terminal).
     pub fn human(&self) -> String {
+        if self.written.is_empty() {
+            return self.table();
+        }
+        let fluid = self.velocity.iter().filter(|v| v.is_some()).count();
+        let mut s = format!(
+            "heliswim flow — {} — {} points ({} in the fluid), {} unknowns, {:.2} s\n",
+            self.source,
+            self.points.len(),
+            fluid,
+            self.unknowns,
+            self.seconds
+        );
+        for w in &self.written {
+            let _ = writeln!(s, "  wrote {}", w.display());
+        }
+        s.push_str("  (the velocities: --json, or without --plot/--vtk as a table)\n");
+        s
+    }
+
+    /// The table of every point's velocity.
+    pub fn table(&self) -> String {
         let mut s = format!(
             "heliswim flow — {} — phase {:.4} rad, tail {}, {} frame ({} unknowns, {:.2} s)\n  units: {}\n  body velocity {:.6e} {:.6e} {:.6e}; net force on the swimmer {:.3e} {:.3e} {:.3e}\n\n  {:>13} {:>13} {:>13}   {:>13} {:>13} {:>13}\n",
             self.source,

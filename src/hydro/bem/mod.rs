@@ -152,6 +152,8 @@ impl<K: Kernel> Scene<K> {
 
     /// Force densities for rigid motions `(U, Ω)` of the listed roles (the
     /// others held fixed).
+    /// Solved by the scene's linear solver (the same choice as its
+    /// resistance: the fast H-matrix solve above its threshold).
     pub fn densities(&self, motions: &[(Role, RigidMotion)], mu: f64) -> Result<Vec<Vector3<f64>>> {
         let refs: Vec<&Surface> = self.surfaces.iter().collect();
         let m: Vec<Option<RigidMotion>> = self
@@ -159,7 +161,7 @@ impl<K: Kernel> Scene<K> {
             .iter()
             .map(|s| motions.iter().find(|(r, _)| *r == s.role).map(|(_, m)| *m))
             .collect();
-        densities_with(&self.kernel, &refs, &m, mu)
+        densities_solved(&self.kernel, &refs, &m, mu, self.solver, &self.fast)
     }
 
     /// Fluid velocity at `points` from densities `f` (see [`velocity_at`]).
@@ -568,6 +570,62 @@ pub fn densities_with<K: Kernel>(
     solve_in_place(&mut a, &mut rhs)?;
     let f: Vec<Vector3<f64>> = (0..n3 / 3)
         .map(|j| Vector3::new(rhs[(3 * j, 0)], rhs[(3 * j + 1, 0)], rhs[(3 * j + 2, 0)]) * mu)
+        .collect();
+    if f.iter().any(|v| !v.iter().all(|x| x.is_finite())) {
+        return Err(Error::NonFinite("boundary-integral densities".into()));
+    }
+    Ok(f)
+}
+
+/// [`densities_with`] by the linear solver `solver` chooses for these
+/// panels ([`fast::Solver::is_fast`]): the fast H-matrix + GMRES solve
+/// with one right-hand side above its threshold, the mixed-precision or
+/// the double-precision dense LU below; the plan checked for that solver.
+pub fn densities_solved<K: Kernel>(
+    kernel: &K,
+    surfaces: &[&Surface],
+    motions: &[Option<(Vector3<f64>, Vector3<f64>)>],
+    mu: f64,
+    solver: fast::Solver,
+    options: &fast::FastOptions,
+) -> Result<Vec<Vector3<f64>>> {
+    let n: usize = surfaces.iter().map(|s| s.panels.len()).sum();
+    let wall: usize = surfaces
+        .iter()
+        .filter(|s| s.role == Role::ChannelWall)
+        .map(|s| s.panels.len())
+        .sum();
+    if !solver.is_fast(n, wall) && !solver.is_mixed() {
+        return densities_with(kernel, surfaces, motions, mu);
+    }
+    if !solver.is_fast(n, wall) {
+        plan::ResourcePlan::for_solver(solver, [n - wall, 0, wall], 1).check()?;
+    }
+    check_overlap(surfaces)?;
+    let n3 = 3 * n;
+    let mut rhs = Mat::<f64>::zeros(n3, 1);
+    let mut row = 0;
+    for (s, m) in surfaces.iter().zip(motions) {
+        for p in &s.panels {
+            if let Some((u, w)) = m {
+                let v = u + w.cross(&p.point);
+                for c in 0..3 {
+                    rhs[(row + c, 0)] = v[c];
+                }
+            }
+            row += 3;
+        }
+    }
+    let sol = if solver.is_fast(n, wall) {
+        let panels: Vec<&Panel> = surfaces.iter().flat_map(|s| s.panels.iter()).collect();
+        fast::solve(kernel, &panels, rhs.as_ref(), options, plan::limit().0)?.0
+    } else {
+        let (a, a32) = assemble_with_single(kernel, surfaces);
+        mixed::solve_dense_with(a, a32, &mut rhs)?;
+        rhs
+    };
+    let f: Vec<Vector3<f64>> = (0..n)
+        .map(|j| Vector3::new(sol[(3 * j, 0)], sol[(3 * j + 1, 0)], sol[(3 * j + 2, 0)]) * mu)
         .collect();
     if f.iter().any(|v| !v.iter().all(|x| x.is_finite())) {
         return Err(Error::NonFinite("boundary-integral densities".into()));

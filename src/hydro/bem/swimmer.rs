@@ -483,7 +483,14 @@ pub fn flow_solution(
                     _ => None,
                 })
                 .collect();
-            let densities = super::densities_with(&k, &refs, &m, mu)?;
+            let densities = super::densities_solved(
+                &k,
+                &refs,
+                &m,
+                mu,
+                mesh.solver,
+                &super::fast::FastOptions::default(),
+            )?;
             Ok(FlowSolution {
                 surfaces,
                 densities,

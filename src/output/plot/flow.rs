@@ -35,6 +35,12 @@ pub struct PlaneField<'a> {
     pub speed: &'a [Option<f64>],
     /// Closed outlines of parts cut by the plane (drawn as lines).
     pub outlines: &'a [Vec<(f64, f64)>],
+    /// The tail's centreline projected onto the plane, drawn as a band of
+    /// its diameter but at least 3 pixels wide (a 12 nm tail would
+    /// otherwise be invisible); empty for none.
+    pub tail: &'a [(f64, f64)],
+    /// The tail's radius `r_t` (plane units).
+    pub tail_radius: f64,
 }
 
 impl PlaneField<'_> {
@@ -134,8 +140,16 @@ pub fn streamlines(field: &PlaneField<'_>, separation: f64) -> Result<Vec<Vec<(f
         Some((sign * v[0] / s, sign * v[1] / s))
     };
     let max_steps = 8 * (field.na + field.nb) * 4;
+    // A line may not come back within a quarter separation of its own
+    // earlier points (those more than two separations of arc back): the
+    // in-plane projection of a 3-D flow has foci, around which a line
+    // would otherwise wind into a knot. A closed orbit still closes: its
+    // return to the start is tested first.
+    let own_gap = 0.25 * separation;
+    let own_lag = (2.0 * separation / h).ceil() as usize + 2;
     let trace = |buckets: &[Vec<(f64, f64)>], start: (f64, f64), sign: f64| {
-        let mut pts = Vec::new();
+        let mut pts: Vec<(f64, f64)> = Vec::new();
+        let mut mine: Vec<Vec<usize>> = vec![Vec::new(); ka * kb];
         let mut p = start;
         for step in 0..max_steps {
             let k1 = match dir(p, sign) {
@@ -164,6 +178,23 @@ pub fn streamlines(field: &PlaneField<'_>, separation: f64) -> Result<Vec<Vec<(f
                 pts.push(start);
                 break;
             }
+            let near_start = (next.0 - start.0).hypot(next.1 - start.1) < 2.0 * own_gap;
+            if !near_start && pts.len() > own_lag {
+                let (i, j) = bucket(next);
+                let recent = pts.len() - own_lag;
+                let knot = (j.saturating_sub(1)..=(j + 1).min(kb - 1)).any(|jj| {
+                    (i.saturating_sub(1)..=(i + 1).min(ka - 1)).any(|ii| {
+                        mine[jj * ka + ii].iter().any(|&k| {
+                            k < recent && (pts[k].0 - next.0).hypot(pts[k].1 - next.1) < own_gap
+                        })
+                    })
+                });
+                if knot {
+                    break;
+                }
+            }
+            let (i, j) = bucket(next);
+            mine[j * ka + i].push(pts.len());
             pts.push(next);
             p = next;
         }
@@ -201,6 +232,33 @@ pub fn streamlines(field: &PlaneField<'_>, separation: f64) -> Result<Vec<Vec<(f
     Ok(lines)
 }
 
+/// Stroke width (pixels) of the tail's band: its diameter at `per_unit`
+/// pixels per plane unit, at least 3 pixels, at most 40.
+pub fn tail_width(radius: f64, per_unit: f64) -> u32 {
+    let d = 2.0 * radius * per_unit;
+    if d.is_finite() {
+        d.round().clamp(3.0, 40.0) as u32
+    } else {
+        3
+    }
+}
+
+/// Axis ranges holding `extent = [a0, a1, b0, b1]` with the same length
+/// per pixel on both axes for a plotting area of `px = (width, height)`
+/// pixels: the axis with more pixels per unit is widened about its middle.
+pub fn equal_scale(extent: [f64; 4], px: (f64, f64)) -> [f64; 4] {
+    let [a0, a1, b0, b1] = extent;
+    let (w, h) = px;
+    let per = ((a1 - a0) / w).max((b1 - b0) / h);
+    let (ac, bc) = (0.5 * (a0 + a1), 0.5 * (b0 + b1));
+    [
+        ac - 0.5 * per * w,
+        ac + 0.5 * per * w,
+        bc - 0.5 * per * h,
+        bc + 0.5 * per * h,
+    ]
+}
+
 struct FlowFigure<'a> {
     title: &'a str,
     system: System,
@@ -226,11 +284,20 @@ impl Figure for FlowFigure<'_> {
         let smax = f.speed.iter().flatten().fold(0.0, |m: f64, v| m.max(*v));
         let sv = scale(self.system, Quantity::Speed, smax);
         let k = sl.factor;
+        // Equal scales on both spatial axes (a sphere stays round): the
+        // plotting area's pixels (the area less margins and label areas)
+        // decide the ranges, the shorter-per-pixel axis padded.
+        let (mw, mh) = main.dim_in_pixel();
+        let px = (
+            f64::from(mw.saturating_sub(2 * 10 + 70)).max(1.0),
+            f64::from(mh.saturating_sub(2 * 10 + 45)).max(1.0),
+        );
+        let [ra0, ra1, rb0, rb1] = equal_scale([a0, a1, b0, b1], px);
         let mut chart = ChartBuilder::on(&main)
             .margin(10)
             .x_label_area_size(45)
             .y_label_area_size(70)
-            .build_cartesian_2d(a0 * k..a1 * k, b0 * k..b1 * k)
+            .build_cartesian_2d(ra0 * k..ra1 * k, rb0 * k..rb1 * k)
             .map_err(oerr)?;
         let (spa, spb) = ((a1 - a0) * k, (b1 - b0) * k);
         chart
@@ -298,6 +365,16 @@ impl Figure for FlowFigure<'_> {
                 .draw_series(LineSeries::new(
                     o.iter().map(|p| (p.0 * k, p.1 * k)),
                     BLACK.stroke_width(2),
+                ))
+                .map_err(oerr)?;
+        }
+        if f.tail.len() > 1 {
+            let per_unit = px.0 / (ra1 - ra0);
+            let width = tail_width(f.tail_radius, per_unit);
+            chart
+                .draw_series(LineSeries::new(
+                    f.tail.iter().map(|p| (p.0 * k, p.1 * k)),
+                    RGBColor(60, 60, 60).stroke_width(width),
                 ))
                 .map_err(oerr)?;
         }
@@ -380,6 +457,67 @@ mod tests {
     }
 
     #[test]
+    fn lines_do_not_wind_into_knots_at_a_focus() {
+        // A spiral into the origin, u = (−b − 0.1 a, a − 0.1 b): without
+        // the self-approach stop a line winds dozens of times (issue #32's
+        // white knots). No line comes within a quarter separation of its own
+        // points more than two separations of arc back.
+        let (v, s) = grid(41, |a, b| Some([-b - 0.1 * a, a - 0.1 * b]));
+        let f = PlaneField {
+            extent: [-1.0, 1.0, -1.0, 1.0],
+            na: 41,
+            nb: 41,
+            names: ("x", "y"),
+            velocity: &v,
+            speed: &s,
+            outlines: &[],
+            tail: &[],
+            tail_radius: 0.0,
+        };
+        let sep: f64 = 0.1;
+        let h: f64 = 0.25 * 0.05;
+        let lag = (2.0 * sep / h).ceil() as usize + 2;
+        for l in streamlines(&f, sep).unwrap() {
+            for (k, p) in l.iter().enumerate() {
+                let near_start = (p.0 - l[0].0).hypot(p.1 - l[0].1) < 0.5 * sep;
+                for q in l.iter().take(k.saturating_sub(lag)) {
+                    assert!(near_start || (p.0 - q.0).hypot(p.1 - q.1) >= 0.25 * sep - 1e-12);
+                }
+            }
+        }
+    }
+
+    #[test]
+    fn thin_tails_stay_visible() {
+        // 12 nm on a 12 µm-wide plot of 800 px: 0.8 px, drawn as 3.
+        assert_eq!(tail_width(12e-9, 800.0 / 12e-6), 3);
+        // The base case's r_t = 0.05 D at 200 px/D: its 20 px diameter.
+        assert_eq!(tail_width(0.05, 200.0), 20);
+    }
+
+    #[test]
+    fn equal_scales_keep_the_extent_and_the_aspect() {
+        // Issue #32: a sphere was drawn as an ellipse. Units per pixel
+        // equal on both axes, the extent inside the ranges.
+        for (extent, px) in [
+            ([-1.0, 3.2, -1.0, 1.0], (800.0, 445.0)),
+            ([0.0, 1.0, -5.0, 5.0], (900.0, 300.0)),
+        ] {
+            let r = equal_scale(extent, px);
+            let (ua, ub) = ((r[1] - r[0]) / px.0, (r[3] - r[2]) / px.1);
+            assert!((ua - ub).abs() < 1e-12 * ua, "{ua} vs {ub}");
+            assert!(
+                r[0] <= extent[0] && r[1] >= extent[1] && r[2] <= extent[2] && r[3] >= extent[3]
+            );
+            // One axis is exactly its extent (no waste on both).
+            assert!(
+                ((r[1] - r[0]) - (extent[1] - extent[0])).abs() < 1e-12
+                    || ((r[3] - r[2]) - (extent[3] - extent[2])).abs() < 1e-12
+            );
+        }
+    }
+
+    #[test]
     fn streamlines_of_a_rigid_rotation_are_circles() {
         // u = (−b, a): the streamlines are circles about the origin; RK4 with
         // a quarter-cell step on a bilinear field (exact for a linear field)
@@ -393,6 +531,8 @@ mod tests {
             velocity: &v,
             speed: &s,
             outlines: &[],
+            tail: &[],
+            tail_radius: 0.0,
         };
         let lines = streamlines(&f, 0.1).unwrap();
         assert!(lines.len() >= 6, "{} lines", lines.len());
@@ -433,6 +573,8 @@ mod tests {
             velocity: &v,
             speed: &s,
             outlines: &[],
+            tail: &[],
+            tail_radius: 0.0,
         };
         let lines = streamlines(&f, 0.2).unwrap();
         assert!(!lines.is_empty());
