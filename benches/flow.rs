@@ -3,6 +3,11 @@
 //! * `flow_plane_base_case`: `heliswim flow --preset base-case --plane xy
 //!   --free-space` at 120 points along x (120 × 58 grid): the solve of the
 //!   swimmer's densities and the single-layer sum at 6,960 points.
+//! * `minicell_flow_vs_bem/{bem,flow_xy_60}`: the E. coli minicell
+//!   (11,988 unknowns, the H-matrix solve): `bem` (one solve, the period
+//!   averages) beside `flow` on the xy plane at 60 points along x (780
+//!   points), which solves once for the motion and once for its densities
+//!   by the same solver, then sums at the points.
 //! * `streamlines_plane`: evenly spaced streamlines on that plane's field
 //!   (the plot's integration alone, no drawing).
 //! * `profile_body_drag`: one drag evaluation of `optimize-body` (a
@@ -49,6 +54,8 @@ fn benches(c: &mut Criterion) {
         velocity: &vel,
         speed: &speed,
         outlines: &[],
+        tail: &[],
+        tail_radius: 0.0,
     };
     let sep = (gr.extent[1] - gr.extent[0]).max(gr.extent[3] - gr.extent[2]) / 24.0;
     g.bench_function("streamlines_plane", |b| {
@@ -67,7 +74,30 @@ fn benches(c: &mut Criterion) {
         b.iter(|| black_box(heliswim::analysis::optimal_body::axial_drag(&body, 0.06).unwrap()))
     });
     g.finish();
+    let mc = app::load(
+        &Source::Preset("e-coli-minicell".into()),
+        &Overrides::default(),
+    )
+    .unwrap();
+    let mut m = c.benchmark_group("minicell_flow_vs_bem");
+    m.sample_size(10);
+    m.bench_function("bem", |b| {
+        b.iter(|| app::bem::bem(&mc, &Default::default(), &Silent).unwrap())
+    });
+    let plane = FlowRequest {
+        plane: Some(Plane::Xy),
+        resolution: 60,
+        ..Default::default()
+    };
+    m.bench_function("flow_xy_60", |b| {
+        b.iter(|| flow(&mc, &plane, &Silent).unwrap())
+    });
+    m.finish();
 }
 
-criterion_group!(benches_group, benches);
+criterion_group! {
+    name = benches_group;
+    config = Criterion::default().without_plots();
+    targets = benches
+}
 criterion_main!(benches_group);
