@@ -251,7 +251,11 @@ pub fn bem_time_stepping(
         crate::output::plot::plot_trajectory(
             &report.trajectory,
             path,
-            &format!("heliswim {} — {}", stepper.name(), input.source),
+            &format!(
+                "heliswim bem --time-stepping ({}) — {}",
+                stepper.name(),
+                input.source
+            ),
             crate::output::units::System::from_label(&input.units),
         )?;
         report.written[1] = Some(path.clone());

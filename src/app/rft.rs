@@ -266,7 +266,7 @@ pub fn trajectory(
         plot_trajectory(
             &traj,
             path,
-            &format!("heliswim {} — {}", model.name(), input.source),
+            &format!("heliswim trajectory ({}) — {}", model.name(), input.source),
             crate::output::units::System::from_label(&input.units),
         )?;
     }

@@ -462,7 +462,12 @@ pub fn hi_study(
             pane("Υ_T,x", |h| h.upsilon_t_x),
             pane("Υ_T,yz", |h| h.upsilon_t_lateral),
             pane("Υ_R,x", |h| h.upsilon_r_x),
-            pane("φ/π", |h| h.phase_angle_over_pi),
+            (
+                "φ/π",
+                axis(label, xq),
+                axis("φ/π (unwrapped)", Quantity::Number),
+                vec![("φ/π", unwrap_half_turns(&curve(|h| h.phase_angle_over_pi)))],
+            ),
         ];
         let plot = req.out_dir.join(format!("hi_{name}.{}", req.format));
         crate::output::plot::plot_grid(
@@ -516,5 +521,46 @@ impl HiStudyReport {
         }
         let _ = writeln!(s, "total {:.1} s", self.seconds);
         s
+    }
+}
+
+/// A curve of `φ/π` (defined modulo 2) on one branch: each point moved by
+/// a multiple of 2 to lie within 1 of the previous one, so a phase passing
+/// 2π is drawn as a continuous curve, not a 0 ↔ 2 sawtooth (the CSV keeps
+/// the values in [0, 2)).
+pub fn unwrap_half_turns(curve: &[(f64, f64)]) -> Vec<(f64, f64)> {
+    let mut out: Vec<(f64, f64)> = Vec::with_capacity(curve.len());
+    for &(x, y) in curve {
+        let y = match out.last() {
+            Some(&(_, prev)) => y + 2.0 * ((prev - y) / 2.0).round(),
+            None => y,
+        };
+        out.push((x, y));
+    }
+    out
+}
+
+#[cfg(test)]
+mod unwrap_tests {
+    use super::unwrap_half_turns;
+
+    #[test]
+    fn phase_curves_are_unwrapped() {
+        // Issue #32: φ/π drawn as a 0 ↔ 2 sawtooth.
+        let c = [
+            (0.25, 1.8),
+            (0.5, 1.95),
+            (0.75, 0.1),
+            (1.0, 0.3),
+            (1.25, 1.9),
+        ];
+        let u = unwrap_half_turns(&c);
+        let y: Vec<f64> = u.iter().map(|p| p.1).collect();
+        let want = [1.8, 1.95, 2.1, 2.3, 1.9];
+        for (a, b) in y.iter().zip(want) {
+            assert!((a - b).abs() < 1e-12, "{y:?}");
+        }
+        // No jump of 1 or more remains.
+        assert!(u.windows(2).all(|w| (w[1].1 - w[0].1).abs() < 1.0));
     }
 }
