@@ -252,6 +252,30 @@ def sweep(cfg, vary, model="rft", client=None):
     outcomes = client.gather(futures)
     return _heliswim.sweep_assemble(vary, [tuple(o) for o in outcomes])
 
+def _stub_docs():
+    """The docstrings of the type stubs (``__init__.pyi``, installed with the
+    package), by function name: the one text that ``help()``, IDEs and the
+    stubs show."""
+    import ast
+    import pathlib
+
+    tree = ast.parse(pathlib.Path(__file__).with_name("__init__.pyi").read_text(encoding="utf-8"))
+    docs = {}
+    for node in tree.body:
+        if isinstance(node, ast.FunctionDef):
+            doc = ast.get_docstring(node)
+            if doc:
+                docs.setdefault(node.name, doc)
+    return docs
+
+
+# help(hs.rft) shows the stub's text (the native functions carry one line).
+for _name, _doc in _stub_docs().items():
+    _f = globals().get(_name)
+    if callable(_f) and hasattr(_f, "__code__"):
+        _f.__doc__ = _doc
+del _name, _doc, _f
+
 __all__ = [
     "ConfigError",
     "HeliswimError",

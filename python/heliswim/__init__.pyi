@@ -86,8 +86,16 @@ def defaults() -> Dict[str, Dict[str, Any]]:
     """Every command's option defaults ``{command: {option: value}}``, from
     the library's request structs (the CLI's ``--help`` shows the same)."""
 
-def rft(cfg: ConfigLike, phases: int = 64) -> AverageReport:
-    """Period-averaged RFT swimming: the dict of `heliswim rft --json`."""
+def rft(
+    cfg: ConfigLike,
+    phases: int = 64,
+    frame: Optional[Literal["lab", "body"]] = None,
+    dofs: Optional[str] = None,
+    coefficients: Optional[Literal["lighthill", "gray-hancock"]] = None,
+) -> AverageReport:
+    """Period-averaged RFT swimming: the dict of `heliswim rft --json`.
+    ``frame`` (the actuation frame), ``dofs`` and ``coefficients`` override
+    the config's, as the CLI's ``--frame``, ``--dofs``, ``--coefficients``."""
 
 def flow(
     cfg: ConfigLike,
@@ -137,7 +145,15 @@ def bem(
     solver: Optional[str] = None,
     phases: int = 64,
     rtol: float = 1e-05,
-) -> AverageReport: ...
+    frame: Optional[Literal["lab", "body"]] = None,
+    dofs: Optional[str] = None,
+) -> AverageReport:
+    """Boundary-integral period averages (the dict of `heliswim bem --json`),
+    or with ``time_stepping=True`` the swimmer moved in time relative to free
+    space, its channel or a plane wall. ``mesh`` scales the panel density,
+    ``solver`` chooses the linear solver ("auto", "dense", "mixed",
+    "hmatrix"); ``frame`` (the actuation frame) and ``dofs`` override the
+    config's, as the CLI's ``--frame`` and ``--dofs``."""
 @overload
 def bem(
     cfg: ConfigLike,
@@ -151,6 +167,8 @@ def bem(
     solver: Optional[str] = None,
     phases: int = 64,
     rtol: float = 1e-05,
+    frame: Optional[Literal["lab", "body"]] = None,
+    dofs: Optional[str] = None,
 ) -> SteppingReport: ...
 def hi(
     cfg: ConfigLike,

@@ -114,6 +114,45 @@ pub(crate) fn config_of(d: &Bound<'_, PyAny>) -> PyResult<Config> {
     Config::from_table(t).map_err(to_py)
 }
 
+/// [`loaded`] with the CLI's `--frame`, `--dofs`, `--coefficients`
+/// overrides (the same names and meanings: `frame` is the actuation frame).
+pub(crate) fn loaded_with(
+    cfg: &Bound<'_, PyAny>,
+    frame: Option<&str>,
+    dofs: Option<String>,
+    coefficients: Option<&str>,
+) -> PyResult<Loaded> {
+    let mut l = loaded(cfg)?;
+    if let Some(f) = frame {
+        l.config.actuation.frame = match f {
+            "lab" => heliswim::config::ActuationFrame::Lab,
+            "body" => heliswim::config::ActuationFrame::Body,
+            other => {
+                return Err(input_err(
+                    "frame",
+                    format!("unknown actuation frame `{other}`; use lab or body"),
+                ));
+            }
+        };
+    }
+    if let Some(d) = dofs {
+        l.config.model.dofs = d;
+    }
+    if let Some(c) = coefficients {
+        l.config.model.coefficients = match c {
+            "lighthill" => heliswim::config::CoefficientSet::Lighthill,
+            "gray-hancock" => heliswim::config::CoefficientSet::GrayHancock,
+            other => {
+                return Err(input_err(
+                    "coefficients",
+                    format!("unknown coefficients `{other}`; use lighthill or gray-hancock"),
+                ));
+            }
+        };
+    }
+    Ok(l)
+}
+
 /// `cfg`: a preset name (str) or a config dict.
 pub(crate) fn loaded(cfg: &Bound<'_, PyAny>) -> PyResult<Loaded> {
     let source = if let Ok(name) = cfg.extract::<String>() {

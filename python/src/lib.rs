@@ -70,11 +70,20 @@ fn defaults(py: Python<'_>) -> PyResult<Py<PyAny>> {
     Ok(plain(py, &app::defaults())?.unbind())
 }
 
-/// Period-averaged RFT swimming (the dict of `heliswim rft --json`).
+/// Period-averaged RFT swimming (the dict of `heliswim rft --json`);
+/// `frame`, `dofs`, `coefficients` override the config's as the CLI's
+/// `--frame`, `--dofs`, `--coefficients` do.
 #[pyfunction]
-#[pyo3(signature = (cfg, phases = app::rft::RftRequest::default().phases))]
-fn rft(py: Python<'_>, cfg: &Bound<'_, PyAny>, phases: usize) -> PyResult<Py<PyAny>> {
-    let l = loaded(cfg)?;
+#[pyo3(signature = (cfg, phases = app::rft::RftRequest::default().phases, frame = None, dofs = None, coefficients = None))]
+fn rft(
+    py: Python<'_>,
+    cfg: &Bound<'_, PyAny>,
+    phases: usize,
+    frame: Option<&str>,
+    dofs: Option<String>,
+    coefficients: Option<&str>,
+) -> PyResult<Py<PyAny>> {
+    let l = convert::loaded_with(cfg, frame, dofs, coefficients)?;
     let req = app::rft::RftRequest { phases };
     let r = compute(py, |p| app::rft::rft(&l, &req, p))?;
     report(py, &r)
@@ -95,6 +104,8 @@ fn rft(py: Python<'_>, cfg: &Bound<'_, PyAny>, phases: usize) -> PyResult<Py<PyA
     solver = None,
     phases = app::bem::BemRequest::default().phases,
     rtol = app::bem::BemRequest::default().rtol,
+    frame = None,
+    dofs = None,
 ))]
 #[allow(clippy::too_many_arguments)]
 fn bem(
@@ -109,8 +120,10 @@ fn bem(
     solver: Option<&str>,
     phases: usize,
     rtol: f64,
+    frame: Option<&str>,
+    dofs: Option<String>,
 ) -> PyResult<Py<PyAny>> {
-    let l = loaded(cfg)?;
+    let l = convert::loaded_with(cfg, frame, dofs, None)?;
     let req = app::bem::BemRequest {
         overrides: overrides(mesh, free_space, channel_diameter, solver)?,
         periods,

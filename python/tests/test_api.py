@@ -205,3 +205,38 @@ def test_compare_equals_cli(tmp_path):
     py = hs.compare(cfg, periods=1)
     assert_same_numbers(py, cli("compare", "--config", str(p), "--periods", "1", "--json"), rel=1e-10)
     assert [r["model"] for r in py["runs"]] == ["classic RFT", "improved RFT (eq. 19)", "boundary integral"]
+
+
+def test_help_shows_the_stub_docstrings():
+    # Issue #32: help(hs.rft) was one line; the docs lived only in the .pyi.
+    import ast
+    import inspect
+    import pathlib
+
+    stub = pathlib.Path(hs.__file__).with_name("__init__.pyi")
+    tree = ast.parse(stub.read_text(encoding="utf-8"))
+    docs = {}
+    for node in tree.body:
+        if isinstance(node, ast.FunctionDef) and ast.get_docstring(node):
+            docs.setdefault(node.name, ast.get_docstring(node))
+    checked = 0
+    for name in hs.__all__:
+        f = getattr(hs, name)
+        if inspect.isfunction(f):
+            assert inspect.getdoc(f) == docs[name], name
+            checked += 1
+    assert checked >= 13  # rft, bem, brownian, ..., the Python-written ones
+    assert "actuation frame" in inspect.getdoc(hs.rft)
+
+
+def test_rft_and_bem_take_the_cli_overrides():
+    base = hs.rft("e-coli-minicell")
+    body = hs.rft("e-coli-minicell", frame="body")
+    assert body["conventions"]["actuation_frame"] == "body"
+    assert body["mean_velocity"][0] == base["other_frame"]["mean_velocity"][0]
+    four = hs.rft("e-coli-minicell", dofs="4")
+    assert four["conventions"]["dofs"] == "4"
+    gh = hs.rft("e-coli-minicell", coefficients="gray-hancock")
+    assert gh["mean_velocity"][0] != base["mean_velocity"][0]
+    with pytest.raises(hs.ConfigError, match="`frame`"):
+        hs.rft("e-coli-minicell", frame="world")
