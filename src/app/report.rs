@@ -338,28 +338,76 @@ impl AverageReport {
         let _ = writeln!(s);
         let _ = writeln!(
             s,
-            "period-averaged (swimmer frame)      x             y             z"
+            "period-averaged (swimmer frame)           x             y             z"
         );
-        let row = |s: &mut String, name: &str, v: [f64; 3]| {
+        // Each row in the prefixed unit of its largest entry (SI configs),
+        // the scaling's units (dimensionless) or none (unstated units).
+        use crate::output::units::{Quantity as Q, System, scale};
+        let sys = System::from_label(&c.units);
+        let row = |s: &mut String, name: &str, q: Q, v: [f64; 3]| {
+            let m = v.iter().fold(0.0f64, |m, x| m.max(x.abs()));
+            let sc = scale(sys, q, m);
+            let label = if sc.unit.is_empty() {
+                name.to_string()
+            } else {
+                format!("{name} [{}]", sc.unit)
+            };
+            let cell = |x: f64| {
+                let y = x * sc.factor;
+                if y == 0.0 {
+                    format!("{:>13}", "0")
+                } else if sys == System::Unstated || !(1e-3..1e4).contains(&(m * sc.factor)) {
+                    format!("{y:>13.6e}")
+                } else if y.abs() < 5e-7 * m * sc.factor {
+                    // Round-off of a zero component (1e-22 beside 1e-5).
+                    format!("{:>13}", "0")
+                } else {
+                    format!("{y:>13.6}")
+                }
+            };
             let _ = writeln!(
                 s,
-                "  {name:<32} {:>13.6e} {:>13.6e} {:>13.6e}",
-                v[0], v[1], v[2]
+                "  {label:<37} {} {} {}",
+                cell(v[0]),
+                cell(v[1]),
+                cell(v[2])
             );
         };
-        row(&mut s, "velocity U", self.mean_velocity);
+        row(&mut s, "velocity U", Q::Speed, self.mean_velocity);
         row(
             &mut s,
-            "body angular velocity Ω [rad/t]",
+            "body angular velocity Ω",
+            Q::AngularVelocity,
             self.mean_angular_velocity,
         );
-        row(&mut s, "fluid force on body", self.body_force_mean);
-        row(&mut s, "fluid force on tail", self.tail_force_mean);
-        row(&mut s, "constraint force", self.constraint_force_mean);
-        row(&mut s, "constraint torque", self.constraint_torque_mean);
+        row(
+            &mut s,
+            "fluid force on body",
+            Q::Force,
+            self.body_force_mean,
+        );
+        row(
+            &mut s,
+            "fluid force on tail",
+            Q::Force,
+            self.tail_force_mean,
+        );
+        row(
+            &mut s,
+            "constraint force",
+            Q::Force,
+            self.constraint_force_mean,
+        );
+        row(
+            &mut s,
+            "constraint torque",
+            Q::Torque,
+            self.constraint_torque_mean,
+        );
         row(
             &mut s,
             "net lab velocity (screw axis)",
+            Q::Speed,
             self.net_velocity_lab,
         );
         let _ = writeln!(s);

@@ -162,7 +162,7 @@ pub fn scale(system: System, q: Quantity, max_abs: f64) -> Scaled {
 pub fn readable(system: System, q: Quantity, value: f64) -> String {
     let sc = scale(system, q, value.abs());
     let x = value * sc.factor;
-    let text = if system == System::Unstated || !(1e-3..1e4).contains(&x.abs()) {
+    let text = if !(1e-3..1e4).contains(&x.abs()) {
         if x == 0.0 {
             "0".to_string()
         } else {
