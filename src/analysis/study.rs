@@ -41,6 +41,17 @@ pub fn paper_grid(param: StudyParameter) -> Vec<f64> {
     }
 }
 
+/// The grids `heliswim hi-study` computes and plots: `N_λ` = 0.25, 0.375,
+/// …, 4 (step 1/8, twice the paper's density: `Υ_T,yz` and `φ` change by
+/// up to 1.7 between the paper's neighbouring points, issue #32) and the
+/// paper's `B₀` grid. The paper's points are among them.
+pub fn plot_grid(param: StudyParameter) -> Vec<f64> {
+    match param {
+        StudyParameter::Waves => (2..=32).map(|k| 0.125 * k as f64).collect(),
+        StudyParameter::Amplitude => paper_grid(param),
+    }
+}
+
 /// The config of one study case: `N_λ = v` at fixed tail length, or `B₀ = v`.
 pub fn case(base: &Config, param: StudyParameter, v: f64) -> Config {
     let mut c = base.clone();
@@ -99,4 +110,20 @@ pub fn to_csv(name: &str, rows: &[StudyRow]) -> String {
         ));
     }
     s
+}
+
+#[cfg(test)]
+mod grid_tests {
+    use super::*;
+
+    #[test]
+    fn the_plot_grid_holds_the_papers_points() {
+        for p in [StudyParameter::Waves, StudyParameter::Amplitude] {
+            let fine = plot_grid(p);
+            for v in paper_grid(p) {
+                assert!(fine.iter().any(|f| (f - v).abs() < 1e-15), "{v}");
+            }
+        }
+        assert_eq!(plot_grid(StudyParameter::Waves).len(), 31);
+    }
 }

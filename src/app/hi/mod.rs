@@ -6,7 +6,7 @@ pub mod joint;
 
 use super::{BemOverrides, Loaded, Progress, check_cancel};
 use crate::analysis::hi::{HiCoefficients, hi_of_problem};
-use crate::analysis::study::{self, StudyParameter, StudyRow, paper_grid, to_csv};
+use crate::analysis::study::{self, StudyParameter, StudyRow, to_csv};
 use crate::error::{Error, Result};
 use crate::hydro::bem::swimmer::ChannelSpec;
 use crate::output::csv::check_json_finite;
@@ -425,7 +425,7 @@ pub fn hi_study(
         (StudyParameter::Waves, "waves", "N_λ (tail length fixed)"),
         (StudyParameter::Amplitude, "amplitude", "B₀"),
     ] {
-        let grid = paper_grid(param);
+        let grid = study::plot_grid(param);
         let configs: Vec<_> = grid
             .iter()
             .map(|v| study::case(&config, param, *v))
@@ -458,10 +458,12 @@ pub fn hi_study(
                 vec![(t, curve(f))],
             )
         };
+        // ϒ (U+03D2, upsilon with hook, as the paper typesets it): the
+        // plain capital Υ is drawn exactly like a Latin Y by the font.
         let panels = [
-            pane("Υ_T,x", |h| h.upsilon_t_x),
-            pane("Υ_T,yz", |h| h.upsilon_t_lateral),
-            pane("Υ_R,x", |h| h.upsilon_r_x),
+            pane("ϒ_T,x", |h| h.upsilon_t_x),
+            pane("ϒ_T,yz", |h| h.upsilon_t_lateral),
+            pane("ϒ_R,x", |h| h.upsilon_r_x),
             (
                 "φ/π",
                 axis(label, xq),
