@@ -571,3 +571,24 @@ fn headline_shows_speed_rotation_motor_and_power_with_the_frame() {
     assert_eq!(b["other_frame"]["actuation_frame"], "body");
     assert!((b["other_frame"]["motor_rate_hz"].as_f64().unwrap() - 1.0).abs() < 1e-9);
 }
+
+#[test]
+fn integers_are_numbers_and_a_wrong_type_names_its_own_key() {
+    // Issue #32: `tail.length = 8` (an integer) was blamed on the next key.
+    let int = CONTRACT.replace("frequency = 78.0", "frequency = 78");
+    let a = json(&heliswim(&[
+        "rft",
+        "--config",
+        write_config("int.toml", &int).to_str().unwrap(),
+        "--json",
+    ]));
+    let b = json(&heliswim(&[
+        "rft",
+        "--config",
+        write_config("float.toml", CONTRACT).to_str().unwrap(),
+        "--json",
+    ]));
+    assert_eq!(a["mean_velocity"], b["mean_velocity"]);
+    let text = CONTRACT.replace("length = 6.2e-6", "length = \"long\"");
+    expect_error(&["rft"], &text, "`tail.length`");
+}

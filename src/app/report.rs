@@ -362,7 +362,9 @@ impl AverageReport {
                     // Round-off of a zero component (1e-22 beside 1e-5).
                     format!("{:>13}", "0")
                 } else {
-                    format!("{y:>13.6}")
+                    // Six significant digits.
+                    let d = (5 - y.abs().log10().floor() as i32).clamp(0, 9) as usize;
+                    format!("{y:>13.d$}")
                 }
             };
             let _ = writeln!(
