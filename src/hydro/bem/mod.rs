@@ -554,6 +554,24 @@ pub fn densities_with<K: Kernel>(
     check_overlap(surfaces)?;
     let mut a = assemble(kernel, surfaces);
     let n3 = a.nrows();
+    let mut rhs = motion_rhs(surfaces, motions, n3);
+    solve_in_place(&mut a, &mut rhs)?;
+    let f: Vec<Vector3<f64>> = (0..n3 / 3)
+        .map(|j| Vector3::new(rhs[(3 * j, 0)], rhs[(3 * j + 1, 0)], rhs[(3 * j + 2, 0)]) * mu)
+        .collect();
+    if f.iter().any(|v| !v.iter().all(|x| x.is_finite())) {
+        return Err(Error::NonFinite("boundary-integral densities".into()));
+    }
+    Ok(f)
+}
+
+/// The right-hand side of a rigid-motion solve: each panel's collocation
+/// velocity `U + Ω × x` (zero on surfaces without a motion), `n3` rows.
+fn motion_rhs(
+    surfaces: &[&Surface],
+    motions: &[Option<(Vector3<f64>, Vector3<f64>)>],
+    n3: usize,
+) -> Mat<f64> {
     let mut rhs = Mat::<f64>::zeros(n3, 1);
     let mut row = 0;
     for (s, m) in surfaces.iter().zip(motions) {
@@ -567,14 +585,7 @@ pub fn densities_with<K: Kernel>(
             row += 3;
         }
     }
-    solve_in_place(&mut a, &mut rhs)?;
-    let f: Vec<Vector3<f64>> = (0..n3 / 3)
-        .map(|j| Vector3::new(rhs[(3 * j, 0)], rhs[(3 * j + 1, 0)], rhs[(3 * j + 2, 0)]) * mu)
-        .collect();
-    if f.iter().any(|v| !v.iter().all(|x| x.is_finite())) {
-        return Err(Error::NonFinite("boundary-integral densities".into()));
-    }
-    Ok(f)
+    rhs
 }
 
 /// [`densities_with`] by the linear solver `solver` chooses for these
@@ -603,19 +614,7 @@ pub fn densities_solved<K: Kernel>(
     }
     check_overlap(surfaces)?;
     let n3 = 3 * n;
-    let mut rhs = Mat::<f64>::zeros(n3, 1);
-    let mut row = 0;
-    for (s, m) in surfaces.iter().zip(motions) {
-        for p in &s.panels {
-            if let Some((u, w)) = m {
-                let v = u + w.cross(&p.point);
-                for c in 0..3 {
-                    rhs[(row + c, 0)] = v[c];
-                }
-            }
-            row += 3;
-        }
-    }
+    let mut rhs = motion_rhs(surfaces, motions, n3);
     let sol = if solver.is_fast(n, wall) {
         let panels: Vec<&Panel> = surfaces.iter().flat_map(|s| s.panels.iter()).collect();
         fast::solve(kernel, &panels, rhs.as_ref(), options, plan::limit().0)?.0
