@@ -9,9 +9,10 @@
 //! ```text
 //! config (schema, presets) ─► problem::Problem ─► geometry::Swimmer ─► hydro::Hydrodynamics
 //!         (RFT, improved RFT, boundary integral: one solve per period, or time stepping in a channel)
-//!     ─► swim::solve (force-free, DOF mask, actuation) ─► kinematics::simulate (DP5(4))
+//!     ─► swim::solve (force-free, DOF mask, actuation) ─► kinematics::simulate (DP5(4)),
+//!        kinematics::brownian (thermal noise on the rigid mobility, ensembles)
 //!     ─► analysis (period averages, net motion, calibration, HI coefficients, studies, sweeps,
-//!        surrogate) ─► app (one report per command) ─► output (CSV, plots, VTK, HTML)
+//!        surrogate, diffusion statistics) ─► app (one report per command) ─► output (CSV, plots, VTK, HTML)
 //! ```
 //!
 //! Every model yields the 12×12 grand resistance of body and tail at a
@@ -62,6 +63,11 @@
 //! * **Flow fields**: `flow` velocities are the fluid's (lab frame) unless
 //!   the swimmer frame is asked for; a single-layer density is the force per
 //!   area the surface exerts on the fluid (the traction on it is minus that).
+//! * **Thermal noise**: `[thermal]` gives `kT` (or a temperature in K for SI
+//!   numbers); the noise moves the six rigid degrees of freedom with the
+//!   motor rate held, body-frame covariance `2 kT M Δt`
+//!   ([`kinematics::brownian`]). Diffusion coefficients are length²/time and
+//!   rad²/time; the swimmer axis `e` is the swimmer frame's `+x` in the lab.
 //! * **Units**: any consistent system (SI or dimensionless). Angular
 //!   velocities are rad/s (rad per time unit) internally; values in Hz are
 //!   labelled so. Plots scale axes to readable units ([`output::units`]).
