@@ -123,32 +123,29 @@ pub(crate) fn loaded_with(
     coefficients: Option<&str>,
 ) -> PyResult<Loaded> {
     let mut l = loaded(cfg)?;
+    // The schema's own spelling of the values (the enums' serde names, as
+    // in a config file): no copy of the names here.
+    fn named<T: serde::de::DeserializeOwned>(v: &str) -> Option<T> {
+        serde_json::from_value(serde_json::Value::String(v.to_string())).ok()
+    }
     if let Some(f) = frame {
-        l.config.actuation.frame = match f {
-            "lab" => heliswim::config::ActuationFrame::Lab,
-            "body" => heliswim::config::ActuationFrame::Body,
-            other => {
-                return Err(input_err(
-                    "frame",
-                    format!("unknown actuation frame `{other}`; use lab or body"),
-                ));
-            }
-        };
+        l.config.actuation.frame = named(f).ok_or_else(|| {
+            input_err(
+                "frame",
+                format!("unknown actuation frame `{f}`; use lab or body"),
+            )
+        })?;
     }
     if let Some(d) = dofs {
         l.config.model.dofs = d;
     }
     if let Some(c) = coefficients {
-        l.config.model.coefficients = match c {
-            "lighthill" => heliswim::config::CoefficientSet::Lighthill,
-            "gray-hancock" => heliswim::config::CoefficientSet::GrayHancock,
-            other => {
-                return Err(input_err(
-                    "coefficients",
-                    format!("unknown coefficients `{other}`; use lighthill or gray-hancock"),
-                ));
-            }
-        };
+        l.config.model.coefficients = named(c).ok_or_else(|| {
+            input_err(
+                "coefficients",
+                format!("unknown coefficients `{c}`; use lighthill or gray-hancock"),
+            )
+        })?;
     }
     Ok(l)
 }
