@@ -80,6 +80,11 @@ pub struct Problem {
     pub mesh: MeshOptions,
     /// Thermal noise (`[thermal]`), if the config has it.
     pub thermal: Option<Thermal>,
+    /// `model.kind`.
+    pub kind: ModelKind,
+    /// The wall table of `kind = "wall-table"`, once loaded (by
+    /// [`crate::app::problem`], which checks its fingerprint).
+    pub wall_table: Option<std::sync::Arc<crate::hydro::wall_table::WallTable>>,
 }
 
 /// Validated `[thermal]` ([`crate::config::ThermalConfig`]).
@@ -98,6 +103,12 @@ impl Problem {
     /// Build the RFT model (classic or improved). RFT is a free-space model:
     /// a `[channel]` is ignored.
     pub fn rft_model(&self) -> Result<RftModel> {
+        if self.kind == ModelKind::WallTable {
+            return Err(Error::input(
+                "model.kind",
+                "\"wall-table\" is a model of the swimmer above a wall for `heliswim trajectory` and `heliswim wall-orbit` (Python hs.trajectory, hs.wall_orbit); this command needs kind = \"rft\" or \"improved-rft\"",
+            ));
+        }
         RftModel::new(&self.swimmer, self.viscosity, self.rft)
     }
 
@@ -118,6 +129,26 @@ impl Problem {
         )
     }
 
+    /// The wall table model (`kind = "wall-table"`, table loaded, `[wall]`
+    /// giving the lab-frame plane).
+    pub fn wall_table_model(&self) -> Result<crate::hydro::wall_table::WallTableModel> {
+        let table = self.wall_table.clone().ok_or_else(|| {
+            Error::input(
+                "model.table",
+                "the wall table must be loaded first (heliswim::app::problem loads it)",
+            )
+        })?;
+        let wall = self
+            .wall
+            .as_ref()
+            .ok_or_else(|| Error::input("wall", "kind = \"wall-table\" needs a [wall] table"))?;
+        Ok(crate::hydro::wall_table::WallTableModel {
+            table,
+            wall: crate::hydro::bem::swimmer::check_wall(&self.swimmer, wall)?,
+            mu: self.viscosity,
+        })
+    }
+
     /// Reynolds number `ρ U L / μ` at speed `speed`, with `L` the swimmer's
     /// axial length (body and tail); `None` without a density.
     pub fn reynolds_number(&self, speed: f64) -> Option<f64> {
@@ -130,6 +161,7 @@ impl Problem {
     /// solves (seconds for thousands of panels).
     pub fn model(&self, spec: ModelSpec) -> Result<Box<dyn Hydrodynamics + Send + Sync>> {
         Ok(match spec {
+            ModelSpec::Rft if self.kind == ModelKind::WallTable => Box::new(self.wall_table_model()?),
             ModelSpec::Rft => Box::new(self.rft_model()?),
             ModelSpec::Bem => Box::new(self.bem_model()?),
         })
@@ -176,9 +208,30 @@ impl Problem {
         let dofs = DofMask::parse(&m.dofs)?;
         let mut upsilon_t = m.upsilon_t;
         let mut upsilon_r = m.upsilon_r;
+        match (m.kind, &m.table, &this.wall) {
+            (ModelKind::WallTable, None, _) => {
+                return Err(Error::input(
+                    "model.table",
+                    "required for kind = \"wall-table\": the .npz of `heliswim wall-table build`",
+                ));
+            }
+            (ModelKind::WallTable, Some(_), None) => {
+                return Err(Error::input(
+                    "wall",
+                    "kind = \"wall-table\" needs a [wall] table (the initial placement above the wall)",
+                ));
+            }
+            (ModelKind::Rft | ModelKind::ImprovedRft, Some(_), _) => {
+                return Err(Error::input(
+                    "model.table",
+                    "only used with kind = \"wall-table\"",
+                ));
+            }
+            _ => {}
+        }
         let phase_angle = match (m.kind, m.phase_angle_pi, &m.hi_table) {
-            (ModelKind::Rft, None, None) => None,
-            (ModelKind::Rft, _, _) => {
+            (ModelKind::Rft | ModelKind::WallTable, None, None) => None,
+            (ModelKind::Rft | ModelKind::WallTable, _, _) => {
                 return Err(Error::input(
                     if m.hi_table.is_some() {
                         "model.hi_table"
@@ -249,6 +302,8 @@ impl Problem {
                     tumble_rate: t.tumble_rate()?,
                 }),
             },
+            kind: m.kind,
+            wall_table: None,
         };
         problem.mesh.validate()?;
         if let Some(c) = &problem.channel {

@@ -249,26 +249,56 @@ pub fn run(
     progress: &(dyn Fn() -> Result<()> + Sync),
 ) -> Result<BTreeMap<usize, CaseResult>> {
     let all = cases(axes);
-    let mine: Vec<usize> = (0..all.len())
-        .filter(|i| shard.is_none_or(|s| s.contains(*i)))
-        .collect();
     // Every case's keys must exist (a misspelled key is the whole sweep's
     // error, before any work); a case whose values make an impossible
     // swimmer fails on its own, recorded as a failed row, and the sweep
     // goes on.
-    for &i in &mine {
-        apply(base, axes, &all[i])?;
+    for (i, values) in all.iter().enumerate() {
+        if shard.is_none_or(|s| s.contains(i)) {
+            apply(base, axes, values)?;
+        }
     }
+    let task = |i: usize| compute(&apply(base, axes, &all[i])?);
+    run_indexed(
+        all.len(),
+        signature,
+        journal,
+        shard,
+        max_new,
+        &task,
+        &|i| serde_json::json!(all[i]),
+        progress,
+    )
+}
+
+/// Run tasks `0..count` (or one shard's of them) in parallel, each with
+/// sequential linear algebra inside, journaling each outcome as it ends:
+/// the engine of [`run`] and of the wall table's build. `label(i)` is
+/// recorded beside each outcome (the sweep's axis values). A journal of
+/// another signature is refused; its completed tasks are not recomputed.
+#[allow(clippy::too_many_arguments)]
+pub fn run_indexed(
+    count: usize,
+    signature: &str,
+    journal: Option<&Path>,
+    shard: Option<Shard>,
+    max_new: Option<usize>,
+    compute: &(dyn Fn(usize) -> Result<serde_json::Value> + Sync),
+    label: &(dyn Fn(usize) -> serde_json::Value + Sync),
+    progress: &(dyn Fn() -> Result<()> + Sync),
+) -> Result<BTreeMap<usize, CaseResult>> {
+    let mine: Vec<usize> = (0..count)
+        .filter(|i| shard.is_none_or(|s| s.contains(*i)))
+        .collect();
     let mut done = match journal {
         Some(j) => read_journal(j, signature)?,
         None => BTreeMap::new(),
     };
-    if let Some(&i) = done.keys().find(|&&i| i >= all.len()) {
+    if let Some(&i) = done.keys().find(|&&i| i >= count) {
         return Err(Error::input(
             "--journal",
             format!(
-                "the journal records case {i}, outside this grid of {} cases: remove it or choose another --journal",
-                all.len()
+                "the journal records case {i}, outside this grid of {count} cases: remove it or choose another --journal"
             ),
         ));
     }
@@ -287,16 +317,15 @@ pub fn run(
     let results: Vec<Result<(usize, CaseResult)>> = todo
         .par_iter()
         .map(|&i| {
-            let cfg = apply(base, axes, &all[i])?;
-            let outcome = match compute(&cfg) {
+            let outcome = match compute(i) {
                 Ok(v) => Ok(v),
                 Err(Error::Cancelled) => return Err(Error::Cancelled),
                 Err(e) => Err(e.to_string()),
             };
             if let Some(file) = &file {
                 let line = match &outcome {
-                    Ok(v) => serde_json::json!({"index": i, "values": all[i], "result": v}),
-                    Err(m) => serde_json::json!({"index": i, "values": all[i], "error": m}),
+                    Ok(v) => serde_json::json!({"index": i, "values": label(i), "result": v}),
+                    Err(m) => serde_json::json!({"index": i, "values": label(i), "error": m}),
                 };
                 let mut text =
                     serde_json::to_string(&line).map_err(|e| Error::Output(e.to_string()))?;
@@ -509,8 +538,8 @@ pub fn table_text(axes: &[Axis], results: &BTreeMap<usize, CaseResult>) -> Resul
     csv_text(&header, &rows)
 }
 
-/// Write `text` atomically: a temporary file, then rename.
-fn write_atomic(path: &Path, text: &str) -> Result<()> {
+/// Write `text` (or bytes) atomically: a temporary file, then rename.
+pub fn write_atomic(path: &Path, text: impl AsRef<[u8]>) -> Result<()> {
     let mut tmp = path.as_os_str().to_owned();
     tmp.push(".tmp");
     let tmp = std::path::PathBuf::from(tmp);

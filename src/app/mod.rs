@@ -37,6 +37,7 @@ pub mod rft;
 pub mod sweep;
 pub mod table3;
 pub mod validate;
+pub mod wall_table;
 
 pub use report::{AverageReport, CalibrationReport, Conventions, TrajectoryReport};
 
@@ -158,14 +159,18 @@ pub fn load(source: &Source, overrides: &Overrides) -> Result<Loaded> {
 /// table (`model.hi_table`) first if it names one: the one place where that
 /// file is read.
 pub fn problem(config: &Config) -> Result<Problem> {
-    match &config.model.hi_table {
+    let mut p = match &config.model.hi_table {
         Some(path) => {
             let table = HiTable::read(path)?;
             let h = table.interpolate(&table.point_of(config)?)?;
             Problem::from_config(config, Some(&h))
         }
         None => Problem::from_config(config, None),
+    }?;
+    if let (crate::config::ModelKind::WallTable, Some(path)) = (p.kind, &config.model.table) {
+        p.wall_table = Some(std::sync::Arc::new(wall_table::read_for(path, config)?));
     }
+    Ok(p)
 }
 
 /// A thread pool for cases run in parallel whose boundary-integral solves

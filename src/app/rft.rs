@@ -246,8 +246,14 @@ pub fn trajectory(
         crate::output::plot::check_format(path)?;
     }
     let p = super::problem(&input.config)?;
-    let model = p.rft_model()?;
-    let avg = period_average(&model, &p.actuation, &p.dofs, 64)?;
+    // The config's model: RFT (classic or improved) or the wall table.
+    let model = p.model(crate::problem::ModelSpec::Rft)?;
+    let model = model.as_ref();
+    let avg = period_average(model, &p.actuation, &p.dofs, 64)?;
+    let wall = match p.kind {
+        crate::config::ModelKind::WallTable => Some(p.wall_table_model()?.wall),
+        _ => None,
+    };
     let opts = TrajectoryOptions {
         duration: avg.period * req.periods as f64,
         intervals: n,
@@ -258,18 +264,11 @@ pub fn trajectory(
         length_scale: p.swimmer.body.axial_length(),
         sampling: Sampling::OnSteps,
     };
-    let traj = run_trajectory(&model, &p, &opts, progress)?;
+    let traj = run_trajectory(model, &p, &opts, progress)?;
     if let Some(path) = &req.out {
         write_csv_file(&traj, path)?;
     }
-    if let Some(path) = &req.plot {
-        plot_trajectory(
-            &traj,
-            path,
-            &format!("heliswim trajectory ({}) — {}", model.name(), input.source),
-            crate::output::units::System::from_label(&input.units),
-        )?;
-    }
+    let units = crate::output::units::System::from_label(&input.units);
     let stats = traj.stats;
     let mut r = TrajectoryReport::new(
         input.source.clone(),
@@ -278,6 +277,27 @@ pub fn trajectory(
         traj,
         stats,
     )?;
+    match (&wall, &req.plot) {
+        (Some(w), _) => {
+            r.wall = crate::analysis::wall::wall_motion(&r.trajectory, w, req.samples_per_period);
+            if let (Some(path), Some(m)) = (&req.plot, &r.wall) {
+                let [a, b, c] = crate::analysis::wall::wall_series(&r.trajectory, m, w);
+                crate::output::plot::plot_wall(
+                    path,
+                    &format!("{} — swimming near a plane wall ({})", input.source, model.name()),
+                    units,
+                    &[("above the wall", [a.as_slice(), b.as_slice(), c.as_slice()])],
+                )?;
+            }
+        }
+        (None, Some(path)) => plot_trajectory(
+            &r.trajectory,
+            path,
+            &format!("heliswim trajectory ({}) — {}", model.name(), input.source),
+            units,
+        )?,
+        (None, None) => {}
+    }
     r.written = [req.out.clone(), req.plot.clone()];
     Ok(r)
 }

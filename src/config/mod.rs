@@ -235,6 +235,10 @@ pub enum ModelKind {
     Rft,
     /// RFT with the HI body block of eq. (19).
     ImprovedRft,
+    /// The wall table ([`crate::hydro::wall_table`]): the boundary-integral
+    /// resistance above a plane wall, tabulated by `heliswim wall-table
+    /// build` and interpolated (`model.table`; needs `[wall]`).
+    WallTable,
 }
 
 fn default_dofs() -> String {
@@ -273,6 +277,12 @@ pub struct ModelConfig {
     /// Tail quadrature (default 8 nodes × 4 panels per wavelength).
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub quadrature: Option<TailQuadrature>,
+    /// Wall table file (`.npz` of `heliswim wall-table build`) for
+    /// `kind = "wall-table"`; it must have been built for this config's
+    /// body, tail and mesh (checked by fingerprint). `[wall]` gives the
+    /// initial placement.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub table: Option<String>,
 }
 
 impl Default for ModelConfig {
@@ -286,6 +296,7 @@ impl Default for ModelConfig {
             phase_angle_pi: None,
             hi_table: None,
             quadrature: None,
+            table: None,
         }
     }
 }

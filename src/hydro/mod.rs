@@ -20,6 +20,7 @@ pub mod exact;
 pub mod revolution;
 pub mod rft;
 pub mod sbt;
+pub mod wall_table;
 
 use crate::error::Result;
 use nalgebra::{Matrix3, SMatrix, SVector, UnitQuaternion, Vector3, Vector6};

@@ -395,6 +395,11 @@ pub(crate) enum Command {
         #[arg(long)]
         json: bool,
     },
+    /// The swimmer's boundary-integral resistance above a plane wall, tabulated over height, pitch and tail roll (`build`, sharded with `--shard K/N` and joined by `merge`), for `[model] kind = "wall-table"`.
+    WallTable {
+        #[command(subcommand)]
+        action: WallTableAction,
+    },
     /// List or show the presets (every case of the paper).
     Presets {
         #[command(subcommand)]
@@ -414,6 +419,59 @@ pub(crate) enum PresetAction {
     Show {
         /// Preset name.
         name: String,
+    },
+}
+
+#[derive(Subcommand)]
+pub(crate) enum WallTableAction {
+    /// Solve the table's grid (resumable from OUT.journal) and write OUT (.npz; with --shard a part file for `merge`).
+    Build {
+        #[command(flatten)]
+        input: Input,
+        #[command(flatten)]
+        bem: BemArgs,
+        /// Heights, uniform in ln(h − h_ref) from the closest admissible one to --top.
+        #[arg(long, default_value_t = heliswim::analysis::wall_table::TableSettings::default().heights)]
+        heights: usize,
+        /// Top height of the body centre (length; default h_ref plus twice the swimmer's length).
+        #[arg(long)]
+        top: Option<f64>,
+        /// Largest pitch |θ| of the table (rad).
+        #[arg(long, default_value_t = heliswim::analysis::wall_table::TableSettings::default().pitch_max)]
+        pitch_max: f64,
+        /// Pitches over [−pitch-max, pitch-max].
+        #[arg(long, default_value_t = heliswim::analysis::wall_table::TableSettings::default().pitches)]
+        pitches: usize,
+        /// Tail rolls over one turn (Fourier interpolation).
+        #[arg(long, default_value_t = heliswim::analysis::wall_table::TableSettings::default().rolls)]
+        rolls: usize,
+        /// Held-out points solved for the error estimate.
+        #[arg(long, default_value_t = heliswim::analysis::wall_table::TableSettings::default().held_out)]
+        held_out: usize,
+        /// Seed of the held-out points.
+        #[arg(long, default_value_t = heliswim::analysis::wall_table::TableSettings::default().seed)]
+        seed: u64,
+        /// The table (.npz), or with --shard the part file.
+        #[arg(long)]
+        out: Option<PathBuf>,
+        /// Solve only the K-th of N disjoint parts of the tasks (0 ≤ K < N).
+        #[arg(long)]
+        shard: Option<String>,
+        /// Print JSON instead of a summary.
+        #[arg(long)]
+        json: bool,
+    },
+    /// Join the parts of a sharded build into the table one machine would write (byte-identical); refuses foreign, repeated or missing parts.
+    Merge {
+        /// The part files.
+        #[arg(required = true)]
+        parts: Vec<PathBuf>,
+        /// The table (.npz).
+        #[arg(long)]
+        out: PathBuf,
+        /// Print JSON instead of a summary.
+        #[arg(long)]
+        json: bool,
     },
 }
 

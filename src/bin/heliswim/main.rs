@@ -4,7 +4,7 @@
 
 mod args;
 
-use args::{Cli, Command, PresetAction, SweepAction};
+use args::{Cli, Command, PresetAction, SweepAction, WallTableAction};
 use clap::Parser;
 use heliswim::app::{self, Progress};
 use heliswim::{Error, Result};
@@ -438,6 +438,49 @@ fn run(cmd: &Command) -> Result<()> {
             let r = app::table3::table3(&names, !quick, &bar)?;
             emit(&r, *json, |r| r.human())
         }
+        Command::WallTable { action } => match action {
+            WallTableAction::Build {
+                input,
+                bem,
+                heights,
+                top,
+                pitch_max,
+                pitches,
+                rolls,
+                held_out,
+                seed,
+                out,
+                shard,
+                json,
+            } => {
+                app::bem::set_max_memory(bem.max_memory.as_deref())?;
+                let mut l = input.load()?;
+                bem.overrides().apply(&mut l.config)?;
+                let req = app::wall_table::BuildRequest {
+                    settings: heliswim::analysis::wall_table::TableSettings {
+                        heights: *heights,
+                        top: *top,
+                        pitch_max: *pitch_max,
+                        pitches: *pitches,
+                        rolls: *rolls,
+                        held_out: *held_out,
+                        seed: *seed,
+                    },
+                    out: out.clone().unwrap_or_default(),
+                    shard: shard
+                        .as_deref()
+                        .map(heliswim::analysis::sweep::Shard::parse)
+                        .transpose()?,
+                    dry_run: bem.dry_run,
+                };
+                let r = app::wall_table::build(&l, &req, &bar)?;
+                emit(&r, *json, |r| r.human())
+            }
+            WallTableAction::Merge { parts, out, json } => {
+                let r = app::wall_table::merge(parts, out, &bar)?;
+                emit(&r, *json, |r| r.human())
+            }
+        },
         Command::Presets { action } => match action {
             PresetAction::List { json } => emit(&app::presets::list(), *json, |l| {
                 l.iter()

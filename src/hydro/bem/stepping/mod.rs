@@ -463,6 +463,21 @@ impl Stepper {
         }
     }
 
+    /// Whether `config` keeps the clearance [`Self::check_clearance`]
+    /// asks (a contact is `false`; no solve).
+    /// Above a plane wall this moves only the panels' centres (no
+    /// quadrature rules): cheap enough to scan a table's grid.
+    pub fn admissible(&self, config: &Configuration) -> bool {
+        let Surroundings::Wall(w) = &self.surroundings else {
+            return self.place(config).is_ok();
+        };
+        let q: Matrix3<f64> = config.orientation.to_rotation_matrix().into_inner();
+        let tail_rot = q * rot_x(config.tail_phase);
+        let r = config.position;
+        let clear = |rot: &Matrix3<f64>, p: &Panel| w.height(&(rot * p.point + r)) - p.size >= 0.0;
+        self.body.iter().all(|p| clear(&q, p)) && self.tail0.iter().all(|p| clear(&tail_rot, p))
+    }
+
     /// The moved swimmer (body and tail panels, any tilt) must keep
     /// [`Self::min_clearance`] from a channel's wall and stay inside its
     /// length, or keep every panel one panel size above a plane wall;

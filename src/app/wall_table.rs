@@ -1,0 +1,424 @@
+//! `heliswim wall-table build | merge`: the wall table of a swimmer
+//! ([`crate::hydro::wall_table`]), solved as a resumable, shardable sweep
+//! ([`crate::analysis::wall_table`]), and the reading of a table for
+//! `model.kind = "wall-table"`.
+
+use super::{Loaded, Progress, check_cancel};
+use crate::analysis::sweep::{CaseResult, Shard, write_atomic};
+use crate::analysis::wall_table::{
+    TablePlan, TableSettings, assemble, difference, plan, run, solve_task, swimmer_signature,
+};
+use crate::config::{Config, ModelKind};
+use crate::error::{Error, Result};
+use crate::hydro::wall_table::{WallTable, file};
+use crate::problem::Problem;
+use serde::Serialize;
+use std::collections::BTreeMap;
+use std::path::{Path, PathBuf};
+
+/// Largest table file read (bytes): 2 GB, beyond any grid the settings allow
+/// at a useful size (the default grid is 2 MB).
+pub const MAX_TABLE_BYTES: u64 = 2_000_000_000;
+
+/// Read a wall table for `config` (`model.table`), refusing one built for
+/// another swimmer or mesh (naming the first key that differs).
+pub fn read_for(path: &str, config: &Config) -> Result<WallTable> {
+    let (table, _) = read(Path::new(path))?;
+    let (mine, fp) = swimmer_signature(config);
+    if table.fingerprint != fp {
+        return Err(Error::input(
+            "model.table",
+            format!(
+                "{path} was built for another swimmer or mesh ({}); build one for this config with `heliswim wall-table build`",
+                difference(&table.metadata["swimmer"], &mine)
+            ),
+        ));
+    }
+    Ok(table)
+}
+
+/// Read a table file (size-checked before it is read).
+pub fn read(path: &Path) -> Result<(WallTable, Vec<([f64; 3], [f64; 2])>)> {
+    let name = path.display().to_string();
+    let len = std::fs::metadata(path)
+        .map_err(|e| Error::input("model.table", format!("{name}: {e}")))?
+        .len();
+    if len > MAX_TABLE_BYTES {
+        return Err(Error::input(
+            "model.table",
+            format!("{name}: {len} bytes, more than a wall table holds ({MAX_TABLE_BYTES})"),
+        ));
+    }
+    let bytes = std::fs::read(path).map_err(|e| Error::input("model.table", format!("{name}: {e}")))?;
+    file::from_bytes(&bytes, &name)
+}
+
+/// Options of `wall-table build`.
+#[derive(Debug, Clone, Serialize, Default)]
+pub struct BuildRequest {
+    /// Grid and error-estimate settings.
+    #[serde(flatten)]
+    pub settings: TableSettings,
+    /// The table (`.npz`), or with `shard` the part file (JSON) for `merge`.
+    #[serde(skip)]
+    pub out: PathBuf,
+    /// Solve only this part of the tasks (`K/N`: tasks `i` with `i mod N = K`).
+    #[serde(skip)]
+    pub shard: Option<Shard>,
+    /// Print the plan (solves, memory, a time estimate from one timed solve) and stop.
+    pub dry_run: bool,
+}
+
+/// What a build (or its dry run) did.
+#[derive(Debug, Clone, Serialize)]
+pub struct BuildReport {
+    /// Config source.
+    pub source: String,
+    /// Written file (table or part), if any.
+    pub out: Option<PathBuf>,
+    /// `"table"`, `"part K/N"` or `"plan"`.
+    pub kind: String,
+    /// Grid: heights, pitches, rolls, reference height, admissible pairs.
+    pub grid: GridSummary,
+    /// Boundary-integral solves in the whole build (nodes + held-out).
+    pub solves: usize,
+    /// Of which grid nodes.
+    pub node_solves: usize,
+    /// Solves this run did (not counting those found in the journal).
+    pub solved_now: usize,
+    /// Unknowns per solve.
+    pub unknowns: usize,
+    /// Memory of one solve (bytes); as many run at once as there are threads.
+    pub memory_bytes: u64,
+    /// Threads solving at once.
+    pub threads: usize,
+    /// Seconds per solve (one thread): measured by the dry run's one
+    /// solve, or the run's wall time × threads / solves.
+    pub seconds_per_solve: Option<f64>,
+    /// Wall-clock seconds: the estimate (dry run) or the run.
+    pub seconds: f64,
+    /// The table's error estimate: the largest relative error of the
+    /// interpolated force-free `U` and `Ω` at the held-out points.
+    pub error_estimate: Option<serde_json::Value>,
+    /// The swimmer fingerprint.
+    pub fingerprint: String,
+}
+
+/// The grid of a plan.
+#[derive(Debug, Clone, Serialize)]
+pub struct GridSummary {
+    /// Heights of the body centre (length).
+    pub heights: Vec<f64>,
+    /// Pitches (rad).
+    pub pitches: Vec<f64>,
+    /// Rolls per turn.
+    pub rolls: usize,
+    /// `h_ref`: heights are uniform in `ln(h − h_ref)`.
+    pub height_reference: f64,
+    /// Admissible (height, pitch) pairs of `n_h n_θ`.
+    pub admissible: usize,
+}
+
+impl BuildReport {
+    /// Human-readable summary.
+    pub fn human(&self) -> String {
+        let g = &self.grid;
+        let mut s = format!(
+            "heliswim wall-table {} — {}\n  grid: {} heights {:.4}…{:.4} (uniform in ln(h − {:.4})) × {} pitches {:+.3}…{:+.3} rad × {} rolls; {} of {} (height, pitch) pairs clear the wall\n  solves: {} ({} nodes + {} held out), {} unknowns each, {} per solve × {} threads\n",
+            self.kind,
+            self.source,
+            g.heights.len(),
+            g.heights[0],
+            g.heights[g.heights.len() - 1],
+            g.height_reference,
+            g.pitches.len(),
+            g.pitches[0],
+            g.pitches[g.pitches.len() - 1],
+            g.rolls,
+            g.admissible,
+            g.heights.len() * g.pitches.len(),
+            self.solves,
+            self.node_solves,
+            self.solves - self.node_solves,
+            self.unknowns,
+            crate::hydro::bem::plan::human_bytes(self.memory_bytes),
+            self.threads,
+        );
+        match (self.kind.as_str(), self.seconds_per_solve) {
+            ("plan", Some(t)) => s.push_str(&format!(
+                "  time: {t:.2} s per solve (one timed now) → about {:.1} min on {} threads\n",
+                self.seconds / 60.0,
+                self.threads
+            )),
+            (_, t) => s.push_str(&format!(
+                "  ran {} solves in {:.1} s{}\n",
+                self.solved_now,
+                self.seconds,
+                t.map(|t| format!(" ({t:.2} s per solve per thread)")).unwrap_or_default()
+            )),
+        }
+        if let Some(e) = &self.error_estimate {
+            s.push_str(&format!(
+                "  error estimate ({} held-out points): U {:.2e}, Ω {:.2e} (largest relative error of the interpolated force-free velocities)\n",
+                e["points"], e["velocity"].as_f64().unwrap_or(f64::NAN), e["angular_velocity"].as_f64().unwrap_or(f64::NAN)
+            ));
+        }
+        if let Some(o) = &self.out {
+            s.push_str(&format!("  wrote {}\n", o.display()));
+        }
+        s
+    }
+}
+
+/// The build's config: the model kind set to RFT and `model.table`
+/// dropped (a config that *uses* a table can build it), so that the
+/// problem is valid without the table.
+fn build_config(config: &Config) -> Config {
+    let mut c = config.clone();
+    c.model.kind = ModelKind::Rft;
+    c.model.table = None;
+    c.model.phase_angle_pi = None;
+    c.model.hi_table = None;
+    c
+}
+
+fn problem_and_plan(config: &Config, s: &TableSettings) -> Result<(Config, Problem, TablePlan)> {
+    let c = build_config(config);
+    let p = super::problem(&c)?;
+    let pl = plan(&c, &p, s)?;
+    Ok((c, p, pl))
+}
+
+fn summary(pl: &TablePlan) -> GridSummary {
+    GridSummary {
+        heights: pl.heights.clone(),
+        pitches: pl.pitches.clone(),
+        rolls: pl.rolls,
+        height_reference: pl.height_reference,
+        admissible: pl.admissible.iter().filter(|a| **a).count(),
+    }
+}
+
+const PART_FORMAT: &str = "heliswim-wall-table-part";
+
+fn journal_of(out: &Path) -> PathBuf {
+    let mut j = out.as_os_str().to_owned();
+    j.push(".journal");
+    PathBuf::from(j)
+}
+
+/// `heliswim wall-table build`: plan, solve (resuming from `OUT.journal`),
+/// and write the table — or, with a shard, the part file.
+pub fn build(input: &Loaded, req: &BuildRequest, progress: &dyn Progress) -> Result<BuildReport> {
+    let t = std::time::Instant::now();
+    if input.config.channel.is_some() {
+        return Err(Error::input(
+            "channel",
+            "a wall table is built above a plane wall; remove [channel] (or --channel-diameter)",
+        ));
+    }
+    progress.begin(1, "planning the grid");
+    let planned = problem_and_plan(&input.config, &req.settings);
+    progress.finish();
+    let (config, p, pl) = planned?;
+    let threads = rayon::current_num_threads().max(1);
+    let mut report = BuildReport {
+        source: input.source.clone(),
+        out: None,
+        kind: "plan".into(),
+        grid: summary(&pl),
+        solves: pl.tasks.len(),
+        node_solves: pl.node_tasks,
+        solved_now: 0,
+        unknowns: pl.unknowns,
+        memory_bytes: pl.memory_bytes,
+        threads,
+        seconds_per_solve: None,
+        seconds: 0.0,
+        error_estimate: None,
+        fingerprint: pl.fingerprint.clone(),
+    };
+    if req.dry_run {
+        // One solve timed on one thread, as the build runs them.
+        progress.begin(1, "timing one solve");
+        let prev = faer::get_global_parallelism();
+        faer::set_global_parallelism(faer::Par::Seq);
+        let t1 = std::time::Instant::now();
+        let st = crate::hydro::bem::stepping::Stepper::with(
+            &p.swimmer,
+            p.viscosity,
+            &p.mesh,
+            None,
+            Some(&crate::hydro::bem::swimmer::WallSpec {
+                normal: [0.0, 0.0, 1.0],
+                distance: *pl.heights.last().unwrap_or(&1.0),
+            }),
+        )
+        .and_then(|st| solve_task(&p, &pl, &st, 0));
+        faer::set_global_parallelism(prev);
+        progress.finish();
+        st?;
+        let one = t1.elapsed().as_secs_f64();
+        report.seconds_per_solve = Some(one);
+        report.seconds = one * pl.tasks.len() as f64 / threads as f64;
+        return Ok(report);
+    }
+    if req.out.as_os_str().is_empty() {
+        return Err(Error::input("--out", "give the table file to write (e.g. --out T.npz)"));
+    }
+    let journal = journal_of(&req.out);
+    let before = crate::analysis::sweep::read_journal(&journal, &pl.signature)?.len();
+    progress.begin(pl.tasks.len() as u64, "boundary-integral solves");
+    progress.set(before as u64);
+    let results = run(&p, &pl, Some(&journal), req.shard, &|| {
+        progress.inc();
+        check_cancel(progress)
+    });
+    progress.finish();
+    let results = results?;
+    report.solved_now = results.len().saturating_sub(before);
+    report.seconds = t.elapsed().as_secs_f64();
+    if report.solved_now > 0 {
+        report.seconds_per_solve = Some(report.seconds * threads as f64 / report.solved_now as f64);
+    }
+    match req.shard {
+        Some(sh) => {
+            let part = serde_json::json!({
+                "format": PART_FORMAT,
+                "signature": pl.signature,
+                "shard": [sh.index(), sh.count()],
+                "tasks": pl.tasks.len(),
+                "settings": req.settings,
+                "config": config,
+                "results": results.iter().map(|(i, r)| serde_json::json!([i, outcome_json(r)])).collect::<Vec<_>>(),
+            });
+            write_atomic(&req.out, part.to_string())?;
+            report.kind = format!("part {}/{}", sh.index(), sh.count());
+        }
+        None => {
+            let (table, held) = assemble(&p, &pl, &results)?;
+            write_atomic(&req.out, file::to_bytes(&table, &held)?)?;
+            report.error_estimate = Some(table.metadata["error_estimate"].clone());
+            report.kind = "table".into();
+        }
+    }
+    let _ = std::fs::remove_file(&journal);
+    report.out = Some(req.out.clone());
+    Ok(report)
+}
+
+fn outcome_json(r: &CaseResult) -> serde_json::Value {
+    match r {
+        Ok(v) => serde_json::json!({ "result": v }),
+        Err(m) => serde_json::json!({ "error": m }),
+    }
+}
+
+/// `heliswim wall-table merge`: the parts of a sharded build into the table,
+/// byte-identical to a one-machine build. Parts of other builds, repeated
+/// shards and missing shards are refused by name.
+pub fn merge(parts: &[PathBuf], out: &Path, progress: &dyn Progress) -> Result<BuildReport> {
+    let t = std::time::Instant::now();
+    if parts.is_empty() {
+        return Err(Error::input("merge", "give the part files to merge"));
+    }
+    let mut first: Option<(String, usize, usize, serde_json::Value, serde_json::Value)> = None;
+    let mut seen: BTreeMap<usize, PathBuf> = BTreeMap::new();
+    let mut results: BTreeMap<usize, CaseResult> = BTreeMap::new();
+    for path in parts {
+        let bad = |m: String| Error::input("merge", format!("{}: {m}", path.display()));
+        let text = std::fs::read_to_string(path).map_err(|e| bad(e.to_string()))?;
+        let v: serde_json::Value = serde_json::from_str(&text)
+            .map_err(|_| bad("not a wall-table part (made with `heliswim wall-table build --shard K/N`)".into()))?;
+        if v["format"].as_str() != Some(PART_FORMAT) {
+            return Err(bad("not a wall-table part (made with `heliswim wall-table build --shard K/N`)".into()));
+        }
+        let sig = v["signature"].as_str().unwrap_or("").to_string();
+        let (k, n) = (
+            v["shard"][0].as_u64().unwrap_or(u64::MAX) as usize,
+            v["shard"][1].as_u64().unwrap_or(0) as usize,
+        );
+        let tasks = v["tasks"].as_u64().unwrap_or(0) as usize;
+        if n == 0 || k >= n {
+            return Err(bad("damaged part: its shard is not K/N".into()));
+        }
+        match &first {
+            None => first = Some((sig, n, tasks, v["config"].clone(), v["settings"].clone())),
+            Some((s0, n0, _, _, _)) => {
+                if *s0 != sig || *n0 != n {
+                    return Err(bad(format!(
+                        "belongs to another build than {} (other swimmer, mesh, grid or shard count)",
+                        parts[0].display()
+                    )));
+                }
+            }
+        }
+        if let Some(p0) = seen.insert(k, path.clone()) {
+            return Err(bad(format!("shard {k}/{n} given twice (also {})", p0.display())));
+        }
+        for r in v["results"].as_array().into_iter().flatten() {
+            let i = r[0].as_u64().ok_or_else(|| bad("damaged result".into()))? as usize;
+            let o = match r[1]["error"].as_str() {
+                Some(m) => Err(m.to_string()),
+                None => Ok(r[1]["result"].clone()),
+            };
+            results.insert(i, o);
+        }
+    }
+    let (sig, n, _, config, settings) = first.expect("at least one part");
+    let missing: Vec<String> = (0..n)
+        .filter(|k| !seen.contains_key(k))
+        .map(|k| format!("{k}/{n}"))
+        .collect();
+    if !missing.is_empty() {
+        return Err(Error::input(
+            "merge",
+            format!("missing parts: shard {} (run `heliswim wall-table build --shard K/N` for each)", missing.join(", ")),
+        ));
+    }
+    let config: Config = serde_json::from_value(config)
+        .map_err(|e| Error::input("merge", format!("the parts' config: {e}")))?;
+    let settings = settings_of(&settings)?;
+    progress.begin(1, "re-planning the grid");
+    let planned = problem_and_plan(&config, &settings);
+    progress.finish();
+    let (_, p, pl) = planned?;
+    if pl.signature != sig {
+        return Err(Error::input(
+            "merge",
+            "the parts were built by another heliswim (their grid does not re-plan identically): rebuild them with this one",
+        ));
+    }
+    let (table, held) = assemble(&p, &pl, &results)?;
+    write_atomic(out, file::to_bytes(&table, &held)?)?;
+    Ok(BuildReport {
+        source: format!("{} parts", parts.len()),
+        out: Some(out.to_path_buf()),
+        kind: "table (merged)".into(),
+        grid: summary(&pl),
+        solves: pl.tasks.len(),
+        node_solves: pl.node_tasks,
+        solved_now: 0,
+        unknowns: pl.unknowns,
+        memory_bytes: pl.memory_bytes,
+        threads: 1,
+        seconds_per_solve: None,
+        seconds: t.elapsed().as_secs_f64(),
+        error_estimate: Some(table.metadata["error_estimate"].clone()),
+        fingerprint: pl.fingerprint.clone(),
+    })
+}
+
+fn settings_of(v: &serde_json::Value) -> Result<TableSettings> {
+    let bad = || Error::input("merge", "the parts' settings are damaged");
+    let n = |k: &str| v[k].as_u64().map(|x| x as usize).ok_or_else(bad);
+    Ok(TableSettings {
+        heights: n("heights")?,
+        top: v["top"].as_f64(),
+        pitch_max: v["pitch_max"].as_f64().ok_or_else(bad)?,
+        pitches: n("pitches")?,
+        rolls: n("rolls")?,
+        held_out: n("held_out")?,
+        seed: v["seed"].as_u64().ok_or_else(bad)?,
+    })
+}

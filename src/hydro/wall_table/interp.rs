@@ -1,0 +1,207 @@
+//! Interpolation on the wall table's axes: piecewise-cubic Hermite weights
+//! on a uniform axis (with fourth-order derivative estimates) and the
+//! trigonometric interpolant on a periodic one.
+//!
+//! Hand-written: the table needs the interpolant as *weights on nodes*
+//! (a resistance matrix of 144 entries is combined per node, and nodes the
+//! swimmer cannot occupy are excluded per query), which spline crates that
+//! fit one scalar series at a time do not offer.
+
+/// Most nodes one [`hermite_weights`] call touches.
+pub const STENCIL: usize = 6;
+
+/// Weights on up to [`STENCIL`] nodes.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Weights {
+    /// `(node, weight)`; the first `len` are used.
+    pub w: [(usize, f64); STENCIL],
+    /// How many are used.
+    pub len: usize,
+}
+
+impl Weights {
+    fn new() -> Self {
+        Weights {
+            w: [(0, 0.0); STENCIL],
+            len: 0,
+        }
+    }
+
+    fn add(&mut self, node: usize, weight: f64) {
+        if weight == 0.0 {
+            return;
+        }
+        if let Some(e) = self.w[..self.len].iter_mut().find(|e| e.0 == node) {
+            e.1 += weight;
+            return;
+        }
+        self.w[self.len] = (node, weight);
+        self.len += 1;
+    }
+
+    /// The used pairs.
+    pub fn pairs(&self) -> &[(usize, f64)] {
+        &self.w[..self.len]
+    }
+}
+
+/// Weights `d_j` of the derivative at node `i` (index units: `f'(i) ≈ Σ
+/// d_j f_j`) on `n ≥ 5` nodes `0..n`: the centred fourth-order difference
+/// `(f_{i−2} − 8 f_{i−1} + 8 f_{i+1} − f_{i+2})/12` inside, the one-sided
+/// fourth-order five-point formulas at the two nodes next to each end
+/// (Fornberg 1988, *Math. Comp.* 51, table 1).
+fn derivative(i: usize, n: usize, out: &mut Weights, scale: f64) {
+    const END0: [f64; 5] = [-25.0, 48.0, -36.0, 16.0, -3.0];
+    const END1: [f64; 5] = [-3.0, -10.0, 18.0, -6.0, 1.0];
+    const MID: [f64; 5] = [1.0, -8.0, 0.0, 8.0, -1.0];
+    let (start, c, sign) = if i == 0 {
+        (0, END0, 1.0)
+    } else if i == 1 {
+        (0, END1, 1.0)
+    } else if i + 1 == n {
+        (n - 5, END0, -1.0)
+    } else if i + 2 == n {
+        (n - 5, END1, -1.0)
+    } else {
+        (i - 2, MID, 1.0)
+    };
+    for (k, ck) in c.iter().enumerate() {
+        // The right end's formulas are the left end's mirrored: the node
+        // order reversed and the sign flipped.
+        let node = if sign > 0.0 { start + k } else { start + 4 - k };
+        out.add(node, scale * sign * ck / 12.0);
+    }
+}
+
+/// Weights of the piecewise-cubic Hermite interpolant at `s` (index units,
+/// `0 ≤ s ≤ n − 1`) on `n ≥ 5` uniform nodes, with the node derivatives
+/// from [`derivative`]: `C¹`, exact at the nodes, error `O(Δ⁴)` for a
+/// smooth function. `None` outside `[0, n − 1]` or with fewer than 5 nodes.
+pub fn hermite_weights(s: f64, n: usize) -> Option<Weights> {
+    if n < 5 || !(0.0..=(n - 1) as f64).contains(&s) {
+        return None;
+    }
+    let i = (s.floor() as usize).min(n - 2);
+    let t = s - i as f64;
+    let (t2, t3) = (t * t, t * t * t);
+    let h00 = 2.0 * t3 - 3.0 * t2 + 1.0;
+    let h10 = t3 - 2.0 * t2 + t;
+    let h01 = -2.0 * t3 + 3.0 * t2;
+    let h11 = t3 - t2;
+    let mut w = Weights::new();
+    w.add(i, h00);
+    w.add(i + 1, h01);
+    derivative(i, n, &mut w, h10);
+    derivative(i + 1, n, &mut w, h11);
+    Some(w)
+}
+
+/// The real trigonometric basis of `n` equispaced nodes `χ_j = 2πj/n` at
+/// `chi`: `[1, cos χ, sin χ, cos 2χ, sin 2χ, …]`, ending with `cos(n/2 χ)`
+/// alone for even `n` (the Nyquist term, so that the interpolant is real
+/// and exact at the nodes).
+pub fn fourier_basis(chi: f64, n: usize, out: &mut [f64]) {
+    out[0] = 1.0;
+    let mut k = 1;
+    let mut m = 1;
+    while m < n {
+        let (s, c) = (k as f64 * chi).sin_cos();
+        out[m] = c;
+        if m + 1 < n {
+            out[m + 1] = s;
+        }
+        m += 2;
+        k += 1;
+    }
+}
+
+/// Coefficients of the trigonometric interpolant of `values` (`n` samples
+/// at `χ_j = 2πj/n`, `stride` apart, `width` interleaved series), in the
+/// order of [`fourier_basis`]: `A₀ = Σf/n`, `A_k = 2Σ f cos(kχ_j)/n`,
+/// `B_k = 2Σ f sin(kχ_j)/n`, and for even `n` `A_{n/2} = Σ f (−1)^j / n`.
+/// A direct DFT (`n` is tens): `out[m * width + e]`.
+pub fn fourier_coefficients(values: &[f64], n: usize, width: usize, out: &mut [f64]) {
+    out.iter_mut().for_each(|x| *x = 0.0);
+    let mut basis = vec![0.0; n];
+    for j in 0..n {
+        let chi = 2.0 * std::f64::consts::PI * j as f64 / n as f64;
+        fourier_basis(chi, n, &mut basis);
+        for (m, b) in basis.iter().enumerate() {
+            let scale = if m == 0 || (n % 2 == 0 && m == n - 1) {
+                1.0 / n as f64
+            } else {
+                2.0 / n as f64
+            };
+            let row = &values[j * width..(j + 1) * width];
+            let o = &mut out[m * width..(m + 1) * width];
+            for (oe, v) in o.iter_mut().zip(row) {
+                *oe += scale * b * v;
+            }
+        }
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    fn eval(w: &Weights, f: impl Fn(f64) -> f64) -> f64 {
+        w.pairs().iter().map(|(i, c)| c * f(*i as f64)).sum()
+    }
+
+    #[test]
+    fn hermite_reproduces_cubics_and_nodes() {
+        // The derivative formulas are exact for quartics, the Hermite
+        // cubic for cubics: a cubic is reproduced everywhere (to rounding).
+        let f = |x: f64| 0.3 * x * x * x - 2.0 * x * x + x - 5.0;
+        for k in 0..=70 {
+            let s = k as f64 * 0.1;
+            let w = hermite_weights(s, 8).unwrap();
+            assert!((eval(&w, f) - f(s)).abs() < 1e-11, "s = {s}");
+        }
+        for i in 0..8 {
+            let w = hermite_weights(i as f64, 8).unwrap();
+            assert!((eval(&w, |x| (x * 1.3).sin()) - (i as f64 * 1.3).sin()).abs() < 1e-15);
+        }
+        assert!(hermite_weights(-0.1, 8).is_none());
+        assert!(hermite_weights(7.01, 8).is_none());
+        assert!(hermite_weights(1.0, 4).is_none());
+    }
+
+    #[test]
+    fn hermite_converges_at_fourth_order() {
+        // sin on [0, 2]: halving the spacing divides the worst error by
+        // ~16 (O(Δ⁴)); asserted > 12 (between 8 = third and 16 = fourth).
+        let err = |n: usize| {
+            let d = 2.0 / (n - 1) as f64;
+            (0..=400)
+                .map(|k| {
+                    let x = 2.0 * k as f64 / 400.0;
+                    let w = hermite_weights(x / d, n).unwrap();
+                    (eval(&w, |i| (i * d).sin()) - x.sin()).abs()
+                })
+                .fold(0.0, f64::max)
+        };
+        let (a, b) = (err(11), err(21));
+        assert!(a / b > 12.0, "{a:e} / {b:e}");
+    }
+
+    #[test]
+    fn fourier_interpolant_is_exact_at_nodes_and_for_band_limited() {
+        for n in [7usize, 8] {
+            let f = |x: f64| 1.0 + 0.5 * x.cos() - 0.25 * (2.0 * x).sin() + 0.125 * (3.0 * x).cos();
+            let vals: Vec<f64> = (0..n)
+                .map(|j| f(2.0 * std::f64::consts::PI * j as f64 / n as f64))
+                .collect();
+            let mut c = vec![0.0; n];
+            fourier_coefficients(&vals, n, 1, &mut c);
+            let mut b = vec![0.0; n];
+            for k in 0..50 {
+                let x = k as f64 * 0.137;
+                fourier_basis(x, n, &mut b);
+                let p: f64 = b.iter().zip(&c).map(|(u, v)| u * v).sum();
+                assert!((p - f(x)).abs() < 1e-13, "n = {n}, x = {x}");
+            }
+        }
+    }
+}

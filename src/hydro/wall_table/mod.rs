@@ -1,0 +1,416 @@
+//! The wall table model: the swimmer's grand resistance above a no-slip
+//! plane, tabulated once by the boundary-integral solver and interpolated,
+//! behind the same [`Hydrodynamics`] seam as every other model.
+//!
+//! # Why three numbers suffice
+//! Above a plane wall the 12×12 grand resistance (body and tail, about the
+//! body centre) is unchanged by translations along the wall and by turns
+//! about its normal `n`, and the body is axisymmetric. In the *wall frame*
+//! `W` of a configuration — `e₁` the swimmer axis (swimmer-frame `+x`),
+//! `e₃` the part of `n` normal to it, `e₂ = e₃ × e₁` — the resistance is a
+//! function `R_W(h, θ, χ)` of
+//! - `h`: the body centre's height above the wall (length);
+//! - `θ`: the pitch, `sin θ = −e₁·n` (rad; `θ > 0`: the swimmer's `+x`
+//!   end points toward the wall, `θ = 0`: the axis parallel to it);
+//! - `χ`: the tail's roll about the axis from the plane of `e₁` and `n`
+//!   (rad, `2π`-periodic): the angle from `e₂` to the tail frame's `y` axis,
+//!   right-handed about `e₁`.
+//!
+//! For a configuration whose swimmer frame is the wall frame turned by the
+//! body roll `β` about `e₁` (`Q = W R_x(β)`) and whose tail has turned by
+//! `ψ` relative to the body, the geometry is that of the tabulated
+//! configuration `(h, θ, χ = β + ψ)` (the body is axisymmetric), so the
+//! swimmer-frame resistance is `R = Pᵀ R_W(h, θ, β + ψ) P`,
+//! `P = diag(R_x(β) ×4)` ([`WallTableModel::resistance`]).
+//!
+//! # Interpolation
+//! In `χ` by the trigonometric interpolant of the table's equispaced rolls
+//! (spectral for the smooth, periodic `R_W`); in `h` and `θ` by the `C¹`
+//! piecewise-cubic Hermite interpolant with fourth-order node derivatives
+//! ([`interp::hermite_weights`]) on axes uniform in `ln(h − h_ref)` (so
+//! that the nodes crowd toward the wall, where `R` varies fastest) and in
+//! `θ`. A single helix has no rotation symmetry about its axis, so the
+//! whole turn of `χ` is tabulated (a double helix would repeat after `π`).
+//! Nodes where the swimmer would come closer to the wall than the
+//! boundary-integral mesh resolves (every panel one of its own sizes from
+//! the plane, as in time stepping) are not solved; each `θ` line is
+//! interpolated over its admissible heights only, and a configuration the
+//! table cannot serve stops a trajectory with [`Error::Contact`] (never an
+//! extrapolation).
+//!
+//! The table holds `R/μ`, so one table serves any viscosity.
+
+pub mod file;
+pub mod interp;
+
+use crate::error::{Error, Result};
+use crate::hydro::bem::PlaneWall;
+use crate::hydro::bem::swimmer::rotate12;
+use crate::hydro::{Configuration, GrandResistance, Hydrodynamics, Matrix12, rot_x};
+use nalgebra::{Matrix3, UnitQuaternion, Vector3};
+use std::sync::Arc;
+
+/// Entries of one grand resistance.
+pub const ENTRIES: usize = 144;
+
+/// The table's grid.
+#[derive(Debug, Clone, PartialEq)]
+pub struct TableGrid {
+    /// `h_ref`: heights are `h = h_ref + e^u` with `u` uniform (length).
+    pub height_reference: f64,
+    /// Heights `h_i`, ascending (length).
+    pub heights: Vec<f64>,
+    /// Pitches `θ_j`, ascending and uniform (rad).
+    pub pitches: Vec<f64>,
+    /// Number of rolls `χ_k = 2πk/n`.
+    pub rolls: usize,
+}
+
+impl TableGrid {
+    /// A grid of `nh` heights from `lo` to `hi` (uniform in `ln(h − href)`),
+    /// `nt` pitches over `[−pitch_max, pitch_max]` and `nr` rolls.
+    pub fn new(href: f64, lo: f64, hi: f64, nh: usize, pitch_max: f64, nt: usize, nr: usize) -> Self {
+        let (u0, u1) = ((lo - href).ln(), (hi - href).ln());
+        let heights = (0..nh)
+            .map(|i| {
+                if i + 1 == nh {
+                    hi
+                } else {
+                    href + (u0 + (u1 - u0) * i as f64 / (nh - 1) as f64).exp()
+                }
+            })
+            .collect();
+        let pitches = (0..nt)
+            .map(|j| -pitch_max + 2.0 * pitch_max * j as f64 / (nt - 1) as f64)
+            .collect();
+        TableGrid {
+            height_reference: href,
+            heights,
+            pitches,
+            rolls: nr,
+        }
+    }
+
+    /// Roll `χ_k` (rad).
+    pub fn roll(&self, k: usize) -> f64 {
+        2.0 * std::f64::consts::PI * k as f64 / self.rolls as f64
+    }
+
+    /// Node count `n_h · n_θ · n_χ`.
+    pub fn nodes(&self) -> usize {
+        self.heights.len() * self.pitches.len() * self.rolls
+    }
+
+    /// Flat index of node `(i, j, k)` (height, pitch, roll).
+    pub fn index(&self, i: usize, j: usize, k: usize) -> usize {
+        (i * self.pitches.len() + j) * self.rolls + k
+    }
+
+    /// Check the grid read from a file: at least 5 heights and pitches,
+    /// 3 rolls, finite ascending values, heights uniform in `ln(h − h_ref)`
+    /// and pitches uniform (to 1e-9 of the spacing).
+    pub fn check(&self) -> Result<()> {
+        let bad = |f: &str, m: String| Error::input(format!("wall table `{f}`"), m);
+        let (nh, nt) = (self.heights.len(), self.pitches.len());
+        if nh < 5 || nt < 5 || self.rolls < 3 {
+            return Err(bad(
+                "grid",
+                format!(
+                    "needs ≥ 5 heights, ≥ 5 pitches and ≥ 3 rolls (has {nh}, {nt}, {})",
+                    self.rolls
+                ),
+            ));
+        }
+        let href = self.height_reference;
+        if !href.is_finite() {
+            return Err(bad("height_reference", "must be finite".into()));
+        }
+        let u: Vec<f64> = self.heights.iter().map(|h| (h - href).ln()).collect();
+        uniform(&u).map_err(|m| bad("heights", format!("{m} (in ln(h − h_ref))")))?;
+        uniform(&self.pitches).map_err(|m| bad("pitches", m))?;
+        if self.pitches[nt - 1] >= 1.5 || self.pitches[0] <= -1.5 {
+            return Err(bad("pitches", "must stay within ±1.5 rad".into()));
+        }
+        Ok(())
+    }
+}
+
+fn uniform(x: &[f64]) -> std::result::Result<(), String> {
+    if x.iter().any(|v| !v.is_finite()) {
+        return Err("must be finite".into());
+    }
+    let d = (x[x.len() - 1] - x[0]) / (x.len() - 1) as f64;
+    if d <= 0.0 {
+        return Err("must be ascending".into());
+    }
+    for (i, v) in x.iter().enumerate() {
+        if (v - (x[0] + d * i as f64)).abs() > 1e-9 * d {
+            return Err(format!("must be uniformly spaced (node {i} is off)"));
+        }
+    }
+    Ok(())
+}
+
+/// A configuration seen from the wall.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct WallPose {
+    /// Height `h` of the body centre (length).
+    pub height: f64,
+    /// Pitch `θ` (rad; `> 0` toward the wall).
+    pub pitch: f64,
+    /// Body roll `β` about the axis from the wall frame (rad).
+    pub body_roll: f64,
+    /// `W`: the wall frame's axes (columns) in the lab frame.
+    pub frame: Matrix3<f64>,
+}
+
+impl WallPose {
+    /// Decompose a configuration's placement above `wall`.
+    pub fn of(config: &Configuration, wall: &PlaneWall) -> Self {
+        let q: Matrix3<f64> = config.orientation.to_rotation_matrix().into_inner();
+        let n = wall.normal;
+        let a: Vector3<f64> = q.column(0).into_owned();
+        let an = a.dot(&n).clamp(-1.0, 1.0);
+        let pitch = (-an).asin();
+        // e₃: the part of n normal to the axis (n itself when the axis is
+        // parallel to the wall). The axis along n is a pitch of ±π/2,
+        // outside any table: a frame is still returned (roll 0).
+        let perp = n - a * an;
+        let e3 = if perp.norm() > 1e-12 {
+            perp.normalize()
+        } else {
+            q.column(2).into_owned()
+        };
+        let e2 = e3.cross(&a);
+        let frame = Matrix3::from_columns(&[a, e2, e3]);
+        let m = frame.transpose() * q;
+        WallPose {
+            height: wall.height(&config.position),
+            pitch,
+            body_roll: m[(2, 1)].atan2(m[(1, 1)]),
+            frame,
+        }
+    }
+}
+
+/// The configuration at which node `(h, θ, χ)` is solved above the plane
+/// `z = 0` with normal `+z` placed `distance` below the lab origin: the
+/// swimmer frame is the wall frame (body roll 0, `W = R_y(θ)`), the tail
+/// at phase `χ`, the body centre at height `h`.
+pub fn node_configuration(h: f64, theta: f64, chi: f64, distance: f64) -> Configuration {
+    Configuration {
+        tail_phase: chi,
+        position: Vector3::new(0.0, 0.0, h - distance),
+        orientation: UnitQuaternion::from_axis_angle(&Vector3::y_axis(), theta),
+    }
+}
+
+/// A built table: grid, `R/μ` at the admissible nodes, and what it was built for.
+#[derive(Debug, Clone)]
+pub struct WallTable {
+    /// The grid.
+    pub grid: TableGrid,
+    /// `R_W/μ` at every node, `[i][j][k][144]` (row-major 12×12), NaN at
+    /// inadmissible `(i, j)`.
+    pub values: Vec<f64>,
+    /// Whether `(i, j)` (height, pitch) was solved: the swimmer clears the
+    /// wall at every roll.
+    pub admissible: Vec<bool>,
+    /// Fingerprint of the swimmer and mesh it was built for.
+    pub fingerprint: String,
+    /// The file's metadata (JSON): swimmer, mesh, settings, version, error estimate.
+    pub metadata: serde_json::Value,
+    /// Trigonometric coefficients per `(i, j)`: `[i][j][m][144]`.
+    coefficients: Vec<f64>,
+    /// Lowest admissible height index of each pitch line (`n_h` if none).
+    lowest: Vec<usize>,
+}
+
+impl WallTable {
+    /// Assemble a table (checks shapes and finiteness; precomputes the
+    /// Fourier coefficients).
+    pub fn new(
+        grid: TableGrid,
+        values: Vec<f64>,
+        admissible: Vec<bool>,
+        fingerprint: String,
+        metadata: serde_json::Value,
+    ) -> Result<Self> {
+        grid.check()?;
+        let (nh, nt, nr) = (grid.heights.len(), grid.pitches.len(), grid.rolls);
+        let expect = grid.nodes().checked_mul(ENTRIES);
+        if expect != Some(values.len()) || admissible.len() != nh * nt {
+            return Err(Error::input(
+                "wall table `resistance`",
+                format!(
+                    "has {} values and {} admissibility flags for a {nh} × {nt} × {nr} grid",
+                    values.len(),
+                    admissible.len()
+                ),
+            ));
+        }
+        let mut lowest = vec![nh; nt];
+        for (j, low) in lowest.iter_mut().enumerate() {
+            // Each line is used from its highest inadmissible node up.
+            let mut i = nh;
+            while i > 0 && admissible[(i - 1) * nt + j] {
+                i -= 1;
+            }
+            *low = i;
+        }
+        let mut coefficients = vec![0.0; values.len()];
+        for i in 0..nh {
+            for j in 0..nt {
+                let start = grid.index(i, j, 0) * ENTRIES;
+                let block = &values[start..start + nr * ENTRIES];
+                if admissible[i * nt + j] {
+                    if let Some(p) = block.iter().position(|v| !v.is_finite()) {
+                        return Err(Error::input(
+                            "wall table `resistance`",
+                            format!(
+                                "non-finite entry at height {i}, pitch {j}, roll {}",
+                                p / ENTRIES
+                            ),
+                        ));
+                    }
+                    interp::fourier_coefficients(
+                        block,
+                        nr,
+                        ENTRIES,
+                        &mut coefficients[start..start + nr * ENTRIES],
+                    );
+                }
+            }
+        }
+        Ok(WallTable {
+            grid,
+            values,
+            admissible,
+            fingerprint,
+            metadata,
+            coefficients,
+            lowest,
+        })
+    }
+
+    /// `R_W/μ` at `(h, θ, χ)` (wall frame), or why the table cannot serve it
+    /// ([`Error::Contact`]: below the lowest admissible height at this pitch,
+    /// above the top, or a pitch outside the range).
+    pub fn interpolate(&self, h: f64, theta: f64, chi: f64) -> Result<Matrix12> {
+        let g = &self.grid;
+        let (nh, nt, nr) = (g.heights.len(), g.pitches.len(), g.rolls);
+        let href = g.height_reference;
+        let u0 = (g.heights[0] - href).ln();
+        let du = ((g.heights[nh - 1] - href).ln() - u0) / (nh - 1) as f64;
+        let su = if h > href {
+            ((h - href).ln() - u0) / du
+        } else {
+            f64::NEG_INFINITY
+        };
+        let top = g.heights[nh - 1];
+        if !(su.is_finite() || su == f64::NEG_INFINITY) || !theta.is_finite() || !chi.is_finite() {
+            return Err(Error::NonFinite(format!(
+                "wall-table query h = {h}, θ = {theta}, χ = {chi}"
+            )));
+        }
+        if su > (nh - 1) as f64 + 1e-12 {
+            return Err(Error::Contact(format!(
+                "the swimmer rose above the wall table's top height {top:.4e} (height {h:.4e}): it escapes the wall's influence to the table's accuracy"
+            )));
+        }
+        let su = su.min((nh - 1) as f64);
+        let (t0, t1) = (g.pitches[0], g.pitches[nt - 1]);
+        let dt = (t1 - t0) / (nt - 1) as f64;
+        let st = (theta - t0) / dt;
+        if !(-1e-12..=(nt - 1) as f64 + 1e-12).contains(&st) {
+            return Err(Error::Contact(format!(
+                "the swimmer's pitch {theta:.4e} rad left the wall table's range [{t0:.4e}, {t1:.4e}] (build a table with a larger --pitch-max)"
+            )));
+        }
+        let st = st.clamp(0.0, (nt - 1) as f64);
+        // The pitch lines that serve this height: admissible from `lowest`
+        // up, with ≥ 5 nodes; the contiguous run around the query's cell.
+        let serves = |j: usize| {
+            let lo = self.lowest[j];
+            nh - lo.min(nh) >= 5 && su >= lo as f64
+        };
+        let j_cell = (st.floor() as usize).min(nt - 2);
+        let too_close = || {
+            let j = if st - j_cell as f64 > 0.5 { j_cell + 1 } else { j_cell };
+            let lo = self.lowest[j].min(nh - 1);
+            Error::Contact(format!(
+                "the swimmer came closer to the wall than the table resolves at pitch {theta:.4e} rad: height {h:.4e}, lowest admissible {:.4e} (each boundary-integral panel one of its sizes from the wall; refine the mesh to go closer)",
+                g.heights[lo]
+            ))
+        };
+        if !(serves(j_cell) && serves(j_cell + 1)) {
+            return Err(too_close());
+        }
+        let (mut ja, mut jb) = (j_cell, j_cell + 1);
+        while ja > 0 && serves(ja - 1) {
+            ja -= 1;
+        }
+        while jb + 1 < nt && serves(jb + 1) {
+            jb += 1;
+        }
+        let wt = interp::hermite_weights(st - ja as f64, jb - ja + 1).ok_or_else(too_close)?;
+        let mut basis = vec![0.0; nr];
+        interp::fourier_basis(chi, nr, &mut basis);
+        let mut acc = [0.0; ENTRIES];
+        for &(jj, wj) in wt.pairs() {
+            let j = ja + jj;
+            let lo = self.lowest[j];
+            let wu = interp::hermite_weights(su - lo as f64, nh - lo).ok_or_else(too_close)?;
+            for &(ii, wi) in wu.pairs() {
+                let i = lo + ii;
+                let start = g.index(i, j, 0) * ENTRIES;
+                for (m, b) in basis.iter().enumerate() {
+                    let w = wj * wi * b;
+                    let c = &self.coefficients[start + m * ENTRIES..start + (m + 1) * ENTRIES];
+                    for (a, v) in acc.iter_mut().zip(c) {
+                        *a += w * v;
+                    }
+                }
+            }
+        }
+        // Row-major storage: entry (r, c) at 12 r + c.
+        Ok(Matrix12::from_row_slice(&acc))
+    }
+
+    /// Whether `(i, j)` (height, pitch) was solved.
+    pub fn is_admissible(&self, i: usize, j: usize) -> bool {
+        self.admissible[i * self.grid.pitches.len() + j]
+    }
+
+    /// `R_W/μ` stored at node `(i, j, k)` (NaN where inadmissible).
+    pub fn node(&self, i: usize, j: usize, k: usize) -> Matrix12 {
+        let s = self.grid.index(i, j, k) * ENTRIES;
+        Matrix12::from_row_slice(&self.values[s..s + ENTRIES])
+    }
+}
+
+/// The wall table behind the seam: a swimmer above the plane `wall` (lab
+/// frame) in a fluid of viscosity `mu`.
+#[derive(Debug, Clone)]
+pub struct WallTableModel {
+    /// The table.
+    pub table: Arc<WallTable>,
+    /// The wall (lab frame).
+    pub wall: PlaneWall,
+    /// Viscosity.
+    pub mu: f64,
+}
+
+impl Hydrodynamics for WallTableModel {
+    /// `R = μ Pᵀ R_W(h, θ, β + ψ) P`, `P = diag(R_x(β) ×4)` (see the module docs).
+    fn resistance(&self, config: &Configuration) -> Result<GrandResistance> {
+        let pose = WallPose::of(config, &self.wall);
+        let chi = pose.body_roll + config.tail_phase;
+        let rw = self.table.interpolate(pose.height, pose.pitch, chi)? * self.mu;
+        Ok(GrandResistance(rotate12(&rw, &rot_x(-pose.body_roll))))
+    }
+
+    fn name(&self) -> String {
+        "wall-table".into()
+    }
+}
