@@ -46,6 +46,12 @@ fn settings() -> TableSettings {
     }
 }
 
+/// The table every test reads, built once per test binary.
+fn shared() -> &'static (Loaded, PathBuf) {
+    static T: std::sync::OnceLock<(Loaded, PathBuf)> = std::sync::OnceLock::new();
+    T.get_or_init(|| built(&dir("shared")))
+}
+
 fn built(d: &std::path::Path) -> (Loaded, PathBuf) {
     let l = coarse();
     let out = d.join("t.npz");
@@ -69,9 +75,8 @@ fn rel(a: &nalgebra::SMatrix<f64, 12, 12>, b: &nalgebra::SMatrix<f64, 12, 12>) -
 
 #[test]
 fn nodes_are_reproduced_and_the_frames_agree_with_direct_solves() {
-    let d = dir("nodes");
-    let (l, out) = built(&d);
-    let (t, held) = read(&out).unwrap();
+    let (l, out) = shared();
+    let (t, held) = read(out).unwrap();
     // The file: axes and metadata survive, NaN exactly where inadmissible.
     assert_eq!(t.grid.heights.len(), 7);
     assert_eq!(held.len(), 6);
@@ -130,6 +135,163 @@ fn nodes_are_reproduced_and_the_frames_agree_with_direct_solves() {
         let tol = if beta == 0.0 { 1e-9 } else { 1e-3 };
         assert!(rel(&table, &direct) < tol, "yaw {yaw} β {beta}: {:e}", rel(&table, &direct));
     }
-    let _ = node_configuration(h, theta, chi, wall.distance);
+}
+
+fn table_config(l: &Loaded, out: &std::path::Path) -> heliswim::config::Config {
+    let mut c = l.config.clone();
+    c.model.kind = heliswim::config::ModelKind::WallTable;
+    c.model.table = Some(out.display().to_string());
+    c
+}
+
+#[test]
+fn fresh_points_are_within_the_estimate() {
+    // The estimate is the largest relative error of the force-free U and Ω
+    // over the build's 6 held-out points; 12 fresh points (another seed)
+    // solved directly must stay within 3× it (a max over 6 samples of a
+    // smooth error field is a reliable bound to that factor; an estimate
+    // that sampled the wrong places would be off by orders of magnitude).
+    let (l, out) = shared();
+    let (t, _) = read(out).unwrap();
+    let est = &t.metadata["error_estimate"];
+    let (eu, ew) = (est["velocity"].as_f64().unwrap(), est["angular_velocity"].as_f64().unwrap());
+    assert!(eu > 0.0 && eu < 0.05 && ew > 0.0, "{est}");
+    let p = heliswim::app::problem(&l.config).unwrap();
+    let s = TableSettings {
+        seed: 7,
+        held_out: 12,
+        ..settings()
+    };
+    let pl = plan(&l.config, &p, &s).unwrap();
+    let st = Stepper::with(
+        &p.swimmer,
+        p.viscosity,
+        &p.mesh,
+        None,
+        Some(&heliswim::hydro::bem::swimmer::WallSpec {
+            normal: [0.0, 0.0, 1.0],
+            distance: pl.distance,
+        }),
+    )
+    .unwrap();
+    let mut worst = [0.0f64; 2];
+    for task in &pl.tasks[pl.node_tasks..] {
+        let exact = st
+            .resistance(&node_configuration(task.height, task.pitch, task.roll, pl.distance))
+            .unwrap()
+            .0;
+        let approx = t.interpolate(task.height, task.pitch, task.roll).unwrap() * p.viscosity;
+        let e = heliswim::analysis::wall_table::velocity_errors(&p, &exact, &approx).unwrap();
+        worst = [worst[0].max(e[0]), worst[1].max(e[1])];
+    }
+    assert!(worst[0] <= 3.0 * eu && worst[1] <= 3.0 * ew, "{worst:?} vs {eu:e}, {ew:e}");
+}
+
+#[test]
+fn a_table_of_another_swimmer_is_refused_by_name() {
+    let (l, out) = shared();
+    let mut c = table_config(l, out);
+    c.tail.amplitude = 0.11;
+    let e = heliswim::app::problem(&c).unwrap_err().to_string();
+    assert!(e.contains("model.table") && e.contains("tail.amplitude"), "{e}");
+    let mut c = table_config(l, out);
+    c.mesh.as_mut().unwrap().refine = 1.0;
+    let e = heliswim::app::problem(&c).unwrap_err().to_string();
+    assert!(e.contains("mesh.refine"), "{e}");
+    // Not a table at all; a config without [wall].
+    let bad = dir("bad").join("x.npz");
+    std::fs::write(&bad, b"not a zip").unwrap();
+    let e = heliswim::app::problem(&table_config(l, &bad)).unwrap_err().to_string();
+    assert!(e.contains("model.table") && e.contains("not an .npz"), "{e}");
+    let mut c = table_config(l, out);
+    c.wall = None;
+    let e = heliswim::app::problem(&c).unwrap_err().to_string();
+    assert!(e.contains("`wall`"), "{e}");
+}
+
+#[test]
+fn leaving_the_table_stops_the_trajectory_with_its_samples() {
+    // The base case drifts toward the wall (README: −4.8e-3 D f); started
+    // just above the table's lowest admissible heights it reaches them
+    // and the run stops there with a message, keeping what it computed.
+    let (l, out) = shared();
+    let mut c = table_config(l, out);
+    let (t, _) = read(out).unwrap();
+    c.wall.as_mut().unwrap().distance = t.grid.heights[2];
+    let input = Loaded {
+        config: c,
+        ..l.clone()
+    };
+    let req = heliswim::app::rft::TrajectoryRequest {
+        periods: 40,
+        samples_per_period: 8,
+        rtol: 1e-7,
+        atol: 1e-10,
+        ..Default::default()
+    };
+    let r = heliswim::app::rft::trajectory(&input, &req, &Silent).unwrap();
+    let stop = r.stopped.expect("the swimmer reaches the table's lowest heights");
+    assert!(stop.contains("closer to the wall than the table resolves"), "{stop}");
+    assert!(r.samples > 8, "{}", r.samples);
+    let w = r.wall.expect("wall block");
+    assert!(w.distance_min < t.grid.heights[2] && w.drift_velocity < 0.0, "{w:?}");
+}
+
+#[test]
+fn shards_merge_byte_identically_and_a_missing_part_is_named() {
+    let (l, out) = shared();
+    let one = std::fs::read(out).unwrap();
+    let d = dir("shards");
+    let parts: Vec<PathBuf> = (0..2).map(|k| d.join(format!("part-{k}.json"))).collect();
+    for (k, part) in parts.iter().enumerate() {
+        build(
+            l,
+            &BuildRequest {
+                settings: settings(),
+                out: part.clone(),
+                shard: Some(heliswim::analysis::sweep::Shard::new(k, 2).unwrap()),
+                dry_run: false,
+            },
+            &Silent,
+        )
+        .unwrap();
+    }
+    let merged = d.join("merged.npz");
+    merge(&parts, &merged, &Silent).unwrap();
+    assert!(std::fs::read(&merged).unwrap() == one, "merged bytes differ");
+    let e = merge(&parts[..1], &merged, &Silent).unwrap_err().to_string();
+    assert!(e.contains("missing parts: shard 1/2"), "{e}");
+    let e = merge(&[parts[0].clone(), parts[0].clone()], &merged, &Silent)
+        .unwrap_err()
+        .to_string();
+    assert!(e.contains("given twice"), "{e}");
+    // Resuming: the journal of a killed build holds shard 0's solves; the
+    // restarted build solves only the rest and writes the same bytes.
+    let again = d.join("again.npz");
+    let journal = d.join("again.npz.journal");
+    let p = heliswim::app::problem(&l.config).unwrap();
+    let pl = plan(&l.config, &p, &settings()).unwrap();
+    heliswim::analysis::wall_table::run(
+        &p,
+        &pl,
+        Some(&journal),
+        Some(heliswim::analysis::sweep::Shard::new(0, 2).unwrap()),
+        &|| Ok(()),
+    )
+    .unwrap();
+    let r = build(
+        l,
+        &BuildRequest {
+            settings: settings(),
+            out: again.clone(),
+            shard: None,
+            dry_run: false,
+        },
+        &Silent,
+    )
+    .unwrap();
+    assert_eq!(r.solved_now, pl.tasks.len() - pl.tasks.len().div_ceil(2));
+    assert!(std::fs::read(&again).unwrap() == one, "resumed bytes differ");
+    assert!(!journal.exists());
     std::fs::remove_dir_all(&d).ok();
 }
