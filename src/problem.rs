@@ -161,7 +161,9 @@ impl Problem {
     /// solves (seconds for thousands of panels).
     pub fn model(&self, spec: ModelSpec) -> Result<Box<dyn Hydrodynamics + Send + Sync>> {
         Ok(match spec {
-            ModelSpec::Rft if self.kind == ModelKind::WallTable => Box::new(self.wall_table_model()?),
+            ModelSpec::Rft if self.kind == ModelKind::WallTable => {
+                Box::new(self.wall_table_model()?)
+            }
             ModelSpec::Rft => Box::new(self.rft_model()?),
             ModelSpec::Bem => Box::new(self.bem_model()?),
         })

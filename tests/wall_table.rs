@@ -28,7 +28,7 @@ fn coarse() -> Loaded {
         &Overrides::default(),
     )
     .unwrap();
-    let mut m = l.config.mesh.clone().unwrap_or_default();
+    let mut m = l.config.mesh.unwrap_or_default();
     m.refine = 0.75;
     l.config.mesh = Some(m);
     l
@@ -93,7 +93,11 @@ fn nodes_are_reproduced_and_the_frames_agree_with_direct_solves() {
                     // Hermite weights at a node are (1, 0, …) and the
                     // trigonometric interpolant is exact at its nodes: equal to
                     // rounding (the node's coordinate passes through ln/exp).
-                    assert!(rel(&r, &node) < 1e-12, "node {i} {j} {k}: {:e}", rel(&r, &node));
+                    assert!(
+                        rel(&r, &node) < 1e-12,
+                        "node {i} {j} {k}: {:e}",
+                        rel(&r, &node)
+                    );
                 }
             }
         }
@@ -108,7 +112,7 @@ fn nodes_are_reproduced_and_the_frames_agree_with_direct_solves() {
     c.model.table = Some(out.display().to_string());
     let pt = heliswim::app::problem(&c).unwrap();
     let model = pt.wall_table_model().unwrap();
-    let wall = p.wall.clone().unwrap();
+    let wall = p.wall.unwrap();
     let st = Stepper::with(&p.swimmer, p.viscosity, &p.mesh, None, Some(&wall)).unwrap();
     let (i, j, k) = (3, 3, 5);
     let (h, theta, chi) = (g.heights[i], g.pitches[j], g.roll(k));
@@ -123,7 +127,11 @@ fn nodes_are_reproduced_and_the_frames_agree_with_direct_solves() {
         };
         let pose = WallPose::of(&cfg, &model.wall);
         assert!((pose.height - h).abs() < 1e-12 && (pose.pitch - theta).abs() < 1e-12);
-        assert!((pose.body_roll - beta).abs() < 1e-12, "{} vs {beta}", pose.body_roll);
+        assert!(
+            (pose.body_roll - beta).abs() < 1e-12,
+            "{} vs {beta}",
+            pose.body_roll
+        );
         let direct = st.resistance(&cfg).unwrap().0;
         let table = model.resistance(&cfg).unwrap().0;
         // Turning about the normal and shifting along the wall move the
@@ -133,7 +141,11 @@ fn nodes_are_reproduced_and_the_frames_agree_with_direct_solves() {
         // turn, so the two differ by the discretisation (measured 9.2e-5 at
         // this coarse mesh; bar 1e-3). A wrong frame would be O(1) off.
         let tol = if beta == 0.0 { 1e-9 } else { 1e-3 };
-        assert!(rel(&table, &direct) < tol, "yaw {yaw} β {beta}: {:e}", rel(&table, &direct));
+        assert!(
+            rel(&table, &direct) < tol,
+            "yaw {yaw} β {beta}: {:e}",
+            rel(&table, &direct)
+        );
     }
 }
 
@@ -154,7 +166,10 @@ fn fresh_points_are_within_the_estimate() {
     let (l, out) = shared();
     let (t, _) = read(out).unwrap();
     let est = &t.metadata["error_estimate"];
-    let (eu, ew) = (est["velocity"].as_f64().unwrap(), est["angular_velocity"].as_f64().unwrap());
+    let (eu, ew) = (
+        est["velocity"].as_f64().unwrap(),
+        est["angular_velocity"].as_f64().unwrap(),
+    );
     assert!(eu > 0.0 && eu < 0.05 && ew > 0.0, "{est}");
     let p = heliswim::app::problem(&l.config).unwrap();
     let s = TableSettings {
@@ -177,14 +192,22 @@ fn fresh_points_are_within_the_estimate() {
     let mut worst = [0.0f64; 2];
     for task in &pl.tasks[pl.node_tasks..] {
         let exact = st
-            .resistance(&node_configuration(task.height, task.pitch, task.roll, pl.distance))
+            .resistance(&node_configuration(
+                task.height,
+                task.pitch,
+                task.roll,
+                pl.distance,
+            ))
             .unwrap()
             .0;
         let approx = t.interpolate(task.height, task.pitch, task.roll).unwrap() * p.viscosity;
         let e = heliswim::analysis::wall_table::velocity_errors(&p, &exact, &approx).unwrap();
         worst = [worst[0].max(e[0]), worst[1].max(e[1])];
     }
-    assert!(worst[0] <= 3.0 * eu && worst[1] <= 3.0 * ew, "{worst:?} vs {eu:e}, {ew:e}");
+    assert!(
+        worst[0] <= 3.0 * eu && worst[1] <= 3.0 * ew,
+        "{worst:?} vs {eu:e}, {ew:e}"
+    );
 }
 
 #[test]
@@ -193,7 +216,10 @@ fn a_table_of_another_swimmer_is_refused_by_name() {
     let mut c = table_config(l, out);
     c.tail.amplitude = 0.11;
     let e = heliswim::app::problem(&c).unwrap_err().to_string();
-    assert!(e.contains("model.table") && e.contains("tail.amplitude"), "{e}");
+    assert!(
+        e.contains("model.table") && e.contains("tail.amplitude"),
+        "{e}"
+    );
     let mut c = table_config(l, out);
     c.mesh.as_mut().unwrap().refine = 1.0;
     let e = heliswim::app::problem(&c).unwrap_err().to_string();
@@ -201,8 +227,13 @@ fn a_table_of_another_swimmer_is_refused_by_name() {
     // Not a table at all; a config without [wall].
     let bad = dir("bad").join("x.npz");
     std::fs::write(&bad, b"not a zip").unwrap();
-    let e = heliswim::app::problem(&table_config(l, &bad)).unwrap_err().to_string();
-    assert!(e.contains("model.table") && e.contains("not an .npz"), "{e}");
+    let e = heliswim::app::problem(&table_config(l, &bad))
+        .unwrap_err()
+        .to_string();
+    assert!(
+        e.contains("model.table") && e.contains("not an .npz"),
+        "{e}"
+    );
     let mut c = table_config(l, out);
     c.wall = None;
     let e = heliswim::app::problem(&c).unwrap_err().to_string();
@@ -230,11 +261,19 @@ fn leaving_the_table_stops_the_trajectory_with_its_samples() {
         ..Default::default()
     };
     let r = heliswim::app::rft::trajectory(&input, &req, &Silent).unwrap();
-    let stop = r.stopped.expect("the swimmer reaches the table's lowest heights");
-    assert!(stop.contains("closer to the wall than the table resolves"), "{stop}");
+    let stop = r
+        .stopped
+        .expect("the swimmer reaches the table's lowest heights");
+    assert!(
+        stop.contains("closer to the wall than the table resolves"),
+        "{stop}"
+    );
     assert!(r.samples > 8, "{}", r.samples);
     let w = r.wall.expect("wall block");
-    assert!(w.distance_min < t.grid.heights[2] && w.drift_velocity < 0.0, "{w:?}");
+    assert!(
+        w.distance_min < t.grid.heights[2] && w.drift_velocity < 0.0,
+        "{w:?}"
+    );
 }
 
 #[test]
@@ -258,8 +297,13 @@ fn shards_merge_byte_identically_and_a_missing_part_is_named() {
     }
     let merged = d.join("merged.npz");
     merge(&parts, &merged, &Silent).unwrap();
-    assert!(std::fs::read(&merged).unwrap() == one, "merged bytes differ");
-    let e = merge(&parts[..1], &merged, &Silent).unwrap_err().to_string();
+    assert!(
+        std::fs::read(&merged).unwrap() == one,
+        "merged bytes differ"
+    );
+    let e = merge(&parts[..1], &merged, &Silent)
+        .unwrap_err()
+        .to_string();
     assert!(e.contains("missing parts: shard 1/2"), "{e}");
     let e = merge(&[parts[0].clone(), parts[0].clone()], &merged, &Silent)
         .unwrap_err()
@@ -291,7 +335,10 @@ fn shards_merge_byte_identically_and_a_missing_part_is_named() {
     )
     .unwrap();
     assert_eq!(r.solved_now, pl.tasks.len() - pl.tasks.len().div_ceil(2));
-    assert!(std::fs::read(&again).unwrap() == one, "resumed bytes differ");
+    assert!(
+        std::fs::read(&again).unwrap() == one,
+        "resumed bytes differ"
+    );
     assert!(!journal.exists());
     std::fs::remove_dir_all(&d).ok();
 }

@@ -268,6 +268,69 @@ def sweep(cfg, vary, model="rft", client=None):
     outcomes = client.gather(futures)
     return _heliswim.sweep_assemble(vary, [tuple(o) for o in outcomes])
 
+def _table_part(cfg, k, n, settings):
+    """One shard of a wall-table build on a dask worker: the part file's text."""
+    import os
+    import tempfile
+
+    from . import _heliswim as native
+
+    fd, path = tempfile.mkstemp(suffix=".json")
+    os.close(fd)
+    try:
+        native.wall_table(cfg, out=path, shard=f"{k}/{n}", **settings)
+        with open(path, encoding="utf-8") as f:
+            return f.read()
+    finally:
+        os.remove(path)
+
+
+def wall_table(
+    cfg,
+    out=None,
+    client=None,
+    shards=None,
+    heights=_D["wall_table"]["heights"],
+    top=_D["wall_table"]["top"],
+    pitch_max=_D["wall_table"]["pitch_max"],
+    pitches=_D["wall_table"]["pitches"],
+    rolls=_D["wall_table"]["rolls"],
+    held_out=_D["wall_table"]["held_out"],
+    seed=_D["wall_table"]["seed"],
+    dry_run=_D["wall_table"]["dry_run"],
+):
+    settings = dict(
+        heights=heights, top=top, pitch_max=pitch_max, pitches=pitches, rolls=rolls, held_out=held_out, seed=seed
+    )
+    if client is None or dry_run:
+        return _heliswim.wall_table(cfg, out=out, dry_run=dry_run, **settings)
+    if out is None:
+        raise ConfigError("invalid input `out`: give the table file to write (e.g. out='T.npz')")
+    import os
+    import tempfile
+
+    from dask.distributed import progress
+
+    if isinstance(cfg, str):
+        cfg = preset(cfg)
+    n = shards or max(1, len(client.scheduler_info().get("workers", {})))
+    futures = [client.submit(_table_part, cfg, k, n, settings, pure=False) for k in range(n)]
+    progress(futures)
+    texts = client.gather(futures)
+    with tempfile.TemporaryDirectory() as d:
+        paths = []
+        for k, text in enumerate(texts):
+            path = os.path.join(d, f"part-{k}.json")
+            with open(path, "w", encoding="utf-8") as f:
+                f.write(text)
+            paths.append(path)
+        return _heliswim.wall_table_merge(paths, out)
+
+
+wall_table_validate = _documented(_heliswim.wall_table_validate, "wall_table_validate")
+wall_orbit = _documented(_heliswim.wall_orbit, "wall_orbit")
+
+
 def _stub_docs():
     """The docstrings of the type stubs (``__init__.pyi``, installed with the
     package), by function name: the one text that ``help()``, IDEs and the
@@ -320,4 +383,7 @@ __all__ = [
     "rft",
     "sweep",
     "trajectory",
+    "wall_orbit",
+    "wall_table",
+    "wall_table_validate",
 ]

@@ -49,6 +49,9 @@ __all__ = [
     "rft",
     "sweep",
     "trajectory",
+    "wall_orbit",
+    "wall_table",
+    "wall_table_validate",
 ]
 
 from .types import (
@@ -267,10 +270,68 @@ def trajectory(
     rtol: float = 1e-09,
     atol: float = 1e-12,
 ) -> Dict[str, Vec]:
-    """RFT trajectory over whole periods: 1-D arrays named like the CSV columns
-    (t, x, y, z, qw, qx, qy, qz, tail_phase, u_x, ..., motor_power). The
-    quaternion is scalar first; SciPy's ``Rotation.from_quat`` wants
-    ``np.column_stack([qx, qy, qz, qw])``."""
+    """Trajectory over whole periods of the config's model (RFT, or with
+    ``[model] kind = "wall-table"`` the wall table above its ``[wall]``):
+    1-D arrays named like the CSV columns (t, x, y, z, qw, qx, qy, qz,
+    tail_phase, u_x, ..., motor_power). The quaternion is scalar first;
+    SciPy's ``Rotation.from_quat`` wants ``np.column_stack([qx, qy, qz,
+    qw])``. With the wall table also ``wall`` (the dict of the JSON's wall
+    block: distances, ``drift_velocity``, ``turning_rate``, ``circling``,
+    ``speed_along_wall``, ``radius_of_curvature``, ``heading_per_period``)
+    and, if the swimmer left the table's range, ``stopped`` (the message;
+    the arrays hold the samples up to there)."""
+
+def wall_table(
+    cfg: ConfigLike,
+    out: Optional[Path] = None,
+    client: Optional[Any] = None,
+    shards: Optional[int] = None,
+    heights: int = 16,
+    top: Optional[float] = None,
+    pitch_max: float = 0.35,
+    pitches: int = 9,
+    rolls: int = 16,
+    held_out: int = 24,
+    seed: int = 2026,
+    dry_run: bool = False,
+) -> Dict[str, Any]:
+    """Build the swimmer's wall table (``out``, an ``.npz`` that
+    ``np.load`` opens): the boundary-integral grand resistance above a
+    plane wall over ``heights`` × ``pitches`` (within ±``pitch_max`` rad) ×
+    ``rolls``, with the error estimate from ``held_out`` points. The dict
+    of `heliswim wall-table build --json`. With a ``dask.distributed``
+    ``client`` the solves run as ``shards`` tasks (default: one per worker)
+    and are merged here, byte-identical to a one-machine build;
+    ``dry_run`` plans (solves, memory, time from one timed solve)."""
+
+def wall_orbit(
+    cfg: ConfigLike,
+    table: Optional[Path] = None,
+    max_periods: int = 5000,
+    samples_per_period: int = 32,
+    rtol: float = 1e-08,
+    settle: float = 1e-06,
+    plot: Optional[Path] = None,
+    out: Optional[Path] = None,
+) -> Dict[str, Any]:
+    """The swimmer's long-time fate above a plane wall with the wall table
+    (``table``, or the config's ``[model] table``): the dict of `heliswim
+    wall-orbit --json` — ``fate`` (``settles``, ``reaches-wall``,
+    ``escapes``, ``pitch-out-of-range``, ``undecided``), the section points
+    (``section_time``, ``section_height``, ``section_pitch``: arrays, once
+    per tail turn), ``fixed_point`` (height, pitch, ``eigenvalues`` of the
+    section map, ``stable``), ``settled`` (``radius_of_curvature``,
+    ``speed_along_wall``, ``turning_rate``, ``circling``) and ``wall``."""
+
+def wall_table_validate(
+    cfg: ConfigLike,
+    table: Path,
+    periods: int = 2,
+    rtol: float = 1e-05,
+) -> Dict[str, Any]:
+    """The wall table model against direct boundary-integral time stepping
+    from four starts, and its free-space limit at the table's top height:
+    the dict of `heliswim wall-table validate --json`."""
 
 def compare(cfg: ConfigLike, periods: int = 10) -> CompareReport:
     """Classic RFT, improved RFT (BEM-extracted HI) and boundary integral in

@@ -23,9 +23,14 @@ PYTHON_NAME = {"hi_study": None, "validate": None, "table3": None}
 CLI_ONLY = {"sweep": {"max_cases"}}
 
 
+# Commands that are subcommands on the CLI.
+CLI_COMMAND = {"wall_table": ["wall-table", "build"], "wall_table_validate": ["wall-table", "validate"]}
+
+
 def help_blocks(command):
     """`{flag: text}` of `heliswim COMMAND --help` (the long help)."""
-    text = subprocess.run([cli_path(), command.replace("_", "-"), "--help"], capture_output=True, text=True, check=True).stdout
+    words = CLI_COMMAND.get(command, [command.replace("_", "-")])
+    text = subprocess.run([cli_path(), *words, "--help"], capture_output=True, text=True, check=True).stdout
     blocks, flag = {}, None
     for line in text.splitlines():
         m = re.match(r"^\s+(?:-\w, )?--([\w-]+)", line)

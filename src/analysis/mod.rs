@@ -11,6 +11,7 @@ pub mod surrogate;
 pub mod sweep;
 pub mod validation;
 pub mod wall;
+pub mod wall_orbit;
 pub mod wall_table;
 
 pub use averages::{NetMotion, PeriodAverage, net_motion, period_average};

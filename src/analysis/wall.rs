@@ -158,6 +158,19 @@ pub fn wall_motion(traj: &Trajectory, wall: &PlaneWall, per_period: usize) -> Op
     })
 }
 
+/// The in-plane axes of a wall's pictures: `e₁` along the lab `x`
+/// projected on the wall (or `y` if `x` is nearly normal), `e₂ = n × e₁`
+/// (so counter-clockwise in the picture is the right-hand turn about `n`).
+pub fn in_plane_axes(wall: &PlaneWall) -> (Vector3<f64>, Vector3<f64>) {
+    let n = wall.normal;
+    let mut e1 = Vector3::x() - n * n.x;
+    if e1.norm() < 1e-6 {
+        e1 = Vector3::y() - n * n.y;
+    }
+    let e1 = e1.normalize();
+    (e1, n.cross(&e1))
+}
+
 /// The three series of a wall plot of one run (`(x, y)` points): the path
 /// projected on the wall, seen from the fluid side (in-plane axes `e₁`
 /// along the lab `x` projected on the wall, or `y` if `x` is nearly normal,
@@ -170,13 +183,7 @@ pub fn wall_series(
     motion: &WallMotion,
     wall: &PlaneWall,
 ) -> [Vec<(f64, f64)>; 3] {
-    let n = wall.normal;
-    let mut e1 = Vector3::x() - n * n.x;
-    if e1.norm() < 1e-6 {
-        e1 = Vector3::y() - n * n.y;
-    }
-    let e1 = e1.normalize();
-    let e2 = n.cross(&e1);
+    let (e1, e2) = in_plane_axes(wall);
     let on_wall = traj
         .samples
         .iter()

@@ -23,8 +23,8 @@ pub struct TableSettings {
     /// Heights `n_h`, uniform in `ln(h − h_ref)` from the closest
     /// admissible height to the top.
     pub heights: usize,
-    /// Top height of the body centre (length); default `h_ref` plus twice
-    /// the swimmer's axial length.
+    /// Top height of the body centre (length); default `h_ref` plus
+    /// [`TOP_LENGTHS`] swimmer lengths.
     pub top: Option<f64>,
     /// Largest pitch `|θ|` (rad).
     pub pitch_max: f64,
@@ -39,12 +39,12 @@ pub struct TableSettings {
 }
 
 impl Default for TableSettings {
-    /// 12 heights × 9 pitches over ±0.35 rad × 16 rolls, 24 held-out points:
+    /// 16 heights × 9 pitches over ±0.35 rad × 16 rolls, 24 held-out points:
     /// the base case's interpolated velocities within the 0.5 %
     /// (see the README's wall-table section for the measured estimate).
     fn default() -> Self {
         TableSettings {
-            heights: 12,
+            heights: 16,
             top: None,
             pitch_max: 0.35,
             pitches: 9,
@@ -58,10 +58,20 @@ impl Default for TableSettings {
 impl TableSettings {
     /// Check the counts and ranges (names the flag).
     pub fn check(&self) -> Result<()> {
-        crate::app::count("--heights", self.heights, 5, 200, "at most 200 heights")?;
-        crate::app::count("--pitches", self.pitches, 5, 201, "at most 201 pitches")?;
-        crate::app::count("--rolls", self.rolls, 3, 256, "at most 256 rolls")?;
-        crate::app::count("--held-out", self.held_out, 0, 10_000, "at most 10,000 points")?;
+        let count = |flag: &str, v: usize, lo: usize, hi: usize| {
+            if (lo..=hi).contains(&v) {
+                Ok(())
+            } else {
+                Err(Error::input(
+                    flag,
+                    format!("must be from {lo} to {hi} (got {v})"),
+                ))
+            }
+        };
+        count("--heights", self.heights, 5, 200)?;
+        count("--pitches", self.pitches, 5, 201)?;
+        count("--rolls", self.rolls, 3, 256)?;
+        count("--held-out", self.held_out, 0, 10_000)?;
         if !(self.pitch_max > 0.0 && self.pitch_max <= 1.2) {
             return Err(Error::input(
                 "--pitch-max",
@@ -78,6 +88,14 @@ impl TableSettings {
     }
 }
 
+/// The default top height in swimmer lengths above `h_ref`. The wall's
+/// effect on the force-free speed decays like `1/h²` far from it (base case,
+/// boundary integral, measured: 0.56 % at 6.8 D, 0.17 % at 13.6 D, 0.045 %
+/// at 27.2 D, 0.012 % at 54.4 D); at 12 lengths (37 D for the base case) it
+/// is ~0.03 %, the size of the table's own interpolation error, so a
+/// swimmer above the top has escaped the wall to the table's accuracy.
+pub const TOP_LENGTHS: f64 = 12.0;
+
 /// What a table depends on: the body, the tail and the mesh (not the
 /// fluid's viscosity, which scales `R`; not the actuation, DOFs or wall
 /// placement). The JSON and its fingerprint.
@@ -85,7 +103,7 @@ pub fn swimmer_signature(config: &Config) -> (serde_json::Value, String) {
     let v = serde_json::json!({
         "body": config.body,
         "tail": config.tail,
-        "mesh": config.mesh.clone().unwrap_or_default(),
+        "mesh": config.mesh.unwrap_or_default(),
     });
     let fp = sweep::fingerprint(&v.to_string());
     (v, fp)
@@ -180,7 +198,7 @@ pub fn plan(config: &Config, p: &Problem, s: &TableSettings) -> Result<TablePlan
     let sw = &p.swimmer;
     let href = (0.5 * sw.body.equatorial_diameter()).max(sw.tail.amplitude + sw.tail.radius);
     let (x0, x1) = sw.axial_extent();
-    let top = s.top.unwrap_or(href + 2.0 * (x1 - x0));
+    let top = s.top.unwrap_or(href + TOP_LENGTHS * (x1 - x0));
     if top <= href {
         return Err(Error::input(
             "--top",
@@ -214,9 +232,20 @@ pub fn plan(config: &Config, p: &Problem, s: &TableSettings) -> Result<TablePlan
     // A margin of 1 % of the gap, so that rounding never puts node 0 inside.
     let lowest = hi + 0.01 * (hi - href);
     if lowest >= top {
-        return Err(Error::input("--top", "is below the closest admissible height"));
+        return Err(Error::input(
+            "--top",
+            "is below the closest admissible height",
+        ));
     }
-    let grid = TableGrid::new(href, lowest, top, s.heights, s.pitch_max, s.pitches, s.rolls);
+    let grid = TableGrid::new(
+        href,
+        lowest,
+        top,
+        s.heights,
+        s.pitch_max,
+        s.pitches,
+        s.rolls,
+    );
     let (nh, nt) = (grid.heights.len(), grid.pitches.len());
     let mut admissible = vec![false; nh * nt];
     for i in 0..nh {
@@ -308,7 +337,12 @@ pub fn plan(config: &Config, p: &Problem, s: &TableSettings) -> Result<TablePlan
 /// `R_W/μ` at a task (row-major, 144 entries): one boundary-integral solve.
 pub fn solve_task(p: &Problem, plan: &TablePlan, st: &Stepper, i: usize) -> Result<Vec<f64>> {
     let t = plan.tasks[i];
-    let r = st.resistance(&node_configuration(t.height, t.pitch, t.roll, plan.distance))?;
+    let r = st.resistance(&node_configuration(
+        t.height,
+        t.pitch,
+        t.roll,
+        plan.distance,
+    ))?;
     let v: Vec<f64> = (0..12)
         .flat_map(|a| (0..12).map(move |b| (a, b)))
         .map(|(a, b)| r.0[(a, b)] / p.viscosity)
@@ -367,7 +401,7 @@ pub fn assemble(
     p: &Problem,
     plan: &TablePlan,
     results: &BTreeMap<usize, CaseResult>,
-) -> Result<(WallTable, Vec<([f64; 3], [f64; 2])>)> {
+) -> Result<(WallTable, crate::hydro::wall_table::file::HeldOut)> {
     let missing: Vec<usize> = (0..plan.tasks.len())
         .filter(|i| !results.contains_key(i))
         .collect();

@@ -37,6 +37,7 @@ pub mod rft;
 pub mod sweep;
 pub mod table3;
 pub mod validate;
+pub mod wall_orbit;
 pub mod wall_table;
 
 pub use report::{AverageReport, CalibrationReport, Conventions, TrajectoryReport};
@@ -315,5 +316,8 @@ pub fn defaults() -> serde_json::Value {
         "compare": of(compare::CompareRequest::default()),
         "validate": of(validate::ValidateRequest::default()),
         "table3": of(table3::Table3Request::default()),
+        "wall_table": of(wall_table::BuildRequest::default()),
+        "wall_table_validate": of(wall_table::ValidateRequest::default()),
+        "wall_orbit": of(wall_orbit::OrbitRequest::default()),
     })
 }

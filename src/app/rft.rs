@@ -284,7 +284,11 @@ pub fn trajectory(
                 let [a, b, c] = crate::analysis::wall::wall_series(&r.trajectory, m, w);
                 crate::output::plot::plot_wall(
                     path,
-                    &format!("{} — swimming near a plane wall ({})", input.source, model.name()),
+                    &format!(
+                        "{} — swimming near a plane wall ({})",
+                        input.source,
+                        model.name()
+                    ),
                     units,
                     &[("above the wall", [a.as_slice(), b.as_slice(), c.as_slice()])],
                 )?;

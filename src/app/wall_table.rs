@@ -38,7 +38,7 @@ pub fn read_for(path: &str, config: &Config) -> Result<WallTable> {
 }
 
 /// Read a table file (size-checked before it is read).
-pub fn read(path: &Path) -> Result<(WallTable, Vec<([f64; 3], [f64; 2])>)> {
+pub fn read(path: &Path) -> Result<(WallTable, file::HeldOut)> {
     let name = path.display().to_string();
     let len = std::fs::metadata(path)
         .map_err(|e| Error::input("model.table", format!("{name}: {e}")))?
@@ -49,7 +49,8 @@ pub fn read(path: &Path) -> Result<(WallTable, Vec<([f64; 3], [f64; 2])>)> {
             format!("{name}: {len} bytes, more than a wall table holds ({MAX_TABLE_BYTES})"),
         ));
     }
-    let bytes = std::fs::read(path).map_err(|e| Error::input("model.table", format!("{name}: {e}")))?;
+    let bytes =
+        std::fs::read(path).map_err(|e| Error::input("model.table", format!("{name}: {e}")))?;
     file::from_bytes(&bytes, &name)
 }
 
@@ -124,7 +125,7 @@ impl BuildReport {
     pub fn human(&self) -> String {
         let g = &self.grid;
         let mut s = format!(
-            "heliswim wall-table {} — {}\n  grid: {} heights {:.4}…{:.4} (uniform in ln(h − {:.4})) × {} pitches {:+.3}…{:+.3} rad × {} rolls; {} of {} (height, pitch) pairs clear the wall\n  solves: {} ({} nodes + {} held out), {} unknowns each, {} per solve × {} threads\n",
+            "heliswim wall-table {} — {}\n  grid: {} heights {:.4e}…{:.4e} (uniform in ln(h − {:.4e})) × {} pitches {:+.3}…{:+.3} rad × {} rolls; {} of {} (height, pitch) pairs clear the wall\n  solves: {} ({} nodes + {} held out), {} unknowns each, {} per solve × {} threads\n",
             self.kind,
             self.source,
             g.heights.len(),
@@ -154,7 +155,8 @@ impl BuildReport {
                 "  ran {} solves in {:.1} s{}\n",
                 self.solved_now,
                 self.seconds,
-                t.map(|t| format!(" ({t:.2} s per solve per thread)")).unwrap_or_default()
+                t.map(|t| format!(" ({t:.2} s per solve per thread)"))
+                    .unwrap_or_default()
             )),
         }
         if let Some(e) = &self.error_estimate {
@@ -264,7 +266,10 @@ pub fn build(input: &Loaded, req: &BuildRequest, progress: &dyn Progress) -> Res
         return Ok(report);
     }
     if req.out.as_os_str().is_empty() {
-        return Err(Error::input("--out", "give the table file to write (e.g. --out T.npz)"));
+        return Err(Error::input(
+            "--out",
+            "give the table file to write (e.g. --out T.npz)",
+        ));
     }
     let journal = journal_of(&req.out);
     let before = crate::analysis::sweep::read_journal(&journal, &pl.signature)?.len();
@@ -328,10 +333,13 @@ pub fn merge(parts: &[PathBuf], out: &Path, progress: &dyn Progress) -> Result<B
     for path in parts {
         let bad = |m: String| Error::input("merge", format!("{}: {m}", path.display()));
         let text = std::fs::read_to_string(path).map_err(|e| bad(e.to_string()))?;
-        let v: serde_json::Value = serde_json::from_str(&text)
-            .map_err(|_| bad("not a wall-table part (made with `heliswim wall-table build --shard K/N`)".into()))?;
+        let v: serde_json::Value = serde_json::from_str(&text).map_err(|_| {
+            bad("not a wall-table part (made with `heliswim wall-table build --shard K/N`)".into())
+        })?;
         if v["format"].as_str() != Some(PART_FORMAT) {
-            return Err(bad("not a wall-table part (made with `heliswim wall-table build --shard K/N`)".into()));
+            return Err(bad(
+                "not a wall-table part (made with `heliswim wall-table build --shard K/N`)".into(),
+            ));
         }
         let sig = v["signature"].as_str().unwrap_or("").to_string();
         let (k, n) = (
@@ -354,7 +362,10 @@ pub fn merge(parts: &[PathBuf], out: &Path, progress: &dyn Progress) -> Result<B
             }
         }
         if let Some(p0) = seen.insert(k, path.clone()) {
-            return Err(bad(format!("shard {k}/{n} given twice (also {})", p0.display())));
+            return Err(bad(format!(
+                "shard {k}/{n} given twice (also {})",
+                p0.display()
+            )));
         }
         for r in v["results"].as_array().into_iter().flatten() {
             let i = r[0].as_u64().ok_or_else(|| bad("damaged result".into()))? as usize;
@@ -373,7 +384,10 @@ pub fn merge(parts: &[PathBuf], out: &Path, progress: &dyn Progress) -> Result<B
     if !missing.is_empty() {
         return Err(Error::input(
             "merge",
-            format!("missing parts: shard {} (run `heliswim wall-table build --shard K/N` for each)", missing.join(", ")),
+            format!(
+                "missing parts: shard {} (run `heliswim wall-table build --shard K/N` for each)",
+                missing.join(", ")
+            ),
         ));
     }
     let config: Config = serde_json::from_value(config)
@@ -420,5 +434,245 @@ fn settings_of(v: &serde_json::Value) -> Result<TableSettings> {
         rolls: n("rolls")?,
         held_out: n("held_out")?,
         seed: v["seed"].as_u64().ok_or_else(bad)?,
+    })
+}
+
+/// Options of `wall-table validate`.
+#[derive(Debug, Clone, Serialize)]
+pub struct ValidateRequest {
+    /// The table to check.
+    #[serde(skip)]
+    pub table: PathBuf,
+    /// Periods of each comparison.
+    pub periods: usize,
+    /// Starts `(height factor, pitch)`: the body centre at `factor ×` the
+    /// config's `wall.distance`, pitched by `pitch` rad (`> 0`: `+x` toward
+    /// the wall). Default: the config's placement, 15 % lower pitched toward
+    /// the wall, 20 % higher pitched away, 60 % higher slightly toward.
+    #[serde(skip)]
+    pub starts: Vec<(f64, f64)>,
+    /// Relative tolerance of both integrations.
+    pub rtol: f64,
+}
+
+impl Default for ValidateRequest {
+    /// Two periods from each start.
+    fn default() -> Self {
+        ValidateRequest {
+            table: PathBuf::new(),
+            periods: 2,
+            starts: vec![(1.0, 0.0), (0.85, 0.1), (1.2, -0.1), (1.6, 0.05)],
+            rtol: super::bem::BemRequest::default().rtol,
+        }
+    }
+}
+
+/// One start of a validation.
+#[derive(Debug, Clone, Serialize)]
+pub struct StartComparison {
+    /// Initial height of the body centre (length).
+    pub height: f64,
+    /// Initial pitch (rad).
+    pub pitch: f64,
+    /// The wall block of the table model's run.
+    pub table: crate::analysis::wall::WallMotion,
+    /// The wall block of direct time stepping (boundary integral re-solved at every stage).
+    pub direct: crate::analysis::wall::WallMotion,
+    /// `|Δ turning rate| / |direct|`.
+    pub turning_rate_error: Option<f64>,
+    /// `|Δ drift| / |direct|`.
+    pub drift_error: f64,
+    /// `|Δ speed along the wall| / direct`.
+    pub speed_error: f64,
+    /// Distance between the final positions, in body lengths.
+    pub position_error: f64,
+    /// Seconds per period: table model, direct stepping (same run).
+    pub seconds_per_period: [f64; 2],
+}
+
+/// `wall-table validate`: the table model against direct time stepping.
+#[derive(Debug, Clone, Serialize)]
+pub struct ValidateReport {
+    /// Config source.
+    pub source: String,
+    /// The table file.
+    pub table: PathBuf,
+    /// Periods per comparison.
+    pub periods: usize,
+    /// Per start.
+    pub starts: Vec<StartComparison>,
+    /// At the table's top height (θ = 0), the largest relative difference
+    /// over the tabulated rolls between the table's force-free `[U, Ω]`
+    /// and the free-space boundary-integral model's: the wall's effect
+    /// left where the table ends.
+    pub top_height: f64,
+    /// `[|ΔU|/|U|, |ΔΩ|/|Ω|]` there.
+    pub free_space_difference: [f64; 2],
+}
+
+impl ValidateReport {
+    /// The comparison as a Markdown table (what the README shows).
+    pub fn human(&self) -> String {
+        let mut s = format!(
+            "heliswim wall-table validate — {} with {} ({} periods each; table model vs direct boundary-integral time stepping, same mesh)\n\n| start h, θ | turning rate: table / direct | drift: table / direct | speed along wall: table / direct | Δ position after {} periods | s per period: table / direct |\n|---|---|---|---|---|---|\n",
+            self.source,
+            self.table.display(),
+            self.periods,
+            self.periods
+        );
+        for c in &self.starts {
+            let pct = |x: Option<f64>| {
+                x.map(|v| format!("{:.2} %", 100.0 * v))
+                    .unwrap_or("—".into())
+            };
+            s.push_str(&format!(
+                "| {:.3}, {:+.2} | {} / {} ({}) | {:.4e} / {:.4e} ({}) | {:.5} / {:.5} ({}) | {:.1e} | {:.4} / {:.2} |\n",
+                c.height,
+                c.pitch,
+                c.table.turning_rate.map(|v| format!("{v:.4e}")).unwrap_or("—".into()),
+                c.direct.turning_rate.map(|v| format!("{v:.4e}")).unwrap_or("—".into()),
+                pct(c.turning_rate_error),
+                c.table.drift_velocity,
+                c.direct.drift_velocity,
+                pct(Some(c.drift_error)),
+                c.table.speed_along_wall,
+                c.direct.speed_along_wall,
+                pct(Some(c.speed_error)),
+                c.position_error,
+                c.seconds_per_period[0],
+                c.seconds_per_period[1],
+            ));
+        }
+        s.push_str(&format!(
+            "\nAt the top height {:.4} (θ = 0): table vs free-space boundary integral, largest over the rolls: |ΔU|/|U| = {:.2e}, |ΔΩ|/|Ω| = {:.2e}\n",
+            self.top_height, self.free_space_difference[0], self.free_space_difference[1]
+        ));
+        s
+    }
+}
+
+/// `heliswim wall-table validate`: from each start, the table model and
+/// direct boundary-integral time stepping over the same duration (periods
+/// of the relative rotation at the start) with the same integrator
+/// settings and samples; then the free-space limit at the top height.
+pub fn validate(
+    input: &Loaded,
+    req: &ValidateRequest,
+    progress: &dyn Progress,
+) -> Result<ValidateReport> {
+    use crate::hydro::Configuration;
+    use crate::hydro::bem::stepping::Stepper;
+    use crate::kinematics::{Sampling, Tolerances, TrajectoryOptions};
+    super::count("--periods", req.periods, 1, 1000, "at most 1000 periods")?;
+    crate::error::positive("--rtol", req.rtol)?;
+    let base = build_config(&input.config);
+    let w0 = base.wall.ok_or_else(|| {
+        Error::input(
+            "wall",
+            "validation needs a [wall] table (the placement to start from)",
+        )
+    })?;
+    let table_path = req.table.display().to_string();
+    let samples = 16;
+    let mut starts = Vec::new();
+    for &(factor, pitch) in &req.starts {
+        crate::error::positive("starts.height", factor)?;
+        // Pitch θ > 0 (+x toward the wall) with the swimmer at the lab
+        // origin along +x: the normal turned by θ about y, n = (−sin θ, 0, cos θ).
+        let mut c = base.clone();
+        c.wall = Some(crate::config::WallSpec {
+            normal: [-pitch.sin(), 0.0, pitch.cos()],
+            distance: factor * w0.distance,
+        });
+        let p = super::problem(&c)?;
+        let mut ct = c.clone();
+        ct.model.kind = ModelKind::WallTable;
+        ct.model.table = Some(table_path.clone());
+        let pt = super::problem(&ct)?;
+        let tm = pt.wall_table_model()?;
+        let wall = c.wall.as_ref().expect("set above");
+        progress.begin(1, "meshing the swimmer");
+        let st = Stepper::with(&p.swimmer, p.viscosity, &p.mesh, None, Some(wall));
+        progress.finish();
+        let st = st?;
+        let period = 2.0 * std::f64::consts::PI
+            / crate::swim::solve_at(&st, &Configuration::at_phase(0.0), &p.actuation, &p.dofs)?
+                .motor_rate
+                .abs();
+        let opts = TrajectoryOptions {
+            duration: period * req.periods as f64,
+            intervals: super::rft::intervals(req.periods, samples)?,
+            tolerances: Tolerances {
+                rtol: req.rtol,
+                atol: req.rtol * 1e-3,
+            },
+            length_scale: p.swimmer.body.axial_length(),
+            sampling: Sampling::Interpolated,
+        };
+        let t0 = std::time::Instant::now();
+        let tt = super::rft::run_trajectory(&tm, &pt, &opts, progress)?;
+        let t_table = t0.elapsed().as_secs_f64();
+        let t0 = std::time::Instant::now();
+        let td = super::rft::run_trajectory(&st, &p, &opts, progress)?;
+        let t_direct = t0.elapsed().as_secs_f64();
+        for (name, t) in [("table model", &tt), ("direct stepping", &td)] {
+            if let Some(m) = &t.stopped {
+                return Err(Error::Contact(format!(
+                    "start h = {:.4e}, θ = {pitch}: the {name} run stopped: {m}",
+                    wall.distance
+                )));
+            }
+        }
+        let motion = |t: &crate::kinematics::Trajectory| {
+            crate::analysis::wall::wall_motion(t, &tm.wall, samples)
+                .ok_or_else(|| Error::NoConvergence("fewer than one period computed".into()))
+        };
+        let (a, b) = (motion(&tt)?, motion(&td)?);
+        let rel = |x: f64, y: f64| (x - y).abs() / y.abs().max(f64::MIN_POSITIVE);
+        let end = |t: &crate::kinematics::Trajectory| t.samples.last().map(|s| s.position);
+        let dpos = match (end(&tt), end(&td)) {
+            (Some(x), Some(y)) => (x - y).norm() / p.swimmer.body.axial_length(),
+            _ => f64::NAN,
+        };
+        starts.push(StartComparison {
+            height: wall.distance,
+            pitch,
+            turning_rate_error: match (a.turning_rate, b.turning_rate) {
+                (Some(x), Some(y)) => Some(rel(x, y)),
+                _ => None,
+            },
+            drift_error: rel(a.drift_velocity, b.drift_velocity),
+            speed_error: rel(a.speed_along_wall, b.speed_along_wall),
+            position_error: dpos,
+            seconds_per_period: [t_table / req.periods as f64, t_direct / req.periods as f64],
+            table: a,
+            direct: b,
+        });
+    }
+    // The free-space limit at the top height.
+    let mut cf = base.clone();
+    cf.wall = None;
+    let pf = super::problem(&cf)?;
+    progress.begin(1, "free-space boundary-integral solve");
+    let free = pf.bem_model();
+    progress.finish();
+    let free = free?;
+    let (table, _) = read(&req.table)?;
+    let top = *table.grid.heights.last().expect("grid has heights");
+    let mut diff = [0.0f64; 2];
+    for k in 0..table.grid.rolls {
+        let chi = table.grid.roll(k);
+        let rt = table.interpolate(top, 0.0, chi)? * pf.viscosity;
+        let rf = crate::hydro::Hydrodynamics::resistance(&free, &Configuration::at_phase(chi))?.0;
+        let e = crate::analysis::wall_table::velocity_errors(&pf, &rf, &rt)?;
+        diff = [diff[0].max(e[0]), diff[1].max(e[1])];
+    }
+    Ok(ValidateReport {
+        source: input.source.clone(),
+        table: req.table.clone(),
+        periods: req.periods,
+        starts,
+        top_height: top,
+        free_space_difference: diff,
     })
 }

@@ -15,4 +15,6 @@ pub mod integrator;
 pub mod trajectory;
 
 pub use integrator::{DormandPrince, Stats, Tolerances};
-pub use trajectory::{Sample, Sampling, Trajectory, TrajectoryOptions, simulate};
+pub use trajectory::{
+    Sample, Sampling, State, Trajectory, TrajectoryOptions, simulate, simulate_from,
+};

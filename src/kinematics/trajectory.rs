@@ -190,6 +190,19 @@ pub fn simulate(
     opts: &TrajectoryOptions,
     progress: &mut dyn FnMut(usize, usize),
 ) -> Result<Trajectory> {
+    simulate_from(model, act, dofs, opts, initial_state(), progress)
+}
+
+/// [`simulate`] from the state `start` (`[r, q (w, i, j, k), ψ]`, lab
+/// frame) at `t = 0`: to continue a run, or to start it elsewhere.
+pub fn simulate_from(
+    model: &dyn Hydrodynamics,
+    act: &Actuation,
+    dofs: &DofMask,
+    opts: &TrajectoryOptions,
+    start: State,
+    progress: &mut dyn FnMut(usize, usize),
+) -> Result<Trajectory> {
     crate::error::positive("trajectory.duration", opts.duration)?;
     if opts.intervals == 0 {
         return Err(Error::input(
@@ -200,7 +213,9 @@ pub fn simulate(
     let l = opts.length_scale;
     let scale = State::from_column_slice(&[l, l, l, 1.0, 1.0, 1.0, 1.0, 1.0]);
     let mut dp = DormandPrince::<8>::new(opts.tolerances, scale);
-    let mut y = initial_state();
+    all_finite("trajectory start", start.as_slice())?;
+    let mut y = start;
+    normalise(&mut y);
     let solver = Solver::new(model, act, dofs)?;
     let mut samples = Vec::with_capacity(opts.intervals + 1);
     samples.push(sample(&solver, 0.0, &y)?);

@@ -400,6 +400,35 @@ pub(crate) enum Command {
         #[command(subcommand)]
         action: WallTableAction,
     },
+    /// The swimmer's long-time fate above a plane wall with the wall table model: integrate until height and pitch settle (a circling orbit, with its radius and the stability of the section map), or it reaches the wall, or escapes.
+    WallOrbit {
+        #[command(flatten)]
+        input: Input,
+        /// The wall table (.npz; default: the config's model.table).
+        #[arg(long)]
+        table: Option<PathBuf>,
+        /// Most periods to integrate.
+        #[arg(long, default_value_t = app::wall_orbit::OrbitRequest::default().max_periods)]
+        max_periods: usize,
+        /// Output samples per period.
+        #[arg(long, default_value_t = app::wall_orbit::OrbitRequest::default().samples_per_period)]
+        samples_per_period: usize,
+        /// Relative tolerance of the integrator.
+        #[arg(long, default_value_t = app::wall_orbit::OrbitRequest::default().rtol)]
+        rtol: f64,
+        /// Settled when successive section points differ by less than this (height in body lengths, pitch in rad).
+        #[arg(long, default_value_t = app::wall_orbit::OrbitRequest::default().settle)]
+        settle: f64,
+        /// Plot height and pitch against time and the path seen from the fluid side (.svg or .png).
+        #[arg(long)]
+        plot: Option<PathBuf>,
+        /// Write the whole run as CSV.
+        #[arg(long)]
+        out: Option<PathBuf>,
+        /// Print JSON instead of a summary.
+        #[arg(long)]
+        json: bool,
+    },
     /// List or show the presets (every case of the paper).
     Presets {
         #[command(subcommand)]
@@ -458,6 +487,25 @@ pub(crate) enum WallTableAction {
         #[arg(long)]
         shard: Option<String>,
         /// Print JSON instead of a summary.
+        #[arg(long)]
+        json: bool,
+    },
+    /// The table model against direct boundary-integral time stepping from several starts (heights between nodes, pitched toward and away from the wall), and its free-space limit at the top height.
+    Validate {
+        #[command(flatten)]
+        input: Input,
+        #[command(flatten)]
+        bem: BemArgs,
+        /// The table (.npz) built for this config's swimmer and mesh.
+        #[arg(long)]
+        table: PathBuf,
+        /// Periods per comparison.
+        #[arg(long, default_value_t = app::wall_table::ValidateRequest::default().periods)]
+        periods: usize,
+        /// Relative tolerance of both integrations.
+        #[arg(long, default_value_t = app::wall_table::ValidateRequest::default().rtol)]
+        rtol: f64,
+        /// Print JSON instead of the Markdown table.
         #[arg(long)]
         json: bool,
     },

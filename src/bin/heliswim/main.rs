@@ -438,6 +438,29 @@ fn run(cmd: &Command) -> Result<()> {
             let r = app::table3::table3(&names, !quick, &bar)?;
             emit(&r, *json, |r| r.human())
         }
+        Command::WallOrbit {
+            input,
+            table,
+            max_periods,
+            samples_per_period,
+            rtol,
+            settle,
+            plot,
+            out,
+            json,
+        } => {
+            let req = app::wall_orbit::OrbitRequest {
+                table: table.clone(),
+                max_periods: *max_periods,
+                samples_per_period: *samples_per_period,
+                rtol: *rtol,
+                settle: *settle,
+                plot: plot.clone(),
+                out: out.clone(),
+            };
+            let r = app::wall_orbit::wall_orbit(&input.load()?, &req, &bar)?;
+            emit(&r, *json, |r| r.human())
+        }
         Command::WallTable { action } => match action {
             WallTableAction::Build {
                 input,
@@ -474,6 +497,25 @@ fn run(cmd: &Command) -> Result<()> {
                     dry_run: bem.dry_run,
                 };
                 let r = app::wall_table::build(&l, &req, &bar)?;
+                emit(&r, *json, |r| r.human())
+            }
+            WallTableAction::Validate {
+                input,
+                bem,
+                table,
+                periods,
+                rtol,
+                json,
+            } => {
+                let mut l = input.load()?;
+                bem.overrides().apply(&mut l.config)?;
+                let req = app::wall_table::ValidateRequest {
+                    table: table.clone(),
+                    periods: *periods,
+                    rtol: *rtol,
+                    ..Default::default()
+                };
+                let r = app::wall_table::validate(&l, &req, &bar)?;
                 emit(&r, *json, |r| r.human())
             }
             WallTableAction::Merge { parts, out, json } => {

@@ -23,6 +23,10 @@ use crate::error::{Error, Result};
 use npyz::WriterBuilder;
 use std::io::{Cursor, Read, Seek};
 
+/// Held-out points: `(h, θ, χ)` and the relative errors of the
+/// interpolated force-free `U` and `Ω` there.
+pub type HeldOut = Vec<([f64; 3], [f64; 2])>;
+
 /// The `metadata.format` value.
 pub const FORMAT: &str = "heliswim-wall-table";
 /// The `metadata.format_version` this build writes and reads.
@@ -55,7 +59,11 @@ fn put<T: npyz::AutoSerialize + Copy>(
 /// The table's bytes. `held_out`: `(h, θ, χ)` and the two relative errors.
 pub fn to_bytes(t: &WallTable, held_out: &[([f64; 3], [f64; 2])]) -> Result<Vec<u8>> {
     let g = &t.grid;
-    let (nh, nt, nr) = (g.heights.len() as u64, g.pitches.len() as u64, g.rolls as u64);
+    let (nh, nt, nr) = (
+        g.heights.len() as u64,
+        g.pitches.len() as u64,
+        g.rolls as u64,
+    );
     let mut npz = npyz::npz::NpzWriter::new(Cursor::new(Vec::new()));
     put(&mut npz, "heights", &[nh], &g.heights)?;
     put(&mut npz, "pitches", &[nt], &g.pitches)?;
@@ -104,17 +112,18 @@ fn read_array<T: npyz::Deserialize, R: Read + Seek>(
 
 /// Read a table written by [`to_bytes`] (`path` names it in messages).
 /// Every array's shape is checked against the axes before its data is read.
-pub fn from_bytes(bytes: &[u8], path: &str) -> Result<(WallTable, Vec<([f64; 3], [f64; 2])>)> {
+pub fn from_bytes(bytes: &[u8], path: &str) -> Result<(WallTable, HeldOut)> {
     let mut npz = npyz::npz::NpzArchive::new(Cursor::new(bytes)).map_err(|e| {
         Error::input(
             "model.table",
-            format!("{path}: not an .npz archive ({e}); build one with `heliswim wall-table build`"),
+            format!(
+                "{path}: not an .npz archive ({e}); build one with `heliswim wall-table build`"
+            ),
         )
     })?;
     let meta: Vec<u8> = read_array(&mut npz, path, "metadata", None)?;
-    let metadata: serde_json::Value = serde_json::from_slice(&meta).map_err(|e| {
-        Error::input("model.table", format!("{path}: metadata is not JSON ({e})"))
-    })?;
+    let metadata: serde_json::Value = serde_json::from_slice(&meta)
+        .map_err(|e| Error::input("model.table", format!("{path}: metadata is not JSON ({e})")))?;
     if metadata["format"].as_str() != Some(FORMAT) {
         return Err(Error::input(
             "model.table",
@@ -133,12 +142,16 @@ pub fn from_bytes(bytes: &[u8], path: &str) -> Result<(WallTable, Vec<([f64; 3],
     let heights: Vec<f64> = read_array(&mut npz, path, "heights", None)?;
     let pitches: Vec<f64> = read_array(&mut npz, path, "pitches", None)?;
     let rolls: Vec<f64> = read_array(&mut npz, path, "rolls", None)?;
-    let (nh, nt, nr) = (heights.len() as u64, pitches.len() as u64, rolls.len() as u64);
+    let (nh, nt, nr) = (
+        heights.len() as u64,
+        pitches.len() as u64,
+        rolls.len() as u64,
+    );
     let values: Vec<f64> = read_array(&mut npz, path, "resistance", Some(&[nh, nt, nr, 12, 12]))?;
     let adm: Vec<u8> = read_array(&mut npz, path, "admissible", Some(&[nh, nt]))?;
     let pts: Vec<f64> = read_array(&mut npz, path, "held_out_points", None)?;
     let errs: Vec<f64> = read_array(&mut npz, path, "held_out_errors", None)?;
-    if pts.len() % 3 != 0 || errs.len() * 3 != pts.len() * 2 {
+    if !pts.len().is_multiple_of(3) || errs.len() * 3 != pts.len() * 2 {
         return Err(Error::input(
             "model.table",
             format!("{path}: held-out arrays of inconsistent sizes"),

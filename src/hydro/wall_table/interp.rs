@@ -127,7 +127,7 @@ pub fn fourier_coefficients(values: &[f64], n: usize, width: usize, out: &mut [f
         let chi = 2.0 * std::f64::consts::PI * j as f64 / n as f64;
         fourier_basis(chi, n, &mut basis);
         for (m, b) in basis.iter().enumerate() {
-            let scale = if m == 0 || (n % 2 == 0 && m == n - 1) {
+            let scale = if m == 0 || (n.is_multiple_of(2) && m == n - 1) {
                 1.0 / n as f64
             } else {
                 2.0 / n as f64

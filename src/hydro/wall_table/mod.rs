@@ -69,7 +69,15 @@ pub struct TableGrid {
 impl TableGrid {
     /// A grid of `nh` heights from `lo` to `hi` (uniform in `ln(h − href)`),
     /// `nt` pitches over `[−pitch_max, pitch_max]` and `nr` rolls.
-    pub fn new(href: f64, lo: f64, hi: f64, nh: usize, pitch_max: f64, nt: usize, nr: usize) -> Self {
+    pub fn new(
+        href: f64,
+        lo: f64,
+        hi: f64,
+        nh: usize,
+        pitch_max: f64,
+        nt: usize,
+        nr: usize,
+    ) -> Self {
         let (u0, u1) = ((lo - href).ln(), (hi - href).ln());
         let heights = (0..nh)
             .map(|i| {
@@ -336,7 +344,11 @@ impl WallTable {
         };
         let j_cell = (st.floor() as usize).min(nt - 2);
         let too_close = || {
-            let j = if st - j_cell as f64 > 0.5 { j_cell + 1 } else { j_cell };
+            let j = if st - j_cell as f64 > 0.5 {
+                j_cell + 1
+            } else {
+                j_cell
+            };
             let lo = self.lowest[j].min(nh - 1);
             Error::Contact(format!(
                 "the swimmer came closer to the wall than the table resolves at pitch {theta:.4e} rad: height {h:.4e}, lowest admissible {:.4e} (each boundary-integral panel one of its sizes from the wall; refine the mesh to go closer)",

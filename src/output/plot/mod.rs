@@ -579,6 +579,44 @@ pub fn plot_wall(path: &Path, title: &str, system: System, runs: &[WallRun<'_>])
     )
 }
 
+/// Plot a long run above a plane wall: the path seen from the fluid side
+/// (`[path, height, pitch]`: in-plane `(e₁, e₂)` points, then the section
+/// points' height and pitch in degrees against time).
+pub fn plot_wall_orbit(
+    path: &Path,
+    title: &str,
+    system: System,
+    series: [&[(f64, f64)]; 3],
+) -> Result<()> {
+    let len = Quantity::Length;
+    let one = |k: usize| vec![("wall table", series[k].to_vec())];
+    plot_grid(
+        path,
+        title,
+        system,
+        &[
+            (
+                "path on the wall, seen from the fluid side",
+                axis("along e₁", len),
+                axis("along e₂", len),
+                one(0),
+            ),
+            (
+                "height of the body centre, once per tail turn",
+                axis("t", Quantity::Time),
+                axis("height", len),
+                one(1),
+            ),
+            (
+                "pitch toward the wall, once per tail turn",
+                axis("t", Quantity::Time),
+                axis("pitch (deg)", Quantity::Number),
+                one(2),
+            ),
+        ],
+    )
+}
+
 #[cfg(test)]
 mod tests {
     use super::tick;

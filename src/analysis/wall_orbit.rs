@@ -1,0 +1,376 @@
+//! Long-time behaviour above a plane wall: does the swimmer settle into a
+//! circling orbit at a height and pitch, reach the wall, or escape?
+//!
+//! With a wall model whose resistance depends only on the height `h`, the
+//! pitch `θ` and the tail's roll `χ` relative to the wall frame
+//! ([`crate::hydro::wall_table`]), the motion of `(h, θ, χ)` is autonomous
+//! (translations along the wall and turns about its normal are
+//! symmetries), and `χ` advances monotonically at about the tail's spin.
+//! The Poincaré section `χ ≡ 0 (mod 2π)` turns it into a map
+//! `P: (h, θ) ↦ (h, θ)` one tail turn later (Guckenheimer & Holmes 1983,
+//! §1.5). A circling orbit is a fixed point of `P`; it is stable when both
+//! eigenvalues of `DP` lie inside the unit circle. The run integrates until
+//! the section points settle (or the swimmer leaves the model's range:
+//! toward the wall or above it), then refines the fixed point by Newton's
+//! method on `P(x) − x` with a finite-difference `DP`, whose eigenvalues
+//! it reports.
+
+use crate::error::{Error, Result};
+use crate::hydro::Hydrodynamics;
+use crate::hydro::bem::PlaneWall;
+use crate::hydro::wall_table::WallPose;
+use crate::kinematics::{
+    Sampling, State, Tolerances, Trajectory, TrajectoryOptions, simulate_from,
+};
+use crate::swim::{Actuation, DofMask};
+use nalgebra::{Matrix2, Matrix3, UnitQuaternion, Vector2, Vector3};
+use serde::Serialize;
+
+/// Options of an orbit search.
+#[derive(Debug, Clone, Copy, PartialEq, Serialize)]
+pub struct OrbitOptions {
+    /// Most periods (of the relative rotation at the start) to integrate.
+    pub max_periods: usize,
+    /// Periods per integration chunk (the settling test runs between chunks).
+    pub chunk: usize,
+    /// Output samples per period (the section crossings are interpolated between them).
+    pub samples_per_period: usize,
+    /// Relative tolerance of the integrator.
+    pub rtol: f64,
+    /// Settled when successive section points differ by less than this
+    /// (height in body lengths, pitch in rad).
+    pub settle: f64,
+}
+
+impl Default for OrbitOptions {
+    fn default() -> Self {
+        OrbitOptions {
+            max_periods: 5000,
+            chunk: 50,
+            samples_per_period: 32,
+            rtol: 1e-8,
+            settle: 1e-6,
+        }
+    }
+}
+
+/// A point of the section `χ ≡ 0`.
+#[derive(Debug, Clone, Copy, PartialEq, Serialize)]
+pub struct SectionPoint {
+    /// Time of the crossing.
+    pub time: f64,
+    /// Height of the body centre.
+    pub height: f64,
+    /// Pitch (rad).
+    pub pitch: f64,
+}
+
+/// How a long run ends.
+#[derive(Debug, Clone, PartialEq, Serialize)]
+#[serde(rename_all = "kebab-case")]
+pub enum Fate {
+    /// The section points converged: a stable circling orbit.
+    Settles,
+    /// The swimmer came to the closest distance the model resolves.
+    ReachesWall,
+    /// The swimmer rose above the model's top height.
+    Escapes,
+    /// The pitch left the model's range.
+    PitchOutOfRange,
+    /// Neither within the periods allowed.
+    Undecided,
+}
+
+/// A fixed point of the section map.
+#[derive(Debug, Clone, PartialEq, Serialize)]
+pub struct FixedPoint {
+    /// Height (length).
+    pub height: f64,
+    /// Pitch (rad).
+    pub pitch: f64,
+    /// `|P(x) − x|` at the answer (height in body lengths and pitch in rad).
+    pub residual: f64,
+    /// Eigenvalues of `DP` (re, im).
+    pub eigenvalues: [[f64; 2]; 2],
+    /// Both inside the unit circle.
+    pub stable: bool,
+    /// Time of one return (one tail turn relative to the wall frame).
+    pub return_time: f64,
+}
+
+/// The outcome.
+#[derive(Debug, Clone)]
+pub struct Orbit {
+    /// How it ended.
+    pub fate: Fate,
+    /// Why the integration stopped early, if it did.
+    pub stopped: Option<String>,
+    /// Every section point, in order.
+    pub section: Vec<SectionPoint>,
+    /// The fixed point (when found).
+    pub fixed_point: Option<FixedPoint>,
+    /// The whole run.
+    pub trajectory: Trajectory,
+    /// Periods integrated.
+    pub periods: usize,
+}
+
+/// The roll `χ = β + ψ` of every sample (unwrapped), and `(h, θ)`.
+fn section_coordinates(t: &Trajectory, wall: &PlaneWall) -> Vec<(f64, f64, f64, f64)> {
+    let mut out: Vec<(f64, f64, f64, f64)> = Vec::with_capacity(t.samples.len());
+    for s in &t.samples {
+        let cfg = crate::hydro::Configuration {
+            tail_phase: s.tail_phase,
+            position: s.position,
+            orientation: s.orientation,
+        };
+        let p = WallPose::of(&cfg, wall);
+        let mut chi = p.body_roll + s.tail_phase;
+        if let Some(prev) = out.last() {
+            let tau = 2.0 * std::f64::consts::PI;
+            chi += tau * ((prev.1 - chi) / tau).round();
+        }
+        out.push((s.time, chi, p.height, p.pitch));
+    }
+    out
+}
+
+/// Crossings of `χ = 2πk` (linear between samples), after time `after`.
+fn crossings(t: &Trajectory, wall: &PlaneWall, after: f64) -> Vec<SectionPoint> {
+    let c = section_coordinates(t, wall);
+    let tau = 2.0 * std::f64::consts::PI;
+    let mut out = Vec::new();
+    for w in c.windows(2) {
+        let (a, b) = (w[0], w[1]);
+        let (ka, kb) = ((a.1 / tau).floor(), (b.1 / tau).floor());
+        if kb > ka && b.1 != a.1 {
+            let f = (kb * tau - a.1) / (b.1 - a.1);
+            let time = a.0 + f * (b.0 - a.0);
+            if time > after {
+                out.push(SectionPoint {
+                    time,
+                    height: a.2 + f * (b.2 - a.2),
+                    pitch: a.3 + f * (b.3 - a.3),
+                });
+            }
+        }
+    }
+    out
+}
+
+/// The state at height `h`, pitch `θ`, roll 0 above `wall` (body frame =
+/// wall frame, tail phase 0).
+pub fn state_at(wall: &PlaneWall, h: f64, theta: f64) -> State {
+    let n = wall.normal;
+    let mut t1 = Vector3::x() - n * n.x;
+    if t1.norm() < 1e-6 {
+        t1 = Vector3::y() - n * n.y;
+    }
+    let t1 = t1.normalize();
+    let t2 = n.cross(&t1);
+    let w = Matrix3::from_columns(&[t1, t2, n])
+        * UnitQuaternion::from_axis_angle(&Vector3::y_axis(), theta)
+            .to_rotation_matrix()
+            .into_inner();
+    let q = UnitQuaternion::from_matrix(&w);
+    let r = wall.origin + n * h;
+    State::from_column_slice(&[r.x, r.y, r.z, q.w, q.i, q.j, q.k, 0.0])
+}
+
+fn end_state(t: &Trajectory) -> Option<State> {
+    t.samples.last().map(|s| {
+        let (r, q) = (s.position, s.orientation);
+        State::from_column_slice(&[r.x, r.y, r.z, q.w, q.i, q.j, q.k, s.tail_phase])
+    })
+}
+
+fn fate_of(stop: &str) -> Fate {
+    if stop.contains("rose above") {
+        Fate::Escapes
+    } else if stop.contains("pitch") && stop.contains("left") {
+        Fate::PitchOutOfRange
+    } else {
+        Fate::ReachesWall
+    }
+}
+
+/// Follow the swimmer from the lab origin (the model's placement) until
+/// it settles, leaves the model's range, or `max_periods` pass; then look
+/// for the section map's fixed point near the last section point.
+#[allow(clippy::too_many_arguments)]
+pub fn follow(
+    model: &dyn Hydrodynamics,
+    wall: &PlaneWall,
+    act: &Actuation,
+    dofs: &DofMask,
+    period: f64,
+    length: f64,
+    o: &OrbitOptions,
+    progress: &mut dyn FnMut(usize, usize),
+) -> Result<Orbit> {
+    crate::error::positive("period", period)?;
+    let opts = |periods: usize| TrajectoryOptions {
+        duration: period * periods as f64,
+        intervals: periods * o.samples_per_period,
+        tolerances: Tolerances {
+            rtol: o.rtol,
+            atol: o.rtol * 1e-3,
+        },
+        length_scale: length,
+        sampling: Sampling::OnSteps,
+    };
+    let mut y = crate::kinematics::trajectory::initial_state();
+    let mut all: Option<Trajectory> = None;
+    let mut section: Vec<SectionPoint> = Vec::new();
+    let (mut done, mut fate, mut stopped) = (0usize, Fate::Undecided, None);
+    while done < o.max_periods {
+        let n = o.chunk.min(o.max_periods - done);
+        let t0 = done as f64 * period;
+        let mut part = simulate_from(model, act, dofs, &opts(n), y, &mut |i, _| {
+            progress(
+                done * o.samples_per_period + i,
+                o.max_periods * o.samples_per_period,
+            )
+        })?;
+        for s in &mut part.samples {
+            s.time += t0;
+        }
+        let after = section
+            .last()
+            .map_or(f64::NEG_INFINITY, |s| s.time + 1e-12 * period);
+        // Crossings inside this chunk (its first sample is the last of the previous).
+        section.extend(crossings(&part, wall, after));
+        let next = end_state(&part);
+        stopped = part.stopped.clone();
+        all = Some(match all {
+            None => part,
+            Some(mut a) => {
+                a.samples.extend(part.samples.into_iter().skip(1));
+                a.stats.accepted += part.stats.accepted;
+                a.stats.rejected += part.stats.rejected;
+                a.stats.evaluations += part.stats.evaluations;
+                a.stopped = part.stopped;
+                a
+            }
+        });
+        done += n;
+        if let Some(m) = &stopped {
+            fate = fate_of(m);
+            break;
+        }
+        if let [.., a, b] = section.as_slice()
+            && (b.height - a.height).abs() < o.settle * length
+            && (b.pitch - a.pitch).abs() < o.settle
+        {
+            fate = Fate::Settles;
+            break;
+        }
+        y = next.ok_or_else(|| Error::NoConvergence("empty trajectory".into()))?;
+    }
+    let trajectory = all.ok_or_else(|| Error::NoConvergence("no periods integrated".into()))?;
+    let fixed_point = if fate == Fate::Settles || fate == Fate::Undecided {
+        match section.as_slice() {
+            [.., a, b] => fixed_point(model, wall, act, dofs, b, b.time - a.time, length, o).ok(),
+            _ => None,
+        }
+    } else {
+        None
+    };
+    Ok(Orbit {
+        fate,
+        stopped,
+        section,
+        fixed_point,
+        trajectory,
+        periods: done,
+    })
+}
+
+/// `P(x)`: one return from `(h, θ, χ = 0)`.
+#[allow(clippy::too_many_arguments)]
+fn section_map(
+    model: &dyn Hydrodynamics,
+    wall: &PlaneWall,
+    act: &Actuation,
+    dofs: &DofMask,
+    x: Vector2<f64>,
+    ret: f64,
+    length: f64,
+    o: &OrbitOptions,
+) -> Result<(Vector2<f64>, f64)> {
+    let opts = TrajectoryOptions {
+        duration: 1.5 * ret,
+        intervals: 3 * o.samples_per_period,
+        tolerances: Tolerances {
+            rtol: 1e-11,
+            atol: 1e-14,
+        },
+        length_scale: length,
+        sampling: Sampling::OnSteps,
+    };
+    let t = simulate_from(
+        model,
+        act,
+        dofs,
+        &opts,
+        state_at(wall, x[0], x[1]),
+        &mut |_, _| {},
+    )?;
+    if let Some(m) = &t.stopped {
+        return Err(Error::Contact(m.clone()));
+    }
+    let c = crossings(&t, wall, 1e-9 * ret);
+    let p = c.first().ok_or_else(|| {
+        Error::NoConvergence("no return to the section within 1.5 returns".into())
+    })?;
+    Ok((Vector2::new(p.height, p.pitch), p.time))
+}
+
+/// Newton's method on `P(x) − x` from the section point `s`.
+#[allow(clippy::too_many_arguments)]
+fn fixed_point(
+    model: &dyn Hydrodynamics,
+    wall: &PlaneWall,
+    act: &Actuation,
+    dofs: &DofMask,
+    s: &SectionPoint,
+    ret: f64,
+    length: f64,
+    o: &OrbitOptions,
+) -> Result<FixedPoint> {
+    let mut x = Vector2::new(s.height, s.pitch);
+    let scale = Vector2::new(length, 1.0);
+    let d = 1e-5;
+    for _ in 0..10 {
+        let (px, rt) = section_map(model, wall, act, dofs, x, ret, length, o)?;
+        let mut j = Matrix2::zeros();
+        for k in 0..2 {
+            let mut xk = x;
+            xk[k] += d * scale[k];
+            let (pk, _) = section_map(model, wall, act, dofs, xk, ret, length, o)?;
+            j.set_column(k, &((pk - px) / (d * scale[k])));
+        }
+        let f = px - x;
+        let res = (f[0] / length).abs().max(f[1].abs());
+        let eig = j.complex_eigenvalues();
+        let eigenvalues = [[eig[0].re, eig[0].im], [eig[1].re, eig[1].im]];
+        if res < 1e-9 {
+            return Ok(FixedPoint {
+                height: x[0],
+                pitch: x[1],
+                residual: res,
+                stable: eig.iter().all(|e| e.norm() < 1.0),
+                eigenvalues,
+                return_time: rt,
+            });
+        }
+        let step = (j - Matrix2::identity())
+            .try_inverse()
+            .ok_or_else(|| Error::Singular("DP − I at the orbit".into()))?
+            * f;
+        x -= step;
+    }
+    Err(Error::NoConvergence(
+        "Newton's method on the section map did not converge".into(),
+    ))
+}
