@@ -592,3 +592,109 @@ fn integers_are_numbers_and_a_wrong_type_names_its_own_key() {
     let text = CONTRACT.replace("length = 6.2e-6", "length = \"long\"");
     expect_error(&["rft"], &text, "`tail.length`");
 }
+
+#[test]
+fn wall_table_commands_refuse_bad_input_in_one_line() {
+    let one_line = |args: &[&str], needle: &str| {
+        let out = heliswim(args);
+        assert_eq!(out.status.code(), Some(2), "{args:?}");
+        let err = String::from_utf8_lossy(&out.stderr);
+        assert_eq!(err.trim().lines().count(), 1, "{err}");
+        assert!(err.contains(needle), "{args:?}: {err}");
+    };
+    one_line(
+        &[
+            "wall-table",
+            "build",
+            "--preset",
+            "base-case-near-wall",
+            "--pitch-max",
+            "2",
+            "--dry-run",
+        ],
+        "--pitch-max",
+    );
+    one_line(
+        &[
+            "wall-table",
+            "build",
+            "--preset",
+            "base-case-near-wall",
+            "--heights",
+            "3",
+            "--dry-run",
+        ],
+        "--heights",
+    );
+    one_line(
+        &["wall-table", "build", "--preset", "base-case-near-wall"],
+        "--out",
+    );
+    one_line(
+        &[
+            "wall-table",
+            "build",
+            "--preset",
+            "base-case-near-wall",
+            "--shard",
+            "2/2",
+            "--out",
+            "x",
+        ],
+        "--shard",
+    );
+    one_line(
+        &["wall-orbit", "--preset", "base-case-near-wall"],
+        "--table",
+    );
+    let missing = tmp("missing.npz");
+    one_line(
+        &[
+            "wall-orbit",
+            "--preset",
+            "base-case-near-wall",
+            "--table",
+            missing.to_str().unwrap(),
+        ],
+        "model.table",
+    );
+    let part = tmp("not-a-part.json");
+    std::fs::write(&part, "{}").unwrap();
+    one_line(
+        &[
+            "wall-table",
+            "merge",
+            part.to_str().unwrap(),
+            "--out",
+            tmp("m.npz").to_str().unwrap(),
+        ],
+        "not a wall-table part",
+    );
+}
+
+#[test]
+fn wall_table_dry_run_plans_in_json() {
+    let out = heliswim(&[
+        "wall-table",
+        "build",
+        "--preset",
+        "base-case-near-wall",
+        "--dry-run",
+        "--json",
+    ]);
+    assert!(
+        out.status.success(),
+        "{}",
+        String::from_utf8_lossy(&out.stderr)
+    );
+    let v = json(&out);
+    // 16 heights × 9 pitches × 16 rolls, of which the admissible pairs are solved.
+    assert_eq!(v["grid"]["heights"].as_array().unwrap().len(), 16);
+    let adm = v["grid"]["admissible"].as_u64().unwrap();
+    assert_eq!(v["node_solves"].as_u64().unwrap(), adm * 16);
+    assert_eq!(v["solves"].as_u64().unwrap(), adm * 16 + 24);
+    assert!(
+        v["seconds_per_solve"].as_f64().unwrap() > 0.0 && v["memory_bytes"].as_u64().unwrap() > 0
+    );
+    assert_eq!(v["kind"], "plan");
+}

@@ -342,3 +342,40 @@ fn shards_merge_byte_identically_and_a_missing_part_is_named() {
     assert!(!journal.exists());
     std::fs::remove_dir_all(&d).ok();
 }
+
+#[test]
+fn the_orbit_search_follows_the_drift_to_the_wall() {
+    // The coarse base case sinks toward the wall (drift < 0 in every
+    // comparison with direct stepping): the long run ends at the table's
+    // closest served height, the section heights falling once per tail turn.
+    let (l, out) = shared();
+    let req = heliswim::app::wall_orbit::OrbitRequest {
+        table: Some(out.clone()),
+        max_periods: 400,
+        ..Default::default()
+    };
+    let r = heliswim::app::wall_orbit::wall_orbit(l, &req, &Silent).unwrap();
+    assert_eq!(
+        r.fate,
+        heliswim::analysis::wall_orbit::Fate::ReachesWall,
+        "{:?}",
+        r.stopped
+    );
+    let h = &r.section_height;
+    assert!(h.len() > 10 && h.windows(2).all(|w| w[1] < w[0]), "{h:?}");
+    // One section point per tail turn: the returns take about one period
+    // of the tail's spin in the lab (1/f = 1 here, the body counter-rotating
+    // slowly), within 10 %.
+    let dt: Vec<f64> = r.section_time.windows(2).map(|w| w[1] - w[0]).collect();
+    assert!(dt.iter().all(|d| (d - 1.0).abs() < 0.1), "{dt:?}");
+    assert!(r.stopped.unwrap().contains("closer to the wall"));
+    // A config without a table is refused, naming the flag.
+    let e = heliswim::app::wall_orbit::wall_orbit(
+        l,
+        &heliswim::app::wall_orbit::OrbitRequest::default(),
+        &Silent,
+    )
+    .unwrap_err()
+    .to_string();
+    assert!(e.contains("--table"), "{e}");
+}

@@ -47,8 +47,8 @@ impl Default for OrbitOptions {
         OrbitOptions {
             max_periods: 5000,
             chunk: 50,
-            samples_per_period: 32,
-            rtol: 1e-8,
+            samples_per_period: 16,
+            rtol: 1e-7,
             settle: 1e-6,
         }
     }
@@ -226,15 +226,12 @@ pub fn follow(
     while done < o.max_periods {
         let n = o.chunk.min(o.max_periods - done);
         let t0 = done as f64 * period;
-        let mut part = simulate_from(model, act, dofs, &opts(n), y, &mut |i, _| {
+        let part = simulate_from(model, act, dofs, &opts(n), y, t0, &mut |i, _| {
             progress(
                 done * o.samples_per_period + i,
                 o.max_periods * o.samples_per_period,
             )
         })?;
-        for s in &mut part.samples {
-            s.time += t0;
-        }
         let after = section
             .last()
             .map_or(f64::NEG_INFINITY, |s| s.time + 1e-12 * period);
@@ -314,6 +311,7 @@ fn section_map(
         dofs,
         &opts,
         state_at(wall, x[0], x[1]),
+        0.0,
         &mut |_, _| {},
     )?;
     if let Some(m) = &t.stopped {

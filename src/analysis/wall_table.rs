@@ -481,7 +481,7 @@ pub fn assemble(
         "solver": "boundary integral above a no-slip plane (Blake's kernel), time-stepping solve",
         "unknowns": plan.unknowns,
         "solves": plan.tasks.len(),
-        "conventions": "resistance = R_W/μ in the wall frame (e1 the swimmer axis, e3 the part of the wall normal normal to it); ordering [body U, body Ω, tail U, tail Ω]; fluid wrench = −μ R·motion about the body centre; heights of the body centre above the wall; pitch θ > 0 turns the swimmer's +x end toward the wall; roll χ of the tail's y axis from e2, right-handed about e1",
+        "conventions": "resistance = R_W/μ in the wall frame (e1 the swimmer axis, e3 the part of the wall normal normal to it); ordering [body U, body Ω, tail U, tail Ω]; fluid wrench = −μ R·motion about the body centre; heights of the body centre above the wall; pitch θ > 0 turns the swimmer's +x (tail) end toward the wall; roll χ of the tail's y axis from e2, right-handed about e1",
         "error_estimate": {
             "velocity": worst_u,
             "angular_velocity": worst_w,

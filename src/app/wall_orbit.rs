@@ -53,7 +53,7 @@ impl Default for OrbitRequest {
 pub struct Settled {
     /// Height of the body centre at the section (length).
     pub height: f64,
-    /// Pitch at the section (rad; > 0: `+x` toward the wall).
+    /// Pitch at the section (rad; > 0: the `+x` (tail) end toward the wall).
     pub pitch: f64,
     /// Radius of the circle on the wall (length), `null` if straight.
     pub radius_of_curvature: Option<f64>,
@@ -227,6 +227,7 @@ pub fn wall_orbit(
                 &p.dofs,
                 &opts,
                 state_at(&model.wall, f.height, f.pitch),
+                0.0,
                 &mut |_, _| {},
             )?;
             wall_motion(&tr, &model.wall, req.samples_per_period).map(|m| Settled {

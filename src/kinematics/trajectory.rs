@@ -190,17 +190,19 @@ pub fn simulate(
     opts: &TrajectoryOptions,
     progress: &mut dyn FnMut(usize, usize),
 ) -> Result<Trajectory> {
-    simulate_from(model, act, dofs, opts, initial_state(), progress)
+    simulate_from(model, act, dofs, opts, initial_state(), 0.0, progress)
 }
 
 /// [`simulate`] from the state `start` (`[r, q (w, i, j, k), ψ]`, lab
-/// frame) at `t = 0`: to continue a run, or to start it elsewhere.
+/// frame) at time `start_time` (the models are autonomous: it only labels
+/// the samples and messages): to continue a run, or to start it elsewhere.
 pub fn simulate_from(
     model: &dyn Hydrodynamics,
     act: &Actuation,
     dofs: &DofMask,
     opts: &TrajectoryOptions,
     start: State,
+    start_time: f64,
     progress: &mut dyn FnMut(usize, usize),
 ) -> Result<Trajectory> {
     crate::error::positive("trajectory.duration", opts.duration)?;
@@ -218,16 +220,17 @@ pub fn simulate_from(
     normalise(&mut y);
     let solver = Solver::new(model, act, dofs)?;
     let mut samples = Vec::with_capacity(opts.intervals + 1);
-    samples.push(sample(&solver, 0.0, &y)?);
+    samples.push(sample(&solver, start_time, &y)?);
     let mut f = |_t: f64, y: &State| rhs_with(&solver, y);
     let mut project = normalise;
     let dt = opts.duration / opts.intervals as f64;
     let time = |i: usize| {
-        if i == opts.intervals {
-            opts.duration
-        } else {
-            dt * i as f64
-        }
+        start_time
+            + if i == opts.intervals {
+                opts.duration
+            } else {
+                dt * i as f64
+            }
     };
     // The integrator lands on every `stride`-th sample; the samples between
     // are taken from the continuous extension of the step holding them.
@@ -235,7 +238,7 @@ pub fn simulate_from(
         Sampling::OnSteps => 1,
         Sampling::Interpolated => 2,
     };
-    let stride_span = time(stride.min(opts.intervals));
+    let stride_span = time(stride.min(opts.intervals)) - start_time;
     if opts.sampling == Sampling::Interpolated {
         // Expensive evaluations: the first step tries the whole span to
         // the first landing (the error control shortens it if needed)

@@ -11,7 +11,9 @@
 //! function `R_W(h, θ, χ)` of
 //! - `h`: the body centre's height above the wall (length);
 //! - `θ`: the pitch, `sin θ = −e₁·n` (rad; `θ > 0`: the swimmer's `+x`
-//!   end points toward the wall, `θ = 0`: the axis parallel to it);
+//!   end — the tail's end — points toward the wall, the body end away; a
+//!   body-first swimmer with `θ < 0` heads into the wall; `θ = 0`: the axis
+//!   parallel to it);
 //! - `χ`: the tail's roll about the axis from the plane of `e₁` and `n`
 //!   (rad, `2π`-periodic): the angle from `e₂` to the tail frame's `y` axis,
 //!   right-handed about `e₁`.
@@ -164,7 +166,7 @@ fn uniform(x: &[f64]) -> std::result::Result<(), String> {
 pub struct WallPose {
     /// Height `h` of the body centre (length).
     pub height: f64,
-    /// Pitch `θ` (rad; `> 0` toward the wall).
+    /// Pitch `θ` (rad; `> 0`: the `+x` (tail) end toward the wall).
     pub pitch: f64,
     /// Body roll `β` about the axis from the wall frame (rad).
     pub body_roll: f64,
@@ -343,16 +345,28 @@ impl WallTable {
             nh - lo.min(nh) >= 5 && su >= lo as f64
         };
         let j_cell = (st.floor() as usize).min(nt - 2);
+        // The lowest node height the table serves at this pitch (for the
+        // message): both lines of the cell and ≥ 5 contiguous lines.
+        let servable = |i: usize| {
+            let ok = |j: usize| nh - self.lowest[j].min(nh) >= 5 && i >= self.lowest[j];
+            if !(ok(j_cell) && ok(j_cell + 1)) {
+                return false;
+            }
+            let (mut a, mut b) = (j_cell, j_cell + 1);
+            while a > 0 && ok(a - 1) {
+                a -= 1;
+            }
+            while b + 1 < nt && ok(b + 1) {
+                b += 1;
+            }
+            b - a + 1 >= 5
+        };
         let too_close = || {
-            let j = if st - j_cell as f64 > 0.5 {
-                j_cell + 1
-            } else {
-                j_cell
-            };
-            let lo = self.lowest[j].min(nh - 1);
+            let lowest = (0..nh)
+                .find(|&i| servable(i))
+                .map_or("none".to_string(), |i| format!("{:.4e}", g.heights[i]));
             Error::Contact(format!(
-                "the swimmer came closer to the wall than the table resolves at pitch {theta:.4e} rad: height {h:.4e}, lowest admissible {:.4e} (each boundary-integral panel one of its sizes from the wall; refine the mesh to go closer)",
-                g.heights[lo]
+                "the swimmer came closer to the wall than the table resolves at pitch {theta:.4e} rad: height {h:.4e}, lowest served at this pitch {lowest} (each boundary-integral panel one of its sizes from the wall, and 5 pitch lines around; refine the mesh or the pitches to go closer)"
             ))
         };
         if !(serves(j_cell) && serves(j_cell + 1)) {
@@ -364,6 +378,9 @@ impl WallTable {
         }
         while jb + 1 < nt && serves(jb + 1) {
             jb += 1;
+        }
+        if jb - ja + 1 < 5 {
+            return Err(too_close());
         }
         let wt = interp::hermite_weights(st - ja as f64, jb - ja + 1).ok_or_else(too_close)?;
         let mut basis = vec![0.0; nr];
