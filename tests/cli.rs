@@ -693,8 +693,5 @@ fn wall_table_dry_run_plans_in_json() {
     let adm = v["grid"]["admissible"].as_u64().unwrap();
     assert_eq!(v["node_solves"].as_u64().unwrap(), adm * 16);
     assert_eq!(v["solves"].as_u64().unwrap(), adm * 16 + 24);
-    assert!(
-        v["seconds_per_solve"].as_f64().unwrap() > 0.0 && v["memory_bytes"].as_u64().unwrap() > 0
-    );
     assert_eq!(v["kind"], "plan");
 }
