@@ -277,30 +277,32 @@ pub fn trajectory(
         traj,
         stats,
     )?;
-    match (&wall, &req.plot) {
-        (Some(w), _) => {
-            r.wall = crate::analysis::wall::wall_motion(&r.trajectory, w, req.samples_per_period);
-            if let (Some(path), Some(m)) = (&req.plot, &r.wall) {
-                let [a, b, c] = crate::analysis::wall::wall_series(&r.trajectory, m, w);
-                crate::output::plot::plot_wall(
-                    path,
-                    &format!(
-                        "{} — swimming near a plane wall ({})",
-                        input.source,
-                        model.name()
-                    ),
-                    units,
-                    &[("above the wall", [a.as_slice(), b.as_slice(), c.as_slice()])],
-                )?;
-            }
+    if let Some(w) = &wall {
+        r.wall = crate::analysis::wall::wall_motion(&r.trajectory, w, req.samples_per_period);
+    }
+    match (&wall, &r.wall, &req.plot) {
+        (Some(w), Some(m), Some(path)) => {
+            let [a, b, c] = crate::analysis::wall::wall_series(&r.trajectory, m, w);
+            crate::output::plot::plot_wall(
+                path,
+                &format!(
+                    "{} — swimming near a plane wall ({})",
+                    input.source,
+                    model.name()
+                ),
+                units,
+                &[("above the wall", [a.as_slice(), b.as_slice(), c.as_slice()])],
+            )?;
         }
-        (None, Some(path)) => plot_trajectory(
+        // No wall, or not one whole period above it (a run stopped early):
+        // the plain trajectory plot.
+        (_, _, Some(path)) => plot_trajectory(
             &r.trajectory,
             path,
             &format!("heliswim trajectory ({}) — {}", model.name(), input.source),
             units,
         )?,
-        (None, None) => {}
+        (_, _, None) => {}
     }
     r.written = [req.out.clone(), req.plot.clone()];
     Ok(r)

@@ -110,6 +110,26 @@ impl OrbitReport {
         if let Some(m) = &self.stopped {
             s.push_str(&format!("  stopped: {m}\n"));
         }
+        if let (Some(t), Some(h), Some(p)) = (
+            self.section_time.last(),
+            self.section_height.last(),
+            self.section_pitch.last(),
+        ) {
+            s.push_str(&format!(
+                "  last section point (once per tail turn, {} in all): t = {t:.4e}, height {h:.5e}, pitch {p:+.4e} rad ({:+.3}°)\n",
+                self.section_time.len(),
+                p.to_degrees()
+            ));
+        }
+        if let Some(w) = &self.wall {
+            s.push_str(&format!(
+                "  whole run: circling {}, radius of curvature {}, speed along the wall {:.4e}, drift {:+.4e}\n",
+                w.circling,
+                w.radius_of_curvature.map(|r| format!("{r:.4e}")).unwrap_or("—".into()),
+                w.speed_along_wall,
+                w.drift_velocity
+            ));
+        }
         if let Some(f) = &self.fixed_point {
             s.push_str(&format!(
                 "  orbit: height {:.5}, pitch {:+.5} rad ({:+.3}°); eigenvalues of the section map {:.4}{:+.4}i, {:.4}{:+.4}i → {}\n",
