@@ -89,7 +89,8 @@ pub struct BuildReport {
     pub solved_now: usize,
     /// Unknowns per solve.
     pub unknowns: usize,
-    /// Memory of one solve (bytes); as many run at once as there are threads.
+    /// Memory of one solve (bytes); as many run at once as there are
+    /// threads, and no more than fit under the memory limit together.
     pub memory_bytes: u64,
     /// Threads solving at once.
     pub threads: usize,
@@ -223,7 +224,9 @@ pub fn build(input: &Loaded, req: &BuildRequest, progress: &dyn Progress) -> Res
     let planned = problem_and_plan(&input.config, &req.settings);
     progress.finish();
     let (config, p, pl) = planned?;
-    let threads = rayon::current_num_threads().max(1);
+    // As many solves at once as fit under the memory limit together.
+    let pool = super::pool_for(pl.memory_bytes)?;
+    let threads = pool.current_num_threads().max(1);
     let mut report = BuildReport {
         source: input.source.clone(),
         out: None,
@@ -275,9 +278,11 @@ pub fn build(input: &Loaded, req: &BuildRequest, progress: &dyn Progress) -> Res
     let before = crate::analysis::sweep::read_journal(&journal, &pl.signature)?.len();
     progress.begin(pl.tasks.len() as u64, "boundary-integral solves");
     progress.set(before as u64);
-    let results = run(&p, &pl, Some(&journal), req.shard, &|| {
-        progress.inc();
-        check_cancel(progress)
+    let results = pool.install(|| {
+        run(&p, &pl, Some(&journal), req.shard, &|| {
+            progress.inc();
+            check_cancel(progress)
+        })
     });
     progress.finish();
     let results = results?;
