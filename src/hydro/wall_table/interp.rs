@@ -73,13 +73,40 @@ fn derivative(i: usize, n: usize, out: &mut Weights, scale: f64) {
     }
 }
 
+/// Weights `d_j` of the second-order derivative estimate at node `i` on
+/// `n ≥ 3` nodes: `(f_{i+1} − f_{i−1})/2` inside, `∓(3f₀ − 4f₁ + f₂)/2` at
+/// the ends (for axes of 3 or 4 admissible nodes).
+fn derivative2(i: usize, n: usize, out: &mut Weights, scale: f64) {
+    if i == 0 {
+        for (k, c) in [-1.5, 2.0, -0.5].iter().enumerate() {
+            out.add(k, scale * c);
+        }
+    } else if i + 1 == n {
+        for (k, c) in [1.5, -2.0, 0.5].iter().enumerate() {
+            out.add(n - 1 - k, scale * c);
+        }
+    } else {
+        out.add(i - 1, -0.5 * scale);
+        out.add(i + 1, 0.5 * scale);
+    }
+}
+
 /// Weights of the piecewise-cubic Hermite interpolant at `s` (index units,
-/// `0 ≤ s ≤ n − 1`) on `n ≥ 5` uniform nodes, with the node derivatives
-/// from [`derivative`]: `C¹`, exact at the nodes, error `O(Δ⁴)` for a
-/// smooth function. `None` outside `[0, n − 1]` or with fewer than 5 nodes.
+/// `0 ≤ s ≤ n − 1`) on `n` uniform nodes: with `n ≥ 5` the node
+/// derivatives from [`derivative`] (`C¹`, exact at the nodes, error `O(Δ⁴)`
+/// for a smooth function); with 3 or 4 nodes from [`derivative2`] (error
+/// `O(Δ³)`); with 2 nodes linear (`O(Δ²)`). The short axes serve the edge
+/// of a table's admissible region, where few nodes clear the wall. `None`
+/// outside `[0, n − 1]` or with fewer than 2 nodes.
 pub fn hermite_weights(s: f64, n: usize) -> Option<Weights> {
-    if n < 5 || !(0.0..=(n - 1) as f64).contains(&s) {
+    if n < 2 || !(0.0..=(n - 1) as f64).contains(&s) {
         return None;
+    }
+    if n == 2 {
+        let mut w = Weights::new();
+        w.add(0, 1.0 - s);
+        w.add(1, s);
+        return Some(w);
     }
     let i = (s.floor() as usize).min(n - 2);
     let t = s - i as f64;
@@ -91,8 +118,13 @@ pub fn hermite_weights(s: f64, n: usize) -> Option<Weights> {
     let mut w = Weights::new();
     w.add(i, h00);
     w.add(i + 1, h01);
-    derivative(i, n, &mut w, h10);
-    derivative(i + 1, n, &mut w, h11);
+    if n >= 5 {
+        derivative(i, n, &mut w, h10);
+        derivative(i + 1, n, &mut w, h11);
+    } else {
+        derivative2(i, n, &mut w, h10);
+        derivative2(i + 1, n, &mut w, h11);
+    }
     Some(w)
 }
 
@@ -141,6 +173,80 @@ pub fn fourier_coefficients(values: &[f64], n: usize, width: usize, out: &mut [f
     }
 }
 
+/// The weights of [`hermite_weights`] as cubic polynomials in the cell's
+/// local coordinate `t ∈ [0, 1]`: `w_node(t) = Σ_p a_p t^p`. Within a cell
+/// the stencil is fixed, so a caller that evaluates many points of one cell
+/// can combine the nodes' data once per power of `t` (the wall table does).
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct CellWeights {
+    /// The cell `[i, i + 1]`.
+    pub cell: usize,
+    /// `t = s − i`.
+    pub t: f64,
+    /// `(node, [a₀, a₁, a₂, a₃])`; the first `len` are used.
+    pub w: [(usize, [f64; 4]); STENCIL],
+    /// How many are used.
+    pub len: usize,
+}
+
+impl CellWeights {
+    fn add(&mut self, node: usize, poly: [f64; 4], scale: f64) {
+        if scale == 0.0 {
+            return;
+        }
+        let e = match self.w[..self.len].iter().position(|e| e.0 == node) {
+            Some(k) => k,
+            None => {
+                self.w[self.len] = (node, [0.0; 4]);
+                self.len += 1;
+                self.len - 1
+            }
+        };
+        for (a, p) in self.w[e].1.iter_mut().zip(poly) {
+            *a += scale * p;
+        }
+    }
+
+    /// The used pairs.
+    pub fn pairs(&self) -> &[(usize, [f64; 4])] {
+        &self.w[..self.len]
+    }
+}
+
+/// [`hermite_weights`] in polynomial form ([`CellWeights`]).
+pub fn hermite_cell(s: f64, n: usize) -> Option<CellWeights> {
+    if n < 2 || !(0.0..=(n - 1) as f64).contains(&s) {
+        return None;
+    }
+    let i = (s.floor() as usize).min(n - 2);
+    let mut c = CellWeights {
+        cell: i,
+        t: s - i as f64,
+        w: [(0, [0.0; 4]); STENCIL],
+        len: 0,
+    };
+    if n == 2 {
+        c.add(0, [1.0, -1.0, 0.0, 0.0], 1.0);
+        c.add(1, [0.0, 1.0, 0.0, 0.0], 1.0);
+        return Some(c);
+    }
+    // h₀₀ = 1 − 3t² + 2t³, h₀₁ = 3t² − 2t³, h₁₀ = t − 2t² + t³, h₁₁ = t³ − t².
+    c.add(i, [1.0, 0.0, -3.0, 2.0], 1.0);
+    c.add(i + 1, [0.0, 0.0, 3.0, -2.0], 1.0);
+    for (node, poly) in [(i, [0.0, 1.0, -2.0, 1.0]), (i + 1, [0.0, 0.0, -1.0, 1.0])] {
+        let mut d = Weights::new();
+        if n >= 5 {
+            derivative(node, n, &mut d, 1.0);
+        } else {
+            derivative2(node, n, &mut d, 1.0);
+        }
+        for &(k, dk) in d.pairs() {
+            c.add(k, poly, dk);
+        }
+    }
+    Some(c)
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;
@@ -165,7 +271,35 @@ mod tests {
         }
         assert!(hermite_weights(-0.1, 8).is_none());
         assert!(hermite_weights(7.01, 8).is_none());
-        assert!(hermite_weights(1.0, 4).is_none());
+        assert!(hermite_weights(1.0, 1).is_none());
+        // Short axes: 3 and 4 nodes reproduce quadratics, 2 nodes lines.
+        let q = |x: f64| 0.5 * x * x - x + 2.0;
+        for n in [3usize, 4] {
+            for k in 0..=30 {
+                let s = k as f64 * (n - 1) as f64 / 30.0;
+                let w = hermite_weights(s, n).unwrap();
+                assert!((eval(&w, q) - q(s)).abs() < 1e-12, "n = {n}, s = {s}");
+            }
+        }
+        let w = hermite_weights(0.25, 2).unwrap();
+        assert!((eval(&w, |x| 3.0 * x - 1.0) + 0.25).abs() < 1e-15);
+    }
+
+    #[test]
+    fn the_polynomial_form_is_the_same_interpolant() {
+        for n in [2usize, 3, 4, 5, 9] {
+            for k in 0..=50 {
+                let s = k as f64 * (n - 1) as f64 / 50.0;
+                let w = hermite_weights(s, n).unwrap();
+                let c = hermite_cell(s, n).unwrap();
+                let t = c.t;
+                for &(node, a) in c.pairs() {
+                    let v = a[0] + t * (a[1] + t * (a[2] + t * a[3]));
+                    let u = w.pairs().iter().find(|e| e.0 == node).map_or(0.0, |e| e.1);
+                    assert!((u - v).abs() < 1e-13, "n {n} s {s} node {node}: {u} vs {v}");
+                }
+            }
+        }
     }
 
     #[test]

@@ -36,7 +36,8 @@
 //! Nodes where the swimmer would come closer to the wall than the
 //! boundary-integral mesh resolves (every panel one of its own sizes from
 //! the plane, as in time stepping) are not solved; each `θ` line is
-//! interpolated over its admissible heights only, and a configuration the
+//! interpolated over its admissible heights only (at lower order where
+//! fewer than 5 remain, at the edge of the admissible region), and a configuration the
 //! table cannot serve stops a trajectory with [`Error::Contact`] (never an
 //! extrapolation).
 //!
@@ -216,7 +217,7 @@ pub fn node_configuration(h: f64, theta: f64, chi: f64, distance: f64) -> Config
 }
 
 /// A built table: grid, `R/μ` at the admissible nodes, and what it was built for.
-#[derive(Debug, Clone)]
+#[derive(Debug)]
 pub struct WallTable {
     /// The grid.
     pub grid: TableGrid,
@@ -234,7 +235,13 @@ pub struct WallTable {
     coefficients: Vec<f64>,
     /// Lowest admissible height index of each pitch line (`n_h` if none).
     lowest: Vec<usize>,
+    /// The last cell's combined data (`[height cell, first and last pitch
+    /// line of the run, pitch cell]` and `D_{pqm}`), for the next query.
+    cell: CellCache,
 }
+
+/// See [`WallTable::interpolate`].
+type CellCache = std::sync::Mutex<Option<([usize; 4], Vec<f64>)>>;
 
 impl WallTable {
     /// Assemble a table (checks shapes and finiteness; precomputes the
@@ -300,6 +307,7 @@ impl WallTable {
             metadata,
             coefficients,
             lowest,
+            cell: std::sync::Mutex::new(None),
         })
     }
 
@@ -339,16 +347,18 @@ impl WallTable {
         }
         let st = st.clamp(0.0, (nt - 1) as f64);
         // The pitch lines that serve this height: admissible from `lowest`
-        // up, with ≥ 5 nodes; the contiguous run around the query's cell.
+        // up (≥ 2 nodes); the contiguous run around the query's cell (the
+        // interpolant's order drops on runs shorter than 5: see
+        // [`interp::hermite_weights`]).
         let serves = |j: usize| {
             let lo = self.lowest[j];
-            nh - lo.min(nh) >= 5 && su >= lo as f64
+            nh - lo.min(nh) >= 2 && su >= lo as f64
         };
         let j_cell = (st.floor() as usize).min(nt - 2);
         // The lowest node height the table serves at this pitch (for the
-        // message): both lines of the cell and ≥ 5 contiguous lines.
+        // message): both lines of the cell admissible there.
         let servable = |i: usize| {
-            let ok = |j: usize| nh - self.lowest[j].min(nh) >= 5 && i >= self.lowest[j];
+            let ok = |j: usize| nh - self.lowest[j].min(nh) >= 2 && i >= self.lowest[j];
             if !(ok(j_cell) && ok(j_cell + 1)) {
                 return false;
             }
@@ -359,14 +369,14 @@ impl WallTable {
             while b + 1 < nt && ok(b + 1) {
                 b += 1;
             }
-            b - a + 1 >= 5
+            b - a + 1 >= 2
         };
         let too_close = || {
             let lowest = (0..nh)
                 .find(|&i| servable(i))
                 .map_or("none".to_string(), |i| format!("{:.4e}", g.heights[i]));
             Error::Contact(format!(
-                "the swimmer came closer to the wall than the table resolves at pitch {theta:.4e} rad: height {h:.4e}, lowest served at this pitch {lowest} (each boundary-integral panel one of its sizes from the wall, and 5 pitch lines around; refine the mesh or the pitches to go closer)"
+                "the swimmer came closer to the wall than the table resolves at pitch {theta:.4e} rad: height {h:.4e}, lowest served at this pitch {lowest} (each boundary-integral panel one of its sizes from the wall, on both pitch lines around; refine the mesh to go closer)"
             ))
         };
         if !(serves(j_cell) && serves(j_cell + 1)) {
@@ -379,31 +389,82 @@ impl WallTable {
         while jb + 1 < nt && serves(jb + 1) {
             jb += 1;
         }
-        if jb - ja + 1 < 5 {
-            return Err(too_close());
-        }
-        let wt = interp::hermite_weights(st - ja as f64, jb - ja + 1).ok_or_else(too_close)?;
+        let ct = interp::hermite_cell(st - ja as f64, jb - ja + 1).ok_or_else(too_close)?;
+        let iu = (su.floor() as usize).min(nh - 2);
+        let tu = su - iu as f64;
+        let key = [iu, ja, jb, ct.cell];
         let mut basis = vec![0.0; nr];
         interp::fourier_basis(chi, nr, &mut basis);
-        let mut acc = [0.0; ENTRIES];
-        for &(jj, wj) in wt.pairs() {
-            let j = ja + jj;
-            let lo = self.lowest[j];
-            let wu = interp::hermite_weights(su - lo as f64, nh - lo).ok_or_else(too_close)?;
-            for &(ii, wi) in wu.pairs() {
-                let i = lo + ii;
-                let start = g.index(i, j, 0) * ENTRIES;
-                for (m, b) in basis.iter().enumerate() {
-                    let w = wj * wi * b;
-                    let c = &self.coefficients[start + m * ENTRIES..start + (m + 1) * ENTRIES];
-                    for (a, v) in acc.iter_mut().zip(c) {
-                        *a += w * v;
+        // R = Σ_{p,q,m} t_u^p t_θ^q b_m(χ) D_{pqm}: the cell's nodes combined
+        // once per power of the local coordinates (cached while the swimmer
+        // stays in the cell), then 16 nr products of 144 entries per query.
+        let mut guard = self.cell.lock().ok();
+        let cached = guard
+            .as_deref()
+            .and_then(|c| c.as_ref())
+            .is_some_and(|(k, _)| *k == key);
+        if !cached {
+            let mut d = vec![0.0; 16 * nr * ENTRIES];
+            for &(jj, aq) in ct.pairs() {
+                let j = ja + jj;
+                let lo = self.lowest[j];
+                let cu = interp::hermite_cell(su - lo as f64, nh - lo).ok_or_else(too_close)?;
+                for &(ii, ap) in cu.pairs() {
+                    let start = g.index(lo + ii, j, 0) * ENTRIES;
+                    let c = &self.coefficients[start..start + nr * ENTRIES];
+                    for p in 0..4 {
+                        for q in 0..4 {
+                            let w = ap[p] * aq[q];
+                            if w == 0.0 {
+                                continue;
+                            }
+                            let o =
+                                &mut d[(p * 4 + q) * nr * ENTRIES..(p * 4 + q + 1) * nr * ENTRIES];
+                            for (x, v) in o.iter_mut().zip(c) {
+                                *x += w * v;
+                            }
+                        }
                     }
                 }
             }
+            match guard.as_deref_mut() {
+                Some(slot) => *slot = Some((key, d)),
+                None => return Ok(Self::combine(&d, tu, ct.t, &basis)),
+            }
         }
+        let d = &guard
+            .as_deref()
+            .and_then(|c| c.as_ref())
+            .expect("filled above")
+            .1;
+        Ok(Self::combine(d, tu, ct.t, &basis))
+    }
+
+    /// `Σ_{p,q,m} t_u^p t_θ^q b_m D_{pqm}` as a 12×12 matrix (row-major entries).
+    fn combine(d: &[f64], tu: f64, tt: f64, basis: &[f64]) -> Matrix12 {
+        let nr = basis.len();
+        let mut acc = [0.0; ENTRIES];
+        let (mut pu, mut k) = (1.0, 0);
+        for _ in 0..4 {
+            let mut pt = 1.0;
+            for _ in 0..4 {
+                for b in basis {
+                    let w = pu * pt * b;
+                    let c = &d[k * ENTRIES..(k + 1) * ENTRIES];
+                    if w != 0.0 {
+                        for (a, v) in acc.iter_mut().zip(c) {
+                            *a += w * v;
+                        }
+                    }
+                    k += 1;
+                }
+                pt *= tt;
+            }
+            pu *= tu;
+        }
+        debug_assert_eq!(k, 16 * nr);
         // Row-major storage: entry (r, c) at 12 r + c.
-        Ok(Matrix12::from_row_slice(&acc))
+        Matrix12::from_row_slice(&acc)
     }
 
     /// Whether `(i, j)` (height, pitch) was solved.
