@@ -42,6 +42,23 @@ pub struct OrbitOptions {
     pub settle: f64,
 }
 
+impl OrbitOptions {
+    /// The integrator settings of `periods` periods of length `period`
+    /// (samples on the steps, `atol = 1e-3 rtol` in units of `length`).
+    pub fn trajectory(&self, periods: usize, period: f64, length: f64) -> TrajectoryOptions {
+        TrajectoryOptions {
+            duration: period * periods as f64,
+            intervals: periods * self.samples_per_period,
+            tolerances: Tolerances {
+                rtol: self.rtol,
+                atol: self.rtol * 1e-3,
+            },
+            length_scale: length,
+            sampling: Sampling::OnSteps,
+        }
+    }
+}
+
 impl Default for OrbitOptions {
     fn default() -> Self {
         OrbitOptions {
@@ -209,16 +226,7 @@ pub fn follow(
     progress: &mut dyn FnMut(usize, usize),
 ) -> Result<Orbit> {
     crate::error::positive("period", period)?;
-    let opts = |periods: usize| TrajectoryOptions {
-        duration: period * periods as f64,
-        intervals: periods * o.samples_per_period,
-        tolerances: Tolerances {
-            rtol: o.rtol,
-            atol: o.rtol * 1e-3,
-        },
-        length_scale: length,
-        sampling: Sampling::OnSteps,
-    };
+    let opts = |periods: usize| o.trajectory(periods, period, length);
     let mut y = crate::kinematics::trajectory::initial_state();
     let mut all: Option<Trajectory> = None;
     let mut section: Vec<SectionPoint> = Vec::new();

@@ -6,7 +6,7 @@ use crate::analysis::wall::{WallMotion, wall_motion};
 use crate::analysis::wall_orbit::{Fate, FixedPoint, OrbitOptions, follow, state_at};
 use crate::config::ModelKind;
 use crate::error::{Error, Result};
-use crate::kinematics::{Sampling, Tolerances, TrajectoryOptions, simulate_from};
+use crate::kinematics::simulate_from;
 use serde::Serialize;
 use std::path::PathBuf;
 
@@ -238,17 +238,7 @@ pub fn wall_orbit(
     let integrate = t.elapsed().as_secs_f64();
     let settled = match (&orbit.fate, &orbit.fixed_point) {
         (Fate::Settles, Some(f)) => {
-            let n = 20;
-            let opts = TrajectoryOptions {
-                duration: period * n as f64,
-                intervals: n * req.samples_per_period,
-                tolerances: Tolerances {
-                    rtol: req.rtol,
-                    atol: req.rtol * 1e-3,
-                },
-                length_scale: length,
-                sampling: Sampling::OnSteps,
-            };
+            let opts = o.trajectory(20, period, length);
             let tr = simulate_from(
                 &model,
                 &p.actuation,

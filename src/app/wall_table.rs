@@ -122,6 +122,26 @@ pub struct GridSummary {
 }
 
 impl BuildReport {
+    /// The report of a plan before anything ran (nothing written, no timings).
+    fn of_plan(source: String, kind: &str, pl: &TablePlan, threads: usize) -> Self {
+        BuildReport {
+            source,
+            out: None,
+            kind: kind.into(),
+            grid: summary(pl),
+            solves: pl.tasks.len(),
+            node_solves: pl.node_tasks,
+            solved_now: 0,
+            unknowns: pl.unknowns,
+            memory_bytes: pl.memory_bytes,
+            threads,
+            seconds_per_solve: None,
+            seconds: 0.0,
+            error_estimate: None,
+            fingerprint: pl.fingerprint.clone(),
+        }
+    }
+
     /// Human-readable summary.
     pub fn human(&self) -> String {
         let g = &self.grid;
@@ -227,22 +247,7 @@ pub fn build(input: &Loaded, req: &BuildRequest, progress: &dyn Progress) -> Res
     // As many solves at once as fit under the memory limit together.
     let pool = super::pool_for(pl.memory_bytes)?;
     let threads = pool.current_num_threads().max(1);
-    let mut report = BuildReport {
-        source: input.source.clone(),
-        out: None,
-        kind: "plan".into(),
-        grid: summary(&pl),
-        solves: pl.tasks.len(),
-        node_solves: pl.node_tasks,
-        solved_now: 0,
-        unknowns: pl.unknowns,
-        memory_bytes: pl.memory_bytes,
-        threads,
-        seconds_per_solve: None,
-        seconds: 0.0,
-        error_estimate: None,
-        fingerprint: pl.fingerprint.clone(),
-    };
+    let mut report = BuildReport::of_plan(input.source.clone(), "plan", &pl, threads);
     if req.dry_run {
         // One solve timed on one thread, as the build runs them.
         progress.begin(1, "timing one solve");
@@ -410,22 +415,11 @@ pub fn merge(parts: &[PathBuf], out: &Path, progress: &dyn Progress) -> Result<B
     }
     let (table, held) = assemble(&p, &pl, &results)?;
     write_atomic(out, file::to_bytes(&table, &held)?)?;
-    Ok(BuildReport {
-        source: format!("{} parts", parts.len()),
-        out: Some(out.to_path_buf()),
-        kind: "table (merged)".into(),
-        grid: summary(&pl),
-        solves: pl.tasks.len(),
-        node_solves: pl.node_tasks,
-        solved_now: 0,
-        unknowns: pl.unknowns,
-        memory_bytes: pl.memory_bytes,
-        threads: 1,
-        seconds_per_solve: None,
-        seconds: t.elapsed().as_secs_f64(),
-        error_estimate: Some(table.metadata["error_estimate"].clone()),
-        fingerprint: pl.fingerprint.clone(),
-    })
+    let mut r = BuildReport::of_plan(format!("{} parts", parts.len()), "table (merged)", &pl, 1);
+    r.out = Some(out.to_path_buf());
+    r.seconds = t.elapsed().as_secs_f64();
+    r.error_estimate = Some(table.metadata["error_estimate"].clone());
+    Ok(r)
 }
 
 fn settings_of(v: &serde_json::Value) -> Result<TableSettings> {
