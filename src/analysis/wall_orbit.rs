@@ -132,9 +132,12 @@ pub struct Orbit {
     pub periods: usize,
 }
 
+/// A sample seen from the wall: time, roll `χ` (unwrapped), height, pitch.
+type WallCoordinates = (f64, f64, f64, f64);
+
 /// The roll `χ = β + ψ` of every sample (unwrapped), and `(h, θ)`.
-fn section_coordinates(t: &Trajectory, wall: &PlaneWall) -> Vec<(f64, f64, f64, f64)> {
-    let mut out: Vec<(f64, f64, f64, f64)> = Vec::with_capacity(t.samples.len());
+fn section_coordinates(t: &Trajectory, wall: &PlaneWall) -> Vec<WallCoordinates> {
+    let mut out: Vec<WallCoordinates> = Vec::with_capacity(t.samples.len());
     for s in &t.samples {
         let cfg = crate::hydro::Configuration {
             tail_phase: s.tail_phase,
@@ -152,27 +155,75 @@ fn section_coordinates(t: &Trajectory, wall: &PlaneWall) -> Vec<(f64, f64, f64, 
     out
 }
 
-/// Crossings of `χ = 2πk` (linear between samples), after time `after`.
+/// Crossings of `χ = 2πk`, after time `after`.
+///
+/// Each crossing is located on the Lagrange polynomial through (up to) six
+/// samples around it, and `h`, `θ` are read off the same polynomials:
+/// error `O(Δt⁶)` in the sample interval `Δt`. Linear interpolation
+/// (error `Δt² h''/8`) leaves a jitter of ~1e-5 D at 16 samples per period
+/// (the wobble's `h''`), which moves with the crossing's place in its
+/// sample interval and would hide a settled orbit from the `1e-6` test
+/// (measured on `tests/wall_orbit.rs`'s settling swimmer).
 fn crossings(t: &Trajectory, wall: &PlaneWall, after: f64) -> Vec<SectionPoint> {
     let c = section_coordinates(t, wall);
     let tau = 2.0 * std::f64::consts::PI;
     let mut out = Vec::new();
-    for w in c.windows(2) {
-        let (a, b) = (w[0], w[1]);
+    for i in 0..c.len().saturating_sub(1) {
+        let (a, b) = (c[i], c[i + 1]);
         let (ka, kb) = ((a.1 / tau).floor(), (b.1 / tau).floor());
         if kb > ka && b.1 != a.1 {
-            let f = (kb * tau - a.1) / (b.1 - a.1);
-            let time = a.0 + f * (b.0 - a.0);
+            let target = kb * tau;
+            // The window: samples i−2 ..= i+3, shifted to fit.
+            let lo = i.saturating_sub(2).min(c.len().saturating_sub(6));
+            let hi = (lo + 6).min(c.len());
+            let w = &c[lo..hi];
+            let eval =
+                |t: f64, f: &dyn Fn(&WallCoordinates) -> f64| -> (f64, f64) { lagrange(w, t, f) };
+            // Newton on χ(t) = 2πk from the linear estimate, kept inside
+            // the sample interval (χ increases through it).
+            let mut time = a.0 + (target - a.1) / (b.1 - a.1) * (b.0 - a.0);
+            for _ in 0..20 {
+                let (chi, dchi) = eval(time, &|s| s.1);
+                if dchi <= 0.0 {
+                    break;
+                }
+                let next = (time - (chi - target) / dchi).clamp(a.0, b.0);
+                let done = (next - time).abs() <= 1e-15 * b.0.abs().max(1.0);
+                time = next;
+                if done {
+                    break;
+                }
+            }
             if time > after {
                 out.push(SectionPoint {
                     time,
-                    height: a.2 + f * (b.2 - a.2),
-                    pitch: a.3 + f * (b.3 - a.3),
+                    height: eval(time, &|s| s.2).0,
+                    pitch: eval(time, &|s| s.3).0,
                 });
             }
         }
     }
     out
+}
+
+/// The Lagrange polynomial through the points `(s.0, f(s))` of `w` and its
+/// derivative, at `t` (barycentric-free direct form: `w` holds ≤ 6 points).
+fn lagrange(w: &[WallCoordinates], t: f64, f: &dyn Fn(&WallCoordinates) -> f64) -> (f64, f64) {
+    let (mut p, mut dp) = (0.0, 0.0);
+    for (j, sj) in w.iter().enumerate() {
+        let (mut l, mut dl) = (1.0, 0.0);
+        for (m, sm) in w.iter().enumerate() {
+            if m != j {
+                let d = sj.0 - sm.0;
+                dl = (dl * (t - sm.0) + l) / d;
+                l *= (t - sm.0) / d;
+            }
+        }
+        let y = f(sj);
+        p += y * l;
+        dp += y * dl;
+    }
+    (p, dp)
 }
 
 /// The state at height `h`, pitch `θ`, roll 0 above `wall` (body frame =
@@ -289,6 +340,36 @@ pub fn follow(
         trajectory,
         periods: done,
     })
+}
+
+/// The settled orbit's motion along the wall: 20 returns integrated from
+/// the fixed point `f` (with `o`'s integrator settings), analysed by
+/// [`crate::analysis::wall::wall_motion`] (turning rate, radius, speed).
+#[allow(clippy::too_many_arguments)]
+pub fn settled_motion(
+    model: &dyn Hydrodynamics,
+    wall: &PlaneWall,
+    act: &Actuation,
+    dofs: &DofMask,
+    f: &FixedPoint,
+    period: f64,
+    length: f64,
+    o: &OrbitOptions,
+) -> Result<Option<crate::analysis::wall::WallMotion>> {
+    let tr = simulate_from(
+        model,
+        act,
+        dofs,
+        &o.trajectory(20, period, length),
+        state_at(wall, f.height, f.pitch),
+        0.0,
+        &mut |_, _| {},
+    )?;
+    Ok(crate::analysis::wall::wall_motion(
+        &tr,
+        wall,
+        o.samples_per_period,
+    ))
 }
 
 /// `P(x)`: one return from `(h, θ, χ = 0)`.

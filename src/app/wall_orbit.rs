@@ -3,10 +3,9 @@
 
 use super::{Loaded, Progress};
 use crate::analysis::wall::{WallMotion, wall_motion};
-use crate::analysis::wall_orbit::{Fate, FixedPoint, OrbitOptions, follow, state_at};
+use crate::analysis::wall_orbit::{Fate, FixedPoint, OrbitOptions, follow, settled_motion};
 use crate::config::ModelKind;
 use crate::error::{Error, Result};
-use crate::kinematics::simulate_from;
 use serde::Serialize;
 use std::path::PathBuf;
 
@@ -237,26 +236,24 @@ pub fn wall_orbit(
     let orbit = orbit?;
     let integrate = t.elapsed().as_secs_f64();
     let settled = match (&orbit.fate, &orbit.fixed_point) {
-        (Fate::Settles, Some(f)) => {
-            let opts = o.trajectory(20, period, length);
-            let tr = simulate_from(
-                &model,
-                &p.actuation,
-                &p.dofs,
-                &opts,
-                state_at(&model.wall, f.height, f.pitch),
-                0.0,
-                &mut |_, _| {},
-            )?;
-            wall_motion(&tr, &model.wall, req.samples_per_period).map(|m| Settled {
-                height: f.height,
-                pitch: f.pitch,
-                radius_of_curvature: m.radius_of_curvature,
-                speed_along_wall: m.speed_along_wall,
-                turning_rate: m.turning_rate,
-                circling: m.circling,
-            })
-        }
+        (Fate::Settles, Some(f)) => settled_motion(
+            &model,
+            &model.wall,
+            &p.actuation,
+            &p.dofs,
+            f,
+            period,
+            length,
+            &o,
+        )?
+        .map(|m| Settled {
+            height: f.height,
+            pitch: f.pitch,
+            radius_of_curvature: m.radius_of_curvature,
+            speed_along_wall: m.speed_along_wall,
+            turning_rate: m.turning_rate,
+            circling: m.circling,
+        }),
         _ => None,
     };
     let wall = wall_motion(&orbit.trajectory, &model.wall, req.samples_per_period);
