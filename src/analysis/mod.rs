@@ -6,6 +6,7 @@ pub mod calibrate;
 pub mod diffusion;
 pub mod hi;
 pub mod optimal_body;
+pub mod refinement;
 pub mod study;
 pub mod surrogate;
 pub mod sweep;
