@@ -30,7 +30,7 @@
 //! `ρ₃₂ = h₂/h₃` and `p₀` = [`NOMINAL_ORDER`] — the error a sequence
 //! converging at the method's nominal order would leave after changes as
 //! large as the larger of the two seen. A group whose changes are all at
-//! the solver's round-off ([`Floor`]) has that floor as its error.
+//! the solver's round-off ([`FLOOR`], [`Basis::Floor`]) has that floor as its error.
 
 //!
 //! **Known limit (measured, 2026-12-18; not yet wired into the commands).**
