@@ -13,6 +13,8 @@ mod convert;
 mod errors;
 mod model;
 mod run;
+mod sweep;
+mod wall_table;
 
 use convert::{config_of, loaded, overrides, plain, report};
 use errors::{input_err, to_py};
@@ -608,146 +610,6 @@ fn trajectory(
     Ok(d.into_any().unbind())
 }
 
-fn table_settings(
-    heights: usize,
-    top: Option<f64>,
-    pitch_max: f64,
-    pitches: usize,
-    rolls: usize,
-    held_out: usize,
-    seed: u64,
-) -> heliswim::analysis::wall_table::TableSettings {
-    heliswim::analysis::wall_table::TableSettings {
-        heights,
-        top,
-        pitch_max,
-        pitches,
-        rolls,
-        held_out,
-        seed,
-    }
-}
-
-/// Build a wall table (the dict of `heliswim wall-table build --json`).
-#[pyfunction]
-#[pyo3(signature = (
-    cfg,
-    out = None,
-    shard = None,
-    heights = app::wall_table::BuildRequest::default().settings.heights,
-    top = app::wall_table::BuildRequest::default().settings.top,
-    pitch_max = app::wall_table::BuildRequest::default().settings.pitch_max,
-    pitches = app::wall_table::BuildRequest::default().settings.pitches,
-    rolls = app::wall_table::BuildRequest::default().settings.rolls,
-    held_out = app::wall_table::BuildRequest::default().settings.held_out,
-    seed = app::wall_table::BuildRequest::default().settings.seed,
-    dry_run = app::wall_table::BuildRequest::default().dry_run,
-))]
-#[allow(clippy::too_many_arguments)]
-fn wall_table(
-    py: Python<'_>,
-    cfg: &Bound<'_, PyAny>,
-    out: Option<std::path::PathBuf>,
-    shard: Option<String>,
-    heights: usize,
-    top: Option<f64>,
-    pitch_max: f64,
-    pitches: usize,
-    rolls: usize,
-    held_out: usize,
-    seed: u64,
-    dry_run: bool,
-) -> PyResult<Py<PyAny>> {
-    let l = loaded(cfg)?;
-    let req = app::wall_table::BuildRequest {
-        settings: table_settings(heights, top, pitch_max, pitches, rolls, held_out, seed),
-        out: out.unwrap_or_default(),
-        shard: shard
-            .as_deref()
-            .map(heliswim::analysis::sweep::Shard::parse)
-            .transpose()
-            .map_err(to_py)?,
-        dry_run,
-    };
-    let r = compute(py, |p| app::wall_table::build(&l, &req, p))?;
-    report(py, &r)
-}
-
-/// The long-time fate above a wall (the dict of `heliswim wall-orbit --json`).
-#[pyfunction]
-#[pyo3(signature = (
-    cfg,
-    table = None,
-    max_periods = app::wall_orbit::OrbitRequest::default().max_periods,
-    samples_per_period = app::wall_orbit::OrbitRequest::default().samples_per_period,
-    rtol = app::wall_orbit::OrbitRequest::default().rtol,
-    settle = app::wall_orbit::OrbitRequest::default().settle,
-    plot = None,
-    out = None,
-))]
-#[allow(clippy::too_many_arguments)]
-fn wall_orbit(
-    py: Python<'_>,
-    cfg: &Bound<'_, PyAny>,
-    table: Option<std::path::PathBuf>,
-    max_periods: usize,
-    samples_per_period: usize,
-    rtol: f64,
-    settle: f64,
-    plot: Option<std::path::PathBuf>,
-    out: Option<std::path::PathBuf>,
-) -> PyResult<Py<PyAny>> {
-    let l = loaded(cfg)?;
-    let req = app::wall_orbit::OrbitRequest {
-        table,
-        max_periods,
-        samples_per_period,
-        rtol,
-        settle,
-        plot,
-        out,
-    };
-    let r = compute(py, |p| app::wall_orbit::wall_orbit(&l, &req, p))?;
-    report(py, &r)
-}
-
-/// Merge the parts of a sharded wall-table build (`heliswim wall-table merge`).
-#[pyfunction]
-fn wall_table_merge(
-    py: Python<'_>,
-    parts: Vec<std::path::PathBuf>,
-    out: std::path::PathBuf,
-) -> PyResult<Py<PyAny>> {
-    let r = compute(py, |p| app::wall_table::merge(&parts, &out, p))?;
-    report(py, &r)
-}
-
-/// The table model against direct time stepping (`heliswim wall-table validate --json`).
-#[pyfunction]
-#[pyo3(signature = (
-    cfg,
-    table,
-    periods = app::wall_table::ValidateRequest::default().periods,
-    rtol = app::wall_table::ValidateRequest::default().rtol,
-))]
-fn wall_table_validate(
-    py: Python<'_>,
-    cfg: &Bound<'_, PyAny>,
-    table: std::path::PathBuf,
-    periods: usize,
-    rtol: f64,
-) -> PyResult<Py<PyAny>> {
-    let l = loaded(cfg)?;
-    let req = app::wall_table::ValidateRequest {
-        table,
-        periods,
-        rtol,
-        ..Default::default()
-    };
-    let r = compute(py, |p| app::wall_table::validate(&l, &req, p))?;
-    report(py, &r)
-}
-
 /// Classic RFT, improved RFT and boundary integral (the dict of `heliswim compare --json`).
 #[pyfunction]
 #[pyo3(signature = (cfg, periods = app::compare::CompareRequest::default().periods))]
@@ -759,105 +621,6 @@ fn compare(py: Python<'_>, cfg: &Bound<'_, PyAny>, periods: usize) -> PyResult<P
     };
     let r = compute(py, |p| app::compare::compare(&l, &req, p))?;
     report(py, &r)
-}
-
-fn axes_of(vary: &Bound<'_, PyDict>) -> PyResult<Vec<heliswim::analysis::sweep::Axis>> {
-    let mut axes = Vec::new();
-    for (k, v) in vary.iter() {
-        let key: String = k
-            .extract()
-            .map_err(|_| input_err("vary", "keys must be dotted config keys (str)"))?;
-        let values: Vec<f64> = v
-            .extract()
-            .map_err(|_| input_err(&format!("vary[{key}]"), "give a list of numbers"))?;
-        axes.push(heliswim::analysis::sweep::Axis::new(&key, values).map_err(to_py)?);
-    }
-    Ok(axes)
-}
-
-/// Sweep columns as a dict of 1-D arrays: the varied keys, the results (NaN
-/// where a case failed), `status` ("ok"/"failed") and `error` (messages).
-fn columns_dict(py: Python<'_>, cols: heliswim::analysis::sweep::Columns) -> PyResult<Py<PyAny>> {
-    let (cols, status, errors) = cols;
-    let np = py.import("numpy")?;
-    let d = PyDict::new(py);
-    for (name, v) in cols {
-        d.set_item(name, PyArray1::from_vec(py, v))?;
-    }
-    d.set_item("status", np.call_method1("array", (status,))?)?;
-    d.set_item("error", np.call_method1("array", (errors,))?)?;
-    Ok(d.into_any().unbind())
-}
-
-fn sweep_model(model: &str) -> PyResult<app::sweep::SweepModel> {
-    app::sweep::SweepModel::parse("model", model).map_err(to_py)
-}
-
-/// A sweep over config keys on this machine (cases in parallel).
-#[pyfunction]
-#[pyo3(signature = (cfg, vary, model = "rft"))]
-fn sweep(
-    py: Python<'_>,
-    cfg: &Bound<'_, PyAny>,
-    vary: &Bound<'_, PyDict>,
-    model: &str,
-) -> PyResult<Py<PyAny>> {
-    let l = loaded(cfg)?;
-    let req = app::sweep::SweepRequest {
-        axes: axes_of(vary)?,
-        model: sweep_model(model)?,
-        ..Default::default()
-    };
-    let r = compute(py, |p| app::sweep::sweep(&l.config, &req, p))?;
-    columns_dict(py, (r.columns, r.status, r.errors))
-}
-
-/// The grid's cases as config dicts, in case order (each validated; `model` checked).
-#[pyfunction]
-fn sweep_plan(
-    py: Python<'_>,
-    cfg: &Bound<'_, PyAny>,
-    vary: &Bound<'_, PyDict>,
-    model: &str,
-) -> PyResult<Py<PyAny>> {
-    sweep_model(model)?;
-    let l = loaded(cfg)?;
-    let axes = axes_of(vary)?;
-    let plan = compute(py, |_| app::sweep::plan(&l.config, &axes))?;
-    Ok(plain(py, &plan)?.unbind())
-}
-
-/// One case on its own (a cluster task): `(True, result dict)` or
-/// `(False, message)`; the dict is plain (lists), for transport.
-#[pyfunction]
-fn sweep_case(py: Python<'_>, case: &Bound<'_, PyAny>, model: &str) -> PyResult<(bool, Py<PyAny>)> {
-    let c = config_of(case)?;
-    let m = sweep_model(model)?;
-    match compute(py, |_| app::sweep::run_case(m, &c))? {
-        Ok(v) => Ok((true, plain(py, &v)?.unbind())),
-        Err(msg) => Ok((false, msg.into_pyobject(py)?.into_any().unbind())),
-    }
-}
-
-/// Columns of outcomes gathered elsewhere, in case order (as `sweep` returns them).
-#[pyfunction]
-fn sweep_assemble(
-    py: Python<'_>,
-    vary: &Bound<'_, PyDict>,
-    outcomes: Vec<(bool, Py<PyAny>)>,
-) -> PyResult<Py<PyAny>> {
-    let axes = axes_of(vary)?;
-    let mut out = Vec::with_capacity(outcomes.len());
-    for (ok, v) in outcomes {
-        let v = v.bind(py);
-        out.push(if ok {
-            Ok(pythonize::depythonize::<serde_json::Value>(v)
-                .map_err(|e| input_err("outcomes", e.to_string()))?)
-        } else {
-            Err(v.extract::<String>()?)
-        });
-    }
-    columns_dict(py, app::sweep::assemble(&axes, out).map_err(to_py)?)
 }
 
 #[pymodule]
@@ -876,10 +639,10 @@ fn _heliswim(m: &Bound<'_, PyModule>) -> PyResult<()> {
     m.add_function(wrap_pyfunction!(hi, m)?)?;
     m.add_function(wrap_pyfunction!(optimize_body, m)?)?;
     m.add_function(wrap_pyfunction!(optimize_tail, m)?)?;
-    m.add_function(wrap_pyfunction!(wall_table, m)?)?;
-    m.add_function(wrap_pyfunction!(wall_table_merge, m)?)?;
-    m.add_function(wrap_pyfunction!(wall_orbit, m)?)?;
-    m.add_function(wrap_pyfunction!(wall_table_validate, m)?)?;
+    m.add_function(wrap_pyfunction!(wall_table::wall_table, m)?)?;
+    m.add_function(wrap_pyfunction!(wall_table::wall_table_merge, m)?)?;
+    m.add_function(wrap_pyfunction!(wall_table::wall_orbit, m)?)?;
+    m.add_function(wrap_pyfunction!(wall_table::wall_table_validate, m)?)?;
     m.add_function(wrap_pyfunction!(paper_report, m)?)?;
     m.add_function(wrap_pyfunction!(calibrate, m)?)?;
     m.add_function(wrap_pyfunction!(resistance, m)?)?;
@@ -887,9 +650,9 @@ fn _heliswim(m: &Bound<'_, PyModule>) -> PyResult<()> {
     m.add_function(wrap_pyfunction!(brownian_statistics, m)?)?;
     m.add_function(wrap_pyfunction!(trajectory, m)?)?;
     m.add_function(wrap_pyfunction!(compare, m)?)?;
-    m.add_function(wrap_pyfunction!(sweep, m)?)?;
-    m.add_function(wrap_pyfunction!(sweep_plan, m)?)?;
-    m.add_function(wrap_pyfunction!(sweep_case, m)?)?;
-    m.add_function(wrap_pyfunction!(sweep_assemble, m)?)?;
+    m.add_function(wrap_pyfunction!(sweep::sweep, m)?)?;
+    m.add_function(wrap_pyfunction!(sweep::sweep_plan, m)?)?;
+    m.add_function(wrap_pyfunction!(sweep::sweep_case, m)?)?;
+    m.add_function(wrap_pyfunction!(sweep::sweep_assemble, m)?)?;
     Ok(())
 }
