@@ -128,7 +128,7 @@ pub struct Orbit {
     pub fixed_point: Option<FixedPoint>,
     /// The whole run.
     pub trajectory: Trajectory,
-    /// Periods integrated.
+    /// Whole periods integrated (before the stop, if the run stopped).
     pub periods: usize,
 }
 
@@ -311,6 +311,12 @@ pub fn follow(
         });
         done += n;
         if let Some(m) = &stopped {
+            // The whole periods integrated before the stop (not the chunk's).
+            let end = all
+                .as_ref()
+                .and_then(|a| a.samples.last())
+                .map_or(0.0, |s| s.time);
+            done = ((end / period).floor() as usize).min(done);
             fate = fate_of(m);
             break;
         }

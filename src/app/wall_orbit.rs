@@ -75,7 +75,7 @@ pub struct OrbitReport {
     pub fate: Fate,
     /// Why the integration stopped, if it did.
     pub stopped: Option<String>,
-    /// Periods integrated (of the relative rotation at the start).
+    /// Whole periods integrated (of the relative rotation at the start; before the stop, if the run stopped).
     pub periods: usize,
     /// Period (time).
     pub period: f64,
