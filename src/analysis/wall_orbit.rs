@@ -194,11 +194,20 @@ fn crossings(t: &Trajectory, wall: &PlaneWall, after: f64) -> Vec<SectionPoint> 
                     break;
                 }
             }
+            let (mut height, mut pitch) = (eval(time, &|s| s.2).0, eval(time, &|s| s.3).0);
+            if !(time.is_finite() && height.is_finite() && pitch.is_finite()) {
+                // Coincident sample times in the window (a run stopped just
+                // after a sample): linear between the pair instead.
+                let f = (target - a.1) / (b.1 - a.1);
+                time = a.0 + f * (b.0 - a.0);
+                height = a.2 + f * (b.2 - a.2);
+                pitch = a.3 + f * (b.3 - a.3);
+            }
             if time > after {
                 out.push(SectionPoint {
                     time,
-                    height: eval(time, &|s| s.2).0,
-                    pitch: eval(time, &|s| s.3).0,
+                    height,
+                    pitch,
                 });
             }
         }
