@@ -2,6 +2,7 @@
 phase, the exception classes, and one stop flag per call."""
 
 import math
+import signal
 import threading
 import time
 import _thread
@@ -162,38 +163,25 @@ def test_an_interrupt_stops_only_its_own_call():
     t = threading.Thread(target=other)
     t.start()
     time.sleep(0.3)
-    stop = threading.Event()
-
-    def ctrl_c():
-        # Ctrl-C 0.5 s into the main call, and again each second while it
-        # has not raised. A single interrupt at one instant failed twice in
-        # ~8 CI runs ("DID NOT RAISE": the call returned as if none had
-        # come; cause not found, never seen locally); pressing again keeps
-        # the test about *which* call stops, and a call that still returns
-        # says how.
-        if stop.wait(0.5):
-            return
-        while True:
-            _thread.interrupt_main()
-            if stop.wait(1.0):
-                return
-
-    presser = threading.Thread(target=ctrl_c)
+    # `_thread.interrupt_main` does nothing unless Python handles SIGINT,
+    # and Python installs its handler only if SIGINT is not ignored at
+    # start-up: a job a shell starts in the background (`cmd &` without job
+    # control, as CI runners do) has it ignored — which made this test fail
+    # in CI as "the call returned" (15 s, every case ok). Install it as an
+    # interactive session has it, for this test only.
+    previous = signal.signal(signal.SIGINT, signal.default_int_handler)
     start = time.perf_counter()
-    presser.start()
     returned = None
     try:
-        r = hs.sweep("base-case", vary={"tail.amplitude": amps * 4}, model="bem")
-        returned = (time.perf_counter() - start, set(r["status"]), set(r["error"]))
-    except KeyboardInterrupt:
-        pass
-    stop.set()
-    presser.join()
-    try:
-        time.sleep(0.1)  # a press already made when the call raised lands here
-    except KeyboardInterrupt:
-        pass
-    assert returned is None, f"the call returned after {returned[0]:.2f} s: status {returned[1]}, errors {returned[2]}"
+        threading.Timer(0.5, _thread.interrupt_main).start()
+        try:
+            r = hs.sweep("base-case", vary={"tail.amplitude": amps * 4}, model="bem")
+            returned = (time.perf_counter() - start, set(r["status"]))
+        except KeyboardInterrupt:
+            pass
+    finally:
+        signal.signal(signal.SIGINT, previous)
+    assert returned is None, f"the call returned after {returned[0]:.2f} s: status {returned[1]}"
     t.join()
     r = result["r"]
     assert list(r["status"]) == ["ok"] * 12
