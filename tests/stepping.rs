@@ -189,7 +189,12 @@ fn the_new_stepper_follows_the_old_trajectory_over_a_period() {
     // ≲ 1e-7 of an entry (`stepping::WALL_NEAR`), and the wall's part of
     // the operator is small, which bounds the change (measured on this
     // mesh: 9.4e-10 with the motion solved to 1e-11, 5.6e-9 to 1e-9).
-    assert!(solve_only < 1e-8, "{solve_only:e}");
+    // Since the far one-point rule was dropped (`bem::NEAR`), 1.47e-8 —
+    // the solve's, not the quadrature's: with the old stepper given the
+    // new one's wall rules it is 1.45e-8. Bar 5e-8: the motion's 1e-9
+    // tolerance with the growth one period gives it, well under the
+    // issue's 1e-6.
+    assert!(solve_only < 5e-8, "{solve_only:e}");
     // 2. The new stepper: the steps the tolerance allows, the samples from
     // the integrator's continuous extension. The bar: the same
     // trajectory to 1e-6 relative.

@@ -171,13 +171,19 @@ def bem(
     rtol: float = 1e-05,
     frame: Optional[Literal["lab", "body"]] = None,
     dofs: Optional[str] = None,
+    tol: Optional[float] = None,
+    estimate_error: bool = False,
 ) -> AverageReport:
     """Boundary-integral period averages (the dict of `heliswim bem --json`),
     or with ``time_stepping=True`` the swimmer moved in time relative to free
     space, its channel or a plane wall. ``mesh`` scales the panel density,
     ``solver`` chooses the linear solver ("auto", "dense", "mixed",
     "hmatrix"); ``frame`` (the actuation frame) and ``dofs`` override the
-    config's, as the CLI's ``--frame`` and ``--dofs``."""
+    config's, as the CLI's ``--frame`` and ``--dofs``. ``estimate_error``
+    adds each average's error estimate (``error_estimate``, absolute, the
+    same keys and shapes; two coarser solves); ``tol`` refines the mesh
+    (×1.25 a step) until every estimated relative error is at most ``tol``
+    (``converged``, ``mesh_refine``, ``solves``), as ``--tol``."""
 @overload
 def bem(
     cfg: ConfigLike,
@@ -193,6 +199,8 @@ def bem(
     rtol: float = 1e-05,
     frame: Optional[Literal["lab", "body"]] = None,
     dofs: Optional[str] = None,
+    tol: Optional[float] = None,
+    estimate_error: bool = False,
 ) -> SteppingReport: ...
 def hi(
     cfg: ConfigLike,
@@ -202,8 +210,12 @@ def hi(
     free_space: bool = False,
     channel_diameter: Optional[float] = None,
     solver: Optional[str] = None,
+    tol: Optional[float] = None,
+    estimate_error: bool = False,
 ) -> HiReport:
-    """HI coefficients of eqs. (15)-(19): the dict of `heliswim hi --json`."""
+    """HI coefficients of eqs. (15)-(19): the dict of `heliswim hi --json`;
+    with ``estimate_error`` or ``tol`` the quick run's coefficients with
+    their error estimate, as ``--estimate-error`` and ``--tol``."""
 
 def calibrate(
     cfg: ConfigLike,
@@ -214,6 +226,7 @@ def calibrate(
     """Υ_T,x and Υ_R,x that make RFT reproduce an observed speed (length/time)
     and body rotation (Hz): the dict of `heliswim calibrate --json`."""
 
+@overload
 def resistance(
     cfg: ConfigLike,
     part: Literal["swimmer", "body", "tail"] = "swimmer",
@@ -223,10 +236,43 @@ def resistance(
     free_space: bool = False,
     channel_diameter: Optional[float] = None,
     solver: Optional[str] = None,
+    tol: None = None,
+    estimate_error: Literal[False] = False,
 ) -> Vec:
     """Resistance at tail phase ``phase`` (rad), about the body centre, fluid
     wrench = -R·motion: (12, 12) ordered [body U, body Ω, tail U, tail Ω]
-    for "swimmer", (6, 6) ordered [U, Ω] for "body" or "tail"."""
+    for "swimmer", (6, 6) ordered [U, Ω] for "body" or "tail". With
+    ``estimate_error=True`` or ``tol``, the dict of `heliswim resistance
+    --json --estimate-error` instead: ``matrix`` and
+    ``error_estimate["matrix"]`` arrays, ``converged``, ``solves``."""
+@overload
+def resistance(
+    cfg: ConfigLike,
+    part: Literal["swimmer", "body", "tail"] = "swimmer",
+    model: Literal["rft", "improved-rft", "bem"] = "bem",
+    phase: float = 0.0,
+    mesh: Optional[float] = None,
+    free_space: bool = False,
+    channel_diameter: Optional[float] = None,
+    solver: Optional[str] = None,
+    *,
+    tol: Optional[float] = None,
+    estimate_error: Literal[True],
+) -> Dict[str, Any]: ...
+@overload
+def resistance(
+    cfg: ConfigLike,
+    part: Literal["swimmer", "body", "tail"] = "swimmer",
+    model: Literal["rft", "improved-rft", "bem"] = "bem",
+    phase: float = 0.0,
+    mesh: Optional[float] = None,
+    free_space: bool = False,
+    channel_diameter: Optional[float] = None,
+    solver: Optional[str] = None,
+    *,
+    tol: float,
+    estimate_error: bool = False,
+) -> Dict[str, Any]: ...
 
 def brownian(
     cfg: ConfigLike,

@@ -21,7 +21,7 @@ use errors::{input_err, to_py};
 use heliswim::app;
 use heliswim::config::Config;
 use numpy::ndarray::Array2;
-use numpy::{IntoPyArray, PyArray1, PyArray2};
+use numpy::{IntoPyArray, PyArray1};
 use pyo3::exceptions::PyRuntimeError;
 use pyo3::prelude::*;
 use pyo3::types::PyDict;
@@ -108,6 +108,8 @@ fn rft(
     rtol = app::bem::BemRequest::default().rtol,
     frame = None,
     dofs = None,
+    tol = None,
+    estimate_error = false,
 ))]
 #[allow(clippy::too_many_arguments)]
 fn bem(
@@ -124,8 +126,14 @@ fn bem(
     rtol: f64,
     frame: Option<&str>,
     dofs: Option<String>,
+    tol: Option<f64>,
+    estimate_error: bool,
 ) -> PyResult<Py<PyAny>> {
     let l = convert::loaded_with(cfg, frame, dofs, None)?;
+    let ctl = app::error_bars::ErrorControl {
+        tol,
+        estimate_error,
+    };
     let req = app::bem::BemRequest {
         overrides: overrides(mesh, free_space, channel_diameter, solver)?,
         periods,
@@ -134,8 +142,21 @@ fn bem(
         free_space_reference: compare_free_space,
         ..Default::default()
     };
+    if time_stepping && ctl.goal().is_some() {
+        return Err(to_py(heliswim::error::Error::input(
+            if tol.is_some() {
+                "tol"
+            } else {
+                "estimate_error"
+            },
+            "error bars are available on the period averages, not with time_stepping",
+        )));
+    }
     if time_stepping {
         let r = compute(py, |p| app::bem::bem_time_stepping(&l, &req, p))?;
+        report(py, &r)
+    } else if ctl.goal().is_some() {
+        let r = compute(py, |p| app::error_bars::bem(&l, &req, &ctl, p))?;
         report(py, &r)
     } else {
         let r = compute(py, |p| app::bem::bem(&l, &req, p))?;
@@ -358,6 +379,8 @@ fn paper_report(py: Python<'_>, out_dir: std::path::PathBuf, quick: bool) -> PyR
     free_space = false,
     channel_diameter = None,
     solver = None,
+    tol = None,
+    estimate_error = false,
 ))]
 #[allow(clippy::too_many_arguments)]
 fn hi(
@@ -369,6 +392,8 @@ fn hi(
     free_space: bool,
     channel_diameter: Option<f64>,
     solver: Option<&str>,
+    tol: Option<f64>,
+    estimate_error: bool,
 ) -> PyResult<Py<PyAny>> {
     let l = loaded(cfg)?;
     let req = app::hi::HiRequest {
@@ -376,6 +401,14 @@ fn hi(
         samples,
         quick,
     };
+    let ctl = app::error_bars::ErrorControl {
+        tol,
+        estimate_error,
+    };
+    if ctl.goal().is_some() {
+        let r = compute(py, |p| app::error_bars::hi(&l, &req, &ctl, p))?;
+        return report(py, &r);
+    }
     let r = compute(py, |p| app::hi::hi(&l, &req, p))?;
     report(py, &r)
 }
@@ -417,6 +450,8 @@ fn calibrate(
     free_space = false,
     channel_diameter = None,
     solver = None,
+    tol = None,
+    estimate_error = false,
 ))]
 #[allow(clippy::too_many_arguments)]
 fn resistance<'py>(
@@ -429,7 +464,9 @@ fn resistance<'py>(
     free_space: bool,
     channel_diameter: Option<f64>,
     solver: Option<&str>,
-) -> PyResult<Bound<'py, PyArray2<f64>>> {
+    tol: Option<f64>,
+    estimate_error: bool,
+) -> PyResult<Bound<'py, PyAny>> {
     let l = loaded(cfg)?;
     let req = app::model::ResistanceRequest {
         overrides: overrides(mesh, free_space, channel_diameter, solver)?,
@@ -437,12 +474,32 @@ fn resistance<'py>(
         model,
         phase,
     };
+    let ctl = app::error_bars::ErrorControl {
+        tol,
+        estimate_error,
+    };
+    if ctl.goal().is_some() {
+        if req.model != "bem" {
+            return Err(to_py(heliswim::error::Error::input(
+                if tol.is_some() {
+                    "tol"
+                } else {
+                    "estimate_error"
+                },
+                "error bars are for the boundary integral (model=\"bem\")",
+            )));
+        }
+        let r = compute(py, |p| {
+            app::error_bars::resistance(&l, &req.overrides, req.part, req.phase, &ctl, p)
+        })?;
+        return Ok(report(py, &r)?.into_bound(py));
+    }
     let r = compute(py, |p| app::model::resistance(&l, &req, p))?;
     let n = r.matrix.len();
     let data: Vec<f64> = r.matrix.iter().flatten().copied().collect();
     let a =
         Array2::from_shape_vec((n, n), data).map_err(|e| PyRuntimeError::new_err(e.to_string()))?;
-    Ok(a.into_pyarray(py))
+    Ok(a.into_pyarray(py).into_any())
 }
 
 /// A Brownian ensemble: the dict of `heliswim brownian --json` (arrays for

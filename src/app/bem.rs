@@ -352,6 +352,20 @@ impl ResistanceReport {
     }
 }
 
+/// The resource plan of the `resistance` command's solve of `part`.
+pub fn part_plan(p: &crate::problem::Problem, part: Part) -> Result<ResourcePlan> {
+    let full = crate::hydro::bem::swimmer::plan(&p.swimmer, &p.mesh, p.channel.as_ref())?;
+    Ok(match part {
+        Part::Swimmer => full,
+        Part::Body => {
+            ResourcePlan::for_solver(p.mesh.solver, [full.panels[0], 0, full.panels[2]], 6)
+        }
+        Part::Tail => {
+            ResourcePlan::for_solver(p.mesh.solver, [0, full.panels[1], full.panels[2]], 6)
+        }
+    })
+}
+
 /// `heliswim resistance --model bem`: the boundary-integral resistance of
 /// the body, the tail, or both at tail phase `psi` (rad), about the body
 /// centre (the channel or wall, if any, held fixed).
@@ -412,18 +426,7 @@ pub fn resistance(
     progress.finish();
     let (m, unknowns) = res?;
     all_finite("resistance matrix", m.as_slice())?;
-    let full = crate::hydro::bem::swimmer::plan(&p.swimmer, &p.mesh, p.channel.as_ref())?;
-    let memory = match part {
-        Part::Swimmer => full.memory_bytes,
-        Part::Body => {
-            ResourcePlan::for_solver(p.mesh.solver, [full.panels[0], 0, full.panels[2]], 6)
-                .memory_bytes
-        }
-        Part::Tail => {
-            ResourcePlan::for_solver(p.mesh.solver, [0, full.panels[1], full.panels[2]], 6)
-                .memory_bytes
-        }
-    };
+    let memory = part_plan(&p, part)?.memory_bytes;
     Ok(ResistanceReport {
         source: input.source.clone(),
         part,

@@ -11,11 +11,13 @@
 //! | `bem` | [`bem::bem`], [`bem::bem_time_stepping`] | [`AverageReport`], [`TrajectoryReport`] |
 //! | `brownian` | [`brownian::brownian`] | [`brownian::BrownianReport`] |
 //! | `resistance` | [`bem::resistance`] | [`bem::ResistanceReport`] |
+//! | `bem`, `resistance`, `hi` with `--tol`/`--estimate-error` | [`error_bars::bem`], [`error_bars::resistance`], [`error_bars::hi`] | [`crate::analysis::refinement::Refined`] |
 //! | `hi` | [`hi::hi`] | [`hi::HiReport`] |
 //! | `hi-study` | [`hi::hi_study`] | [`hi::HiStudyReport`] |
 //! | `sweep` | [`sweep::sweep`] | [`sweep::SweepReport`] |
 //! | `compare` | [`compare::compare`] | [`compare::CompareReport`] |
 //! | `validate` | [`validate::validate`] | [`validate::ValidationReport`] |
+//! | `validate --error-bars` | [`error_zoo::error_zoo`] | [`error_zoo::ZooReport`] |
 //! | `table3` | [`table3::table3`] | [`table3::Table3Report`] |
 //! | `presets` | [`presets::list`], [`presets::show`] | [`presets::PresetInfo`] |
 //!
@@ -25,6 +27,8 @@
 pub mod bem;
 pub mod brownian;
 pub mod compare;
+pub mod error_bars;
+pub mod error_zoo;
 pub mod flow;
 pub mod hi;
 pub mod model;

@@ -71,7 +71,23 @@ impl Default for MeshOptions {
     }
 }
 
+/// Coarsest body panels [`MeshOptions::validate`] accepts (`body_spacing /
+/// refine`, in body diameters).
+pub const MAX_BODY_SPACING: f64 = 0.35;
+/// Fewest panels around the tail (`tail_around × refine`).
+pub const MIN_TAIL_AROUND: f64 = 6.0;
+/// Coarsest wall panels (`wall_spacing / refine`, in channel radii).
+pub const MAX_WALL_SPACING: f64 = 1.0;
+
 impl MeshOptions {
+    /// The smallest `refine` that [`Self::validate`] accepts with these
+    /// spacings (the coarsest mesh an error estimate may solve).
+    pub fn min_refine(&self) -> f64 {
+        (self.body_spacing / MAX_BODY_SPACING)
+            .max(MIN_TAIL_AROUND / self.tail_around as f64)
+            .max(self.wall_spacing / MAX_WALL_SPACING)
+    }
+
     /// Validate (a mesh too coarse to resolve the parts is an error).
     pub fn validate(&self) -> Result<()> {
         positive("mesh.refine", self.refine)?;
@@ -79,13 +95,13 @@ impl MeshOptions {
         positive("mesh.tail_aspect", self.tail_aspect)?;
         positive("mesh.wall_spacing", self.wall_spacing)?;
         crate::error::non_negative("mesh.wall_growth", self.wall_growth)?;
-        if self.body_spacing / self.refine > 0.35 {
+        if self.body_spacing / self.refine > MAX_BODY_SPACING {
             return Err(Error::input(
                 "mesh.body_spacing",
                 "too coarse to resolve the body: body_spacing/refine must be ≤ 0.35",
             ));
         }
-        if (self.tail_around as f64 * self.refine) < 6.0 {
+        if (self.tail_around as f64 * self.refine) < MIN_TAIL_AROUND {
             return Err(Error::input(
                 "mesh.tail_around",
                 "too coarse to resolve the tube: need tail_around × refine ≥ 6 panels around the filament",
@@ -97,7 +113,7 @@ impl MeshOptions {
                 "panels longer than 6 × their width do not resolve the tube",
             ));
         }
-        if self.wall_spacing / self.refine > 1.0 {
+        if self.wall_spacing / self.refine > MAX_WALL_SPACING {
             return Err(Error::input(
                 "mesh.wall_spacing",
                 "too coarse: wall_spacing/refine must be ≤ 1",

@@ -378,6 +378,12 @@ pub(crate) enum Command {
         /// Instead: the refinement study on isolated bodies with exact resistances.
         #[arg(long)]
         refinement: bool,
+        /// Instead: the error bars (--estimate-error, --tol) against exact or independent answers.
+        #[arg(long, conflicts_with = "refinement")]
+        error_bars: bool,
+        /// With --error-bars: the resistance cases only (skip the base case's HI coefficients and their mesh ×3 reference).
+        #[arg(long, requires = "error_bars")]
+        quick: bool,
         /// Print JSON instead of a table.
         #[arg(long)]
         json: bool,
@@ -560,6 +566,12 @@ pub(crate) struct BemArgs {
     /// Memory limit of a solve, e.g. 8G, 500M, 2GiB (default: 80 % of the available memory).
     #[arg(long)]
     pub(crate) max_memory: Option<String>,
+    /// Refine the mesh (×1.25 a step, from --mesh) until every reported quantity's estimated relative error is at most TOL; reports the finest answer with its error bars (bem, hi, resistance --model bem).
+    #[arg(long)]
+    pub(crate) tol: Option<f64>,
+    /// Report every quantity's error estimate at the requested mesh, from two coarser solves (mesh/1.25², mesh/1.25; together ~1/3 of the requested solve's cost).
+    #[arg(long)]
+    pub(crate) estimate_error: bool,
 }
 
 impl BemArgs {
@@ -570,6 +582,13 @@ impl BemArgs {
             channel_length: self.channel_length,
             free_space: self.free_space,
             solver: self.solver,
+        }
+    }
+
+    pub(crate) fn error_control(&self) -> app::error_bars::ErrorControl {
+        app::error_bars::ErrorControl {
+            tol: self.tol,
+            estimate_error: self.estimate_error,
         }
     }
 }

@@ -78,6 +78,22 @@ fn emit<T: serde::Serialize>(
     Ok(())
 }
 
+/// The one stderr line of a tolerance the sequence did not meet.
+fn warn_unconverged<T>(r: &heliswim::analysis::refinement::Refined<T>) {
+    if let (Some(t), Some(false)) = (r.tol, r.converged) {
+        eprintln!(
+            "heliswim: warning: --tol {t:e} not met: estimated relative error {:.2e} ({}) at mesh {:.4}{}",
+            r.relative_error,
+            r.worst,
+            r.mesh_refine.last().copied().unwrap_or(f64::NAN),
+            r.stopped
+                .as_deref()
+                .map(|w| format!(" — stopped: {w}"))
+                .unwrap_or_default()
+        );
+    }
+}
+
 fn run(cmd: &Command) -> Result<()> {
     let bar = Bar::new();
     match cmd {
@@ -96,6 +112,33 @@ fn run(cmd: &Command) -> Result<()> {
     }
     if let Some(b) = cmd.bem_args() {
         app::bem::set_max_memory(b.max_memory.as_deref())?;
+        let controlled = b.error_control().goal().is_some();
+        let supported = match cmd {
+            Command::Bem { time_stepping, .. } => !time_stepping,
+            Command::Resistance { model, .. } => model == "bem",
+            Command::Hi { .. } => true,
+            _ => false,
+        };
+        if controlled && !supported {
+            return Err(heliswim::error::Error::input(
+                if b.tol.is_some() {
+                    "--tol"
+                } else {
+                    "--estimate-error"
+                },
+                "error bars are available on bem (period averages), hi and resistance --model bem; not yet on this command",
+            ));
+        }
+        if b.dry_run && controlled {
+            let input = cmd.input().expect("BEM commands have an input");
+            let part = match cmd {
+                Command::Resistance { part, .. } => Some(*part),
+                _ => None,
+            };
+            let r =
+                app::error_bars::plan(&input.load()?, &b.overrides(), part, &b.error_control())?;
+            return emit(&r, cmd.json(), |r| r.human());
+        }
         if b.dry_run {
             let input = cmd.input().expect("BEM commands have an input");
             let stepping = matches!(
@@ -180,6 +223,16 @@ fn run(cmd: &Command) -> Result<()> {
             if *time_stepping {
                 let r = app::bem::bem_time_stepping(&l, &req, &bar)?;
                 emit(&r, *json, |r| r.human())
+            } else if bem.error_control().goal().is_some() {
+                let r = app::error_bars::bem(&l, &req, &bem.error_control(), &bar)?;
+                warn_unconverged(&r);
+                emit(&r, *json, |r| {
+                    format!(
+                        "{}{}",
+                        r.answer.human(l.preset.as_ref()),
+                        app::error_bars::human(r)
+                    )
+                })
             } else {
                 let r = app::bem::bem(&l, &req, &bar)?;
                 emit(&r, *json, |r| r.human(l.preset.as_ref()))
@@ -199,6 +252,20 @@ fn run(cmd: &Command) -> Result<()> {
                 model: model.clone(),
                 phase: *phase,
             };
+            if bem.error_control().goal().is_some() {
+                let r = app::error_bars::resistance(
+                    &input.load()?,
+                    &req.overrides,
+                    req.part,
+                    req.phase,
+                    &bem.error_control(),
+                    &bar,
+                )?;
+                warn_unconverged(&r);
+                return emit(&r, *json, |r| {
+                    format!("{}{}", r.answer.human(), app::error_bars::human(r))
+                });
+            }
             let r = app::model::resistance(&input.load()?, &req, &bar)?;
             emit(&r, *json, |r| r.human())
         }
@@ -343,6 +410,13 @@ fn run(cmd: &Command) -> Result<()> {
                 samples: *samples,
                 quick: *quick,
             };
+            if bem.error_control().goal().is_some() {
+                let r = app::error_bars::hi(&input.load()?, &req, &bem.error_control(), &bar)?;
+                warn_unconverged(&r);
+                return emit(&r, *json, |r| {
+                    format!("{}{}", r.answer.human(), app::error_bars::human(r))
+                });
+            }
             let r = app::hi::hi(&input.load()?, &req, &bar)?;
             emit(&r, *json, |r| r.human())
         }
@@ -411,6 +485,15 @@ fn run(cmd: &Command) -> Result<()> {
                 plot: plot.clone(),
             };
             let r = app::compare::compare(&input.load()?, &req, &bar)?;
+            emit(&r, *json, |r| r.human())
+        }
+        Command::Validate {
+            error_bars: true,
+            quick,
+            json,
+            ..
+        } => {
+            let r = app::error_zoo::error_zoo(*quick, &bar)?;
             emit(&r, *json, |r| r.human())
         }
         Command::Validate {

@@ -178,11 +178,27 @@ impl<K: Kernel> Scene<K> {
 
 /// Distance-to-size ratios below which the 8×8, 4×4, 3×3 and 2×2 Gauss
 /// rules are used (beyond the last, the one-point rule); the 3×3 rule only
-/// where a ratio lies between the second and the third. Chosen so that the
-/// quadrature error (measured on the translating sphere, whose exact
-/// density is constant, hence reproduced exactly by the discretisation)
-/// stays below 1e-4 relative at every resolution; no 3×3 tier.
-pub const NEAR: [f64; 4] = [6.0, 12.0, 12.0, 24.0];
+/// where a ratio lies between the second and the third: here no 3×3 tier,
+/// and no one-point tier — the 2×2 rule integrates every panel beyond ratio
+/// 12.
+///
+/// The near tiers keep the quadrature error below 1e-4 relative at every
+/// resolution (measured on the translating sphere, whose exact density is
+/// constant, hence reproduced exactly by the discretisation). The one-point
+/// rule that used to take over at ratio 24 was dropped (2026-12-18): its
+/// error, `O((h/d)²)` per panel, sums to `O(h)` over a surface, and which
+/// panels it takes jumps with the mesh, so the answer jumped under
+/// refinement — the error bars of [`crate::analysis::refinement`] saw it as
+/// noise. Measured (sphere and prolate spheroids 2:1, 5:1 against the
+/// exact resistances, meshes `r` = 0.5 … 2): with the one-point tier the
+/// sphere's translation error grew from 1.3e-8 to 3.8e-5 between `r` =
+/// 1.5625 and 2 and the 5:1 spheroid's stayed at 6–9e-5; without it they
+/// fall steadily, to 3.1e-8 and 1.6e-6 at `r` = 2. The base case's speed
+/// moved by 6.0e-4 relative at the default mesh (to within 1e-5 of the
+/// answer with every tier doubled). Cost: the same within the machine's
+/// noise (the base case's solve 0.27–0.39 s either way, dense; 3.4–3.7 s
+/// at `--mesh 2`, H-matrix; 2-core AMD EPYC), the solve dominates.
+pub const NEAR: [f64; 4] = [6.0, 12.0, 12.0, f64::INFINITY];
 
 /// `∫_panel G(x, y) dS_y` with the rule appropriate to the distance.
 pub fn panel_integral<K: Kernel>(

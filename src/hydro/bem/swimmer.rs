@@ -91,9 +91,17 @@ pub fn scene(
     channel: Option<&ChannelSpec>,
     psi: f64,
 ) -> Result<Scene> {
-    let surfaces = surfaces(swimmer, mesh, channel, psi)?;
+    Ok(scene_of(
+        surfaces(swimmer, mesh, channel, psi)?,
+        mesh,
+        channel,
+    ))
+}
+
+/// The scene of meshed `surfaces`.
+fn scene_of(surfaces: Vec<Surface>, mesh: &MeshOptions, channel: Option<&ChannelSpec>) -> Scene {
     let coaxial = channel.is_none_or(|c| c.offset == [0.0, 0.0]);
-    Ok(Scene {
+    Scene {
         surfaces,
         kernel: Oseen,
         symmetry: if coaxial {
@@ -103,7 +111,7 @@ pub fn scene(
         },
         solver: mesh.solver,
         fast: Default::default(),
-    })
+    }
 }
 
 /// Panel spacings and wall patches of a swimmer's scene: one layout for
@@ -204,6 +212,17 @@ pub fn surfaces(
     psi: f64,
 ) -> Result<Vec<Surface>> {
     plan(swimmer, mesh, channel)?.check()?;
+    mesh_surfaces(swimmer, mesh, channel, psi)
+}
+
+/// [`surfaces`] without the memory check (the caller checks the solve it
+/// will do).
+fn mesh_surfaces(
+    swimmer: &Swimmer,
+    mesh: &MeshOptions,
+    channel: Option<&ChannelSpec>,
+    psi: f64,
+) -> Result<Vec<Surface>> {
     let l = layout(swimmer, mesh, channel)?;
     let mut out = vec![
         Surface::new(Role::Body, body_surface(&swimmer.body, l.hb)),
@@ -349,10 +368,18 @@ impl BemModel {
         psi: f64,
     ) -> Result<(nalgebra::DMatrix<f64>, usize)> {
         positive("fluid.viscosity", mu)?;
-        let mut s = scene(swimmer, mesh, channel, psi)?;
-        s.surfaces
-            .retain(|x| x.role == part || x.role == Role::ChannelWall);
-        s.resistance(&[part], mu)
+        // The memory of the part's own solve (the other part is meshed,
+        // a few MB of panels, and dropped).
+        let full = plan(swimmer, mesh, channel)?;
+        let kept = match part {
+            Role::Body => [full.panels[0], 0, full.panels[2]],
+            Role::Tail => [0, full.panels[1], full.panels[2]],
+            _ => full.panels,
+        };
+        ResourcePlan::for_solver(mesh.solver, kept, 6).check()?;
+        let mut surfaces = mesh_surfaces(swimmer, mesh, channel, psi)?;
+        surfaces.retain(|x| x.role == part || x.role == Role::ChannelWall);
+        scene_of(surfaces, mesh, channel).resistance(&[part], mu)
     }
 }
 

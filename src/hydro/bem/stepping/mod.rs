@@ -339,8 +339,9 @@ pub struct Stepper {
 /// evaluations per wall panel, 1.1 M fewer of 3.9 M per configuration)
 /// took it 0.95 → 0.75–0.79 s (one CLI run each, 2-core AMD EPYC) and
 /// moved every CSV column by ≤ 1.8e-8 of its largest value (the lateral
-/// forces; positions ≤ 5.8e-9).
-pub const WALL_NEAR: [f64; 4] = [3.0, 5.0, 12.0, 24.0];
+/// forces; positions ≤ 5.8e-9). Beyond ratio 12 the 2×2 rule: no one-point
+/// tier, as in [`super::NEAR`] (why there).
+pub const WALL_NEAR: [f64; 4] = [3.0, 5.0, 12.0, f64::INFINITY];
 
 /// Configurations remembered with their resistances.
 const REMEMBERED: usize = 4;

@@ -1,0 +1,333 @@
+//! `heliswim validate --error-bars`: the error bars of
+//! [`super::error_bars`] against exact or independent answers.
+//!
+//! Each case is solved twice: with `--estimate-error` at its requested mesh
+//! (is the estimate honest?) and with `--tol 1e-3` (is the tolerance met?).
+//! For each, the case's checked quantities give an estimated and an actual
+//! relative error (the norm of the estimated / actual error of the checked
+//! entries over the norm of the reference); the row reports the largest
+//! over the case's quantities. The bars: actual ≤ 2 × estimate
+//! (never overconfident by more) and estimate ≤ 10 × actual (not uselessly
+//! pessimistic); with `--tol`, actual ≤ tol.
+//!
+//! References: the sphere's and prolate spheroids' exact resistances
+//! (Stokes; Oberbeck and Edwardes via [`crate::hydro::body::body_resistance`]),
+//! the sphere beside a plane wall (Brenner 1961, Goldman, Cox & Brenner
+//! 1967, O'Neill 1964 via [`crate::hydro::exact::sphere_wall`]), and the
+//! base case's HI coefficients of Table VI at the requested mesh against a
+//! solve at three times its refinement (an independent, finer
+//! discretisation: its own error, ~1e-4 by the sequence's order, is below
+//! the bars' resolution).
+
+use super::bem::Part;
+use super::error_bars::{self, ErrorControl};
+use super::hi::HiRequest;
+use super::{BemOverrides, Loaded, Progress};
+use crate::analysis::refinement::{Refined, quantities};
+use crate::config::ShapeName;
+use crate::error::{Error, Result};
+use serde::Serialize;
+
+/// The tolerance of the zoo's `--tol` runs.
+pub const ZOO_TOL: f64 = 1e-3;
+
+/// The tighter tolerance of the resistance cases' second `--tol` run.
+pub const ZOO_TIGHT_TOL: f64 = 1e-4;
+
+/// The tolerance of the HI case's `--tol` run (see there).
+pub const HI_TOL: f64 = 1e-2;
+
+/// Never overconfident by more than this (actual / estimate).
+pub const MAX_OVERCONFIDENCE: f64 = 2.0;
+
+/// Never more pessimistic than this (estimate / actual).
+pub const MAX_PESSIMISM: f64 = 10.0;
+
+/// One checked quantity: entries of a reported quantity and their reference.
+struct Check {
+    name: &'static str,
+    key: &'static str,
+    /// Row-major indices into the quantity.
+    entries: Vec<usize>,
+    reference: Vec<f64>,
+}
+
+/// One row of the zoo.
+#[derive(Debug, Clone, Serialize)]
+pub struct ZooRow {
+    /// The case.
+    pub case: String,
+    /// What its reference is.
+    pub reference: &'static str,
+    /// `estimate` (at the requested mesh) or `tol 1e-3`.
+    pub goal: String,
+    /// The finest mesh solved (the reported answer's).
+    pub mesh_refine: f64,
+    /// Its unknowns.
+    pub unknowns: usize,
+    /// The largest estimated relative error over the checked quantities.
+    pub estimate: f64,
+    /// The largest actual relative error.
+    pub actual: f64,
+    /// The quantity with the largest actual error.
+    pub worst: &'static str,
+    /// `actual / estimate`.
+    pub ratio: f64,
+    /// Within both bars (and, with a tolerance, actual ≤ tol).
+    pub pass: bool,
+    /// Solves of the sequence.
+    pub solves: usize,
+    /// Seconds of the sequence.
+    pub seconds: f64,
+}
+
+/// The zoo's table.
+#[derive(Debug, Clone, Serialize)]
+pub struct ZooReport {
+    /// The rows.
+    pub rows: Vec<ZooRow>,
+    /// The tolerance of the `--tol` rows.
+    pub tol: f64,
+    /// The bars.
+    pub max_overconfidence: f64,
+    /// The bars.
+    pub max_pessimism: f64,
+}
+
+impl ZooReport {
+    /// Markdown table.
+    pub fn human(&self) -> String {
+        use std::fmt::Write as _;
+        let mut s = format!(
+            "Error bars against exact or independent answers (bars: actual ≤ {} × estimate, estimate ≤ {} × actual; with --tol, actual ≤ tol)\n\n| case | reference | goal | mesh | unknowns | estimate | actual | actual/estimate | pass | solves | seconds |\n|---|---|---|---|---|---|---|---|---|---|---|\n",
+            self.max_overconfidence, self.max_pessimism
+        );
+        for r in &self.rows {
+            let _ = writeln!(
+                s,
+                "| {} | {} | {} | {:.4} | {} | {:.2e} | {:.2e} ({}) | {:.2} | {} | {} | {:.1} |",
+                r.case,
+                r.reference,
+                r.goal,
+                r.mesh_refine,
+                r.unknowns,
+                r.estimate,
+                r.actual,
+                r.worst,
+                r.ratio,
+                if r.pass { "yes" } else { "NO" },
+                r.solves,
+                r.seconds
+            );
+        }
+        s
+    }
+}
+
+fn row<T: Serialize>(
+    case: &str,
+    reference: &'static str,
+    r: &Refined<T>,
+    checks: &[Check],
+) -> Result<ZooRow> {
+    let answer = serde_json::to_value(&r.answer).map_err(|e| Error::Output(e.to_string()))?;
+    let (mut estimate, mut actual, mut worst) = (0.0_f64, 0.0_f64, checks[0].name);
+    for c in checks {
+        let q = &quantities(&answer, &[c.key])?[0];
+        let e = &quantities(&r.error_estimate, &[c.key])?[0];
+        let scale = c.reference.iter().map(|x| x * x).sum::<f64>().sqrt();
+        let (mut de, mut da) = (0.0, 0.0);
+        for (&i, want) in c.entries.iter().zip(&c.reference) {
+            de += e.values[i] * e.values[i];
+            da += (q.values[i] - want).powi(2);
+        }
+        let (de, da) = (de.sqrt() / scale, da.sqrt() / scale);
+        estimate = estimate.max(de);
+        if da > actual {
+            actual = da;
+            worst = c.name;
+        }
+    }
+    let ratio = actual / estimate;
+    let honest = (1.0 / MAX_PESSIMISM..=MAX_OVERCONFIDENCE).contains(&ratio);
+    let met = r.tol.is_none_or(|t| actual <= t);
+    let last = r.solves.last().expect("three solves at least");
+    Ok(ZooRow {
+        case: case.to_string(),
+        reference,
+        goal: r.tol.map_or("estimate".into(), |t| format!("tol {t:e}")),
+        mesh_refine: last.mesh_refine,
+        unknowns: last.unknowns,
+        estimate,
+        actual,
+        worst,
+        ratio,
+        pass: honest && met,
+        solves: r.solves.len(),
+        seconds: r.solves.iter().map(|s| s.seconds).sum(),
+    })
+}
+
+fn base_case() -> Result<Loaded> {
+    super::load(
+        &super::Source::Preset("base-case".into()),
+        &Default::default(),
+    )
+}
+
+/// The base case's body made a sphere or a prolate spheroid of aspect
+/// `aspect`, in free space.
+fn body_case(aspect: f64) -> Result<Loaded> {
+    let mut l = base_case()?;
+    l.config.channel = None;
+    if aspect != 1.0 {
+        l.config.body.shape = ShapeName::Spheroid;
+        l.config.body.length = Some(aspect);
+    }
+    l.source = format!("base case body, aspect {aspect}");
+    Ok(l)
+}
+
+/// Diagonal checks of a 6×6 body matrix.
+fn diagonal(translation: [f64; 3], rotation: [f64; 3]) -> Vec<Check> {
+    vec![
+        Check {
+            name: "translation",
+            key: "matrix",
+            entries: vec![0, 7, 14],
+            reference: translation.to_vec(),
+        },
+        Check {
+            name: "rotation",
+            key: "matrix",
+            entries: vec![21, 28, 35],
+            reference: rotation.to_vec(),
+        },
+    ]
+}
+
+/// Run the zoo (`quick`: the resistance cases only, ~10 s; otherwise also
+/// the base case's HI coefficients against a mesh ×3 solve, ~1 min on two
+/// cores).
+pub fn error_zoo(quick: bool, progress: &dyn Progress) -> Result<ZooReport> {
+    let mut rows = Vec::new();
+    let tol = |t| ErrorControl {
+        tol: Some(t),
+        estimate_error: false,
+    };
+    let estimate = ErrorControl {
+        tol: None,
+        estimate_error: true,
+    };
+    // 1e-4 makes the resistance cases refine (their errors at the
+    // requested mesh are 2e-5 … 3e-4).
+    let goals = [estimate, tol(ZOO_TOL), tol(ZOO_TIGHT_TOL)];
+    let o = BemOverrides::default();
+    for (name, aspect) in [
+        ("sphere", 1.0),
+        ("prolate spheroid 2:1", 2.0),
+        ("prolate spheroid 5:1", 5.0),
+    ] {
+        let l = body_case(aspect)?;
+        let p = super::problem(&l.config)?;
+        let exact = crate::hydro::body::body_resistance(&p.swimmer.body, p.viscosity)?;
+        let checks = diagonal(exact.translation.into(), exact.rotation.into());
+        for g in &goals {
+            let r = error_bars::resistance(&l, &o, Part::Body, 0.0, g, progress)?;
+            rows.push(row(
+                name,
+                "exact (Stokes; Oberbeck, Edwardes)",
+                &r,
+                &checks,
+            )?);
+        }
+    }
+    {
+        let l = super::load(
+            &super::Source::Preset("base-case-near-wall".into()),
+            &Default::default(),
+        )?;
+        let p = super::problem(&l.config)?;
+        let a = 0.5 * p.swimmer.body.equatorial_diameter();
+        let h = p.wall.map(|w| w.distance).unwrap_or(f64::NAN) / a;
+        let e = crate::hydro::exact::sphere_wall(h)
+            .ok_or_else(|| Error::input("wall.distance", "the sphere touches the wall"))?;
+        let mu = p.viscosity;
+        let checks = diagonal(
+            [
+                e.parallel * mu * a,
+                e.parallel * mu * a,
+                e.perpendicular * mu * a,
+            ],
+            [
+                e.rotation * mu * a.powi(3),
+                e.rotation * mu * a.powi(3),
+                e.spin * mu * a.powi(3),
+            ],
+        );
+        for g in &goals {
+            let r = error_bars::resistance(&l, &o, Part::Body, 0.0, g, progress)?;
+            rows.push(row(
+                &format!("sphere beside a wall, h/a = {h}"),
+                "exact (Brenner; Goldman, Cox & Brenner; O'Neill)",
+                &r,
+                &checks,
+            )?);
+        }
+    }
+    if !quick {
+        let l = base_case()?;
+        let fine = super::hi::hi(
+            &l,
+            &HiRequest {
+                overrides: BemOverrides {
+                    mesh: Some(3.0),
+                    ..o
+                },
+                quick: true,
+                ..Default::default()
+            },
+            progress,
+        )?;
+        let c = |name, key, v: f64| Check {
+            name,
+            key,
+            entries: vec![0],
+            reference: vec![v],
+        };
+        let h = &fine.main.hi;
+        let checks = [
+            c("Υ_T,x", "upsilon_t_x", h.upsilon_t_x),
+            c("Υ_T,yz", "upsilon_t_lateral", h.upsilon_t_lateral),
+            c("Υ_R,x", "upsilon_r_x", h.upsilon_r_x),
+            c("φ", "phase_angle", h.phase_angle),
+        ];
+        // φ, the phase of the small lateral coefficient, has a relative
+        // error of ~3e-2 at the requested mesh: 1e-3 would need ~5× the
+        // refinement (70,000 unknowns, ~15 GB); the HI row asks 1e-2.
+        let hi_goals = [estimate, tol(HI_TOL)];
+        for g in &hi_goals {
+            let r = error_bars::hi(
+                &l,
+                &HiRequest {
+                    quick: true,
+                    ..Default::default()
+                },
+                g,
+                progress,
+            )?;
+            rows.push(row(
+                "base case HI coefficients (Table VI), channel",
+                "mesh ×3 solve",
+                &r,
+                &checks,
+            )?);
+        }
+    }
+    Ok(ZooReport {
+        rows,
+        tol: ZOO_TOL,
+        max_overconfidence: MAX_OVERCONFIDENCE,
+        max_pessimism: MAX_PESSIMISM,
+    })
+}
