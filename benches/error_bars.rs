@@ -89,5 +89,9 @@ fn benches(c: &mut Criterion) {
     );
 }
 
-criterion_group!(g, benches);
-criterion_main!(g);
+criterion_group! {
+    name = error_bars;
+    config = Criterion::default().without_plots();
+    targets = benches
+}
+criterion_main!(error_bars);

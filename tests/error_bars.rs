@@ -17,17 +17,11 @@ fn json(o: &Output) -> serde_json::Value {
     serde_json::from_slice(&o.stdout).unwrap()
 }
 
-/// Every zoo case's actual error (against the exact resistances of the
-/// sphere, the 2:1 and 5:1 prolate spheroids and the sphere beside a wall,
-/// and the base case's HI coefficients against a mesh ×3 solve) is at most
-/// 2× its estimate and at least a tenth of it (the bars); every
-/// `--tol` run meets its tolerance against the reference. ~20 s on two
-/// cores.
-#[test]
-fn the_zoo_estimates_are_honest_and_the_tolerances_are_met() {
-    let z = app::error_zoo::error_zoo(false, &Silent).unwrap();
+/// The bars on every row of a zoo run: actual ≤ 2 × estimate, estimate ≤
+/// 10 × actual (the issue's), and every `--tol` run meets its tolerance
+/// against the reference.
+fn check_rows(z: &app::error_zoo::ZooReport) {
     eprintln!("{}", z.human());
-    assert_eq!(z.rows.len(), 14);
     for r in &z.rows {
         assert!(r.pass, "{r:?}");
         // `pass` is the bars; restated so a change to it cannot hide one.
@@ -39,6 +33,15 @@ fn the_zoo_estimates_are_honest_and_the_tolerances_are_met() {
             assert!(r.actual <= t.parse::<f64>().unwrap(), "{r:?}");
         }
     }
+}
+
+/// The resistance cases against their exact resistances (the sphere, the
+/// 2:1 and 5:1 prolate spheroids, the sphere beside a wall). ~5 s.
+#[test]
+fn the_zoo_estimates_are_honest_and_the_tolerances_are_met() {
+    let z = app::error_zoo::error_zoo(true, &Silent).unwrap();
+    assert_eq!(z.rows.len(), 12);
+    check_rows(&z);
     // The 1e-4 runs had to refine (errors 2e-5 … 3e-4 at the requested mesh).
     assert!(
         z.rows
@@ -46,6 +49,16 @@ fn the_zoo_estimates_are_honest_and_the_tolerances_are_met() {
             .filter(|r| r.goal == "tol 1e-4" && r.case.starts_with("sphere"))
             .all(|r| r.solves > 3)
     );
+}
+
+/// The whole zoo, with the sphere in a sealed tube and the base case's HI
+/// coefficients against mesh ×3 solves of the same problems.
+#[test]
+#[ignore = "slow tier (scripts/test-all runs it): two mesh x3 reference solves, ~1.5 min"]
+fn the_whole_zoo_with_its_fine_references() {
+    let z = app::error_zoo::error_zoo(false, &Silent).unwrap();
+    assert_eq!(z.rows.len(), 16);
+    check_rows(&z);
 }
 
 #[test]

@@ -276,6 +276,60 @@ pub fn error_zoo(quick: bool, progress: &dyn Progress) -> Result<ZooReport> {
         }
     }
     if !quick {
+        // A sphere on the axis of a sealed tube (λ = a/R = 0.2, 4 radii
+        // long): against the same geometry solved at three times the
+        // refinement (Haberman & Sayre's factor is for an infinite tube and
+        // a reflection-method approximation, not an exact reference at
+        // 1e-4; the fine solve is one of the same problem).
+        let mut l = base_case()?;
+        l.config.channel = Some(crate::hydro::bem::swimmer::ChannelSpec {
+            diameter: 5.0,
+            length: 10.0,
+            center: Some(0.0),
+            offset: [0.0, 0.0],
+            capped: true,
+        });
+        l.source = "sphere in a sealed tube".into();
+        let fine = super::bem::resistance(
+            &l,
+            &BemOverrides {
+                mesh: Some(3.0),
+                ..o
+            },
+            Part::Body,
+            0.0,
+            progress,
+        )?;
+        let f = &fine.matrix;
+        let checks = [
+            Check {
+                name: "axial translation",
+                key: "matrix",
+                entries: vec![0],
+                reference: vec![f[0][0]],
+            },
+            Check {
+                name: "lateral translation",
+                key: "matrix",
+                entries: vec![7, 14],
+                reference: vec![f[1][1], f[2][2]],
+            },
+            Check {
+                name: "rotation",
+                key: "matrix",
+                entries: vec![21, 28, 35],
+                reference: vec![f[3][3], f[4][4], f[5][5]],
+            },
+        ];
+        for g in &goals[..2] {
+            let r = error_bars::resistance(&l, &o, Part::Body, 0.0, g, progress)?;
+            rows.push(row(
+                "sphere in a sealed tube, a/R = 0.2",
+                "mesh ×3 solve",
+                &r,
+                &checks,
+            )?);
+        }
         let l = base_case()?;
         let fine = super::hi::hi(
             &l,
