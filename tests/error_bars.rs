@@ -57,7 +57,7 @@ fn the_zoo_estimates_are_honest_and_the_tolerances_are_met() {
 #[ignore = "slow tier (scripts/test-all runs it): two mesh x3 reference solves, ~1.5 min"]
 fn the_whole_zoo_with_its_fine_references() {
     let z = app::error_zoo::error_zoo(false, &Silent).unwrap();
-    assert_eq!(z.rows.len(), 16);
+    assert_eq!(z.rows.len(), 17);
     check_rows(&z);
 }
 
@@ -188,7 +188,7 @@ fn bad_error_control_is_a_clear_error() {
         (vec!["bem", "--preset", "base-case", "--tol", "0"], "--tol"),
         (vec!["bem", "--preset", "base-case", "--tol", "2"], "--tol"),
         (
-            vec!["flow", "--preset", "base-case", "--tol", "1e-3"],
+            vec!["hi-study", "--preset", "base-case", "--tol", "1e-3"],
             "--tol",
         ),
         (
@@ -219,4 +219,98 @@ fn bad_error_control_is_a_clear_error() {
         let err = String::from_utf8_lossy(&o.stderr);
         assert!(err.contains(field), "{args:?}: {err}");
     }
+}
+
+#[test]
+fn table3_reports_error_bars_on_its_boundary_integral_columns() {
+    let v = json(&heliswim(&[
+        "table3",
+        "--species",
+        "e-coli-minicell",
+        "--estimate-error",
+        "--json",
+    ]));
+    let row = &v["rows"][0];
+    assert_eq!(row["species"], "e-coli-minicell");
+    let e = &row["error_estimate"];
+    for (k, q) in [
+        ("bem", "speed"),
+        ("bem", "rotation_hz"),
+        ("bem_extracted", "upsilon_t_x"),
+    ] {
+        let err = e[k][q].as_f64().unwrap();
+        let val = row[k][q].as_f64().unwrap();
+        // Positive, and small against the value (the minicell's default
+        // mesh: ~1e-3 relative at most).
+        assert!(
+            err > 0.0 && err < 1e-2 * val.abs(),
+            "{k}.{q}: {err} vs {val}"
+        );
+    }
+    // The row's answer is the plain command's (the requested mesh).
+    let plain = json(&heliswim(&[
+        "table3",
+        "--species",
+        "e-coli-minicell",
+        "--quick",
+        "--json",
+    ]));
+    assert_eq!(row["bem"], plain["rows"][0]["bem"]);
+}
+
+#[test]
+fn sweep_cases_carry_the_error_columns_of_the_bem_command() {
+    let dir = std::env::temp_dir().join(format!("heliswim-eb-{}", std::process::id()));
+    std::fs::create_dir_all(&dir).unwrap();
+    let out = dir.join("sweep.csv");
+    let o = heliswim(&[
+        "sweep",
+        "--preset",
+        "base-case",
+        "--vary",
+        "tail.amplitude=0.1",
+        "--model",
+        "bem",
+        "--estimate-error",
+        "--out",
+        out.to_str().unwrap(),
+    ]);
+    assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
+    let mut r = csv::Reader::from_path(&out).unwrap();
+    let h = r.headers().unwrap().clone();
+    let row = r.records().next().unwrap().unwrap();
+    let col = |k: &str| -> f64 {
+        let i = h
+            .iter()
+            .position(|x| x == k)
+            .unwrap_or_else(|| panic!("no {k} in {h:?}"));
+        row[i].parse().unwrap()
+    };
+    // The case is the preset itself: its error bar is `bem --estimate-error`'s.
+    let b = json(&heliswim(&[
+        "bem",
+        "--preset",
+        "base-case",
+        "--estimate-error",
+        "--json",
+    ]));
+    let want = b["error_estimate"]["mean_velocity"][0].as_f64().unwrap();
+    assert!((col("mean_velocity_error_x") - want).abs() <= 1e-12 * want.abs());
+    assert_eq!(col("solves"), 3.0);
+    // A model without a mesh is refused.
+    let o = heliswim(&[
+        "sweep",
+        "--preset",
+        "base-case",
+        "--vary",
+        "tail.amplitude=0.1",
+        "--model",
+        "rft",
+        "--tol",
+        "1e-3",
+        "--out",
+        out.to_str().unwrap(),
+    ]);
+    assert_eq!(o.status.code(), Some(2));
+    assert!(String::from_utf8_lossy(&o.stderr).contains("--tol"));
 }

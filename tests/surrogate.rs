@@ -30,6 +30,7 @@ fn surrogate_beats_classic_rft_on_held_out_amplitudes() {
         journal: None,
         max_cases: None,
         shard: None,
+        error: Default::default(),
     };
     let done = app::sweep::sweep(&base, &req, &Silent).unwrap();
     assert_eq!((done.cases, done.done), (7, 7));

@@ -136,6 +136,8 @@ def flow(
     free_space=False,
     solver=None,
     channel_diameter=None,
+    tol=None,
+    estimate_error=False,
 ):
     """Fluid velocity around the swimmer, the swimmer at tail phase ``phase``
     with its force-free velocities from the boundary-integral model.
@@ -156,6 +158,10 @@ def flow(
     subtracts the body's translation. ``plot`` (.png/.svg, planes only) draws
     speed and streamlines; ``vtk`` (``F.vtu``) writes the field and
     ``F.surface.vtu`` (the solved surfaces) for ParaView.
+    ``estimate_error=True`` or ``tol`` add ``error_estimate`` (absolute
+    errors, ``velocity`` an ``(n, 3)`` array with NaN rows inside a part)
+    and the refinement's keys, as ``--estimate-error`` and ``--tol``
+    (without ``plot`` or ``vtk``).
     """
     import numpy as np
 
@@ -179,9 +185,17 @@ def flow(
         free_space=free_space,
         solver=solver,
         channel_diameter=channel_diameter,
+        tol=tol,
+        estimate_error=estimate_error,
     )
+
+    def rows(v):
+        return np.array([[np.nan] * 3 if x is None else x for x in v], dtype=float).reshape(-1, 3)
+
     d["points"] = np.asarray(d["points"], dtype=float).reshape(-1, 3)
-    d["velocity"] = np.array([[np.nan] * 3 if v is None else v for v in d["velocity"]], dtype=float).reshape(-1, 3)
+    d["velocity"] = rows(d["velocity"])
+    if "error_estimate" in d:
+        d["error_estimate"]["velocity"] = rows(d["error_estimate"]["velocity"])
     g = d.get("grid")
     if g is not None:
         na, nb = g["na"], g["nb"]
@@ -237,15 +251,15 @@ def optimize_tail(*args, **kwargs):
     return d
 
 
-def _run_case(case, model):
+def _run_case(case, model, tol=None, estimate_error=False):
     """One sweep case on a dask worker (the worker imports heliswim; the
     case's config travels as a dict). Returns (True, result) or (False, message)."""
     from . import _heliswim as native
 
-    return native.sweep_case(case, model)
+    return native.sweep_case(case, model, tol=tol, estimate_error=estimate_error)
 
 
-def sweep(cfg, vary, model="rft", client=None):
+def sweep(cfg, vary, model="rft", client=None, tol=None, estimate_error=False):
     """A grid over dotted config keys (last key fastest).
 
     Returns a dict of 1-D numpy arrays: the varied keys, the results (e.g.
@@ -257,13 +271,21 @@ def sweep(cfg, vary, model="rft", client=None):
     a task on the cluster's workers (each with one thread for its dense
     algebra), gathered in grid order, with dask's progress bar; the result is
     the same as the local sweep's, value for value.
+
+    ``estimate_error=True`` or ``tol`` (``model`` "bem" or "hi") put error
+    bars on every case: ``KEY_error`` columns (absolute), ``relative_error``,
+    ``mesh_refine`` (the finest mesh solved), ``solves`` and, with ``tol``,
+    ``converged`` (1 or 0), as the CLI's ``--estimate-error`` and ``--tol``.
     """
+    if (tol is not None or estimate_error) and model not in ("bem", "hi"):
+        field = "tol" if tol is not None else "estimate_error"
+        raise ConfigError(f"invalid input `{field}`: error bars need a boundary-integral sweep (model \"bem\" or \"hi\")")
     if client is None:
-        return _heliswim.sweep(cfg, vary, model)
+        return _heliswim.sweep(cfg, vary, model, tol=tol, estimate_error=estimate_error)
     from dask.distributed import progress
 
     cases = _heliswim.sweep_plan(cfg, vary, model)
-    futures = client.map(_run_case, cases, model=model, pure=False)
+    futures = client.map(_run_case, cases, model=model, tol=tol, estimate_error=estimate_error, pure=False)
     progress(futures)
     outcomes = client.gather(futures)
     return _heliswim.sweep_assemble(vary, [tuple(o) for o in outcomes])

@@ -117,9 +117,12 @@ def flow(
     free_space: bool = False,
     solver: Optional[str] = None,
     channel_diameter: Optional[float] = None,
+    tol: Optional[float] = None,
+    estimate_error: bool = False,
 ) -> FlowReport:
     """Fluid velocity at ``points`` ((n, 3), swimmer frame) or on a ``plane``
-    around the swimmer at tail phase ``phase``: the dict of `heliswim flow --json`."""
+    around the swimmer at tail phase ``phase``: the dict of `heliswim flow --json`
+    (with ``estimate_error``/``tol``, its error bars)."""
 
 def optimize_tail(
     cfg: ConfigLike,
@@ -388,10 +391,13 @@ def sweep(
     vary: Mapping[str, Sequence[float]],
     model: Literal["rft", "bem", "hi", "brownian"] = "rft",
     client: Optional[Any] = None,
+    tol: Optional[float] = None,
+    estimate_error: bool = False,
 ) -> Dict[str, npt.NDArray[Any]]:
     """Grid over dotted config keys (last key fastest): float columns of the
     varied keys then the results (NaN where a case failed), and text columns
-    ``status`` ("ok"/"failed") and ``error``."""
+    ``status`` ("ok"/"failed") and ``error``; with ``estimate_error`` or
+    ``tol`` (models "bem", "hi") also each result's ``KEY_error`` columns."""
 
 @final
 class Model:

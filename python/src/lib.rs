@@ -184,6 +184,8 @@ fn bem(
     free_space = false,
     solver = None,
     channel_diameter = None,
+    tol = None,
+    estimate_error = false,
 ))]
 #[allow(clippy::too_many_arguments)]
 fn flow_dict(
@@ -203,6 +205,8 @@ fn flow_dict(
     free_space: bool,
     solver: Option<&str>,
     channel_diameter: Option<f64>,
+    tol: Option<f64>,
+    estimate_error: bool,
 ) -> PyResult<Py<PyAny>> {
     let l = loaded(cfg)?;
     let pts: Vec<[f64; 3]> = match &points {
@@ -273,6 +277,14 @@ fn flow_dict(
         plot,
         vtk,
     };
+    let ctl = app::error_bars::ErrorControl {
+        tol,
+        estimate_error,
+    };
+    if ctl.goal().is_some() {
+        let r = compute(py, |p| app::error_bars::flow(&l, &req, &ctl, p))?;
+        return report(py, &r);
+    }
     let r = compute(py, |p| app::flow::flow(&l, &req, p))?;
     report(py, &r)
 }

@@ -43,17 +43,23 @@ fn sweep_model(model: &str) -> PyResult<app::sweep::SweepModel> {
 
 /// A sweep over config keys on this machine (cases in parallel).
 #[pyfunction]
-#[pyo3(signature = (cfg, vary, model = "rft"))]
+#[pyo3(signature = (cfg, vary, model = "rft", tol = None, estimate_error = false))]
 pub(crate) fn sweep(
     py: Python<'_>,
     cfg: &Bound<'_, PyAny>,
     vary: &Bound<'_, PyDict>,
     model: &str,
+    tol: Option<f64>,
+    estimate_error: bool,
 ) -> PyResult<Py<PyAny>> {
     let l = loaded(cfg)?;
     let req = app::sweep::SweepRequest {
         axes: axes_of(vary)?,
         model: sweep_model(model)?,
+        error: app::error_bars::ErrorControl {
+            tol,
+            estimate_error,
+        },
         ..Default::default()
     };
     let r = compute(py, |p| app::sweep::sweep(&l.config, &req, p))?;
@@ -78,14 +84,21 @@ pub(crate) fn sweep_plan(
 /// One case on its own (a cluster task): `(True, result dict)` or
 /// `(False, message)`; the dict is plain (lists), for transport.
 #[pyfunction]
+#[pyo3(signature = (case, model, tol = None, estimate_error = false))]
 pub(crate) fn sweep_case(
     py: Python<'_>,
     case: &Bound<'_, PyAny>,
     model: &str,
+    tol: Option<f64>,
+    estimate_error: bool,
 ) -> PyResult<(bool, Py<PyAny>)> {
     let c = config_of(case)?;
     let m = sweep_model(model)?;
-    match compute(py, |_| app::sweep::run_case(m, &c))? {
+    let ctl = app::error_bars::ErrorControl {
+        tol,
+        estimate_error,
+    };
+    match compute(py, |_| app::sweep::run_case(m, &c, &ctl))? {
         Ok(v) => Ok((true, plain(py, &v)?.unbind())),
         Err(msg) => Ok((false, msg.into_pyobject(py)?.into_any().unbind())),
     }

@@ -44,9 +44,10 @@
 //! the zoo of `heliswim validate --error-bars` (sphere, prolate spheroids
 //! 2:1 and 5:1, sphere beside a wall, the base case's HI coefficients
 //! against a mesh ×3 solve) has actual errors 0.43–1.64 times the
-//! estimate. A case whose answer depends on the quadrature tiers
-//! themselves is outside what refinement can measure (see the README's
-//! note on the robots in their narrow channel).
+//! estimate. An answer that depends on the quadrature tiers themselves is
+//! outside what refinement measures: the robots in their narrow open
+//! channel move 11 % between tier ratios — their estimate flags them
+//! anyway (a 26 % bar on the speed; see the README).
 //!
 //! The driver ([`refine`]) solves the three meshes of [`start`], estimates,
 //! and (with a tolerance) refines by [`RATIO`] until every quantity's
@@ -215,8 +216,15 @@ pub enum Scale {
 pub fn relative_error(q: &Quantity, e: &[f64]) -> f64 {
     match q.scale {
         Scale::Norm => {
-            let s = norm(&q.values);
-            if s > 0.0 { norm(e) / s } else { 0.0 }
+            let finite = |v: &[f64]| {
+                v.iter()
+                    .filter(|x| x.is_finite())
+                    .map(|x| x * x)
+                    .sum::<f64>()
+                    .sqrt()
+            };
+            let s = finite(&q.values);
+            if s > 0.0 { finite(e) / s } else { 0.0 }
         }
         Scale::SpdDiagonal => {
             let n = q.shape.first().copied().unwrap_or(0);
@@ -236,15 +244,29 @@ pub fn relative_error(q: &Quantity, e: &[f64]) -> f64 {
 }
 
 /// Flatten a JSON number, array of numbers or array of such arrays
-/// (rectangular); `None` for anything else.
+/// (rectangular); `None` for anything else. A `null` row of the others'
+/// shape (a flow velocity inside a part) flattens to NaNs: such entries
+/// carry no error bar (`null` in `error_estimate`).
 fn flatten(v: &serde_json::Value) -> Option<(Vec<f64>, Vec<usize>)> {
     match v {
         serde_json::Value::Number(n) => Some((vec![n.as_f64()?], vec![])),
+        serde_json::Value::Null => Some((vec![f64::NAN], vec![])),
         serde_json::Value::Array(a) => {
             let mut values = Vec::new();
             let mut inner: Option<Vec<usize>> = None;
-            for x in a {
-                let (vals, shape) = flatten(x)?;
+            // Rows first, so that a null row takes the others' shape.
+            let rows: Vec<(Vec<f64>, Vec<usize>)> = a.iter().map(flatten).collect::<Option<_>>()?;
+            let full = rows
+                .iter()
+                .find(|(v, s)| !(s.is_empty() && v[0].is_nan()))
+                .map(|(_, s)| s.clone());
+            for (vals, shape) in rows {
+                let (vals, shape) = match &full {
+                    Some(f) if shape.is_empty() && vals[0].is_nan() && !f.is_empty() => {
+                        (vec![f64::NAN; f.iter().product()], f.clone())
+                    }
+                    _ => (vals, shape),
+                };
                 if inner.get_or_insert_with(|| shape.clone()) != &shape {
                     return None;
                 }
@@ -290,6 +312,11 @@ pub fn quantities(
 
 /// Rebuild a JSON array of `shape` from row-major `values`.
 fn shaped(values: &[f64], shape: &[usize]) -> serde_json::Value {
+    if !shape.is_empty() && values.iter().all(|x| x.is_nan()) {
+        // A row without an estimate (a point inside a part): `null`, as
+        // the report has it.
+        return serde_json::Value::Null;
+    }
     match shape.split_first() {
         None => serde_json::json!(values[0]),
         Some((&n, rest)) => {
@@ -574,19 +601,31 @@ fn estimate_levels<T>(
                 q.key
             )));
         };
-        if !q
-            .values
+        if q.values
             .iter()
             .chain(&a.values)
             .chain(&b.values)
-            .all(|x| x.is_finite())
+            .any(|x| x.is_infinite())
         {
             return Err(crate::error::Error::NonFinite(format!(
-                "error estimate: `{}` is not finite on one of the meshes",
+                "error estimate: `{}` is infinite on one of the meshes",
                 q.key
             )));
         }
-        let e = estimate(r, [&a.values, &b.values, &q.values]);
+        // Entries missing (NaN: `null` in the report) on any mesh carry no
+        // estimate; the others are estimated together.
+        let keep: Vec<usize> = (0..q.values.len())
+            .filter(|&i| [a, b, q].iter().all(|x| x.values[i].is_finite()))
+            .collect();
+        let pick = |x: &Quantity| keep.iter().map(|&i| x.values[i]).collect::<Vec<f64>>();
+        let mut e = estimate(r, [&pick(a), &pick(b), &pick(q)]);
+        if keep.len() < q.values.len() {
+            let mut full = vec![f64::NAN; q.values.len()];
+            for (k, &i) in keep.iter().enumerate() {
+                full[i] = e.error[k];
+            }
+            e.error = full;
+        }
         let qrel = relative_error(q, &e.error);
         if qrel > rel || worst.is_empty() {
             rel = rel.max(qrel);

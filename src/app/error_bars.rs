@@ -1,5 +1,5 @@
 //! Error bars on boundary-integral results (`--estimate-error`, `--tol`):
-//! the commands `bem`, `resistance` and `hi` solved on a sequence of meshes
+//! the commands `bem`, `resistance`, `hi`, `table3` and `flow` solved on a sequence of meshes
 //! by [`crate::analysis::refinement::refine`], which estimates the error of
 //! every reported quantity (Richardson with the observed order, guarded
 //! where the sequence is not monotone).
@@ -115,7 +115,9 @@ fn part_plan(
     }
 }
 
-fn level<T: Serialize>(report: T, keys: &[&str], unknowns: usize) -> Result<Level<T>> {
+/// A solve's report and its quantities at `keys` as the driver's level (a
+/// `matrix` key measured by [`Scale::SpdDiagonal`]).
+pub(crate) fn level<T: Serialize>(report: T, keys: &[&str], unknowns: usize) -> Result<Level<T>> {
     let v = serde_json::to_value(&report).map_err(|e| Error::Output(e.to_string()))?;
     let mut q = quantities(&v, keys)?;
     for x in &mut q {
@@ -136,7 +138,7 @@ fn announce(progress: &dyn Progress, r: f64) {
 }
 
 /// Refuse a goal on a command run without the boundary integral.
-fn goal_of(ctl: &ErrorControl) -> Result<Goal> {
+pub(crate) fn goal_of(ctl: &ErrorControl) -> Result<Goal> {
     ctl.goal().ok_or_else(|| {
         Error::input(
             "--tol",
@@ -387,15 +389,23 @@ pub fn human<T: Serialize>(r: &Refined<T>) -> String {
             .map(|(x, d)| plus_minus(*x, *d))
             .collect();
         let cols = q.shape.last().copied().unwrap_or(1).max(1);
-        if q.shape.len() == 2 {
+        if q.values.len() > 36 {
+            let at = refinement::relative_error(q, &e.values);
+            let _ = writeln!(
+                s,
+                "  {:<28} {} values: relative error {at:.2e} (each in --json)",
+                q.key,
+                q.values.len()
+            );
+        } else if q.shape.len() == 2 {
             let _ = writeln!(s, "  {}:", q.key);
             for row in cells.chunks(cols) {
                 let _ = writeln!(s, "    {}", row.join("  "));
             }
         } else if q.shape.is_empty() {
-            let _ = writeln!(s, "  {:<24} {}", q.key, cells[0]);
+            let _ = writeln!(s, "  {:<28} {}", q.key, cells[0]);
         } else {
-            let _ = writeln!(s, "  {:<24} [{}]", q.key, cells.join(", "));
+            let _ = writeln!(s, "  {:<28} [{}]", q.key, cells.join(", "));
         }
     }
     let _ = writeln!(
@@ -428,4 +438,123 @@ pub fn human<T: Serialize>(r: &Refined<T>) -> String {
             .join("; ")
     );
     s
+}
+
+/// The quantities of a Table III row that carry error bars: the boundary
+/// integral's speed and body rotation (no fitted factor) and the
+/// coefficients extracted from it.
+pub const TABLE3_KEYS: &[&str] = &[
+    "bem.speed",
+    "bem.rotation_hz",
+    "bem_extracted.upsilon_t_x",
+    "bem_extracted.upsilon_r_x",
+];
+
+/// `heliswim table3 --estimate-error | --tol T`: each species' row with
+/// error bars on its boundary-integral columns.
+#[derive(Debug, Clone, Serialize)]
+pub struct Table3Refined {
+    /// One refined row per species.
+    pub rows: Vec<Refined<super::table3::Table3Row>>,
+    /// Sources and conventions (as `table3`).
+    pub notes: &'static str,
+}
+
+impl Table3Refined {
+    /// The table (its rows at the finest meshes), then each species' bars.
+    pub fn human(&self) -> String {
+        let t = super::table3::Table3Report {
+            rows: self.rows.iter().map(|r| r.answer.clone()).collect(),
+            notes: self.notes,
+        };
+        let mut s = t.human();
+        for r in &self.rows {
+            s.push_str(&format!("\n{}: ", r.answer.species));
+            s.push_str(&human(r));
+        }
+        s
+    }
+}
+
+/// Table III's rows for `species`, each with error bars (free space, the
+/// preset's mesh as the requested one).
+pub fn table3(
+    species: &[&str],
+    ctl: &ErrorControl,
+    progress: &dyn Progress,
+) -> Result<Table3Refined> {
+    let goal = goal_of(ctl)?;
+    let free = BemOverrides {
+        free_space: true,
+        ..Default::default()
+    };
+    let mut rows = Vec::new();
+    for name in species {
+        let input = super::table3::species_input(name)?;
+        let (base, min) = base_refine(&input, &free)?;
+        rows.push(refinement::refine(
+            base,
+            min,
+            goal,
+            |r| fits(&input, &free, r, None),
+            |r| {
+                announce(progress, r);
+                let row = super::table3::row(name, false, Some(r), &super::Silent)?;
+                progress.finish();
+                let n = row.unknowns[0];
+                level(row, TABLE3_KEYS, n)
+            },
+        )?);
+    }
+    Ok(Table3Refined {
+        rows,
+        notes: super::table3::NOTES,
+    })
+}
+
+/// The quantities of `heliswim flow` that carry error bars: the field and
+/// the parts' motion (entries inside a part, `null`, carry none).
+pub const FLOW_KEYS: &[&str] = &[
+    "velocity",
+    "body_velocity",
+    "body_angular_velocity",
+    "tail_angular_velocity",
+];
+
+/// `heliswim flow --estimate-error | --tol T`: the field with error bars
+/// (no plot or VTK file: write those from a run at the mesh chosen).
+pub fn flow(
+    input: &Loaded,
+    req: &super::flow::FlowRequest,
+    ctl: &ErrorControl,
+    progress: &dyn Progress,
+) -> Result<Refined<super::flow::FlowReport>> {
+    let goal = goal_of(ctl)?;
+    for (flag, set) in [("--plot", req.plot.is_some()), ("--vtk", req.vtk.is_some())] {
+        if set {
+            return Err(Error::input(
+                flag,
+                "not with --tol/--estimate-error (write it from a run at the mesh they choose)",
+            ));
+        }
+    }
+    let o = req.overrides;
+    let (base, min) = base_refine(input, &o)?;
+    refinement::refine(
+        base,
+        min,
+        goal,
+        |r| fits(input, &o, r, None),
+        |r| {
+            announce(progress, r);
+            let sub = super::flow::FlowRequest {
+                overrides: at(&o, r),
+                ..req.clone()
+            };
+            let rep = super::flow::flow(input, &sub, &super::Silent)?;
+            progress.finish();
+            let n = rep.unknowns;
+            level(rep, FLOW_KEYS, n)
+        },
+    )
 }

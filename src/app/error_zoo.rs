@@ -14,8 +14,9 @@
 //! (Stokes; Oberbeck and Edwardes via [`crate::hydro::body::body_resistance`]),
 //! the sphere beside a plane wall (Brenner 1961, Goldman, Cox & Brenner
 //! 1967, O'Neill 1964 via [`crate::hydro::exact::sphere_wall`]), and the
-//! base case's HI coefficients of Table VI at the requested mesh against a
-//! solve at three times its refinement (an independent, finer
+//! base case's HI coefficients of Table VI and its flow field at five
+//! points at the requested mesh against solves at three times its
+//! refinement (an independent, finer
 //! discretisation: its own error, ~1e-4 by the sequence's order, is below
 //! the bars' resolution).
 
@@ -330,7 +331,52 @@ pub fn error_zoo(quick: bool, progress: &dyn Progress) -> Result<ZooReport> {
                 &checks,
             )?);
         }
+        // The base case's flow at five points in the fluid (0.8 to 3.5
+        // body diameters from the body centre) against a mesh ×3 solve.
         let l = base_case()?;
+        let points = vec![
+            [0.0, 1.5, 0.0],
+            [2.0, 0.8, 0.0],
+            [-1.0, 0.0, 1.2],
+            [3.5, 0.0, 0.6],
+            [1.0, 2.0, 2.0],
+        ];
+        let req = super::flow::FlowRequest {
+            points: points.clone(),
+            ..Default::default()
+        };
+        let fine = super::flow::flow(
+            &l,
+            &super::flow::FlowRequest {
+                overrides: BemOverrides {
+                    mesh: Some(3.0),
+                    ..o
+                },
+                ..req.clone()
+            },
+            progress,
+        )?;
+        let reference: Vec<f64> = fine
+            .velocity
+            .iter()
+            .map(|v| v.ok_or_else(|| Error::Output("a zoo flow point lies inside a part".into())))
+            .collect::<Result<Vec<_>>>()?
+            .into_iter()
+            .flatten()
+            .collect();
+        let checks = [Check {
+            name: "velocity",
+            key: "velocity",
+            entries: (0..reference.len()).collect(),
+            reference,
+        }];
+        let r = error_bars::flow(&l, &req, &estimate, progress)?;
+        rows.push(row(
+            "base case flow at 5 points, channel",
+            "mesh ×3 solve",
+            &r,
+            &checks,
+        )?);
         let fine = super::hi::hi(
             &l,
             &HiRequest {

@@ -65,6 +65,10 @@ pub struct SweepRequest {
     /// a partial table for [`merge`].
     #[serde(skip)]
     pub shard: Option<Shard>,
+    /// Error bars on every case (`--tol`, `--estimate-error`; boundary
+    /// integral models only): see [`case_with_error_bars`].
+    #[serde(flatten)]
+    pub error: super::error_bars::ErrorControl,
 }
 
 impl Default for SweepRequest {
@@ -76,6 +80,7 @@ impl Default for SweepRequest {
             journal: None,
             max_cases: None,
             shard: None,
+            error: Default::default(),
         }
     }
 }
@@ -226,10 +231,26 @@ pub fn sweep(base: &Config, req: &SweepRequest, progress: &dyn Progress) -> Resu
         req.axes,
         base.to_toml()
     );
+    // Error control changes every result: its journal is another sweep's
+    // (the signature without it is the one earlier versions wrote).
+    let whole = match req.error.goal() {
+        Some(g) => format!("{whole}|error bars {g:?}"),
+        None => whole,
+    };
     let signature = match req.shard {
         Some(k) => format!("{whole}|shard {}/{}", k.index(), k.count()),
         None => whole.clone(),
     };
+    if req.error.goal().is_some() && matches!(req.model, SweepModel::Rft | SweepModel::Brownian) {
+        return Err(Error::input(
+            if req.error.tol.is_some() {
+                "--tol"
+            } else {
+                "--estimate-error"
+            },
+            "error bars need a boundary-integral sweep (--model bem or hi)",
+        ));
+    }
     let grid = sweep::case_count(&req.axes)?;
     let total = match req.shard {
         Some(k) => (0..grid).filter(|i| k.contains(*i)).count(),
@@ -252,7 +273,18 @@ pub fn sweep(base: &Config, req: &SweepRequest, progress: &dyn Progress) -> Resu
                 .filter(|(i, _)| req.shard.is_none_or(|k| k.contains(*i)))
                 .map(|(_, v)| sweep::apply(base, &req.axes, v))
                 .collect::<Result<_>>()?;
-            Some(super::pool_for(super::largest_plan(&configs)?)?)
+            if req.error.goal().is_some() {
+                // Each case refines as far as the memory limit allows: one
+                // case at a time (its solves use every core).
+                Some(
+                    rayon::ThreadPoolBuilder::new()
+                        .num_threads(1)
+                        .build()
+                        .map_err(|e| Error::Output(e.to_string()))?,
+                )
+            } else {
+                Some(super::pool_for(super::largest_plan(&configs)?)?)
+            }
         }
     };
     let run = || {
@@ -265,7 +297,7 @@ pub fn sweep(base: &Config, req: &SweepRequest, progress: &dyn Progress) -> Resu
             req.max_cases,
             &|c| {
                 check_cancel(progress)?;
-                case_result(model, c)
+                case_result_controlled(model, c, &req.error)
             },
             &|| {
                 progress.inc();
@@ -336,12 +368,103 @@ pub fn plan(base: &Config, axes: &[Axis]) -> Result<Vec<Config>> {
         .collect()
 }
 
+/// [`case_result`], or with error control [`case_with_error_bars`].
+pub fn case_result_controlled(
+    model: SweepModel,
+    cfg: &Config,
+    error: &super::error_bars::ErrorControl,
+) -> Result<serde_json::Value> {
+    if error.goal().is_some() {
+        case_with_error_bars(model, cfg, error)
+    } else {
+        case_result(model, cfg)
+    }
+}
+
+/// One sweep case with error bars (`heliswim sweep --model bem|hi --tol T`
+/// or `--estimate-error`): the case's result (its numbers at the finest
+/// mesh) plus, per quantity `k`, `k_error` (absolute, the same shape), and
+/// `relative_error`, `mesh_refine` (the finest), `solves` and, with a
+/// tolerance, `converged` (1 or 0) — flat keys, so that each is a column.
+pub fn case_with_error_bars(
+    model: SweepModel,
+    cfg: &Config,
+    ctl: &super::error_bars::ErrorControl,
+) -> Result<serde_json::Value> {
+    use super::error_bars::{goal_of, level};
+    use crate::analysis::refinement;
+    let goal = goal_of(ctl)?;
+    if !matches!(model, SweepModel::Bem | SweepModel::Hi) {
+        return Err(Error::input(
+            if ctl.tol.is_some() {
+                "--tol"
+            } else {
+                "--estimate-error"
+            },
+            "error bars need a boundary-integral sweep (--model bem or hi)",
+        ));
+    }
+    let at_mesh = |r: f64| -> Result<Config> {
+        let mut c = cfg.clone();
+        let mut m = c.mesh.unwrap_or_default();
+        m.refine = r;
+        c.mesh = Some(m);
+        Ok(c)
+    };
+    let m = super::problem(cfg)?.mesh;
+    let r = refinement::refine(
+        m.refine,
+        m.min_refine(),
+        goal,
+        |r| {
+            let p = super::problem(&at_mesh(r)?)?;
+            let plan = crate::hydro::bem::swimmer::plan(&p.swimmer, &p.mesh, p.channel.as_ref())?;
+            Ok(plan.memory_bytes <= crate::hydro::bem::plan::limit().0)
+        },
+        |r| {
+            let v = case_result(model, &at_mesh(r)?)?;
+            let keys: Vec<String> = v
+                .as_object()
+                .map(|o| {
+                    o.iter()
+                        .filter(|(k, x)| *k != "unknowns" && (x.is_number() || x.is_array()))
+                        .map(|(k, _)| k.clone())
+                        .collect()
+                })
+                .unwrap_or_default();
+            let key_refs: Vec<&str> = keys.iter().map(String::as_str).collect();
+            let n = v["unknowns"].as_u64().unwrap_or(0) as usize;
+            level(v, &key_refs, n)
+        },
+    )?;
+    let mut v = r.answer;
+    if let (Some(o), Some(e)) = (v.as_object_mut(), r.error_estimate.as_object()) {
+        for (k, x) in e {
+            o.insert(format!("{k}_error"), x.clone());
+        }
+        o.insert("relative_error".into(), r.relative_error.into());
+        o.insert(
+            "mesh_refine".into(),
+            r.mesh_refine.last().copied().unwrap_or(f64::NAN).into(),
+        );
+        o.insert("solves".into(), r.solves.len().into());
+        if let Some(c) = r.converged {
+            o.insert("converged".into(), u8::from(c).into());
+        }
+    }
+    Ok(v)
+}
+
 /// One case computed on its own (a cluster task): its outcome, with the
 /// case's dense algebra on one thread so that workers do not oversubscribe cores.
-pub fn run_case(model: SweepModel, cfg: &Config) -> Result<sweep::CaseResult> {
+pub fn run_case(
+    model: SweepModel,
+    cfg: &Config,
+    error: &super::error_bars::ErrorControl,
+) -> Result<sweep::CaseResult> {
     let prev = faer::get_global_parallelism();
     faer::set_global_parallelism(faer::Par::Seq);
-    let r = case_result(model, cfg);
+    let r = case_result_controlled(model, cfg, error);
     faer::set_global_parallelism(prev);
     match r {
         Ok(v) => Ok(Ok(v)),

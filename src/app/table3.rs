@@ -94,7 +94,7 @@ pub struct Table3Report {
     pub notes: &'static str,
 }
 
-const NOTES: &str = "observations: Chattopadhyay & Wu (PNAS 2006) via the paper's Table III; paper RFT and calibrated factors: Table III; boundary integral: lab-frame actuation (tail spin fixed in the lab, eq. 12), free space, no fitted factor; errors are signed, (model − observed)/observed";
+pub const NOTES: &str = "observations: Chattopadhyay & Wu (PNAS 2006) via the paper's Table III; paper RFT and calibrated factors: Table III; boundary integral: lab-frame actuation (tail spin fixed in the lab, eq. 12), free space, no fitted factor; errors are signed, (model − observed)/observed";
 
 fn motion(u: f64, w: f64) -> Motion {
     Motion {
@@ -125,112 +125,7 @@ pub fn table3(species: &[&str], refine: bool, progress: &dyn Progress) -> Result
         "Table III: boundary-integral solves",
     );
     for name in species {
-        check_cancel(progress)?;
-        let t = std::time::Instant::now();
-        let input: Loaded = super::load(&Source::Preset(name.to_string()), &Overrides::default())?;
-        let t3 = input
-            .preset
-            .as_ref()
-            .and_then(|p| p.table3)
-            .ok_or_else(|| {
-                Error::input("species", format!("`{name}` is not a species of Table III"))
-            })?;
-        let mut p = super::problem(&input.config)?;
-        p.channel = None;
-        let observed = Motion {
-            speed: t3.observed_speed,
-            rotation_hz: t3.observed_rotation_hz,
-        };
-        let rft = p.rft_model()?;
-        let avg = |frame: ActuationFrame, m: &dyn crate::hydro::Hydrodynamics| {
-            period_average(
-                m,
-                &Actuation {
-                    frame,
-                    ..p.actuation
-                },
-                &p.dofs,
-                64,
-            )
-            .map(|a| motion(a.velocity.x, a.angular_velocity.x))
-        };
-        let rft_lab = avg(ActuationFrame::Lab, &rft)?;
-        let rft_body = avg(ActuationFrame::Body, &rft)?;
-        let c = calibrate(
-            &p.swimmer,
-            p.viscosity,
-            &p.rft,
-            &p.actuation,
-            &p.dofs,
-            Observation {
-                speed: observed.speed,
-                rotation_hz: observed.rotation_hz,
-            },
-            1e-10,
-        )?;
-        let plan = |q: &crate::problem::Problem| {
-            crate::hydro::bem::swimmer::plan(&q.swimmer, &q.mesh, None).map(|r| r.memory_bytes)
-        };
-        let bem_model = p.bem_model()?;
-        progress.inc();
-        let bem = avg(ActuationFrame::Lab, &bem_model)?;
-        let lab = Actuation {
-            frame: ActuationFrame::Lab,
-            ..p.actuation
-        };
-        let h = extract(
-            &series(&bem_model, &lab, &p.dofs, 64)?,
-            &body_resistance(&p.swimmer.body, p.viscosity)?,
-        )?;
-        let mut refined_problem = p.clone();
-        refined_problem.mesh.refine *= 1.5;
-        let (bem_refined, refined_unknowns, refined_memory) = if refine {
-            check_cancel(progress)?;
-            let m = refined_problem.bem_model()?;
-            progress.inc();
-            (
-                Some(avg(ActuationFrame::Lab, &m)?),
-                m.unknowns,
-                m.memory_bytes,
-            )
-        } else {
-            (None, 0, plan(&refined_problem)?)
-        };
-        rows.push(Table3Row {
-            species: name.to_string(),
-            observed,
-            paper_rft: Motion {
-                speed: t3.rft_speed,
-                rotation_hz: t3.rft_rotation_hz,
-            },
-            rft_body_frame: rft_body,
-            rft_lab_frame: rft_lab,
-            bem,
-            mesh_change: bem_refined.map(|r| {
-                [
-                    (r.speed - bem.speed).abs() / r.speed,
-                    (r.rotation_hz - bem.rotation_hz).abs() / r.rotation_hz,
-                ]
-            }),
-            bem_refined,
-            bem_error: bem.errors(&observed),
-            rft_error: rft_lab.errors(&observed),
-            calibrated: Factors {
-                upsilon_t_x: c.upsilon_t_x,
-                upsilon_r_x: c.upsilon_r_x,
-            },
-            paper_calibrated: Factors {
-                upsilon_t_x: t3.upsilon_t_x,
-                upsilon_r_x: t3.upsilon_r_x,
-            },
-            bem_extracted: Factors {
-                upsilon_t_x: h.upsilon_t_x,
-                upsilon_r_x: h.upsilon_r_x,
-            },
-            unknowns: [bem_model.unknowns, refined_unknowns],
-            memory_bytes: [bem_model.memory_bytes, refined_memory],
-            seconds: t.elapsed().as_secs_f64(),
-        });
+        rows.push(row(name, refine, None, progress)?);
     }
     progress.finish();
     let report = Table3Report { rows, notes: NOTES };
@@ -238,6 +133,133 @@ pub fn table3(species: &[&str], refine: bool, progress: &dyn Progress) -> Result
         &serde_json::to_value(&report.rows).map_err(|e| Error::Output(e.to_string()))?,
     )?;
     Ok(report)
+}
+
+/// The species' preset and its mesh refinement with `mesh` (if given) in
+/// place of the preset's: the input of [`row`] and of the error bars.
+pub fn species_input(name: &str) -> Result<Loaded> {
+    super::load(&Source::Preset(name.to_string()), &Overrides::default())
+}
+
+/// One species' row of Table III (`refine`: also the mesh ×1.5 check;
+/// `mesh`: the boundary integral at this `mesh.refine` instead of the
+/// preset's). Reports one unit of progress per boundary-integral solve.
+pub fn row(
+    name: &str,
+    refine: bool,
+    mesh: Option<f64>,
+    progress: &dyn Progress,
+) -> Result<Table3Row> {
+    check_cancel(progress)?;
+    let t = std::time::Instant::now();
+    let input = species_input(name)?;
+    let t3 = input
+        .preset
+        .as_ref()
+        .and_then(|p| p.table3)
+        .ok_or_else(|| {
+            Error::input("species", format!("`{name}` is not a species of Table III"))
+        })?;
+    let mut p = super::problem(&input.config)?;
+    p.channel = None;
+    if let Some(r) = mesh {
+        p.mesh.refine = crate::error::positive("mesh.refine", r)?;
+        p.mesh.validate()?;
+    }
+    let observed = Motion {
+        speed: t3.observed_speed,
+        rotation_hz: t3.observed_rotation_hz,
+    };
+    let rft = p.rft_model()?;
+    let avg = |frame: ActuationFrame, m: &dyn crate::hydro::Hydrodynamics| {
+        period_average(
+            m,
+            &Actuation {
+                frame,
+                ..p.actuation
+            },
+            &p.dofs,
+            64,
+        )
+        .map(|a| motion(a.velocity.x, a.angular_velocity.x))
+    };
+    let rft_lab = avg(ActuationFrame::Lab, &rft)?;
+    let rft_body = avg(ActuationFrame::Body, &rft)?;
+    let c = calibrate(
+        &p.swimmer,
+        p.viscosity,
+        &p.rft,
+        &p.actuation,
+        &p.dofs,
+        Observation {
+            speed: observed.speed,
+            rotation_hz: observed.rotation_hz,
+        },
+        1e-10,
+    )?;
+    let plan = |q: &crate::problem::Problem| {
+        crate::hydro::bem::swimmer::plan(&q.swimmer, &q.mesh, None).map(|r| r.memory_bytes)
+    };
+    let bem_model = p.bem_model()?;
+    progress.inc();
+    let bem = avg(ActuationFrame::Lab, &bem_model)?;
+    let lab = Actuation {
+        frame: ActuationFrame::Lab,
+        ..p.actuation
+    };
+    let h = extract(
+        &series(&bem_model, &lab, &p.dofs, 64)?,
+        &body_resistance(&p.swimmer.body, p.viscosity)?,
+    )?;
+    let mut refined_problem = p.clone();
+    refined_problem.mesh.refine *= 1.5;
+    let (bem_refined, refined_unknowns, refined_memory) = if refine {
+        check_cancel(progress)?;
+        let m = refined_problem.bem_model()?;
+        progress.inc();
+        (
+            Some(avg(ActuationFrame::Lab, &m)?),
+            m.unknowns,
+            m.memory_bytes,
+        )
+    } else {
+        (None, 0, plan(&refined_problem)?)
+    };
+    Ok(Table3Row {
+        species: name.to_string(),
+        observed,
+        paper_rft: Motion {
+            speed: t3.rft_speed,
+            rotation_hz: t3.rft_rotation_hz,
+        },
+        rft_body_frame: rft_body,
+        rft_lab_frame: rft_lab,
+        bem,
+        mesh_change: bem_refined.map(|r| {
+            [
+                (r.speed - bem.speed).abs() / r.speed,
+                (r.rotation_hz - bem.rotation_hz).abs() / r.rotation_hz,
+            ]
+        }),
+        bem_refined,
+        bem_error: bem.errors(&observed),
+        rft_error: rft_lab.errors(&observed),
+        calibrated: Factors {
+            upsilon_t_x: c.upsilon_t_x,
+            upsilon_r_x: c.upsilon_r_x,
+        },
+        paper_calibrated: Factors {
+            upsilon_t_x: t3.upsilon_t_x,
+            upsilon_r_x: t3.upsilon_r_x,
+        },
+        bem_extracted: Factors {
+            upsilon_t_x: h.upsilon_t_x,
+            upsilon_r_x: h.upsilon_r_x,
+        },
+        unknowns: [bem_model.unknowns, refined_unknowns],
+        memory_bytes: [bem_model.memory_bytes, refined_memory],
+        seconds: t.elapsed().as_secs_f64(),
+    })
 }
 
 impl Table3Report {

@@ -354,6 +354,12 @@ pub(crate) enum Command {
         /// of the available memory); fewer cases run at once to stay under it.
         #[arg(long)]
         max_memory: Option<String>,
+        /// Refine each case's mesh (×1.25 a step) until its estimated relative errors are ≤ TOL (--model bem or hi; adds KEY_error, relative_error, mesh_refine, solves, converged columns; one case at a time).
+        #[arg(long)]
+        tol: Option<f64>,
+        /// Each case's error estimate at the requested mesh (two coarser solves; the KEY_error columns).
+        #[arg(long)]
+        estimate_error: bool,
     },
     /// 6-DOF trajectories of classic RFT, improved RFT (HI coefficients from the
     /// boundary-integral solver) and the boundary-integral model, in free space.
@@ -397,6 +403,12 @@ pub(crate) enum Command {
         /// Skip the mesh-refinement check (one boundary-integral solve per species).
         #[arg(long)]
         quick: bool,
+        /// Refine each species' mesh (×1.25 a step) until the boundary integral's speed, rotation and extracted factors have estimated relative errors ≤ TOL (replaces the ×1.5 check).
+        #[arg(long, conflicts_with = "quick")]
+        tol: Option<f64>,
+        /// Each species' boundary-integral columns with their error estimate (two coarser solves; replaces the ×1.5 check).
+        #[arg(long, conflicts_with = "quick")]
+        estimate_error: bool,
         /// Print JSON instead of a table.
         #[arg(long)]
         json: bool,

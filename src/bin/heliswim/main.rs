@@ -116,7 +116,7 @@ fn run(cmd: &Command) -> Result<()> {
         let supported = match cmd {
             Command::Bem { time_stepping, .. } => !time_stepping,
             Command::Resistance { model, .. } => model == "bem",
-            Command::Hi { .. } => true,
+            Command::Hi { .. } | Command::Flow { .. } => true,
             _ => false,
         };
         if controlled && !supported {
@@ -126,7 +126,7 @@ fn run(cmd: &Command) -> Result<()> {
                 } else {
                     "--estimate-error"
                 },
-                "error bars are available on bem (period averages), hi and resistance --model bem; not yet on this command",
+                "error bars are available on bem (period averages), hi, flow, resistance --model bem and table3; not yet on this command",
             ));
         }
         if b.dry_run && controlled {
@@ -335,6 +335,13 @@ fn run(cmd: &Command) -> Result<()> {
                 flow_frame: *flow_frame,
                 overrides: bem.overrides(),
             };
+            if bem.error_control().goal().is_some() {
+                let r = app::error_bars::flow(&input.load()?, &req, &bem.error_control(), &bar)?;
+                warn_unconverged(&r);
+                return emit(&r, *json, |r| {
+                    format!("{}{}", r.answer.human(), app::error_bars::human(r))
+                });
+            }
             let r = app::flow::flow(&input.load()?, &req, &bar)?;
             emit(&r, *json, |r| r.human())
         }
@@ -454,9 +461,15 @@ fn run(cmd: &Command) -> Result<()> {
             max_cases,
             shard,
             max_memory,
+            tol,
+            estimate_error,
         } => {
             app::bem::set_max_memory(max_memory.as_deref())?;
             let req = app::sweep::SweepRequest {
+                error: app::error_bars::ErrorControl {
+                    tol: *tol,
+                    estimate_error: *estimate_error,
+                },
                 axes: vary
                     .iter()
                     .map(|v| heliswim::analysis::sweep::Axis::parse(v))
@@ -511,6 +524,8 @@ fn run(cmd: &Command) -> Result<()> {
         Command::Table3 {
             species,
             quick,
+            tol,
+            estimate_error,
             json,
         } => {
             let names: Vec<&str> = if species.is_empty() {
@@ -518,6 +533,17 @@ fn run(cmd: &Command) -> Result<()> {
             } else {
                 species.iter().map(String::as_str).collect()
             };
+            let ctl = app::error_bars::ErrorControl {
+                tol: *tol,
+                estimate_error: *estimate_error,
+            };
+            if ctl.goal().is_some() {
+                let r = app::error_bars::table3(&names, &ctl, &bar)?;
+                for row in &r.rows {
+                    warn_unconverged(row);
+                }
+                return emit(&r, *json, |r| r.human());
+            }
             let r = app::table3::table3(&names, !quick, &bar)?;
             emit(&r, *json, |r| r.human())
         }
