@@ -12,7 +12,7 @@
 //! in a few hundred tail turns. It is a test problem for the orbit search
 //! (the search knows nothing of it), not a model of any swimmer.
 
-use heliswim::analysis::wall_orbit::{Fate, OrbitOptions, follow, settled_motion};
+use heliswim::analysis::wall_orbit::{Fate, OrbitOptions, OrbitProblem, follow, settled_motion};
 use heliswim::app::{Overrides, Source, load, problem};
 use heliswim::error::Result;
 use heliswim::hydro::bem::PlaneWall;
@@ -89,17 +89,15 @@ fn a_settling_swimmer_is_found_at_its_fixed_point_with_the_observed_contraction(
         max_periods: 3000,
         ..OrbitOptions::default()
     };
-    let orbit = follow(
-        &model,
-        &wall,
-        &p.actuation,
-        &p.dofs,
+    let q = OrbitProblem {
+        model: &model,
+        wall: &wall,
+        act: &p.actuation,
+        dofs: &p.dofs,
         period,
         length,
-        &o,
-        &mut |_, _| {},
-    )
-    .unwrap();
+    };
+    let orbit = follow(&q, &o, &mut |_, _| {}).unwrap();
     assert_eq!(orbit.fate, Fate::Settles, "{:?}", orbit.stopped);
     let fp = orbit.fixed_point.clone().expect("a fixed point");
     assert!(fp.stable && fp.residual < 1e-9, "{fp:?}");
@@ -149,18 +147,7 @@ fn a_settling_swimmer_is_found_at_its_fixed_point_with_the_observed_contraction(
     // (`settled_motion`, the report's numbers) against a least-squares
     // circle (Kåsa 1976) through the long run's last 200 periods, strobed
     // once per period on the wall plane.
-    let m = settled_motion(
-        &model,
-        &wall,
-        &p.actuation,
-        &p.dofs,
-        &fp,
-        period,
-        length,
-        &o,
-    )
-    .unwrap()
-    .expect("20 returns");
+    let m = settled_motion(&q, &fp, &o).unwrap().expect("20 returns");
     let tr = &orbit.trajectory.samples;
     let (e1, e2) = heliswim::analysis::wall::in_plane_axes(&wall);
     let pts: Vec<(f64, f64)> = tr[tr.len() - 200 * o.samples_per_period..]

@@ -271,20 +271,42 @@ fn fate_of(stop: &str) -> Fate {
     }
 }
 
+/// The swimmer whose orbit above a wall is followed: the model, the wall,
+/// the actuation and free DOFs, the period of the tail's rotation relative
+/// to the body (time units) and the length that scales heights (the
+/// swimmer's axial length; tolerances and settle tests are relative to it).
+#[derive(Clone, Copy)]
+pub struct OrbitProblem<'a> {
+    /// The hydrodynamic model (the wall table, or any model placing the wall).
+    pub model: &'a dyn Hydrodynamics,
+    /// The wall.
+    pub wall: &'a PlaneWall,
+    /// The actuation.
+    pub act: &'a Actuation,
+    /// The free degrees of freedom.
+    pub dofs: &'a DofMask,
+    /// One tail period (time units).
+    pub period: f64,
+    /// The length scale of heights (the swimmer's axial length).
+    pub length: f64,
+}
+
 /// Follow the swimmer from the lab origin (the model's placement) until
 /// it settles, leaves the model's range, or `max_periods` pass; then look
 /// for the section map's fixed point near the last section point.
-#[allow(clippy::too_many_arguments)]
 pub fn follow(
-    model: &dyn Hydrodynamics,
-    wall: &PlaneWall,
-    act: &Actuation,
-    dofs: &DofMask,
-    period: f64,
-    length: f64,
+    q: &OrbitProblem<'_>,
     o: &OrbitOptions,
     progress: &mut dyn FnMut(usize, usize),
 ) -> Result<Orbit> {
+    let OrbitProblem {
+        model,
+        wall,
+        act,
+        dofs,
+        period,
+        length,
+    } = *q;
     crate::error::positive("period", period)?;
     let opts = |periods: usize| o.trajectory(periods, period, length);
     let mut y = crate::kinematics::trajectory::initial_state();
@@ -341,7 +363,7 @@ pub fn follow(
     let trajectory = all.ok_or_else(|| Error::NoConvergence("no periods integrated".into()))?;
     let fixed_point = if fate == Fate::Settles || fate == Fate::Undecided {
         match section.as_slice() {
-            [.., a, b] => fixed_point(model, wall, act, dofs, b, b.time - a.time, length, o).ok(),
+            [.., a, b] => fixed_point(q, b, b.time - a.time, o).ok(),
             _ => None,
         }
     } else {
@@ -360,22 +382,17 @@ pub fn follow(
 /// The settled orbit's motion along the wall: 20 returns integrated from
 /// the fixed point `f` (with `o`'s integrator settings), analysed by
 /// [`crate::analysis::wall::wall_motion`] (turning rate, radius, speed).
-#[allow(clippy::too_many_arguments)]
 pub fn settled_motion(
-    model: &dyn Hydrodynamics,
-    wall: &PlaneWall,
-    act: &Actuation,
-    dofs: &DofMask,
+    q: &OrbitProblem<'_>,
     f: &FixedPoint,
-    period: f64,
-    length: f64,
     o: &OrbitOptions,
 ) -> Result<Option<crate::analysis::wall::WallMotion>> {
+    let wall = q.wall;
     let tr = simulate_from(
-        model,
-        act,
-        dofs,
-        &o.trajectory(20, period, length),
+        q.model,
+        q.act,
+        q.dofs,
+        &o.trajectory(20, q.period, q.length),
         state_at(wall, f.height, f.pitch),
         0.0,
         &mut |_, _| {},
@@ -388,17 +405,20 @@ pub fn settled_motion(
 }
 
 /// `P(x)`: one return from `(h, θ, χ = 0)`.
-#[allow(clippy::too_many_arguments)]
 fn section_map(
-    model: &dyn Hydrodynamics,
-    wall: &PlaneWall,
-    act: &Actuation,
-    dofs: &DofMask,
+    q: &OrbitProblem<'_>,
     x: Vector2<f64>,
     ret: f64,
-    length: f64,
     o: &OrbitOptions,
 ) -> Result<(Vector2<f64>, f64)> {
+    let OrbitProblem {
+        model,
+        wall,
+        act,
+        dofs,
+        length,
+        ..
+    } = *q;
     let opts = TrajectoryOptions {
         duration: 1.5 * ret,
         intervals: 3 * o.samples_per_period,
@@ -429,27 +449,23 @@ fn section_map(
 }
 
 /// Newton's method on `P(x) − x` from the section point `s`.
-#[allow(clippy::too_many_arguments)]
 fn fixed_point(
-    model: &dyn Hydrodynamics,
-    wall: &PlaneWall,
-    act: &Actuation,
-    dofs: &DofMask,
+    q: &OrbitProblem<'_>,
     s: &SectionPoint,
     ret: f64,
-    length: f64,
     o: &OrbitOptions,
 ) -> Result<FixedPoint> {
+    let length = q.length;
     let mut x = Vector2::new(s.height, s.pitch);
     let scale = Vector2::new(length, 1.0);
     let d = 1e-5;
     for _ in 0..10 {
-        let (px, rt) = section_map(model, wall, act, dofs, x, ret, length, o)?;
+        let (px, rt) = section_map(q, x, ret, o)?;
         let mut j = Matrix2::zeros();
         for k in 0..2 {
             let mut xk = x;
             xk[k] += d * scale[k];
-            let (pk, _) = section_map(model, wall, act, dofs, xk, ret, length, o)?;
+            let (pk, _) = section_map(q, xk, ret, o)?;
             j.set_column(k, &((pk - px) / (d * scale[k])));
         }
         let f = px - x;

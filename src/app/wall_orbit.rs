@@ -3,7 +3,9 @@
 
 use super::{Loaded, Progress};
 use crate::analysis::wall::{WallMotion, wall_motion};
-use crate::analysis::wall_orbit::{Fate, FixedPoint, OrbitOptions, follow, settled_motion};
+use crate::analysis::wall_orbit::{
+    Fate, FixedPoint, OrbitOptions, OrbitProblem, follow, settled_motion,
+};
 use crate::config::ModelKind;
 use crate::error::{Error, Result};
 use serde::Serialize;
@@ -222,31 +224,20 @@ pub fn wall_orbit(
         settle: req.settle,
     };
     progress.begin((req.max_periods * req.samples_per_period) as u64, "samples");
-    let orbit = follow(
-        &model,
-        &model.wall,
-        &p.actuation,
-        &p.dofs,
+    let q = OrbitProblem {
+        model: &model,
+        wall: &model.wall,
+        act: &p.actuation,
+        dofs: &p.dofs,
         period,
         length,
-        &o,
-        &mut |i, _| progress.set(i as u64),
-    );
+    };
+    let orbit = follow(&q, &o, &mut |i, _| progress.set(i as u64));
     progress.finish();
     let orbit = orbit?;
     let integrate = t.elapsed().as_secs_f64();
     let settled = match (&orbit.fate, &orbit.fixed_point) {
-        (Fate::Settles, Some(f)) => settled_motion(
-            &model,
-            &model.wall,
-            &p.actuation,
-            &p.dofs,
-            f,
-            period,
-            length,
-            &o,
-        )?
-        .map(|m| Settled {
+        (Fate::Settles, Some(f)) => settled_motion(&q, f, &o)?.map(|m| Settled {
             height: f.height,
             pitch: f.pitch,
             radius_of_curvature: m.radius_of_curvature,
