@@ -114,9 +114,12 @@ fn the_joint_table_is_in_hi_with_its_mesh_changes() {
         // The axial coefficients converge everywhere (measured ≤ 1.1e-2,
         // the flat end at r_t/2 where the disk is 0.025 D from the body).
         assert!(row.mesh_change.upsilon_t_x < 2e-2 && row.mesh_change.upsilon_r_x < 1e-3);
-        // Round ends: the lateral pair to 2 % (measured ≤ 1.6 %).
+        // Round ends: the lateral pair to 3 % (measured ≤ 1.6 % before the
+        // far one-point rule left the quadrature, 2026-12-18; since then
+        // ≤ 2.4 %, at clearance 2 r_t where Υ_T,yz is smallest, 0.083: its
+        // error had offset part of the mesh change).
         if row.end == TubeEnd::Round {
-            assert!(row.mesh_change.upsilon_t_lateral < 2e-2);
+            assert!(row.mesh_change.upsilon_t_lateral < 3e-2);
             assert!(row.mesh_change.phase_angle < 2e-2);
         }
     }
