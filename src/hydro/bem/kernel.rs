@@ -33,6 +33,20 @@ pub trait Kernel: Sync {
         (x - y).norm()
     }
 
+    /// The point where the kernel's image part (the kernel minus the
+    /// free-space Stokeslet, [`Kernel::image_rule_sum`]) is singular for
+    /// the target `x`, if it has one: the mirror image of `x` in a wall.
+    /// `None` for the free-space kernel.
+    fn image_point(&self, _x: &Vector3<f64>) -> Option<Vector3<f64>> {
+        None
+    }
+
+    /// `Σ_q w_q (G − S)(x, y_q)`: the rule sum of the kernel's image part,
+    /// without the free-space Stokeslet `S` (zero for the free-space kernel).
+    fn image_rule_sum(&self, _x: &Vector3<f64>, _rule: &[(Vector3<f64>, f64)]) -> Matrix3<f64> {
+        Matrix3::zeros()
+    }
+
     /// Short name for messages and reports.
     fn name(&self) -> &'static str;
 }
@@ -130,6 +144,16 @@ impl Kernel for PlaneWall {
     /// `I`): 22 running sums per rule, one 3×3 product per panel instead of
     /// one per point. Equal to the summed [`Kernel::green`] to rounding.
     fn rule_sum(&self, x: &Vector3<f64>, rule: &[(Vector3<f64>, f64)]) -> Matrix3<f64> {
+        oseen_rule_sum(x, rule) + self.image_rule_sum(x, rule)
+    }
+
+    /// The image system's share of [`Kernel::rule_sum`], arranged for
+    /// speed: with `d = x − y`, `R = d + 2h n` and the constant `M`, its
+    /// sum is `−Σ w S(R) + (Σ 2hw J) M`, and `J` accumulated in its parts
+    /// (`R Rᵀ`, `n Rᵀ − R nᵀ`, `I`): 22 running sums per rule, one 3×3
+    /// product per panel instead of one per point. With the free
+    /// Stokeslet's sum it equals the summed [`Kernel::green`] to rounding.
+    fn image_rule_sum(&self, x: &Vector3<f64>, rule: &[(Vector3<f64>, f64)]) -> Matrix3<f64> {
         let n = &self.normal;
         let (mut image, mut rr) = ([0.0; 6], [0.0; 6]);
         let (mut b, mut g) = (Vector3::zeros(), 0.0);
@@ -163,15 +187,18 @@ impl Kernel for PlaneWall {
         }
         let j = symmetric(rr) + n * b.transpose() - b * n.transpose() + Matrix3::identity() * g;
         let m = Matrix3::identity() - n * n.transpose() * 2.0;
-        oseen_rule_sum(x, rule) - symmetric(image) + j * m
+        j * m - symmetric(image)
     }
 
-    // `near_distance` is the default (the distance to the source): for a
-    // target on the fluid side, |x − y*| ≥ |x − y| always, so the source's
-    // distance sets the panel rule for the image terms too. Only a panel's
-    // own image is special (it is not cancelled by the singular rule): the
-    // time stepper keeps every panel at least one panel size from the wall,
-    // so the image part is smooth on the panel's own (Duffy) rule.
+    /// The mirror image of the target: the image part `G − S` is singular
+    /// where `R = x − y* = 0`, i.e. at `y = x*`. For a target on the fluid
+    /// side `|x − y*| ≥ |x − y|`, so the source's own distance
+    /// (`near_distance`, the default) sets the rule of every other panel;
+    /// only a panel's own integral needs the image point (the Duffy rule
+    /// cancels the Stokeslet's singularity, not the image's).
+    fn image_point(&self, x: &Vector3<f64>) -> Option<Vector3<f64>> {
+        Some(self.image(x))
+    }
 
     fn name(&self) -> &'static str {
         "plane wall (Blake 1971)"

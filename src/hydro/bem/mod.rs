@@ -11,13 +11,14 @@
 //! u(x) = 1/(8πμ) ∫ G(x, y) f(y) dS_y,   G = I/r + (x−y)(x−y)ᵀ/r³   (Oseen tensor).
 //! ```
 //! `f` is constant on each curved panel and `u(x_i)` is matched at every
-//! panel's collocation point. Panel integrals use Gauss rules through the
-//! exact parametrisation, of order chosen by the distance-to-size ratio
-//! `d/h` (see [`NEAR`]),
-//! and the panel's own integral uses Duffy-transformed Gauss rules, which
-//! integrate the `1/r` singularity to spectral accuracy. The discretisation
-//! error is then set by the piecewise-constant density: second order in the
-//! panel size (measured in the refinement study of the tests and README).
+//! panel's collocation point. Panel integrals ([`quadrature`]) use Gauss
+//! rules through the exact parametrisation, of order chosen by an error
+//! model at the distance-to-size ratio `d/h`, the panel cut adaptively
+//! where the target is closer than the 8 × 8 rule's reach, and the panel's
+//! own integral uses Duffy-transformed Gauss rules, which integrate the
+//! `1/r` singularity to spectral accuracy. The discretisation error is then
+//! set by the piecewise-constant density: second order in the panel size
+//! (measured in the refinement study of the tests and README).
 //!
 //! The fluid exerts `−∫ f dS` on each surface, so the resistance matrix
 //! (fluid wrench = `−R · motion`) is `R = [∫ f; ∫ y × f]` per unit motion.
@@ -30,6 +31,7 @@ pub mod kernel;
 pub mod lowrank;
 pub mod mixed;
 pub mod plan;
+pub mod quadrature;
 pub mod stepping;
 pub mod swimmer;
 
@@ -176,70 +178,7 @@ impl<K: Kernel> Scene<K> {
     }
 }
 
-/// Distance-to-size ratios below which the 8×8, 4×4, 3×3 and 2×2 Gauss
-/// rules are used (beyond the last, the one-point rule); the 3×3 rule only
-/// where a ratio lies between the second and the third: here no 3×3 tier,
-/// and no one-point tier — the 2×2 rule integrates every panel beyond ratio
-/// 12.
-///
-/// The near tiers keep the quadrature error below 1e-4 relative at every
-/// resolution (measured on the translating sphere, whose exact density is
-/// constant, hence reproduced exactly by the discretisation). The one-point
-/// rule that used to take over at ratio 24 was dropped (2026-12-18): its
-/// error, `O((h/d)²)` per panel, sums to `O(h)` over a surface, and which
-/// panels it takes jumps with the mesh, so the answer jumped under
-/// refinement — the error bars of [`crate::analysis::refinement`] saw it as
-/// noise. Measured (sphere and prolate spheroids 2:1, 5:1 against the
-/// exact resistances, meshes `r` = 0.5 … 2): with the one-point tier the
-/// sphere's translation error grew from 1.3e-8 to 3.8e-5 between `r` =
-/// 1.5625 and 2 and the 5:1 spheroid's stayed at 6–9e-5; without it they
-/// fall steadily, to 3.1e-8 and 1.6e-6 at `r` = 2. The base case's speed
-/// moved by 6.0e-4 relative at the default mesh (to within 1e-5 of the
-/// answer with every tier doubled). Cost: the same within the machine's
-/// noise (the base case's solve 0.27–0.39 s either way, dense; 3.4–3.7 s
-/// at `--mesh 2`, H-matrix; 2-core AMD EPYC), the solve dominates.
-pub const NEAR: [f64; 4] = [6.0, 12.0, 12.0, f64::INFINITY];
-
-/// `∫_panel G(x, y) dS_y` with the rule appropriate to the distance.
-pub fn panel_integral<K: Kernel>(
-    kernel: &K,
-    x: &Vector3<f64>,
-    p: &Panel,
-    is_self: bool,
-) -> nalgebra::Matrix3<f64> {
-    panel_integral_near(kernel, x, p, is_self, &NEAR)
-}
-
-/// [`panel_integral`] with the ratios `near` in place of [`NEAR`].
-pub fn panel_integral_near<K: Kernel>(
-    kernel: &K,
-    x: &Vector3<f64>,
-    p: &Panel,
-    is_self: bool,
-    near: &[f64; 4],
-) -> nalgebra::Matrix3<f64> {
-    let rule: &[(Vector3<f64>, f64)] = if is_self {
-        debug_assert!(
-            !p.singular.is_empty(),
-            "a panel moved without its singular rule"
-        );
-        &p.singular
-    } else {
-        let ratio = kernel.near_distance(x, &p.point) / p.size.max(1e-300);
-        if ratio < near[0] {
-            &p.rules[3]
-        } else if ratio < near[1] {
-            &p.rules[2]
-        } else if ratio < near[2] {
-            &p.rules[1]
-        } else if ratio < near[3] {
-            &p.rules[0]
-        } else {
-            return kernel.green(x, &p.point) * p.area;
-        }
-    };
-    kernel.rule_sum(x, rule)
-}
+pub use quadrature::panel_integral;
 
 /// Dense single-layer matrix (3N × 3N, unit viscosity): velocity at the
 /// collocation points of all `surfaces` due to unit densities on each panel.
@@ -267,7 +206,7 @@ pub fn assemble_with_single<K: Kernel>(kernel: &K, surfaces: &[&Surface]) -> (Ma
             crate::zeroupper();
             let p = panels[j];
             for (i, t) in panels.iter().enumerate() {
-                let k = panel_integral_near(kernel, &t.point, p, i == j, &NEAR) * scale;
+                let k = panel_integral(kernel, &t.point, p, i == j) * scale;
                 for r in 0..3 {
                     for c in 0..3 {
                         cols[(3 * i + r, c)] = k[(r, c)];
@@ -289,30 +228,18 @@ pub fn assemble_block<K: Kernel>(
     sources: &[&Panel],
     same: bool,
 ) -> Mat<f64> {
-    assemble_block_near(kernel, targets, sources, same, &NEAR)
-}
-
-/// [`assemble_block`] with the ratios `near` in place of [`NEAR`].
-pub fn assemble_block_near<K: Kernel>(
-    kernel: &K,
-    targets: &[&Panel],
-    sources: &[&Panel],
-    same: bool,
-    near: &[f64; 4],
-) -> Mat<f64> {
     let mut a = Mat::<f64>::zeros(3 * targets.len(), 3 * sources.len());
-    assemble_block_into(kernel, targets, sources, same, near, a.as_mut());
+    assemble_block_into(kernel, targets, sources, same, a.as_mut());
     a
 }
 
-/// [`assemble_block_near`] written into `dst` (`3 × targets` by `3 ×
+/// [`assemble_block`] written into `dst` (`3 × targets` by `3 ×
 /// sources`, e.g. a block of a larger matrix), every entry overwritten.
 pub fn assemble_block_into<K: Kernel>(
     kernel: &K,
     targets: &[&Panel],
     sources: &[&Panel],
     same: bool,
-    near: &[f64; 4],
     dst: faer::MatMut<'_, f64>,
 ) {
     assert_eq!(
@@ -326,7 +253,7 @@ pub fn assemble_block_into<K: Kernel>(
             crate::zeroupper();
             let p = sources[j];
             for (i, t) in targets.iter().enumerate() {
-                let k = panel_integral_near(kernel, &t.point, p, same && i == j, near) * scale;
+                let k = panel_integral(kernel, &t.point, p, same && i == j) * scale;
                 for r in 0..3 {
                     for c in 0..3 {
                         cols[(3 * i + r, c)] = k[(r, c)];

@@ -241,9 +241,9 @@ fn mesh_surfaces(
         ),
     ];
     if let Some((cyl, hw, disks)) = &l.wall {
-        let mut wall = panels(cyl, *hw);
+        let mut wall = panels(cyl.clone(), *hw);
         for (d, h) in disks {
-            wall.extend(panels(d, *h));
+            wall.extend(panels(d.clone(), *h));
         }
         out.push(Surface::new(Role::ChannelWall, wall));
     }

@@ -295,10 +295,6 @@ pub struct Stepper {
     pub setup_seconds: f64,
     /// How each configuration is solved (default [`StepSolve::Mixed`]).
     pub solve: StepSolve,
-    /// Distance-to-size ratios of the Gauss rules over a channel's wall
-    /// panels seen from the swimmer (default [`WALL_NEAR`]; the one-solve
-    /// model's [`super::NEAR`] reproduces the stepper before it).
-    pub wall_near: [f64; 4],
     /// Settings of the mixed-precision solve.
     pub mixed: MixedOptions,
     /// What the solves took.
@@ -322,26 +318,6 @@ pub struct Stepper {
     /// (`stepping/start.rs`).
     last_density: Mutex<std::collections::VecDeque<Solved>>,
 }
-
-/// Distance-to-size ratios below which the 8×8, 4×4, 3×3 and 2×2 Gauss
-/// rules integrate a channel's wall panels at the swimmer's collocation
-/// points (the block `A_sw`, re-assembled at every stage; the wall's panels
-/// are the largest, so [`super::NEAR`] would use the 8×8 rule for nearly
-/// all of them). For a source at distance `d` from a panel of width `h`,
-/// the `n`-point Gauss error falls like `ρ^{−2n}`, `ρ = 2d/h + √((2d/h)² +
-/// 1)`; the ratio is `d` over the panel's half-diagonal (`≈ 0.71 h`), so
-/// `ρ ≈ 8.5` at ratio 3, where the 4×4 rule's error is ~4e-8 of the entry
-/// (8×8: ~1e-15), and `ρ ≈ 14` at ratio 5, where the 3×3 rule's is ~1e-7.
-/// Base case in its channel (every wall panel at ratio ≥ 5 from the
-/// swimmer), one period: the 4×4 rule from ratio 3 instead of the 8×8 one
-/// took assembly 3.0 → 2.7 s and moved the trajectory by ≤ 1.2e-13; the
-/// 3×3 rule from ratio 5 instead of the 4×4 one (9 of 16 kernel
-/// evaluations per wall panel, 1.1 M fewer of 3.9 M per configuration)
-/// took it 0.95 → 0.75–0.79 s (one CLI run each, 2-core AMD EPYC) and
-/// moved every CSV column by ≤ 1.8e-8 of its largest value (the lateral
-/// forces; positions ≤ 5.8e-9). Beyond ratio 12 the 2×2 rule: no one-point
-/// tier, as in [`super::NEAR`] (why there).
-pub const WALL_NEAR: [f64; 4] = [3.0, 5.0, 12.0, f64::INFINITY];
 
 /// Configurations remembered with their resistances.
 const REMEMBERED: usize = 4;
@@ -444,7 +420,6 @@ impl Stepper {
             unknowns,
             setup_seconds: t.elapsed().as_secs_f64(),
             solve: StepSolve::default(),
-            wall_near: WALL_NEAR,
             mixed: MixedOptions::default(),
             counters: SolveCounters::default(),
             last: Mutex::new(std::collections::VecDeque::new()),

@@ -9,7 +9,7 @@ use crate::error::{Error, Result};
 use crate::geometry::mesh::Panel;
 use crate::hydro::bem::gmres::{GmresOptions, Operator, gmres};
 use crate::hydro::bem::mixed::{Lu32, Turned, low_rank_rows_from, subtract_product, to_f32};
-use crate::hydro::bem::{Kernel, NEAR, Oseen, assemble_block_into};
+use crate::hydro::bem::{Kernel, Oseen, assemble_block_into};
 use faer::Mat;
 use nalgebra::Matrix3;
 use std::sync::OnceLock;
@@ -39,31 +39,28 @@ impl Stepper {
             .unwrap_or_default();
         let ss = match (&self.surroundings, &self.own) {
             (Surroundings::Wall(w), _) => {
-                SwimmerMatrix::Full(assembled(w, sw, sw, true, &NEAR, store.full.take()))
+                SwimmerMatrix::Full(assembled(w, sw, sw, true, store.full.take()))
             }
-            (_, None) => {
-                SwimmerMatrix::Full(assembled(&Oseen, sw, sw, true, &NEAR, store.full.take()))
-            }
+            (_, None) => SwimmerMatrix::Full(assembled(&Oseen, sw, sw, true, store.full.take())),
             (_, Some(own)) => {
                 let (b, t) = sw.split_at(nb);
                 SwimmerMatrix::Parts {
                     own,
                     q: *q,
                     qt: *qt,
-                    bt: assembled(&Oseen, b, t, false, &NEAR, store.bt.take()),
-                    tb: assembled(&Oseen, t, b, false, &NEAR, store.tb.take()),
+                    bt: assembled(&Oseen, b, t, false, store.bt.take()),
+                    tb: assembled(&Oseen, t, b, false, store.tb.take()),
                 }
             }
         };
         match &self.surroundings {
             Surroundings::Channel(c) => {
                 let wall: Vec<&Panel> = c.panels.iter().collect();
-                let sw_near = &self.wall_near;
                 (
                     ss,
                     Some((
-                        assembled(&Oseen, sw, &wall, false, sw_near, store.sw.take()),
-                        assembled(&Oseen, &wall, sw, false, &NEAR, store.ws.take()),
+                        assembled(&Oseen, sw, &wall, false, store.sw.take()),
+                        assembled(&Oseen, &wall, sw, false, store.ws.take()),
                     )),
                 )
             }
@@ -348,7 +345,6 @@ fn assembled<K: Kernel>(
     targets: &[&Panel],
     sources: &[&Panel],
     same: bool,
-    near: &[f64; 4],
     spare: Option<Mat<f64>>,
 ) -> Mat<f64> {
     let (r, c) = (3 * targets.len(), 3 * sources.len());
@@ -356,7 +352,7 @@ fn assembled<K: Kernel>(
         Some(m) if (m.nrows(), m.ncols()) == (r, c) => m,
         _ => Mat::zeros(r, c),
     };
-    assemble_block_into(kernel, targets, sources, same, near, m.as_mut());
+    assemble_block_into(kernel, targets, sources, same, m.as_mut());
     m
 }
 
@@ -440,12 +436,12 @@ mod tests {
             .map(|p| p.transformed(&Matrix3::identity(), &nalgebra::Vector3::new(2.0, 0.1, 0.0)))
             .collect();
         let (a, b): (Vec<&Panel>, Vec<&Panel>) = (a.iter().collect(), b.iter().collect());
-        let fresh = assembled(&Oseen, &a, &b, false, &NEAR, None);
+        let fresh = assembled(&Oseen, &a, &b, false, None);
         let (r, c) = (3 * a.len(), 3 * b.len());
         let nan = Mat::from_fn(r, c, |_, _| f64::NAN);
-        assert_eq!(assembled(&Oseen, &a, &b, false, &NEAR, Some(nan)), fresh);
+        assert_eq!(assembled(&Oseen, &a, &b, false, Some(nan)), fresh);
         let wrong = Mat::from_fn(r + 3, c, |_, _| f64::NAN);
-        assert_eq!(assembled(&Oseen, &a, &b, false, &NEAR, Some(wrong)), fresh);
+        assert_eq!(assembled(&Oseen, &a, &b, false, Some(wrong)), fresh);
         assert!(fresh.norm_l2() > 0.0 && fresh.norm_l2().is_finite());
     }
 }
