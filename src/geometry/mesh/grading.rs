@@ -121,22 +121,7 @@ pub fn toward_gaps(
             let cut: Vec<bool> = drafts[k]
                 .iter()
                 .zip(&gaps)
-                .map(|(d, gap)| {
-                    let k: f64 = std::env::var("HS_K")
-                        .ok()
-                        .and_then(|v| v.parse().ok())
-                        .unwrap_or(0.0);
-                    let f: f64 = std::env::var("HS_F")
-                        .ok()
-                        .and_then(|v| v.parse().ok())
-                        .unwrap_or(1.0);
-                    let allowed = if g.ratio > 0.0 {
-                        g.ratio * gap * if *gap < k { f } else { 1.0 }
-                    } else {
-                        -g.ratio * gap.sqrt()
-                    };
-                    d.outline.size > allowed && d.outline.size > g.min_size
-                })
+                .map(|(d, gap)| d.outline.size > g.ratio * gap && d.outline.size > g.min_size)
                 .collect();
             if !cut.iter().any(|c| *c) {
                 continue;

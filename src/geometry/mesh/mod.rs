@@ -183,10 +183,10 @@ impl Cell {
             .fold(0.0, f64::max);
         // Lengths across the rectangle along its parameter lines, each as
         // two chords through the line's midpoint (a 120° arc: 0.95 of it).
-        let across_u = [r[2], vc, r[3]]
-            .map(|v| (at(1, v) - at(0, v)).norm() + (at(2, v) - at(1, v)).norm());
-        let across_v = [0, 1, 2]
-            .map(|k| (at(k, vc) - at(k, r[2])).norm() + (at(k, r[3]) - at(k, vc)).norm());
+        let across_u =
+            [r[2], vc, r[3]].map(|v| (at(1, v) - at(0, v)).norm() + (at(2, v) - at(1, v)).norm());
+        let across_v =
+            [0, 1, 2].map(|k| (at(k, vc) - at(k, r[2])).norm() + (at(k, r[3]) - at(k, vc)).norm());
         Outline {
             centre,
             size,

@@ -64,13 +64,7 @@ const MIN_PIECE: f64 = 1e-9;
 /// with the order: `[r₂, r₃, r₄, r₈]`.
 pub fn thresholds() -> &'static [f64; 4] {
     static T: std::sync::OnceLock<[f64; 4]> = std::sync::OnceLock::new();
-    T.get_or_init(|| {
-        let tol = std::env::var("HS_QT")
-            .ok()
-            .and_then(|v| v.parse().ok())
-            .unwrap_or(QUAD_TOL);
-        RULE_ORDERS.map(|n| threshold(n, tol))
-    })
+    T.get_or_init(|| RULE_ORDERS.map(|n| threshold(n, QUAD_TOL)))
 }
 
 /// The ratio from which the `n × n` Gauss rule meets the relative error `tol`.
@@ -282,10 +276,19 @@ mod tests {
         ]
     }
 
-    fn check<K: Kernel>(kernel: &K, p: &Panel, fluid: &dyn Fn(&Vector3<f64>) -> bool, bar: f64) -> f64 {
+    fn check<K: Kernel>(
+        kernel: &K,
+        p: &Panel,
+        fluid: &dyn Fn(&Vector3<f64>) -> bool,
+        bar: f64,
+    ) -> f64 {
         let mut worst = 0.0f64;
         for distance in [1e-3, 1e-2, 0.1, 0.3, 0.7, 1.0, 1.5, 3.0, 8.0, 25.0] {
-            for (ti, x) in targets(p, distance).into_iter().enumerate().filter(|(_, x)| fluid(x)) {
+            for (ti, x) in targets(p, distance)
+                .into_iter()
+                .enumerate()
+                .filter(|(_, x)| fluid(x))
+            {
                 let got = panel_integral(kernel, &x, p, false);
                 let want = reference(kernel, &x, p);
                 // Relative to the free Stokeslet's integral: a wall kernel
@@ -367,10 +370,7 @@ mod tests {
         // The panel's own integral, at heights 1e-3 to 1 of its size:
         // Duffy for the Stokeslet, the image part cut about the mirror point.
         for h in [1e-3, 1e-2, 0.1, 1.0] {
-            let wall = PlaneWall::new(
-                Vector3::new(0.0, 0.0, p.point.z - h * p.size),
-                Vector3::z(),
-            );
+            let wall = PlaneWall::new(Vector3::new(0.0, 0.0, p.point.z - h * p.size), Vector3::z());
             let got = panel_integral(&wall, &p.point, p, true);
             let want = reference(&wall, &p.point, p);
             let err = (got - want).norm() / reference(&Oseen, &p.point, p).norm();
