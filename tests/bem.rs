@@ -98,10 +98,10 @@ fn sphere_in_tube_matches_haberman_sayre() {
             growth: 0.0,
             max_grading: 1.0,
         };
-        let mut wall = panels(&cyl, 0.25 * r);
+        let mut wall = panels(cyl, 0.25 * r);
         for x in [-len / 2.0, len / 2.0] {
             wall.extend(panels(
-                &DiskPatch {
+                DiskPatch {
                     x,
                     radius: r,
                     offset: (0.0, 0.0),
@@ -441,28 +441,16 @@ fn channel_time_stepping_reuses_the_wall_and_matches_the_rotation_model() {
     use nalgebra::{UnitQuaternion, Vector3};
     let p = common::preset_problem("base-case");
     let ch = p.channel.unwrap();
-    let mut stepper = ChannelStepper::new(&p.swimmer, p.viscosity, &p.mesh, &ch).unwrap();
+    let stepper = ChannelStepper::new(&p.swimmer, p.viscosity, &p.mesh, &ch).unwrap();
     let full = p.bem_model().unwrap();
     // At the start the Schur-complement solve equals the full solve (same
-    // panels, and with the full model's quadrature of the wall, the same
-    // matrix: the mixed solve's residual 1e-11 bounds the difference).
+    // panels, the same quadrature, so the same matrix: the mixed solve's
+    // residual 1e-11 bounds the difference).
     let start = Configuration::at_phase(0.0);
     let r = stepper.resistance(&start).unwrap().0;
-    // The stepper's own cheaper rules for the wall (`WALL_NEAR`: the 3×3
-    // rule from 5 half-diagonals on, ~1e-7 of an entry, and the wall's part
-    // of the matrix is small) move it by more: measured 1.7e-9, bar 1e-8.
-    let rel = (r - full.r0).norm() / full.r0.norm();
-    assert!(rel < 1e-8, "stepper's wall quadrature: {rel:e}");
-    stepper.wall_near = heliswim::hydro::bem::NEAR;
-    // (A phase 1e-9 away: not the configuration remembered above.)
-    let r = stepper
-        .resistance(&Configuration::at_phase(1e-9))
-        .unwrap()
-        .0;
     let same = (r - full.r0).norm() / full.r0.norm();
-    // Measured 1.1e-11.
-    assert!(same < 1e-9, "full model's quadrature: {same:e}");
-    stepper.wall_near = heliswim::hydro::bem::stepping::WALL_NEAR;
+    // Measured 1.1e-11 (with the one-solve model's tiers, before the one quadrature).
+    assert!(same < 1e-9, "the Schur-complement solve: {same:e}");
     // Swimmer moved 0.4 along the axis = channel moved −0.4 (same panels, shifted).
     let shifted = ChannelSpec {
         center: Some(

@@ -6,7 +6,7 @@ use heliswim::hydro::bem::plan::{ResourcePlan, limit, set_limit};
 #[test]
 fn the_memory_limit_refuses_and_throttles() {
     let input = app::load(&Source::Preset("base-case".into()), &Overrides::default()).unwrap();
-    let plan = app::bem::plan_report(&input, &Default::default(), false).unwrap();
+    let plan = app::bem::plan_report(&input, &Default::default(), false, None).unwrap();
     // The base case in its channel: 972 panels (README: 2916 unknowns), by
     // the mixed-precision dense solve `auto` picks: the 68 MB matrix and its
     // 34 MB single-precision LU.
@@ -23,7 +23,7 @@ fn the_memory_limit_refuses_and_throttles() {
         "{e}"
     );
     assert!(
-        !app::bem::plan_report(&input, &Default::default(), false)
+        !app::bem::plan_report(&input, &Default::default(), false, None)
             .unwrap()
             .fits
     );
@@ -57,7 +57,7 @@ fn the_memory_limit_refuses_and_throttles() {
     // reports it), checked against the peak resident memory of a real run
     // (below).
     let step = ResourcePlan::stepping(plan.plan.panels, heliswim::hydro::bem::stepping::KEPT);
-    let dry = app::bem::plan_report(&input, &Default::default(), true).unwrap();
+    let dry = app::bem::plan_report(&input, &Default::default(), true, None).unwrap();
     assert_eq!(dry.plan.memory_bytes, step.memory_bytes);
     assert!(
         dry.plan.solver.contains("time stepping"),
@@ -103,7 +103,7 @@ fn peak_rss_of_children() -> u64 {
 #[test]
 fn the_stepping_plan_bounds_the_peak_memory_of_a_run() {
     let input = app::load(&Source::Preset("base-case".into()), &Overrides::default()).unwrap();
-    let dry = app::bem::plan_report(&input, &Default::default(), true).unwrap();
+    let dry = app::bem::plan_report(&input, &Default::default(), true, None).unwrap();
     let out = std::process::Command::new(env!("CARGO_BIN_EXE_heliswim"))
         .args([
             "bem",

@@ -160,12 +160,10 @@ fn largest_difference(a: &Trajectory, b: &Trajectory, l: f64) -> f64 {
 #[test]
 fn the_new_stepper_follows_the_old_trajectory_over_a_period() {
     let p = coarse_channel_case();
-    // The old stepper: double-precision LU at every stage, the one-solve
-    // model's quadrature of the wall, steps landing on each of the CLI's 16
-    // samples per period.
+    // The old stepper: double-precision LU at every stage, steps landing on
+    // each of the CLI's 16 samples per period.
     let mut d = stepper(&p);
     d.solve = StepSolve::Double;
-    d.wall_near = heliswim::hydro::bem::NEAR;
     let s = stepper(&p);
     let mut opts = one_period(&p, Sampling::OnSteps);
     let l = opts.length_scale;
@@ -173,7 +171,7 @@ fn the_new_stepper_follows_the_old_trajectory_over_a_period() {
         simulate(s, &p.actuation, &p.dofs, o, &mut |_, _| {}).unwrap()
     };
     let old = run(&d, &opts);
-    // 1. The mixed-precision solve and the wall's quadrature on the same steps.
+    // 1. The mixed-precision solve on the same steps.
     let mixed = run(&s, &opts);
     assert!(s.counters.iterations.load(Ordering::Relaxed) > 0);
     // Stages close in phase reuse a kept preconditioner, turned.
@@ -184,16 +182,11 @@ fn the_new_stepper_follows_the_old_trajectory_over_a_period() {
     let solve_only = largest_difference(&old, &mixed, l);
     eprintln!("mixed solve, same steps: largest relative difference {solve_only:.2e}");
     // The solves agree to ~1e-12 at a residual of 1e-11 and ~1e-10 at the
-    // motion's 1e-9 (`MOTION_TOL`; tests below); the wall's 4×4 and 3×3
-    // rules (from 3 and 5 half-diagonals on) differ from the 8×8 one by
-    // ≲ 1e-7 of an entry (`stepping::WALL_NEAR`), and the wall's part of
-    // the operator is small, which bounds the change (measured on this
-    // mesh: 9.4e-10 with the motion solved to 1e-11, 5.6e-9 to 1e-9).
-    // Since the far one-point rule was dropped (`bem::NEAR`), 1.47e-8 —
-    // the solve's, not the quadrature's: with the old stepper given the
-    // new one's wall rules it is 1.45e-8. Bar 5e-8: the motion's 1e-9
-    // tolerance with the growth one period gives it, well under the
-    // issue's 1e-6.
+    // motion's 1e-9 (`MOTION_TOL`; tests below); both use the one panel
+    // quadrature (`bem::quadrature`). Measured 1.45e-8 before it replaced
+    // the stepper's own wall tiers (the solve's share, not the
+    // quadrature's). Bar 5e-8: the motion's 1e-9 tolerance with the growth
+    // one period gives it, well under the 1e-6.
     assert!(solve_only < 5e-8, "{solve_only:e}");
     // 2. The new stepper: the steps the tolerance allows, the samples from
     // the integrator's continuous extension. The bar: the same

@@ -364,18 +364,23 @@ impl ResistanceReport {
     }
 }
 
-/// The resource plan of the `resistance` command's solve of `part`.
+/// The resource plan of the `resistance` command's solve of `part`: its
+/// parts' mesh graded toward the channel's wall or the plane wall, if any.
 pub fn part_plan(p: &crate::problem::Problem, part: Part) -> Result<ResourcePlan> {
-    let full = crate::hydro::bem::swimmer::plan(&p.swimmer, &p.mesh, p.channel.as_ref())?;
-    Ok(match part {
-        Part::Swimmer => full,
-        Part::Body => {
-            ResourcePlan::for_solver(p.mesh.solver, [full.panels[0], 0, full.panels[2]], 6)
-        }
-        Part::Tail => {
-            ResourcePlan::for_solver(p.mesh.solver, [0, full.panels[1], full.panels[2]], 6)
-        }
-    })
+    let plane = p.wall.as_ref().map(|w| w.kernel());
+    let (roles, rhs): (&[Role], usize) = match part {
+        Part::Swimmer => (&[Role::Body, Role::Tail], 12),
+        Part::Body => (&[Role::Body], 6),
+        Part::Tail => (&[Role::Tail], 6),
+    };
+    crate::hydro::bem::swimmer::plan_near(
+        &p.swimmer,
+        &p.mesh,
+        p.channel.as_ref(),
+        plane.as_ref(),
+        roles,
+        rhs,
+    )
 }
 
 /// `heliswim resistance --model bem`: the boundary-integral resistance of
@@ -505,15 +510,20 @@ impl PlanReport {
 /// The resource plan of the boundary-integral solve of `input` (with the
 /// overrides), without meshing or solving: `--dry-run`; with
 /// `time_stepping`, the time stepper's plan (the one it checks before it
-/// meshes: [`crate::hydro::bem::plan::ResourcePlan::stepping`]).
+/// meshes: [`crate::hydro::bem::plan::ResourcePlan::stepping`]); with a
+/// `part`, the `resistance` command's solve of it ([`part_plan`]).
 pub fn plan_report(
     input: &Loaded,
     overrides: &BemOverrides,
     time_stepping: bool,
+    part: Option<Part>,
 ) -> Result<PlanReport> {
     let config = configured(input, overrides)?;
     let p = super::problem(&config)?;
-    let mut plan = crate::hydro::bem::swimmer::plan(&p.swimmer, &p.mesh, p.channel.as_ref())?;
+    let mut plan = match part {
+        Some(part) => part_plan(&p, part)?,
+        None => crate::hydro::bem::swimmer::plan(&p.swimmer, &p.mesh, p.channel.as_ref())?,
+    };
     if time_stepping {
         plan = crate::hydro::bem::plan::ResourcePlan::stepping(
             plan.panels,

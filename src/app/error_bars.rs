@@ -95,9 +95,14 @@ fn at(o: &BemOverrides, r: f64) -> BemOverrides {
 }
 
 /// Whether the solve of `part` (`None`: the whole swimmer's model) at
-/// refinement `r` fits in the memory limit.
+/// refinement `r` fits in the memory limit (a mesh whose grading toward a
+/// gap would not fit is refused while planned: it does not fit either).
 fn fits(input: &Loaded, o: &BemOverrides, r: f64, part: Option<Part>) -> Result<bool> {
-    Ok(part_plan(input, o, r, part)?.memory_bytes <= crate::hydro::bem::plan::limit().0)
+    match part_plan(input, o, r, part) {
+        Ok(plan) => Ok(plan.memory_bytes <= crate::hydro::bem::plan::limit().0),
+        Err(crate::error::Error::TooLarge(_)) => Ok(false),
+        Err(e) => Err(e),
+    }
 }
 
 fn part_plan(

@@ -24,6 +24,10 @@ fn wall_spacing() -> f64 {
     0.25
 }
 
+fn gap_ratio() -> f64 {
+    0.5
+}
+
 /// Mesh resolution (`[mesh]` table). Panel sizes are relative to the part
 /// they cover, then divided by `refine`.
 #[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize, schemars::JsonSchema)]
@@ -54,6 +58,14 @@ pub struct MeshOptions {
     #[serde(default)]
     #[schemars(extend("x-unit" = "1"))]
     pub wall_growth: f64,
+    /// Largest panel size per unit gap where surfaces come close (body and
+    /// tail, a channel's wall, a plane wall), divided by `refine`: panels
+    /// are cut toward every gap until they meet it, and a gap a mesh does
+    /// not resolve is refused (default 0.5: a sphere's drag at 0.01–0.1 of
+    /// its radius from a wall within 0.7 %; at most 1).
+    #[serde(default = "gap_ratio")]
+    #[schemars(extend("x-unit" = "1"))]
+    pub gap_ratio: f64,
     /// Linear solver: `"auto"` (default: the fast H-matrix solve above
     /// [`crate::hydro::bem::fast::AUTO_THRESHOLD`] unknowns unless a channel wall holds
     /// more than [`crate::hydro::bem::fast::AUTO_WALL_SHARE`] of the panels, the
@@ -72,6 +84,7 @@ impl Default for MeshOptions {
             tail_aspect: tail_aspect(),
             wall_spacing: wall_spacing(),
             wall_growth: 0.0,
+            gap_ratio: gap_ratio(),
             solver: Default::default(),
         }
     }
@@ -84,6 +97,8 @@ pub const MAX_BODY_SPACING: f64 = 0.35;
 pub const MIN_TAIL_AROUND: f64 = 6.0;
 /// Coarsest wall panels (`wall_spacing / refine`, in channel radii).
 pub const MAX_WALL_SPACING: f64 = 1.0;
+/// Largest `mesh.gap_ratio` accepted.
+pub const MAX_GAP_RATIO: f64 = 1.0;
 
 impl MeshOptions {
     /// The smallest `refine` that [`Self::validate`] accepts with these
@@ -101,6 +116,15 @@ impl MeshOptions {
         positive("mesh.tail_aspect", self.tail_aspect)?;
         positive("mesh.wall_spacing", self.wall_spacing)?;
         crate::error::non_negative("mesh.wall_growth", self.wall_growth)?;
+        positive("mesh.gap_ratio", self.gap_ratio)?;
+        if self.gap_ratio > MAX_GAP_RATIO {
+            return Err(Error::input(
+                "mesh.gap_ratio",
+                format!(
+                    "must be at most {MAX_GAP_RATIO}: panels larger than the gap they face do not resolve it"
+                ),
+            ));
+        }
         if self.body_spacing / self.refine > MAX_BODY_SPACING {
             return Err(Error::input(
                 "mesh.body_spacing",
@@ -162,6 +186,16 @@ pub enum Solver {
 }
 
 impl Solver {
+    /// The name as the config spells it.
+    pub fn name(self) -> &'static str {
+        match self {
+            Solver::Auto => "auto",
+            Solver::Dense => "dense",
+            Solver::Hmatrix => "hmatrix",
+            Solver::Mixed => "mixed",
+        }
+    }
+
     /// Parse `auto`, `dense`, `mixed` or `hmatrix` (the field is named in the error).
     pub fn parse(field: &str, s: &str) -> Result<Self> {
         match s {

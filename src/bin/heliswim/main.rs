@@ -149,7 +149,11 @@ fn run(cmd: &Command) -> Result<()> {
                     ..
                 }
             );
-            let r = app::bem::plan_report(&input.load()?, &b.overrides(), stepping)?;
+            let part = match cmd {
+                Command::Resistance { part, .. } => Some(*part),
+                _ => None,
+            };
+            let r = app::bem::plan_report(&input.load()?, &b.overrides(), stepping, part)?;
             return emit(&r, cmd.json(), |r| r.human());
         }
     }

@@ -242,6 +242,12 @@ impl Cell {
         out
     }
 
+    /// This cell shifted by `shift` (tests of the grading).
+    #[cfg(test)]
+    pub(crate) fn moved_for_tests(&self, shift: &Vector3<f64>) -> Cell {
+        self.moved(&Matrix3::identity(), shift)
+    }
+
     /// This cell moved rigidly: `y ↦ rot·y + shift` after its placement.
     fn moved(&self, rot: &Matrix3<f64>, shift: &Vector3<f64>) -> Cell {
         Cell {

@@ -23,6 +23,7 @@
 //! The fluid exerts `−∫ f dS` on each surface, so the resistance matrix
 //! (fluid wrench = `−R · motion`) is `R = [∫ f; ∫ y × f]` per unit motion.
 
+pub mod clearance;
 pub mod cluster;
 pub mod fast;
 pub mod gmres;
@@ -471,7 +472,36 @@ pub fn resistance_solved<K: Kernel>(
             "boundary-integral system is singular (overlapping or degenerate surfaces?)".into(),
         ));
     }
+    let meshed: Vec<bool> = moving
+        .iter()
+        .map(|&p| !surfaces[p].panels.is_empty())
+        .collect();
+    check_positive(&|i| r[(i, i)], &meshed)?;
     Ok((r, n3, stats, method))
+}
+
+/// Refuse a resistance with a diagonal entry that is not positive on a
+/// part with panels (`meshed[k]` for the `k`-th part's six rows; `diag(i)`
+/// the `i`-th diagonal entry): the exact resistance of rigid parts is
+/// positive definite (the dissipation of any rigid motion is positive;
+/// Happel & Brenner 1965, §5-3), so such an entry is a discretisation that
+/// does not resolve the scene — never reported as a drag.
+pub fn check_positive(diag: &dyn Fn(usize) -> f64, meshed: &[bool]) -> Result<()> {
+    for (k, m) in meshed.iter().enumerate() {
+        if !m {
+            continue;
+        }
+        for i in 6 * k..6 * k + 6 {
+            let d = diag(i);
+            if !(d > 0.0) {
+                return Err(Error::Singular(format!(
+                    "the boundary-integral resistance has a non-positive diagonal entry ({}, row {i}): the mesh does not resolve the scene (surfaces closer than its panels?); refine the mesh",
+                    crate::error::num(d)
+                )));
+            }
+        }
+    }
+    Ok(())
 }
 
 /// Force densities (per area, on the fluid) for prescribed rigid motions

@@ -2,16 +2,18 @@
 //! a cylindrical channel, behind the [`Hydrodynamics`] seam.
 
 use super::plan::{MAX_PANELS, ResourcePlan};
-use super::{Oseen, PlaneWall, Role, Scene, Surface, Symmetry};
+use super::{Oseen, PlaneWall, Role, Scene, Surface, Symmetry, clearance};
 pub use crate::config::{ChannelSpec, MeshOptions, WallSpec};
 use crate::error::{Error, Result, positive};
 use crate::geometry::Swimmer;
+use crate::geometry::mesh::grading::{Graded, toward_gaps};
 use crate::geometry::mesh::{
-    CylinderPatch, DiskPatch, body_panel_count, body_surface, panel_count, panels,
-    tail_panel_count, tail_surface,
+    Cell, CylinderPatch, DiskPatch, Patch, body_cells, body_panel_count, build, cells, panel_count,
+    tail_cells, tail_panel_count,
 };
 use crate::hydro::{Configuration, GrandResistance, Hydrodynamics, Matrix12, rot_x};
 use nalgebra::Matrix3;
+use std::sync::Arc;
 
 impl WallSpec {
     /// The wall's Green's function: the plane through `−distance · n̂` with normal `n̂`.
@@ -140,10 +142,10 @@ fn layout(swimmer: &Swimmer, mesh: &MeshOptions, channel: Option<&ChannelSpec>) 
         Some(c) => {
             let g = check_channel(swimmer, c)?;
             let (x0, x1) = swimmer.axial_extent();
-            let (a, b, r, clearance) = (g.start, g.end, g.radius, g.clearance);
+            let (a, b, r) = (g.start, g.end, g.radius);
+            // Where the wall comes close to the swimmer its cells are cut
+            // toward it ([`drafts`]).
             let hw = mesh.wall_spacing * r / mesh.refine;
-            // Wall panels must stay small compared with the gap to the swimmer.
-            let hw = hw.min(clearance);
             let cyl = CylinderPatch {
                 radius: r,
                 offset: (c.offset[0], c.offset[1]),
@@ -174,14 +176,66 @@ fn layout(swimmer: &Swimmer, mesh: &MeshOptions, channel: Option<&ChannelSpec>) 
 }
 
 /// The resource plan of the swimmer's solve (12 right-hand sides) by the
-/// solver `mesh.solver` picks, from the panel counts of its mesh, without
-/// meshing.
+/// solver `mesh.solver` picks, from the cell counts of its mesh graded
+/// toward its gaps ([`drafts`]; nothing integrated), in free space or a
+/// channel.
 pub fn plan(
     swimmer: &Swimmer,
     mesh: &MeshOptions,
     channel: Option<&ChannelSpec>,
 ) -> Result<ResourcePlan> {
-    let l = layout(swimmer, mesh, channel)?;
+    plan_near(swimmer, mesh, channel, None, &[Role::Body, Role::Tail], 12)
+}
+
+/// [`plan`] for the parts `parts` (the others left out), their mesh graded
+/// toward the plane wall `plane` too, with `rhs` right-hand sides.
+pub fn plan_near(
+    swimmer: &Swimmer,
+    mesh: &MeshOptions,
+    channel: Option<&ChannelSpec>,
+    plane: Option<&PlaneWall>,
+    parts: &[Role],
+    rhs: usize,
+) -> Result<ResourcePlan> {
+    let d = drafts(swimmer, mesh, channel, plane, 0.0, parts, rhs)?;
+    Ok(ResourcePlan::for_solver(mesh.solver, d.counts(), rhs))
+}
+
+/// The cells of a swimmer's scene before their quadrature is built: body,
+/// tail and (with a channel) its wall, each cut toward the others and
+/// toward a plane wall ([`crate::geometry::mesh::grading`]).
+pub struct Drafts {
+    /// `(role, cells)` in scene order: body, tail, channel wall.
+    pub surfaces: Vec<(Role, Vec<Cell>)>,
+    /// What the grading did.
+    pub graded: Graded,
+}
+
+impl Drafts {
+    /// Cells on body, tail and wall.
+    pub fn counts(&self) -> [usize; 3] {
+        [Role::Body, Role::Tail, Role::ChannelWall].map(|r| {
+            self.surfaces
+                .iter()
+                .filter(|(q, _)| *q == r)
+                .map(|(_, c)| c.len())
+                .sum()
+        })
+    }
+
+    /// The surfaces, their panels built.
+    pub fn build(self) -> Vec<Surface> {
+        self.surfaces
+            .into_iter()
+            .map(|(role, cells)| Surface::new(role, build(cells)))
+            .collect()
+    }
+}
+
+/// The uniform panel counts of body, tail and wall from the ring layout
+/// (nothing allocated): a mesh too fine to count is refused here, before
+/// any cell exists.
+fn uniform_counts(swimmer: &Swimmer, mesh: &MeshOptions, l: &Layout) -> Result<[usize; 3]> {
     let max = MAX_PANELS;
     let body =
         body_panel_count(&swimmer.body, l.hb, max).ok_or_else(|| ResourcePlan::too_many("body"))?;
@@ -203,8 +257,61 @@ pub fn plan(
             n
         }
     };
-    let counts = [body, tail, wall];
-    Ok(ResourcePlan::for_solver(mesh.solver, counts, 12))
+    Ok([body, tail, wall])
+}
+
+/// The cells of the parts `parts` of the swimmer at tail phase `psi` and of
+/// the channel's wall (if any), graded toward each other and toward the
+/// plane wall `plane` (if any) at `mesh.gap_ratio / mesh.refine`
+/// ([`crate::hydro::bem::clearance`]); refused when the grading needs more
+/// panels than a solve with `rhs` right-hand sides can hold.
+pub fn drafts(
+    swimmer: &Swimmer,
+    mesh: &MeshOptions,
+    channel: Option<&ChannelSpec>,
+    plane: Option<&PlaneWall>,
+    psi: f64,
+    parts: &[Role],
+    rhs: usize,
+) -> Result<Drafts> {
+    let l = layout(swimmer, mesh, channel)?;
+    let [nb, nt, nw] = uniform_counts(swimmer, mesh, &l)?;
+    let mut surfaces: Vec<(Role, Vec<Cell>)> = Vec::new();
+    if parts.contains(&Role::Body) {
+        surfaces.push((Role::Body, body_cells(&swimmer.body, l.hb)));
+    }
+    if parts.contains(&Role::Tail) {
+        // A passive body's tail surface is empty: its rows of the grand
+        // resistance are zero.
+        let tail = swimmer
+            .tail
+            .as_ref()
+            .map_or_else(Vec::new, |t| tail_cells(t, psi, l.ht, mesh.tail_aspect));
+        surfaces.push((Role::Tail, tail));
+    }
+    if let Some((cyl, hw, disks)) = &l.wall {
+        let cyl: Arc<dyn Patch> = Arc::new(cyl.clone());
+        let mut wall = cells(&cyl, *hw);
+        for (d, h) in disks {
+            let d: Arc<dyn Patch> = Arc::new(d.clone());
+            wall.extend(cells(&d, *h));
+        }
+        surfaces.push((Role::ChannelWall, wall));
+    }
+    let wall_share = nw as f64 / (nb + nt + nw).max(1) as f64;
+    let grading = clearance::grading(mesh, swimmer, rhs, wall_share, nb + nt + nw);
+    let mut cells_only: Vec<Vec<Cell>> = surfaces
+        .iter_mut()
+        .map(|(_, c)| std::mem::take(c))
+        .collect();
+    let height = |x: &nalgebra::Vector3<f64>| plane.map_or(f64::INFINITY, |w| w.height(x));
+    let roles: Vec<Role> = surfaces.iter().map(|(r, _)| *r).collect();
+    let graded = toward_gaps(&mut cells_only, &height, &grading)
+        .map_err(|e| clearance::too_many(e, &roles, mesh, &grading))?;
+    for ((_, c), g) in surfaces.iter_mut().zip(cells_only) {
+        *c = g;
+    }
+    Ok(Drafts { surfaces, graded })
 }
 
 /// Build the body, tail (at phase `psi`) and wall surfaces, in that order,
@@ -215,39 +322,31 @@ pub fn surfaces(
     channel: Option<&ChannelSpec>,
     psi: f64,
 ) -> Result<Vec<Surface>> {
-    plan(swimmer, mesh, channel)?.check()?;
-    mesh_surfaces(swimmer, mesh, channel, psi)
+    surfaces_near(
+        swimmer,
+        mesh,
+        channel,
+        None,
+        psi,
+        &[Role::Body, Role::Tail],
+        12,
+    )
 }
 
-/// [`surfaces`] without the memory check (the caller checks the solve it
-/// will do).
-fn mesh_surfaces(
+/// [`surfaces`] for the parts `parts`, graded toward the plane wall
+/// `plane` too, the plan checked for `rhs` right-hand sides.
+pub fn surfaces_near(
     swimmer: &Swimmer,
     mesh: &MeshOptions,
     channel: Option<&ChannelSpec>,
+    plane: Option<&PlaneWall>,
     psi: f64,
+    parts: &[Role],
+    rhs: usize,
 ) -> Result<Vec<Surface>> {
-    let l = layout(swimmer, mesh, channel)?;
-    let mut out = vec![
-        Surface::new(Role::Body, body_surface(&swimmer.body, l.hb)),
-        // A passive body's tail surface is empty: its rows of the grand
-        // resistance are zero.
-        Surface::new(
-            Role::Tail,
-            swimmer
-                .tail
-                .as_ref()
-                .map_or_else(Vec::new, |t| tail_surface(t, psi, l.ht, mesh.tail_aspect)),
-        ),
-    ];
-    if let Some((cyl, hw, disks)) = &l.wall {
-        let mut wall = panels(cyl.clone(), *hw);
-        for (d, h) in disks {
-            wall.extend(panels(d.clone(), *h));
-        }
-        out.push(Surface::new(Role::ChannelWall, wall));
-    }
-    Ok(out)
+    let d = drafts(swimmer, mesh, channel, plane, psi, parts, rhs)?;
+    ResourcePlan::for_solver(mesh.solver, d.counts(), rhs).check()?;
+    Ok(d.build())
 }
 
 /// Channel geometry after validation.
@@ -376,17 +475,8 @@ impl BemModel {
         psi: f64,
     ) -> Result<(nalgebra::DMatrix<f64>, usize)> {
         positive("fluid.viscosity", mu)?;
-        // The memory of the part's own solve (the other part is meshed,
-        // a few MB of panels, and dropped).
-        let full = plan(swimmer, mesh, channel)?;
-        let kept = match part {
-            Role::Body => [full.panels[0], 0, full.panels[2]],
-            Role::Tail => [0, full.panels[1], full.panels[2]],
-            _ => full.panels,
-        };
-        ResourcePlan::for_solver(mesh.solver, kept, 6).check()?;
-        let mut surfaces = mesh_surfaces(swimmer, mesh, channel, psi)?;
-        surfaces.retain(|x| x.role == part || x.role == Role::ChannelWall);
+        // The part alone with the channel's wall: graded toward each other.
+        let surfaces = surfaces_near(swimmer, mesh, channel, None, psi, &[part], 6)?;
         scene_of(surfaces, mesh, channel).resistance(&[part], mu)
     }
 }
@@ -405,8 +495,15 @@ pub fn wall_resistance(
 ) -> Result<(nalgebra::DMatrix<f64>, usize)> {
     positive("fluid.viscosity", mu)?;
     let kernel = check_wall(swimmer, wall)?;
-    let mut surfaces = surfaces(swimmer, mesh, None, psi)?;
-    surfaces.retain(|x| moving.contains(&x.role));
+    let surfaces = surfaces_near(
+        swimmer,
+        mesh,
+        None,
+        Some(&kernel),
+        psi,
+        moving,
+        6 * moving.len(),
+    )?;
     let scene = Scene {
         surfaces,
         kernel,
@@ -508,7 +605,15 @@ pub fn flow_solution(
                 ));
             }
             let k = check_wall(swimmer, w)?;
-            let surfaces = surfaces(swimmer, mesh, None, psi)?;
+            let surfaces = surfaces_near(
+                swimmer,
+                mesh,
+                None,
+                Some(&k),
+                psi,
+                &[Role::Body, Role::Tail],
+                1,
+            )?;
             let refs: Vec<&Surface> = surfaces.iter().collect();
             let m: Vec<Option<RigidMotion>> = surfaces
                 .iter()

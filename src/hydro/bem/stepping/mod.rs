@@ -633,6 +633,7 @@ impl Stepper {
         if lab.iter().any(|v| !v.is_finite()) {
             return Err(Error::NonFinite("time-stepping resistance".into()));
         }
+        super::check_positive(&|i| lab[(i, i)], &[nb > 0, sw.len() > nb])?;
         // Swimmer-frame resistance: R_sw = Qᵀ R_lab Q with Q = diag(q ×4).
         let mut big = Matrix12::zeros();
         for k in 0..4 {

@@ -1,0 +1,190 @@
+//! One clearance rule for every route: a boundary-integral answer is given
+//! only where its mesh resolves the gaps between its surfaces.
+//!
+//! **The rule.** A panel of size `s` (its centre-to-corner distance) whose
+//! centre lies at distance `g` from another surface — the other part, a
+//! channel's wall, a plane wall — is resolved when `s ≤ r g`, with
+//! `r = mesh.gap_ratio / mesh.refine` ([`resolved_ratio`]). Meshes built for
+//! a configuration are cut toward their gaps until every panel meets it
+//! ([`crate::geometry::mesh::grading`]); that fails only when the cutting
+//! would need more panels than the solve can hold, and then the request is
+//! refused with the gap, the limit and what to change ([`too_many`],
+//! [`Error::TooLarge`]). A mesh carried from one configuration to the
+//! next (the time stepper, the wall table's swimmer) is checked at each
+//! one ([`check`]), and a gap closed below what it resolves ends the run
+//! ([`Error::Contact`]) — never a silent number.
+//!
+//! Why `gap_ratio` = 0.5 by default: a sphere's drag normal to a plane wall
+//! at gaps 0.1, 0.03 and 0.01 of its radius is then within 0.29 %, 0.62 %
+//! and 0.70 % of Brenner's series (see the grading module; at 1.0 it is
+//! 0.43 %, 3.3 % and 4.7 %), and the error changes little with the gap, so
+//! the mesh-refinement error bars see it and `--tol` removes it.
+
+use super::PlaneWall;
+use super::plan::{MAX_PANELS, ResourcePlan, human_bytes, limit};
+use super::{Role, Surface};
+use crate::config::{MeshOptions, Solver};
+use crate::error::{Error, Result, num};
+use crate::geometry::Swimmer;
+use crate::geometry::mesh::Panel;
+use crate::geometry::mesh::grading::{Gap, Grading, TooManyCells, closest};
+use nalgebra::Vector3;
+
+/// Cells smaller than this fraction of the body's diameter are not cut
+/// again (a floor for surfaces in contact; the plan refuses long before).
+pub const MIN_CELL: f64 = 1e-6;
+
+/// The largest panel size per unit gap that a mesh resolves: its grading
+/// ratio over its refinement (see the module docs).
+pub fn resolved_ratio(mesh: &MeshOptions) -> f64 {
+    mesh.gap_ratio / mesh.refine
+}
+
+/// How the swimmer's cells are cut toward its gaps: at
+/// [`resolved_ratio`], down to [`MIN_CELL`] of the body, to at most
+/// [`most_panels`] (`uniform` panels before cutting).
+pub fn grading(
+    mesh: &MeshOptions,
+    swimmer: &Swimmer,
+    rhs: usize,
+    wall_share: f64,
+    uniform: usize,
+) -> Grading {
+    Grading {
+        ratio: resolved_ratio(mesh),
+        min_size: MIN_CELL * swimmer.body.equatorial_diameter(),
+        max_cells: most_panels(mesh.solver, rhs, wall_share, uniform),
+    }
+}
+
+/// The most panels a mesh may be cut into toward its gaps: as many as a
+/// solve by `solver` (`wall_share` of them on a channel wall, which
+/// decides the automatic solver) with `rhs` right-hand sides fits in the
+/// memory limit, and where that solve is the fast one, no more than it is
+/// known to converge on ([`GRADED_UNKNOWNS`]) unless the mesh had more
+/// before any cut (`uniform`).
+pub fn most_panels(solver: Solver, rhs: usize, wall_share: f64, uniform: usize) -> usize {
+    let memory = fitting_panels(solver, rhs, wall_share);
+    let fast = solver.is_fast(memory, (memory as f64 * wall_share) as usize);
+    if fast {
+        memory.min((GRADED_UNKNOWNS / 3).max(uniform))
+    } else {
+        memory
+    }
+}
+
+/// The most unknowns at which the fast solve (first-kind single layer,
+/// overlapping Schwarz, [`super::fast`]) is known to converge on meshes cut
+/// toward a close gap: a unit-diameter sphere 0.01 radii from a plane wall
+/// converged at 50,979 unknowns (`--tol 1e-3`, the finest of its
+/// sequence) and stalled at 81,807 at 0.001 radii (GMRES at 1.5e-5 of its
+/// 1e-5 target after 300 iterations, 152 s, 2-core AMD EPYC). A mesh whose
+/// cutting would go beyond is refused before anything is solved, not
+/// solved for minutes into a non-convergence.
+pub const GRADED_UNKNOWNS: usize = 60_000;
+
+/// The most panels whose solve by `solver` (`wall_share` of them on a
+/// channel wall) with `rhs` right-hand sides fits in the memory limit.
+pub fn fitting_panels(solver: Solver, rhs: usize, wall_share: f64) -> usize {
+    let fits = |n: usize| {
+        let w = (n as f64 * wall_share.clamp(0.0, 1.0)) as usize;
+        ResourcePlan::for_solver(solver, [n - w, 0, w], rhs).memory_bytes <= limit().0
+    };
+    let (mut lo, mut hi) = (1usize, MAX_PANELS);
+    if fits(hi) {
+        return hi;
+    }
+    while hi - lo > 1 {
+        let mid = lo + (hi - lo) / 2;
+        if fits(mid) { lo = mid } else { hi = mid }
+    }
+    lo
+}
+
+/// The name of surface `k` of `roles` (or of the plane wall).
+fn name(roles: &[Role], k: Option<usize>) -> &'static str {
+    match k {
+        Some(k) => roles.get(k).map_or("surface", |r| r.name()),
+        None => "plane wall",
+    }
+}
+
+/// A gap as messages quote it: `the body and the plane wall (gap 5e-3)`.
+fn describe(g: &Gap, roles: &[Role]) -> String {
+    format!(
+        "the {} and the {} (gap {})",
+        name(roles, Some(g.surface)),
+        name(roles, g.other),
+        num(g.distance)
+    )
+}
+
+/// The refusal of a mesh whose grading would need more panels than fit.
+pub fn too_many(e: TooManyCells, roles: &[Role], mesh: &MeshOptions, g: &Grading) -> Error {
+    let what = e
+        .gap
+        .map_or_else(|| "the surfaces".to_string(), |g| describe(&g, roles));
+    let fits = fitting_panels(mesh.solver, 1, 0.0);
+    let why = if g.max_cells < fits {
+        format!("the most the fast solve is known to converge on ({GRADED_UNKNOWNS} unknowns)")
+    } else {
+        format!(
+            "the most that fit in {} ({}) with mesh.solver = {}",
+            human_bytes(limit().0),
+            limit().1,
+            mesh.solver.name()
+        )
+    };
+    Error::TooLarge(format!(
+        "resolving the gap between {what} needs panels of at most mesh.gap_ratio/mesh.refine = {} of the local gap: more than {} panels, {why}; widen the gap, or coarsen mesh.gap_ratio or mesh.refine (less accurate: their error bars say how much)",
+        num(g.ratio),
+        g.max_cells,
+    ))
+}
+
+/// The panels' balls (centre, size).
+fn balls(panels: &[&Panel]) -> Vec<(Vector3<f64>, f64)> {
+    panels.iter().map(|p| (p.point, p.size)).collect()
+}
+
+/// The closest approach among `surfaces` (by role) and to the plane wall
+/// `plane`: the panel with the largest size over gap, if any surface has
+/// another to approach.
+pub fn closest_of(surfaces: &[(Role, &[&Panel])], plane: Option<&PlaneWall>) -> Option<Gap> {
+    let b: Vec<_> = surfaces.iter().map(|(_, p)| balls(p)).collect();
+    closest(&b, &|x: &Vector3<f64>| {
+        plane.map_or(f64::INFINITY, |w| w.height(x))
+    })
+}
+
+/// Check the rule on `surfaces` and the plane wall `plane` at `ratio`:
+/// [`Error::Contact`] naming the gap, the panel and the limit when a panel
+/// is larger than `ratio` times its gap.
+pub fn check(surfaces: &[(Role, &[&Panel])], plane: Option<&PlaneWall>, ratio: f64) -> Result<()> {
+    let Some(g) = closest_of(surfaces, plane) else {
+        return Ok(());
+    };
+    if g.ratio() <= ratio {
+        return Ok(());
+    }
+    let roles: Vec<Role> = surfaces.iter().map(|(r, _)| *r).collect();
+    Err(Error::Contact(format!(
+        "{} closed below what the mesh resolves: a panel of size {} is {} of its gap, above mesh.gap_ratio/mesh.refine = {} (the smallest gap this mesh resolves there is {}); refine the mesh (mesh.refine) to go closer",
+        describe(&g, &roles),
+        num(g.size),
+        num(g.ratio()),
+        num(ratio),
+        num(g.size / ratio)
+    )))
+}
+
+/// The closest approach of a meshed scene's surfaces (as [`closest_of`]).
+pub fn of_scene(surfaces: &[Surface], plane: Option<&PlaneWall>) -> Option<Gap> {
+    let refs: Vec<Vec<&Panel>> = surfaces.iter().map(|s| s.panels.iter().collect()).collect();
+    let parts: Vec<(Role, &[&Panel])> = surfaces
+        .iter()
+        .zip(&refs)
+        .map(|(s, r)| (s.role, r.as_slice()))
+        .collect();
+    closest_of(&parts, plane)
+}
