@@ -101,29 +101,31 @@ pub fn fitting_panels(solver: Solver, rhs: usize, wall_share: f64) -> usize {
     lo
 }
 
-/// The name of surface `k` of `roles` (or of the plane wall).
-fn name(roles: &[Role], k: Option<usize>) -> &'static str {
+/// The name of surface `k` of `names` (or of the plane wall).
+fn name(names: &[&'static str], k: Option<usize>) -> &'static str {
     match k {
-        Some(k) => roles.get(k).map_or("surface", |r| r.name()),
+        Some(k) => names.get(k).copied().unwrap_or("surface"),
         None => "plane wall",
     }
 }
 
 /// A gap as messages quote it: `the body and the plane wall (gap 5e-3)`.
-fn describe(g: &Gap, roles: &[Role]) -> String {
+fn describe(g: &Gap, names: &[&'static str]) -> String {
     format!(
         "the {} and the {} (gap {})",
-        name(roles, Some(g.surface)),
-        name(roles, g.other),
+        name(names, Some(g.surface)),
+        name(names, g.other),
         num(g.distance)
     )
 }
 
-/// The refusal of a mesh whose grading would need more panels than fit.
+/// The refusal of a mesh whose grading would need more panels than fit
+/// (`roles`: the graded surfaces, in order).
 pub fn too_many(e: TooManyCells, roles: &[Role], mesh: &MeshOptions, g: &Grading) -> Error {
+    let names: Vec<&'static str> = roles.iter().map(|r| r.name()).collect();
     let what = e
         .gap
-        .map_or_else(|| "the surfaces".to_string(), |g| describe(&g, roles));
+        .map_or_else(|| "the surfaces".to_string(), |g| describe(&g, &names));
     let fits = fitting_panels(mesh.solver, 1, 0.0);
     let why = if g.max_cells < fits {
         format!("the most the fast solve is known to converge on ({GRADED_UNKNOWNS} unknowns)")
@@ -142,35 +144,42 @@ pub fn too_many(e: TooManyCells, roles: &[Role], mesh: &MeshOptions, g: &Grading
     ))
 }
 
-/// The panels' balls (centre, size).
-fn balls(panels: &[&Panel]) -> Vec<(Vector3<f64>, f64)> {
+/// Balls (centre, size) of panels.
+pub fn balls(panels: &[&Panel]) -> Vec<(Vector3<f64>, f64)> {
     panels.iter().map(|p| (p.point, p.size)).collect()
 }
 
-/// The closest approach among `surfaces` (by role) and to the plane wall
-/// `plane`: the panel with the largest size over gap, if any surface has
-/// another to approach.
-pub fn closest_of(surfaces: &[(Role, &[&Panel])], plane: Option<&PlaneWall>) -> Option<Gap> {
-    let b: Vec<_> = surfaces.iter().map(|(_, p)| balls(p)).collect();
+/// The closest approach among named surfaces (each a list of balls: its
+/// panels' centres and sizes) and to the plane wall `plane`: the panel with
+/// the largest size over gap, if any surface has another to approach.
+pub fn closest_of(
+    surfaces: &[(&'static str, Vec<(Vector3<f64>, f64)>)],
+    plane: Option<&PlaneWall>,
+) -> Option<Gap> {
+    let b: Vec<_> = surfaces.iter().map(|(_, p)| p.clone()).collect();
     closest(&b, &|x: &Vector3<f64>| {
         plane.map_or(f64::INFINITY, |w| w.height(x))
     })
 }
 
-/// Check the rule on `surfaces` and the plane wall `plane` at `ratio`:
-/// [`Error::Contact`] naming the gap, the panel and the limit when a panel
-/// is larger than `ratio` times its gap.
-pub fn check(surfaces: &[(Role, &[&Panel])], plane: Option<&PlaneWall>, ratio: f64) -> Result<()> {
+/// Check the rule on named surfaces (balls, as [`closest_of`]) and the
+/// plane wall `plane` at `ratio`: [`Error::Contact`] naming the gap, the
+/// panel and the limit when a panel is larger than `ratio` times its gap.
+pub fn check(
+    surfaces: &[(&'static str, Vec<(Vector3<f64>, f64)>)],
+    plane: Option<&PlaneWall>,
+    ratio: f64,
+) -> Result<()> {
     let Some(g) = closest_of(surfaces, plane) else {
         return Ok(());
     };
     if g.ratio() <= ratio {
         return Ok(());
     }
-    let roles: Vec<Role> = surfaces.iter().map(|(r, _)| *r).collect();
+    let names: Vec<&'static str> = surfaces.iter().map(|(n, _)| *n).collect();
     Err(Error::Contact(format!(
-        "{} closed below what the mesh resolves: a panel of size {} is {} of its gap, above mesh.gap_ratio/mesh.refine = {} (the smallest gap this mesh resolves there is {}); refine the mesh (mesh.refine) to go closer",
-        describe(&g, &roles),
+        "{} closed below what the mesh resolves: a panel of size {} is {} of its gap, above mesh.gap_ratio/mesh.refine = {} (this panel resolves gaps down to {}); refine the mesh (mesh.refine) to go closer",
+        describe(&g, &names),
         num(g.size),
         num(g.ratio()),
         num(ratio),
@@ -180,11 +189,14 @@ pub fn check(surfaces: &[(Role, &[&Panel])], plane: Option<&PlaneWall>, ratio: f
 
 /// The closest approach of a meshed scene's surfaces (as [`closest_of`]).
 pub fn of_scene(surfaces: &[Surface], plane: Option<&PlaneWall>) -> Option<Gap> {
-    let refs: Vec<Vec<&Panel>> = surfaces.iter().map(|s| s.panels.iter().collect()).collect();
-    let parts: Vec<(Role, &[&Panel])> = surfaces
+    let named: Vec<(&'static str, Vec<(Vector3<f64>, f64)>)> = surfaces
         .iter()
-        .zip(&refs)
-        .map(|(s, r)| (s.role, r.as_slice()))
+        .map(|s| {
+            (
+                s.role.name(),
+                s.panels.iter().map(|p| (p.point, p.size)).collect(),
+            )
+        })
         .collect();
-    closest_of(&parts, plane)
+    closest_of(&named, plane)
 }

@@ -257,8 +257,6 @@ struct ChannelWall {
     lu: Lu<f64>,
     /// The same factors rounded to single precision.
     lu32: Lu32,
-    radius: f64,
-    axis: (f64, f64),
     /// Axial range of the channel (lab frame).
     ends: (f64, f64),
 }
@@ -284,11 +282,15 @@ pub struct Stepper {
     own: Option<[Mat<f64>; 2]>,
     surroundings: Surroundings,
     mu: f64,
-    /// Smallest gap allowed between the swimmer and a wall (or a channel's
-    /// open end): for a channel, half the wall's panel size; for a plane
-    /// wall, each swimmer panel must stay one of its own sizes from the
-    /// plane (where the sphere–wall test is within 0.3 %). 0 in free space.
+    /// The smallest gap the mesh resolves where its panels are largest (the
+    /// swimmer's largest panel above a plane wall, the wall's largest in a
+    /// channel) by the one clearance rule ([`super::clearance`]: panels at
+    /// most [`Self::gap_ratio`] of their gap); 0 in free space.
     pub min_clearance: f64,
+    /// The largest panel size per unit gap the mesh resolves
+    /// (`mesh.gap_ratio / mesh.refine`): a configuration whose swimmer comes
+    /// closer to its surroundings than that is a contact.
+    pub gap_ratio: f64,
     /// Unknowns of the full system.
     pub unknowns: usize,
     /// Seconds spent meshing (and factoring a channel's wall).
@@ -366,6 +368,7 @@ impl Stepper {
         let part = |r: Role| s.surface(r).map(|w| w.panels.clone()).unwrap_or_default();
         let (body, tail0) = (part(Role::Body), part(Role::Tail));
         let mut unknowns = 3 * (body.len() + tail0.len());
+        let gap_ratio = super::clearance::resolved_ratio(mesh);
         let (surroundings, min_clearance) = match (channel, wall) {
             (Some(channel), _) => {
                 let g = check_channel(swimmer, channel)?;
@@ -374,15 +377,13 @@ impl Stepper {
                 let wrefs: Vec<&Panel> = wall.iter().collect();
                 // A zero pivot means coincident wall panels (as in `solve_in_place`).
                 let lu = Lu::factor_with(assemble_block(&Oseen, &wrefs, &wrefs, true), 1e-13)?;
-                let min_clearance = 0.5 * wall.iter().map(|p| p.size).fold(f64::INFINITY, f64::min);
+                let min_clearance = wall.iter().map(|p| p.size).fold(0.0, f64::max) / gap_ratio;
                 let lu32 = lu.rounded();
                 (
                     Surroundings::Channel(Box::new(ChannelWall {
                         panels: wall,
                         lu32,
                         lu,
-                        radius: 0.5 * channel.diameter,
-                        axis: (channel.offset[0], channel.offset[1]),
                         ends: (g.start, g.end),
                     })),
                     min_clearance,
@@ -395,7 +396,7 @@ impl Stepper {
                     .chain(&tail0)
                     .map(|p| p.size)
                     .fold(0.0, f64::max);
-                (Surroundings::Wall(k), big)
+                (Surroundings::Wall(k), big / gap_ratio)
             }
             (None, None) => (Surroundings::Free, 0.0),
         };
@@ -417,6 +418,7 @@ impl Stepper {
             surroundings,
             mu,
             min_clearance,
+            gap_ratio,
             unknowns,
             setup_seconds: t.elapsed().as_secs_f64(),
             solve: StepSolve::default(),
@@ -450,49 +452,39 @@ impl Stepper {
         let q: Matrix3<f64> = config.orientation.to_rotation_matrix().into_inner();
         let tail_rot = q * rot_x(config.tail_phase);
         let r = config.position;
-        let clear = |rot: &Matrix3<f64>, p: &Panel| w.height(&(rot * p.point + r)) - p.size >= 0.0;
-        self.body.iter().all(|p| clear(&q, p)) && self.tail0.iter().all(|p| clear(&tail_rot, p))
+        let swimmer: Vec<(Vector3<f64>, f64)> = self
+            .body
+            .iter()
+            .map(|p| (q * p.point + r, p.size))
+            .chain(self.tail0.iter().map(|p| (tail_rot * p.point + r, p.size)))
+            .collect();
+        super::clearance::check(&[("swimmer", swimmer)], Some(w), self.gap_ratio).is_ok()
     }
 
-    /// The moved swimmer (body and tail panels, any tilt) must keep
-    /// [`Self::min_clearance`] from a channel's wall and stay inside its
-    /// length, or keep every panel one panel size above a plane wall;
-    /// otherwise the configuration is a contact ([`Error::Contact`]).
+    /// The moved swimmer (body and tail panels, any tilt) must keep the one
+    /// clearance rule ([`super::clearance`]) against a plane wall or a
+    /// channel's wall (its panels and the swimmer's, each against the other)
+    /// and stay inside the channel's length; otherwise the configuration is
+    /// a contact ([`Error::Contact`]). The body–tail joint turns with the
+    /// tail about the axis and was graded when meshed: not checked again.
     fn check_clearance(&self, sw: &[&Panel]) -> Result<()> {
+        let swimmer = super::clearance::balls(sw);
         match &self.surroundings {
             Surroundings::Free => Ok(()),
             Surroundings::Wall(w) => {
-                let (mut gap, mut worst) = (f64::INFINITY, f64::INFINITY);
-                for p in sw {
-                    let h = w.height(&p.point);
-                    gap = gap.min(h);
-                    worst = worst.min(h - p.size);
-                }
-                if worst.is_nan() || worst < 0.0 {
-                    return Err(Error::Contact(format!(
-                        "the swimmer came within {gap:.4e} of the plane wall (minimum clearance: every panel one panel size from the wall, here up to {:.4e}; refine the mesh to go closer)",
-                        self.min_clearance
-                    )));
-                }
-                Ok(())
+                super::clearance::check(&[("swimmer", swimmer)], Some(w), self.gap_ratio)
             }
             Surroundings::Channel(c) => {
-                let (mut gap, mut lo, mut hi) = (f64::INFINITY, f64::INFINITY, f64::NEG_INFINITY);
-                for p in sw {
-                    let off = (p.point.y - c.axis.0).hypot(p.point.z - c.axis.1);
-                    gap = gap.min(c.radius - off - p.size);
-                    lo = lo.min(p.point.x - p.size);
-                    hi = hi.max(p.point.x + p.size);
-                }
-                if gap.is_nan() || gap < self.min_clearance {
-                    return Err(Error::Contact(format!(
-                        "the swimmer came within {gap:.4e} of the channel wall (minimum clearance {:.4e}, half the wall's panel size)",
-                        self.min_clearance
-                    )));
-                }
+                let wall: Vec<&Panel> = c.panels.iter().collect();
+                let (lo, hi) = sw
+                    .iter()
+                    .fold((f64::INFINITY, f64::NEG_INFINITY), |(lo, hi), p| {
+                        (lo.min(p.point.x - p.size), hi.max(p.point.x + p.size))
+                    });
+                // Off the ends of an open channel first: its wall ends there.
                 let (a, b) = c.ends;
-                if lo < a + self.min_clearance || hi > b - self.min_clearance {
-                    let (side, x, end) = if lo < a + self.min_clearance {
+                if lo.is_nan() || lo < a || hi > b {
+                    let (side, x, end) = if lo.is_nan() || lo < a {
                         ("−x", lo, a)
                     } else {
                         ("+x", hi, b)
@@ -501,7 +493,14 @@ impl Stepper {
                         "the swimmer reached the channel's {side} end (x = {x:.4e}, end at {end:.4e}): lengthen the channel or run fewer periods"
                     )));
                 }
-                Ok(())
+                super::clearance::check(
+                    &[
+                        ("swimmer", swimmer),
+                        ("channel", super::clearance::balls(&wall)),
+                    ],
+                    None,
+                    self.gap_ratio,
+                )
             }
         }
     }
