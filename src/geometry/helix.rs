@@ -228,6 +228,27 @@ impl Helix {
         self.derivatives(s, psi).0.normalize()
     }
 
+    /// Unit tangent at `s` of the piece `[0, s_r]` (`ramp`) or `[s_r, L]`,
+    /// one-sided at the kink `s = s_r`: each piece's tangent is continuous
+    /// up to both its ends ([`Helix::tangent`] takes the helical side at
+    /// the kink itself).
+    pub fn tangent_on(&self, s: f64, psi: f64, ramp: bool) -> Vector3<f64> {
+        let sr = self.ramp_length();
+        let db = if ramp && sr > 0.0 {
+            self.amplitude / sr
+        } else {
+            0.0
+        };
+        let b = if ramp && sr > 0.0 {
+            db * s
+        } else {
+            self.amplitude
+        };
+        let hk = self.handedness.sign() * self.wavenumber();
+        let (sn, c) = (psi + hk * s).sin_cos();
+        Vector3::new(1.0, db * c - b * hk * sn, db * sn + b * hk * c).normalize()
+    }
+
     /// Frenet–Serret frame at `s`, or `None` where the curvature vanishes
     /// (a straight segment, e.g. zero amplitude), where the frame is undefined.
     pub fn frenet(&self, s: f64, psi: f64) -> Option<FrenetFrame> {

@@ -171,6 +171,17 @@ impl Cell {
         (self.place(x), jac)
     }
 
+    /// The unit normal `X_u × X_v / |X_u × X_v|` at `(u, v)`, placed (its
+    /// sign is the parametrisation's).
+    pub fn normal(&self, u: f64, v: f64) -> Vector3<f64> {
+        let r = self.rings(u);
+        let (sin, cos) = v.sin_cos();
+        let [c, rp, rm] = &r.0;
+        let xu = (on_ring(rp, cos, sin) - on_ring(rm, cos, sin)) / (2.0 * r.1);
+        let xv = c[2] * cos - c[1] * sin;
+        (self.rot * xu.cross(&xv)).normalize()
+    }
+
     /// [`Outline`] of the rectangle `r` (inside this cell's patch).
     pub fn outline(&self, r: &Rect) -> Outline {
         let (uc, vc) = (0.5 * (r[0] + r[1]), 0.5 * (r[2] + r[3]));

@@ -74,7 +74,29 @@ pub fn tube_frame(
     s: f64,
     psi: f64,
 ) -> (Vector3<f64>, Vector3<f64>, Vector3<f64>) {
-    let t = h.tangent(s, psi);
+    frame_with(h, s, psi, h.tangent(s, psi))
+}
+
+/// [`tube_frame`] on the piece `[0, s_r]` (`ramp`) or `[s_r, L]`, one-sided
+/// at the kink ([`Helix::tangent_on`]): a patch's rings are continuous up to
+/// its ends (at the kink itself the helical side's tangent would jump the
+/// ring by `r_t` times the tangent's turn, and a cell ending there would not
+/// shrink when cut).
+pub fn tube_frame_on(
+    h: &crate::geometry::Helix,
+    s: f64,
+    psi: f64,
+    ramp: bool,
+) -> (Vector3<f64>, Vector3<f64>, Vector3<f64>) {
+    frame_with(h, s, psi, h.tangent_on(s, psi, ramp))
+}
+
+fn frame_with(
+    h: &crate::geometry::Helix,
+    s: f64,
+    psi: f64,
+    t: Vector3<f64>,
+) -> (Vector3<f64>, Vector3<f64>, Vector3<f64>) {
     let th = psi + h.handedness.sign() * h.wavenumber() * s;
     let er = Vector3::new(0.0, th.cos(), th.sin());
     let e1 = (er - t * er.dot(&t)).normalize();
@@ -89,7 +111,8 @@ impl Patch for TubePatch {
     fn ring(&self, s: f64) -> [Vector3<f64>; 3] {
         // Clamp so that finite differences never cross the kink.
         let s = s.clamp(self.range.0, self.range.1);
-        let (_, e1, e2) = tube_frame(&self.helix, s, self.psi);
+        let ramp = self.range.1 <= self.helix.ramp_length();
+        let (_, e1, e2) = tube_frame_on(&self.helix, s, self.psi, ramp);
         let r = self.helix.radius;
         [self.helix.position(s, self.psi), e1 * r, e2 * r]
     }
@@ -128,6 +151,14 @@ impl Patch for TubePatch {
     }
 }
 
+/// Whether the tube's end cap (`at_end`: at `s = L`) closes the ramp piece:
+/// the start whenever there is a ramp, the end only when the ramp is the
+/// whole tail (the caps then take that piece's tangent, as its rings do).
+fn cap_on_ramp(h: &Helix, at_end: bool) -> bool {
+    let sr = h.ramp_length();
+    if at_end { sr >= h.length } else { sr > 0.0 }
+}
+
 /// Panel aspect ratio at the ramp's kink (see [`TubePatch`]).
 const KINK_ASPECT: f64 = 0.25;
 
@@ -147,7 +178,12 @@ impl Patch for CapPatch {
     }
     fn ring(&self, a: f64) -> [Vector3<f64>; 3] {
         let s = if self.at_end { self.helix.length } else { 0.0 };
-        let (t, e1, e2) = tube_frame(&self.helix, s, self.psi);
+        let (t, e1, e2) = tube_frame_on(
+            &self.helix,
+            s,
+            self.psi,
+            cap_on_ramp(&self.helix, self.at_end),
+        );
         let dir = if self.at_end { t } else { -t };
         let r = self.helix.radius;
         let rho = r * a.cos();
@@ -182,7 +218,12 @@ impl Patch for DiskCapPatch {
     }
     fn ring(&self, u: f64) -> [Vector3<f64>; 3] {
         let s = if self.at_end { self.helix.length } else { 0.0 };
-        let (_, e1, e2) = tube_frame(&self.helix, s, self.psi);
+        let (_, e1, e2) = tube_frame_on(
+            &self.helix,
+            s,
+            self.psi,
+            cap_on_ramp(&self.helix, self.at_end),
+        );
         let rho = self.helix.radius - u;
         [self.helix.position(s, self.psi), e1 * rho, e2 * rho]
     }

@@ -59,6 +59,12 @@ pub const QUAD_TOL: f64 = 1e-7;
 /// piece's share of the integral is below `1e-9` of the panel's).
 const MIN_PIECE: f64 = 1e-9;
 
+/// Cuts after which a piece is integrated as it is, whatever its size: a
+/// piece halves at least every other cut, so a target 1e-9 of a panel away
+/// needs about 60; only a surface that does not shrink when cut (a jump in
+/// its parametrisation) would go on.
+const MAX_CUTS: u32 = 80;
+
 /// The smallest ratio `distance / half-width` at which each rule of
 /// [`RULE_ORDERS`] meets [`QUAD_TOL`] (see the module docs), descending
 /// with the order: `[r₂, r₃, r₄, r₈]`.
@@ -143,20 +149,20 @@ fn adaptive<K: Kernel>(
     let mut rule = Vec::with_capacity(64);
     let rect = p.cell.rect();
     let first = p.cell.outline(&rect);
-    let mut stack: Vec<(Rect, crate::geometry::mesh::Outline)> = Vec::with_capacity(64);
+    let mut stack: Vec<(Rect, crate::geometry::mesh::Outline, u32)> = Vec::with_capacity(64);
     let (pieces, n) = first.cut(&rect);
     for r in &pieces[..n] {
-        stack.push((*r, p.cell.outline(r)));
+        stack.push((*r, p.cell.outline(r), 1));
     }
-    while let Some((r, o)) = stack.pop() {
+    while let Some((r, o, cuts)) = stack.pop() {
         let ratio = (near - o.centre).norm() / o.half_width.max(1e-300);
         let k = match tier(ratio) {
             Some(k) => k.max(p.min_rule),
-            None if o.size <= floor => 3,
+            None if o.size <= floor || cuts >= MAX_CUTS => 3,
             None => {
                 let (pieces, n) = o.cut(&r);
                 for q in &pieces[..n] {
-                    stack.push((*q, p.cell.outline(q)));
+                    stack.push((*q, p.cell.outline(q), cuts + 1));
                 }
                 continue;
             }
