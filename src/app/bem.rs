@@ -526,7 +526,7 @@ pub fn plan_report(
     };
     if time_stepping {
         plan = crate::hydro::bem::plan::ResourcePlan::stepping(
-            plan.panels,
+            crate::hydro::bem::swimmer::moving_counts(&p.swimmer, &p.mesh, p.channel.as_ref())?,
             crate::hydro::bem::stepping::KEPT,
         );
     }

@@ -34,13 +34,17 @@ use serde::Serialize;
 /// unknowns: dense 0.33 s; the fast solve's fixed costs do not pay).
 pub const AUTO_THRESHOLD: usize = 6000;
 
-/// Largest share of the panels on a channel wall for which [`Solver::Auto`]
-/// uses the fast solve. A swimmer in a tight channel whose wall dominates
-/// the mesh preconditions badly: the robot tails of section III.B in their
-/// 35 mm channel (40 % of the panels on the wall) needed 155 GMRES
-/// iterations and their V_x came within 0.4 % of the dense LU's, against
-/// 20 iterations and 2e-4 for the E. coli minicell (5 % on the wall) and the
-/// base case refined ×1.5 (22 %).
+/// Largest share of the panels on an open channel's wall for which
+/// [`Solver::Auto`] uses the fast solve. A swimmer in a tight open channel
+/// whose wall dominates the mesh preconditions badly: the robot tails of
+/// section III.B in their 35 mm channel (40 % of the panels on the wall)
+/// needed 155 GMRES iterations and their V_x came within 0.4 % of the
+/// dense LU's, against 20 iterations and 2e-4 for the E. coli minicell (5 %
+/// on the wall) and the base case refined ×1.5 (22 %). A sealed channel's
+/// wall, without the open rim and its edge singularity, does not count: a
+/// sphere on the axis of sealed tubes at `a/R` = 0.5 and 0.7 (over 80 % of
+/// the panels on the wall) converged in 33 and 48 iterations at 15,222 and
+/// 28,767 unknowns (3.7 and 8.8 s, 2-core AMD EPYC).
 pub const AUTO_WALL_SHARE: f64 = 0.25;
 
 impl Solver {

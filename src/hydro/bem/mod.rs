@@ -77,12 +77,29 @@ pub struct Surface {
     pub role: Role,
     /// Panels.
     pub panels: Vec<Panel>,
+    /// Whether the surface is a sealed container (a capped channel): it
+    /// has no open rim, whose edge singularity is what makes an open
+    /// channel's wall precondition badly ([`fast::AUTO_WALL_SHARE`]).
+    pub sealed: bool,
 }
 
 impl Surface {
     /// A surface of `role` made of `panels`.
     pub fn new(role: Role, panels: Vec<Panel>) -> Self {
-        Surface { role, panels }
+        Surface {
+            role,
+            panels,
+            sealed: false,
+        }
+    }
+
+    /// Panels on open channel walls among `surfaces` (see [`Surface::sealed`]).
+    pub fn open_wall(surfaces: &[&Surface]) -> usize {
+        surfaces
+            .iter()
+            .filter(|s| s.role == Role::ChannelWall && !s.sealed)
+            .map(|s| s.panels.len())
+            .sum()
     }
 }
 
@@ -405,11 +422,7 @@ pub fn resistance_solved<K: Kernel>(
 ) -> Result<SolvedResistance> {
     let n: usize = surfaces.iter().map(|s| s.panels.len()).sum();
     let n3 = 3 * n;
-    let wall: usize = surfaces
-        .iter()
-        .filter(|s| s.role == Role::ChannelWall)
-        .map(|s| s.panels.len())
-        .sum();
+    let wall = Surface::open_wall(surfaces);
     let is_fast = solver.is_fast(n, wall);
     if !is_fast {
         plan::ResourcePlan::for_solver(solver, [n - wall, 0, wall], 6 * moving.len()).check()?;
@@ -574,11 +587,7 @@ pub fn densities_solved<K: Kernel>(
     options: &fast::FastOptions,
 ) -> Result<Vec<Vector3<f64>>> {
     let n: usize = surfaces.iter().map(|s| s.panels.len()).sum();
-    let wall: usize = surfaces
-        .iter()
-        .filter(|s| s.role == Role::ChannelWall)
-        .map(|s| s.panels.len())
-        .sum();
+    let wall = Surface::open_wall(surfaces);
     if !solver.is_fast(n, wall) && !solver.is_mixed() {
         return densities_with(kernel, surfaces, motions, mu);
     }

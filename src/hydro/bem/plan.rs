@@ -137,8 +137,20 @@ impl ResourcePlan {
     /// The plan of one solve of `panels` (body, tail, wall) with `rhs`
     /// right-hand sides by the solver `solver` picks for them.
     pub fn for_solver(solver: crate::config::Solver, panels: [usize; 3], rhs: usize) -> Self {
+        Self::for_solver_with(solver, panels, rhs, panels[2])
+    }
+
+    /// [`Self::for_solver`] with `open_wall` of the wall's panels on an
+    /// open channel (a sealed channel's wall does not turn the automatic
+    /// solver to the dense one; [`super::Surface::sealed`]).
+    pub fn for_solver_with(
+        solver: crate::config::Solver,
+        panels: [usize; 3],
+        rhs: usize,
+        open_wall: usize,
+    ) -> Self {
         let total = panels.iter().fold(0usize, |a, b| a.saturating_add(*b));
-        if solver.is_fast(total, panels[2]) {
+        if solver.is_fast(total, open_wall) {
             Self::hierarchical(panels, rhs)
         } else if solver.is_mixed() {
             Self::dense_mixed(panels, rhs)

@@ -92,11 +92,66 @@ pub fn scene(
     channel: Option<&ChannelSpec>,
     psi: f64,
 ) -> Result<Scene> {
-    Ok(scene_of(
-        surfaces(swimmer, mesh, channel, psi)?,
+    scene_for(swimmer, mesh, channel, psi, Scope::Fixed)
+}
+
+/// [`scene`] for a swimmer that stays put ([`Scope::Fixed`]) or moves
+/// through its channel ([`Scope::Moving`]: the time stepper).
+pub fn scene_for(
+    swimmer: &Swimmer,
+    mesh: &MeshOptions,
+    channel: Option<&ChannelSpec>,
+    psi: f64,
+    scope: Scope,
+) -> Result<Scene> {
+    let d = drafts(
+        swimmer,
         mesh,
         channel,
-    ))
+        None,
+        psi,
+        &[Role::Body, Role::Tail],
+        12,
+        scope,
+    )?;
+    d.plan(mesh.solver, 12).check()?;
+    Ok(scene_of(d.build(), mesh, channel))
+}
+
+/// What a mesh is made for: one placement of the swimmer in its
+/// surroundings, or a run that moves it through them.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum Scope {
+    /// One placement: a sealed channel is meshed within
+    /// [`SEALED_REACH`] radii of the swimmer ([`sealed_section`]).
+    Fixed,
+    /// The time stepper: the whole channel, since the swimmer moves.
+    Moving,
+}
+
+/// Radii of a sealed channel meshed beyond each end of the swimmer for one
+/// placement ([`Scope::Fixed`]). Between the swimmer and a sealed end the
+/// fluid comes to rest and its pressure to a constant within a few radii
+/// (the Stokes eigenmodes of a pipe decay exponentially), so an end farther
+/// than this changes nothing but the cost: measured with the axisymmetric
+/// solver ([`crate::hydro::revolution::tube`]), moving the ends of a sealed
+/// tube from 4 to 6 radii beyond a sphere changes its axial drag by at
+/// most 3e-9 and its lateral drag (the slower, `m = 1` mode; the end's
+/// effect falls ×300–660 per radius) by at most 2e-8, at `a/R` = 0.1–0.7.
+/// A long sealed tube meshed whole converges far more slowly (its far
+/// wall, holding the pressure on either side, carries near-null modes of
+/// the first-kind system): a sphere at `a/R = 0.5` in a tube of 20
+/// diameters solved whole was 3.2 % low at the default mesh against 1.7 %
+/// in its 9-diameter section, and 0.45 % low after 189 s of `--tol 3e-3`.
+pub const SEALED_REACH: f64 = 4.0;
+
+/// The axial range `[a, b]` meshed of a sealed channel `[start, end]` of
+/// radius `r` around a swimmer spanning `[x0, x1]` (see [`SEALED_REACH`]).
+pub fn sealed_section(start: f64, end: f64, r: f64, x0: f64, x1: f64) -> (f64, f64) {
+    (
+        start.max(x0 - SEALED_REACH * r),
+        end.min(x1 + SEALED_REACH * r),
+    )
 }
 
 /// The scene of meshed `surfaces`.
@@ -129,7 +184,12 @@ struct Layout {
 /// The channel wall: its cylinder, the cylinder's spacing, end disks with theirs.
 type WallLayout = (CylinderPatch, f64, Vec<(DiskPatch, f64)>);
 
-fn layout(swimmer: &Swimmer, mesh: &MeshOptions, channel: Option<&ChannelSpec>) -> Result<Layout> {
+fn layout(
+    swimmer: &Swimmer,
+    mesh: &MeshOptions,
+    channel: Option<&ChannelSpec>,
+    scope: Scope,
+) -> Result<Layout> {
     mesh.validate()?;
     let body = &swimmer.body;
     let hb = mesh.body_spacing * body.equatorial_diameter() / mesh.refine;
@@ -142,7 +202,10 @@ fn layout(swimmer: &Swimmer, mesh: &MeshOptions, channel: Option<&ChannelSpec>) 
         Some(c) => {
             let g = check_channel(swimmer, c)?;
             let (x0, x1) = swimmer.axial_extent();
-            let (a, b, r) = (g.start, g.end, g.radius);
+            let (mut a, mut b, r) = (g.start, g.end, g.radius);
+            if c.capped && scope == Scope::Fixed {
+                (a, b) = sealed_section(a, b, r, x0, x1);
+            }
             // Where the wall comes close to the swimmer its cells are cut
             // toward it ([`drafts`]).
             let hw = mesh.wall_spacing * r / mesh.refine;
@@ -187,6 +250,26 @@ pub fn plan(
     plan_near(swimmer, mesh, channel, None, &[Role::Body, Role::Tail], 12)
 }
 
+/// The plan of the time stepper's mesh ([`Scope::Moving`]): panel counts
+/// for [`ResourcePlan::stepping`].
+pub fn moving_counts(
+    swimmer: &Swimmer,
+    mesh: &MeshOptions,
+    channel: Option<&ChannelSpec>,
+) -> Result<[usize; 3]> {
+    let d = drafts(
+        swimmer,
+        mesh,
+        channel,
+        None,
+        0.0,
+        &[Role::Body, Role::Tail],
+        12,
+        Scope::Moving,
+    )?;
+    Ok(d.counts())
+}
+
 /// [`plan`] for the parts `parts` (the others left out), their mesh graded
 /// toward the plane wall `plane` too, with `rhs` right-hand sides.
 pub fn plan_near(
@@ -197,8 +280,8 @@ pub fn plan_near(
     parts: &[Role],
     rhs: usize,
 ) -> Result<ResourcePlan> {
-    let d = drafts(swimmer, mesh, channel, plane, 0.0, parts, rhs)?;
-    Ok(ResourcePlan::for_solver(mesh.solver, d.counts(), rhs))
+    let d = drafts(swimmer, mesh, channel, plane, 0.0, parts, rhs, Scope::Fixed)?;
+    Ok(d.plan(mesh.solver, rhs))
 }
 
 /// The cells of a swimmer's scene before their quadrature is built: body,
@@ -209,6 +292,8 @@ pub struct Drafts {
     pub surfaces: Vec<(Role, Vec<Cell>)>,
     /// What the grading did.
     pub graded: Graded,
+    /// Whether the channel (if any) is sealed ([`Surface::sealed`]).
+    pub sealed: bool,
 }
 
 impl Drafts {
@@ -223,11 +308,22 @@ impl Drafts {
         })
     }
 
+    /// The plan of their solve by `solver` with `rhs` right-hand sides.
+    pub fn plan(&self, solver: crate::config::Solver, rhs: usize) -> ResourcePlan {
+        let c = self.counts();
+        let open = if self.sealed { 0 } else { c[2] };
+        ResourcePlan::for_solver_with(solver, c, rhs, open)
+    }
+
     /// The surfaces, their panels built.
     pub fn build(self) -> Vec<Surface> {
+        let sealed = self.sealed;
         self.surfaces
             .into_iter()
-            .map(|(role, cells)| Surface::new(role, build(cells)))
+            .map(|(role, cells)| Surface {
+                sealed: sealed && role == Role::ChannelWall,
+                ..Surface::new(role, build(cells))
+            })
             .collect()
     }
 }
@@ -265,6 +361,7 @@ fn uniform_counts(swimmer: &Swimmer, mesh: &MeshOptions, l: &Layout) -> Result<[
 /// plane wall `plane` (if any) at `mesh.gap_ratio / mesh.refine`
 /// ([`crate::hydro::bem::clearance`]); refused when the grading needs more
 /// panels than a solve with `rhs` right-hand sides can hold.
+#[allow(clippy::too_many_arguments)]
 pub fn drafts(
     swimmer: &Swimmer,
     mesh: &MeshOptions,
@@ -273,8 +370,9 @@ pub fn drafts(
     psi: f64,
     parts: &[Role],
     rhs: usize,
+    scope: Scope,
 ) -> Result<Drafts> {
-    let l = layout(swimmer, mesh, channel)?;
+    let l = layout(swimmer, mesh, channel, scope)?;
     let [nb, nt, nw] = uniform_counts(swimmer, mesh, &l)?;
     let mut surfaces: Vec<(Role, Vec<Cell>)> = Vec::new();
     if parts.contains(&Role::Body) {
@@ -298,7 +396,14 @@ pub fn drafts(
         }
         surfaces.push((Role::ChannelWall, wall));
     }
-    let wall_share = nw as f64 / (nb + nt + nw).max(1) as f64;
+    // The share of the panels on an open channel's wall (it decides the
+    // automatic solver; a sealed channel's does not).
+    let open = if channel.is_some_and(|c| c.capped) {
+        0
+    } else {
+        nw
+    };
+    let wall_share = open as f64 / (nb + nt + nw).max(1) as f64;
     let grading = clearance::grading(mesh, swimmer, rhs, wall_share, nb + nt + nw);
     let mut cells_only: Vec<Vec<Cell>> = surfaces
         .iter_mut()
@@ -311,7 +416,11 @@ pub fn drafts(
     for ((_, c), g) in surfaces.iter_mut().zip(cells_only) {
         *c = g;
     }
-    Ok(Drafts { surfaces, graded })
+    Ok(Drafts {
+        surfaces,
+        graded,
+        sealed: channel.is_some_and(|c| c.capped),
+    })
 }
 
 /// Build the body, tail (at phase `psi`) and wall surfaces, in that order,
@@ -344,8 +453,8 @@ pub fn surfaces_near(
     parts: &[Role],
     rhs: usize,
 ) -> Result<Vec<Surface>> {
-    let d = drafts(swimmer, mesh, channel, plane, psi, parts, rhs)?;
-    ResourcePlan::for_solver(mesh.solver, d.counts(), rhs).check()?;
+    let d = drafts(swimmer, mesh, channel, plane, psi, parts, rhs, Scope::Fixed)?;
+    d.plan(mesh.solver, rhs).check()?;
     Ok(d.build())
 }
 

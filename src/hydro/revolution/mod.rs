@@ -36,6 +36,7 @@
 
 pub mod meridian;
 pub mod ring;
+pub mod tube;
 
 use crate::error::{Error, Result};
 use crate::hydro::Matrix6;
@@ -86,7 +87,7 @@ impl Resolution {
         }
     }
 
-    fn validate(&self) -> Result<()> {
+    pub(crate) fn validate(&self) -> Result<()> {
         if !(2..=40).contains(&self.nodes) {
             return Err(Error::input("nodes", "must be 2 to 40 per panel"));
         }
@@ -291,7 +292,7 @@ fn lagrange(t: &[f64], lam: &[f64], s: f64, out: &mut [f64]) {
 }
 
 /// The discretised meridian.
-struct Discretisation {
+pub(crate) struct Discretisation {
     panels: Vec<Panel>,
     nodes: Vec<Node>,
     q: usize,
@@ -307,7 +308,12 @@ const SUB_POINTS: usize = 20;
 const SUB_GRADING: i32 = 4;
 
 impl Discretisation {
-    fn new(curve: &dyn Meridian, res: &Resolution) -> Result<Self> {
+    /// The piece node `j` lies on.
+    pub(crate) fn piece_of(&self, j: usize) -> usize {
+        self.panels[j / self.q].piece
+    }
+
+    pub(crate) fn new(curve: &dyn Meridian, res: &Resolution) -> Result<Self> {
         let mut panels = panels(curve, res)?;
         let q = res.nodes;
         let gl = GaussLegendre::new(q);
@@ -340,7 +346,7 @@ impl Discretisation {
 
     /// Rows `(a, i)` of the mode-0 and mode-1 matrices for target node `i`:
     /// `rows[m][a][b·N + j]` (without the factor `1/8πμ`).
-    fn rows(&self, curve: &dyn Meridian, i: usize) -> [[Vec<f64>; 3]; 2] {
+    pub(crate) fn rows(&self, curve: &dyn Meridian, i: usize) -> [[Vec<f64>; 3]; 2] {
         let n = self.nodes.len();
         let mut rows: [[Vec<f64>; 3]; 2] =
             std::array::from_fn(|_| std::array::from_fn(|_| vec![0.0; 3 * n]));

@@ -43,9 +43,7 @@ use super::{Oseen, PlaneWall, Role, assemble_block, unit_motion};
 use crate::error::{Error, Result};
 use crate::geometry::Swimmer;
 use crate::geometry::mesh::Panel;
-use crate::hydro::bem::swimmer::{
-    ChannelSpec, MeshOptions, WallSpec, check_channel, check_wall, scene,
-};
+use crate::hydro::bem::swimmer::{ChannelSpec, MeshOptions, WallSpec, check_channel, check_wall};
 use crate::hydro::{
     Configuration, ForceFree, GrandResistance, Hydrodynamics, Matrix12, Motion, rot_x, skew,
 };
@@ -362,9 +360,10 @@ impl Stepper {
         }
         // What the stepper holds (not the one-solve model's plan): refused
         // before anything is meshed if the machine cannot hold it.
-        let counts = super::swimmer::plan(swimmer, mesh, channel)?.panels;
+        let counts = super::swimmer::moving_counts(swimmer, mesh, channel)?;
         super::plan::ResourcePlan::stepping(counts, KEPT).check()?;
-        let s = scene(swimmer, mesh, channel, 0.0)?;
+        let s =
+            super::swimmer::scene_for(swimmer, mesh, channel, 0.0, super::swimmer::Scope::Moving)?;
         let part = |r: Role| s.surface(r).map(|w| w.panels.clone()).unwrap_or_default();
         let (body, tail0) = (part(Role::Body), part(Role::Tail));
         let mut unknowns = 3 * (body.len() + tail0.len());
