@@ -16,10 +16,7 @@ use std::f64::consts::PI;
 use std::process::Command;
 
 fn body_errors(body: &Body, spacing: f64) -> [f64; 6] {
-    let s = Surface {
-        role: Role::Body,
-        panels: body_surface(body, spacing),
-    };
+    let s = Surface::new(Role::Body, body_surface(body, spacing));
     let (r, _) = resistance(&[&s], &[0], 1.0).unwrap();
     let ex = body_resistance(body, 1.0).unwrap();
     let mut e = [0.0; 6];
@@ -85,10 +82,7 @@ fn sphere_in_tube_matches_haberman_sayre() {
         let a = 0.5;
         let r = a / lam;
         let len = 8.0 * r;
-        let sphere = Surface {
-            role: Role::Body,
-            panels: body_surface(&Body::sphere(1.0).unwrap(), 0.1),
-        };
+        let sphere = Surface::new(Role::Body, body_surface(&Body::sphere(1.0).unwrap(), 0.1));
         // A sealed tube of 8 radii: end effects decay like exp(−4.2 x/R).
         let cyl = CylinderPatch {
             radius: r,
@@ -109,10 +103,7 @@ fn sphere_in_tube_matches_haberman_sayre() {
                 0.25 * r,
             ));
         }
-        let wall = Surface {
-            role: Role::ChannelWall,
-            panels: wall,
-        };
+        let wall = Surface::new(Role::ChannelWall, wall);
         let (res, _) = resistance(&[&sphere, &wall], &[0], 1.0).unwrap();
         let k = res[(0, 0)] / (3.0 * PI);
         let err = (k - haberman(lam)).abs() / haberman(lam);
@@ -261,10 +252,7 @@ fn bad_meshes_and_channels_are_clear_errors() {
     .to_string();
     assert!(e.contains("channel.length"), "{e}");
     // Two coincident spheres: duplicated rows make the system singular.
-    let s = Surface {
-        role: Role::Body,
-        panels: body_surface(&Body::sphere(1.0).unwrap(), 0.2),
-    };
+    let s = Surface::new(Role::Body, body_surface(&Body::sphere(1.0).unwrap(), 0.2));
     let e = resistance(&[&s, &s.clone()], &[0], 1.0)
         .unwrap_err()
         .to_string();
@@ -374,10 +362,10 @@ fn slender_rotating_helix_agrees_with_slender_body_theory() {
     use heliswim::hydro::sbt::tail_resistance_sbt;
     // Four turns, r_t/λ = 0.01, B₀/λ = 0.2: thrust (F_x per Ω_x), drag and torque.
     let h = Helix::new(0.2, 1.0, 4.0, 0.01, Handedness::Left, 0.0, 0.0).unwrap();
-    let s = Surface {
-        role: Role::Tail,
-        panels: tail_surface(&h, 0.0, 2.0 * PI * 0.01 / 8.0, 4.0),
-    };
+    let s = Surface::new(
+        Role::Tail,
+        tail_surface(&h, 0.0, 2.0 * PI * 0.01 / 8.0, 4.0),
+    );
     let (bem, _) = resistance(&[&s], &[0], 1.0).unwrap();
     let sbt = tail_resistance_sbt(&h, 1.0, 200).unwrap();
     // Measured: drag +0.8 %, thrust coupling +1.7 %, axial torque −1.1 % (SBT
@@ -398,10 +386,7 @@ fn flow_around_translating_and_rotating_sphere_is_exact() {
     use heliswim::hydro::bem::{densities, velocity_at};
     use nalgebra::Vector3;
     let a = 0.5;
-    let s = Surface {
-        role: Role::Body,
-        panels: body_surface(&Body::sphere(1.0).unwrap(), 0.1),
-    };
+    let s = Surface::new(Role::Body, body_surface(&Body::sphere(1.0).unwrap(), 0.1));
     let u = Vector3::new(0.3, -0.2, 1.0);
     let w = Vector3::new(0.0, 0.7, 0.2);
     let f = densities(&[&s], &[Some((u, w))], 2.0).unwrap();

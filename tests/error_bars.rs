@@ -36,11 +36,12 @@ fn check_rows(z: &app::error_zoo::ZooReport) {
 }
 
 /// The resistance cases against their exact resistances (the sphere, the
-/// 2:1 and 5:1 prolate spheroids, the sphere beside a wall). ~5 s.
+/// 2:1 and 5:1 prolate spheroids, the sphere beside a wall, the sphere at
+/// gaps 0.1, 0.03 and 0.01 of its radius from a wall). ~15 s.
 #[test]
 fn the_zoo_estimates_are_honest_and_the_tolerances_are_met() {
     let z = app::error_zoo::error_zoo(true, &Silent).unwrap();
-    assert_eq!(z.rows.len(), 12);
+    assert_eq!(z.rows.len(), 15);
     check_rows(&z);
     // The 1e-4 runs had to refine (errors 2e-5 … 3e-4 at the requested mesh).
     assert!(
@@ -51,13 +52,14 @@ fn the_zoo_estimates_are_honest_and_the_tolerances_are_met() {
     );
 }
 
-/// The whole zoo, with the sphere in a sealed tube and the base case's HI
-/// coefficients against mesh ×3 solves of the same problems.
+/// The whole zoo: the close gaps' `--tol 1e-3` runs (both wall normals),
+/// the sphere in a sealed tube against the axisymmetric solver, and the
+/// base case's flow and HI coefficients against mesh ×3 solves.
 #[test]
-#[ignore = "slow tier (scripts/test-all runs it): two mesh x3 reference solves, ~1.5 min"]
+#[ignore = "slow tier (scripts/test-all runs it): close-gap --tol runs and two mesh x3 reference solves, ~3 min"]
 fn the_whole_zoo_with_its_fine_references() {
     let z = app::error_zoo::error_zoo(false, &Silent).unwrap();
-    assert_eq!(z.rows.len(), 17);
+    assert_eq!(z.rows.len(), 23);
     check_rows(&z);
 }
 

@@ -38,6 +38,79 @@ pub const ZOO_TIGHT_TOL: f64 = 1e-4;
 /// The tolerance of the HI case's `--tol` run (see there).
 pub const HI_TOL: f64 = 1e-2;
 
+/// The tolerance of the sealed tube's `--tol` run (the issue's).
+pub const TUBE_TOL: f64 = 3e-3;
+
+/// Wall normals of the close-approach rows: across the sphere's mesh axis
+/// (its equator faces the wall) and along it (a pole does).
+const Z: [f64; 3] = [0.0, 0.0, 1.0];
+const X: [f64; 3] = [1.0, 0.0, 0.0];
+
+fn axis_name(n: [f64; 3]) -> &'static str {
+    if n == X { "x" } else { "z" }
+}
+
+/// A unit-diameter sphere (viscosity 1) `gap` radii from a plane wall of
+/// normal `normal`, and the check of its drag normal to the wall against
+/// Brenner's series ([`crate::hydro::exact::brenner`]).
+pub fn sphere_at_wall(gap: f64, normal: [f64; 3]) -> Result<(Loaded, Vec<Check>)> {
+    let mut l = body_case(1.0)?;
+    l.config.fluid.viscosity = 1.0;
+    l.config.tail = None;
+    l.config.wall = Some(crate::hydro::bem::swimmer::WallSpec {
+        normal,
+        distance: 0.5 * (1.0 + gap),
+    });
+    l.source = format!("sphere {gap} radii from a wall");
+    let k = if normal == X { 0 } else { 2 };
+    let exact = 6.0 * std::f64::consts::PI * 0.5 * crate::hydro::exact::brenner(1.0 + gap);
+    Ok((
+        l,
+        vec![Check {
+            name: "normal translation",
+            key: "matrix",
+            entries: vec![7 * k],
+            reference: vec![exact],
+        }],
+    ))
+}
+
+/// A unit-diameter sphere (viscosity 1) on the axis of a sealed tube of
+/// radius `0.5/lambda`, 20 diameters long, and the check of its axial drag
+/// against the axisymmetric solver ([`crate::hydro::revolution::tube`],
+/// converged: its resolution refined twice).
+pub fn sphere_in_sealed_tube(lambda: f64) -> Result<(Loaded, Vec<Check>)> {
+    let mut l = body_case(1.0)?;
+    l.config.fluid.viscosity = 1.0;
+    l.config.tail = None;
+    let r = 0.5 / lambda;
+    l.config.channel = Some(crate::hydro::bem::swimmer::ChannelSpec {
+        diameter: 2.0 * r,
+        length: 20.0,
+        center: Some(0.0),
+        offset: [0.0, 0.0],
+        capped: true,
+    });
+    l.source = format!("sphere in a sealed tube, a/R = {lambda}");
+    let body = crate::geometry::Body::sphere(1.0)?;
+    let exact = crate::hydro::revolution::tube::sealed_tube(
+        &body,
+        r,
+        20.0,
+        1.0,
+        &crate::hydro::revolution::Resolution::default().refined(2),
+    )?;
+    Ok((
+        l,
+        vec![Check {
+            name: "axial translation",
+            key: "matrix",
+            entries: vec![0],
+            reference: vec![exact.axial_translation],
+        }],
+    ))
+}
+
 /// Never overconfident by more than this (actual / estimate).
 pub const MAX_OVERCONFIDENCE: f64 = 2.0;
 
@@ -45,7 +118,7 @@ pub const MAX_OVERCONFIDENCE: f64 = 2.0;
 pub const MAX_PESSIMISM: f64 = 10.0;
 
 /// One checked quantity: entries of a reported quantity and their reference.
-struct Check {
+pub struct Check {
     name: &'static str,
     key: &'static str,
     /// Row-major indices into the quantity.
@@ -276,57 +349,42 @@ pub fn error_zoo(quick: bool, progress: &dyn Progress) -> Result<ZooReport> {
             )?);
         }
     }
-    if !quick {
-        // A sphere on the axis of a sealed tube (λ = a/R = 0.2, 4 radii
-        // long): against the same geometry solved at three times the
-        // refinement (Haberman & Sayre's factor is for an infinite tube and
-        // a reflection-method approximation, not an exact reference at
-        // 1e-4; the fine solve is one of the same problem).
-        let mut l = base_case()?;
-        l.config.channel = Some(crate::hydro::bem::swimmer::ChannelSpec {
-            diameter: 5.0,
-            length: 10.0,
-            center: Some(0.0),
-            offset: [0.0, 0.0],
-            capped: true,
-        });
-        l.source = "sphere in a sealed tube".into();
-        let fine = super::bem::resistance(
-            &l,
-            &BemOverrides {
-                mesh: Some(3.0),
-                ..o
-            },
-            Part::Body,
-            0.0,
-            progress,
-        )?;
-        let f = &fine.matrix;
-        let checks = [
-            Check {
-                name: "axial translation",
-                key: "matrix",
-                entries: vec![0],
-                reference: vec![f[0][0]],
-            },
-            Check {
-                name: "lateral translation",
-                key: "matrix",
-                entries: vec![7, 14],
-                reference: vec![f[1][1], f[2][2]],
-            },
-            Check {
-                name: "rotation",
-                key: "matrix",
-                entries: vec![21, 28, 35],
-                reference: vec![f[3][3], f[4][4], f[5][5]],
-            },
-        ];
-        for g in &goals[..2] {
+    // Close approach: a sphere at gaps 0.1, 0.03 and 0.01 of its radius
+    // from a plane wall (its mesh cut toward the gap), the drag normal to
+    // the wall against Brenner's series; the error estimate at the
+    // requested mesh for each, `--tol 1e-3` at the closest (slow tier).
+    for (gap, normal) in [(0.1, Z), (0.03, Z), (0.01, Z), (0.01, X)] {
+        let goals: &[ErrorControl] = if quick || gap > 0.01 {
+            &[estimate]
+        } else {
+            &[estimate, tol(ZOO_TOL)]
+        };
+        if quick && normal == X {
+            continue;
+        }
+        let (l, checks) = sphere_at_wall(gap, normal)?;
+        for g in goals {
             let r = error_bars::resistance(&l, &o, Part::Body, 0.0, g, progress)?;
             rows.push(row(
-                "sphere in a sealed tube, a/R = 0.2",
-                "mesh ×3 solve",
+                &format!("sphere {gap} a from a wall, normal {}", axis_name(normal)),
+                "exact (Brenner 1961)",
+                &r,
+                &checks,
+            )?);
+        }
+    }
+    if !quick {
+        // A sphere on the axis of a sealed tube, a/R = 0.5 (the paper's
+        // robots fill half of theirs), 20 sphere diameters long: against
+        // the axisymmetric solver's converged drag (an independent
+        // discretisation; Haberman & Sayre's reflection formula is 1.3 %
+        // low at this a/R).
+        let (l, checks) = sphere_in_sealed_tube(0.5)?;
+        for g in [estimate, tol(TUBE_TOL)] {
+            let r = error_bars::resistance(&l, &o, Part::Body, 0.0, &g, progress)?;
+            rows.push(row(
+                "sphere in a sealed tube, a/R = 0.5",
+                "axisymmetric solver",
                 &r,
                 &checks,
             )?);
