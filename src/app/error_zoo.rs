@@ -38,9 +38,6 @@ pub const ZOO_TIGHT_TOL: f64 = 1e-4;
 /// The tolerance of the HI case's `--tol` run (see there).
 pub const HI_TOL: f64 = 1e-2;
 
-/// The tolerance of the sealed tube's `--tol` run (the issue's).
-pub const TUBE_TOL: f64 = 3e-3;
-
 /// Wall normals of the close-approach rows: across the sphere's mesh axis
 /// (its equator faces the wall) and along it (a pole does).
 const Z: [f64; 3] = [0.0, 0.0, 1.0];
@@ -119,11 +116,14 @@ pub const MAX_PESSIMISM: f64 = 10.0;
 
 /// One checked quantity: entries of a reported quantity and their reference.
 pub struct Check {
-    name: &'static str,
-    key: &'static str,
+    /// What it is.
+    pub name: &'static str,
+    /// The report's key.
+    pub key: &'static str,
     /// Row-major indices into the quantity.
-    entries: Vec<usize>,
-    reference: Vec<f64>,
+    pub entries: Vec<usize>,
+    /// The reference values of the entries.
+    pub reference: Vec<f64>,
 }
 
 /// One row of the zoo.
@@ -380,7 +380,7 @@ pub fn error_zoo(quick: bool, progress: &dyn Progress) -> Result<ZooReport> {
         // discretisation; Haberman & Sayre's reflection formula is 1.3 %
         // low at this a/R).
         let (l, checks) = sphere_in_sealed_tube(0.5)?;
-        for g in [estimate, tol(TUBE_TOL)] {
+        for g in [estimate, tol(super::close_approach::TUBE_TOL)] {
             let r = error_bars::resistance(&l, &o, Part::Body, 0.0, &g, progress)?;
             rows.push(row(
                 "sphere in a sealed tube, a/R = 0.5",

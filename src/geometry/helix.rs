@@ -228,6 +228,37 @@ impl Helix {
         self.derivatives(s, psi).0.normalize()
     }
 
+    /// Distance from `x` to the centerline at tail phase `psi`:
+    /// `min_s |x − P(s)|` over `s ∈ [0, L]` (32 samples per wavelength and
+    /// at least 64, then golden-section search about the nearest). The
+    /// tube's surface (round ends) is this minus `r_t`.
+    pub fn centerline_distance(&self, x: &Vector3<f64>, psi: f64) -> f64 {
+        let n = ((32.0 * self.waves()).ceil() as usize).clamp(64, 1 << 16);
+        let d = |s: f64| (x - self.position(s, psi)).norm();
+        let ds = self.length / n as f64;
+        let (mut best, mut ib) = (f64::INFINITY, 0usize);
+        for i in 0..=n {
+            let v = d(ds * i as f64);
+            if v < best {
+                (best, ib) = (v, i);
+            }
+        }
+        let (mut lo, mut hi) = (
+            ds * ib.saturating_sub(1) as f64,
+            ds * (ib + 1).min(n) as f64,
+        );
+        let g = 0.5 * (5f64.sqrt() - 1.0);
+        for _ in 0..50 {
+            let (m1, m2) = (hi - g * (hi - lo), lo + g * (hi - lo));
+            if d(m1) < d(m2) {
+                hi = m2;
+            } else {
+                lo = m1;
+            }
+        }
+        best.min(d(0.5 * (lo + hi)))
+    }
+
     /// Unit tangent at `s` of the piece `[0, s_r]` (`ramp`) or `[s_r, L]`,
     /// one-sided at the kink `s = s_r`: each piece's tangent is continuous
     /// up to both its ends ([`Helix::tangent`] takes the helical side at

@@ -393,8 +393,11 @@ pub(crate) enum Command {
         /// Instead: the error bars (--estimate-error, --tol) against exact or independent answers.
         #[arg(long, conflicts_with = "refinement")]
         error_bars: bool,
-        /// With --error-bars: the resistance cases only (skip the base case's HI coefficients and their mesh ×3 reference).
-        #[arg(long, requires = "error_bars")]
+        /// Instead: surfaces close together (a sphere near a wall, in a sealed tube) against exact and independent answers.
+        #[arg(long, conflicts_with_all = ["refinement", "error_bars"])]
+        close_approach: bool,
+        /// With --error-bars: the resistance cases only (skip the base case's HI coefficients and their mesh ×3 reference); with --close-approach: the default calls only (no --tol runs).
+        #[arg(long)]
         quick: bool,
         /// Print JSON instead of a table.
         #[arg(long)]

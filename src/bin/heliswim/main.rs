@@ -510,6 +510,15 @@ fn run(cmd: &Command) -> Result<()> {
             emit(&r, *json, |r| r.human())
         }
         Command::Validate {
+            close_approach: true,
+            quick,
+            json,
+            ..
+        } => {
+            let r = app::close_approach::close_approach(*quick, &bar)?;
+            emit(&r, *json, |r| r.human())
+        }
+        Command::Validate {
             error_bars: true,
             quick,
             json,
@@ -520,13 +529,22 @@ fn run(cmd: &Command) -> Result<()> {
         }
         Command::Validate {
             refinement: true,
+            quick: false,
             json,
             ..
         } => {
             let r = app::validate::refinement(&bar)?;
             emit(&r, *json, |r| r.human())
         }
-        Command::Validate { mesh, json, .. } => {
+        Command::Validate {
+            mesh, json, quick, ..
+        } => {
+            if *quick {
+                return Err(heliswim::error::Error::input(
+                    "--quick",
+                    "applies to --error-bars and --close-approach only",
+                ));
+            }
             let r = app::validate::validate(&app::validate::ValidateRequest { mesh: *mesh }, &bar)?;
             emit(&r, *json, |r| r.human())
         }

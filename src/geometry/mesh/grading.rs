@@ -22,13 +22,15 @@
 //! `α^{2.7–2.9}`: 4.7e-3, 7.0e-3 and 2.5e-3 at `α` = 1, 0.5, 0.35 for
 //! `δ/a` = 0.01), and the count grows like `2πa/(α² δ)`.
 //!
-//! Distances between surfaces are bounded from below by the cells
-//! themselves: a point `x` is at least `|x − c_j| − size_j` from any point
-//! of cell `j` (centre `c_j`, size its largest centre–corner distance; a
-//! curved cell bulges past its corners by far less than its size). Both
-//! surfaces are cut in turns, so the bound tightens where they are close
-//! until no cell needs cutting. A fixed surface that is not meshed (the
-//! plane wall of Blake's kernel) is given by its distance function.
+//! Distances to other surfaces are exact where the surface says how far it
+//! is (a distance function: the body's profile, the tail's centreline, a
+//! channel's cylinder and ends, the plane wall of Blake's kernel), so each
+//! surface is cut against the others' true shape and not against their
+//! coarse cells. Otherwise they are bounded from below by the other
+//! surface's cells: a point `x` is at least `|x − c_j| − size_j` from any
+//! point of cell `j` (centre `c_j`, size its largest centre–corner
+//! distance), a bound that tightens as both are cut (in turns, one level a
+//! pass) but cuts more than needed while the other's cells are coarse.
 
 use super::{Cell, Outline};
 use nalgebra::Vector3;
@@ -212,19 +214,24 @@ impl Balls {
 /// size of its panels or cells) and to the fixed surface `fixed` (a
 /// distance function, `∞` where there is none): the ball with the largest
 /// size over distance to the nearest other surface (see [`Gap`]), `None`
-/// when no surface has another to approach. Surfaces are not measured
-/// against themselves.
+/// when no surface has another to approach. A surface with an entry in
+/// `exact` is measured by that distance function, the others by their
+/// balls; surfaces are not measured against themselves.
 pub fn closest(
     surfaces: &[Vec<(Vector3<f64>, f64)>],
-    fixed: &(dyn Fn(&Vector3<f64>) -> f64 + Sync),
+    exact: &[Option<Distance<'_>>],
+    fixed: Distance<'_>,
 ) -> Option<Gap> {
     let mut worst: Option<Gap> = None;
     for (k, s) in surfaces.iter().enumerate() {
-        let others: Vec<(usize, Balls)> = surfaces
+        let others: Vec<(usize, Measure<'_>)> = surfaces
             .iter()
             .enumerate()
             .filter(|(l, o)| *l != k && !o.is_empty())
-            .map(|(l, o)| (l, Balls::new(o.clone())))
+            .map(|(l, o)| match exact.get(l).copied().flatten() {
+                Some(e) => (l, Measure::Exact(e)),
+                None => (l, Measure::Balls(Balls::new(o.clone()))),
+            })
             .collect();
         let here = s
             .par_iter()
@@ -235,8 +242,8 @@ pub fn closest(
                     distance: fixed(c).max(0.0),
                     size: *size,
                 };
-                for (l, b) in &others {
-                    let d = b.distance(c).max(0.0);
+                for (l, m) in &others {
+                    let d = m.distance(c).max(0.0);
                     if d < g.distance {
                         (g.distance, g.other) = (d, Some(*l));
                     }
@@ -254,14 +261,36 @@ pub fn closest(
     worst
 }
 
+/// How a surface's distance is measured: exactly, or bounded by its balls.
+enum Measure<'a> {
+    Exact(Distance<'a>),
+    Balls(Balls),
+}
+
+impl Measure<'_> {
+    fn distance(&self, x: &Vector3<f64>) -> f64 {
+        match self {
+            Measure::Exact(e) => e(x),
+            Measure::Balls(b) => b.distance(x),
+        }
+    }
+}
+
+/// A surface's distance function: how far a point (outside it, in the
+/// fluid) is from it.
+pub type Distance<'a> = &'a (dyn Fn(&Vector3<f64>) -> f64 + Sync);
+
 /// Cut the cells of every surface in `surfaces` until each cell's size is
 /// at most `g.ratio` times the distance from its centre to the nearest
-/// other surface — another entry of `surfaces`, or the fixed surface whose
-/// distance function is `fixed` (`f64::INFINITY` where there is none) — or
-/// at most `g.min_size`. Surfaces are not graded toward themselves.
+/// other surface — another entry of `surfaces` (through its distance
+/// function in `exact`, when it has one, else bounded by its cells), or
+/// the fixed surface whose distance function is `fixed` (`f64::INFINITY`
+/// where there is none) — or at most `g.min_size`. Surfaces are not
+/// graded toward themselves.
 pub fn toward_gaps(
     surfaces: &mut [Vec<Cell>],
-    fixed: &(dyn Fn(&Vector3<f64>) -> f64 + Sync),
+    exact: &[Option<Distance<'_>>],
+    fixed: Distance<'_>,
     g: &Grading,
 ) -> Result<Graded, TooManyCells> {
     let mut drafts: Vec<Vec<Drafted>> = surfaces
@@ -278,25 +307,35 @@ pub fn toward_gaps(
             })
             .collect()
     };
-    let before = closest(&balls(&drafts), fixed);
+    let before = closest(&balls(&drafts), exact, fixed);
     let mut stats = Graded::default();
     loop {
         stats.passes += 1;
         let mut cut_any = false;
         for k in 0..drafts.len() {
+            let meshed = |l: usize| l != k && exact.get(l).is_none_or(|e| e.is_none());
             let others = Balls::new(
                 drafts
                     .iter()
                     .enumerate()
-                    .filter(|(l, _)| *l != k)
+                    .filter(|(l, _)| meshed(*l))
                     .flat_map(|(_, s)| s.iter().map(|d| (d.outline.centre, d.outline.size)))
                     .collect(),
             );
+            let exact_others: Vec<Distance<'_>> = exact
+                .iter()
+                .enumerate()
+                .filter(|(l, _)| *l != k)
+                .filter_map(|(_, e)| *e)
+                .collect();
             let cut: Vec<bool> = drafts[k]
                 .par_iter()
                 .map(|d| {
                     let c = &d.outline.centre;
-                    let gap = fixed(c).min(others.distance(c)).max(0.0);
+                    let gap = exact_others
+                        .iter()
+                        .fold(fixed(c).min(others.distance(c)), |m, e| m.min(e(c)))
+                        .max(0.0);
                     d.outline.size > g.ratio * gap && d.outline.size > g.min_size
                 })
                 .collect();
@@ -320,7 +359,7 @@ pub fn toward_gaps(
             if total > g.max_cells {
                 return Err(TooManyCells {
                     cells: total,
-                    gap: closest(&balls(&drafts), fixed).or(before),
+                    gap: closest(&balls(&drafts), exact, fixed).or(before),
                 });
             }
         }
@@ -328,7 +367,7 @@ pub fn toward_gaps(
             break;
         }
     }
-    stats.gap = closest(&balls(&drafts), fixed);
+    stats.gap = closest(&balls(&drafts), exact, fixed);
     for (s, d) in surfaces.iter_mut().zip(drafts) {
         *s = d.into_iter().map(|d| d.cell).collect();
     }
@@ -341,79 +380,81 @@ mod tests {
     use crate::geometry::Body;
     use crate::geometry::mesh::body_cells;
 
+    const G: Grading = Grading {
+        ratio: 0.5,
+        min_size: 1e-9,
+        max_cells: 100_000,
+    };
+
     #[test]
     fn cells_near_a_plane_come_within_the_ratio() {
         // A unit sphere 0.01 above the plane z = −1.01: every cell ends at
-        // most 0.5 × its distance to the plane, the finest at about half
-        // of 0.5 × 0.01 (a cut halves a cell), and their count near
+        // most 0.5 × its distance to the plane, and their count near
         // 2πa/(α²δ) ≈ 2,513 (the contact zone's estimate, counting cells of
         // size α times the local gap δ + r²/2a over the sphere).
         let mut cells = vec![body_cells(&Body::sphere(2.0).unwrap(), 0.1)];
         let before = cells[0].len();
         let plane = |x: &Vector3<f64>| x.z + 1.01;
-        let g = Grading {
-            ratio: 0.5,
-            min_size: 1e-9,
-            max_cells: 100_000,
-        };
-        let st = toward_gaps(&mut cells, &plane, &g).unwrap();
+        let st = toward_gaps(&mut cells, &[None], &plane, &G).unwrap();
         assert_eq!(cells[0].len(), before + st.added);
-        let gap = st.gap.unwrap();
-        assert!(gap.ratio() <= 0.5, "{gap:?}");
-        assert!(
-            gap.distance >= 0.01 - 1e-12 && gap.distance < 0.012,
-            "{gap:?}"
-        );
+        assert!(st.gap.unwrap().ratio() <= 0.5, "{:?}", st.gap);
+        let mut lowest = f64::INFINITY;
         for c in &cells[0] {
             let o = c.outline(&c.rect());
             assert!(o.size <= 0.5 * plane(&o.centre), "{o:?}");
+            lowest = lowest.min(plane(&o.centre));
         }
+        // The cell at the contact point: its centre within its own size of the gap.
+        assert!((0.01..0.015).contains(&lowest), "{lowest}");
         assert!((1800..3500).contains(&st.added), "{} cells added", st.added);
         // Too few cells allowed: refused with the gap it met.
         let mut cells = vec![body_cells(&Body::sphere(2.0).unwrap(), 0.1)];
         let small = Grading {
             max_cells: 2000,
-            ..g
+            ..G
         };
-        let e = toward_gaps(&mut cells, &plane, &small).unwrap_err();
+        let e = toward_gaps(&mut cells, &[None], &plane, &small).unwrap_err();
         assert!(e.cells > 2000);
+        // The closest approach when it stopped: within two cells of the gap.
         let gap = e.gap.unwrap();
-        assert!((gap.distance - 0.01).abs() < 0.01, "{gap:?}");
+        assert!(
+            gap.distance >= 0.01 && gap.distance < 0.01 + 2.0 * gap.size,
+            "{gap:?}"
+        );
     }
 
     #[test]
     fn two_close_surfaces_grade_each_other() {
         // Two unit spheres 0.02 apart along y: both cut toward the gap,
-        // neither toward itself; the cells' bound on the gap tightens to it.
+        // neither toward itself.
         let sphere = |y: f64| {
-            let cells = body_cells(&Body::sphere(2.0).unwrap(), 0.2);
-            cells
-                .into_iter()
-                .map(|c| {
-                    let mut m = c.clone();
-                    m = m.moved_for_tests(&Vector3::new(0.0, y, 0.0));
-                    m
-                })
+            body_cells(&Body::sphere(2.0).unwrap(), 0.2)
+                .iter()
+                .map(|c| c.moved_for_tests(&Vector3::new(0.0, y, 0.0)))
                 .collect::<Vec<_>>()
         };
-        let mut cells = vec![sphere(-1.01), sphere(1.01)];
-        let n0 = cells[0].len();
-        let g = Grading {
-            ratio: 0.5,
-            min_size: 1e-9,
-            max_cells: 100_000,
-        };
-        let st = toward_gaps(&mut cells, &|_| f64::INFINITY, &g).unwrap();
-        assert!(cells[0].len() > n0 && cells[1].len() > n0);
-        // Mirror images of each other: the same number of cuts (to one
-        // cell's difference in where a cut lands).
-        let (a, b) = (cells[0].len() as f64, cells[1].len() as f64);
-        assert!((a / b - 1.0).abs() < 0.05, "{a} vs {b}");
-        let gap = st.gap.unwrap();
-        assert!(gap.ratio() <= 0.5);
-        assert!(
-            gap.distance > 0.01 && gap.distance <= 0.02 + 1e-12,
-            "{gap:?}"
-        );
+        let far = |_: &Vector3<f64>| f64::INFINITY;
+        // Their distance functions (|x − centre| − 1): the exact gap.
+        let d0 = |x: &Vector3<f64>| (x - Vector3::new(0.0, -1.01, 0.0)).norm() - 1.0;
+        let d1 = |x: &Vector3<f64>| (x - Vector3::new(0.0, 1.01, 0.0)).norm() - 1.0;
+        let mut exact = vec![sphere(-1.01), sphere(1.01)];
+        let n0 = exact[0].len();
+        let st = toward_gaps(&mut exact, &[Some(&d0), Some(&d1)], &far, &G).unwrap();
+        // Mirror images: the same cuts on both.
+        let (a, b) = (exact[0].len(), exact[1].len());
+        assert!(a > n0 && a == b, "{a} vs {b}");
+        assert!(st.gap.unwrap().ratio() <= 0.5);
+        for (k, s) in exact.iter().enumerate() {
+            let other: &dyn Fn(&Vector3<f64>) -> f64 = if k == 0 { &d1 } else { &d0 };
+            for c in s {
+                let o = c.outline(&c.rect());
+                assert!(o.size <= 0.5 * other(&o.centre) + 1e-12, "{o:?}");
+            }
+        }
+        // Bounded by cells instead: at least as finely graded (the bound is
+        // loose while the other's cells are coarse, so it cuts more).
+        let mut bounded = vec![sphere(-1.01), sphere(1.01)];
+        toward_gaps(&mut bounded, &[None, None], &far, &G).unwrap();
+        assert!(bounded[0].len() >= a && bounded[1].len() >= b);
     }
 }

@@ -27,7 +27,7 @@ use crate::config::{MeshOptions, Solver};
 use crate::error::{Error, Result, num};
 use crate::geometry::Swimmer;
 use crate::geometry::mesh::Panel;
-use crate::geometry::mesh::grading::{Gap, Grading, TooManyCells, closest};
+use crate::geometry::mesh::grading::{Distance, Gap, Grading, TooManyCells, closest};
 use nalgebra::Vector3;
 
 /// Cells smaller than this fraction of the body's diameter are not cut
@@ -149,34 +149,35 @@ pub fn balls(panels: &[&Panel]) -> Vec<(Vector3<f64>, f64)> {
     panels.iter().map(|p| (p.point, p.size)).collect()
 }
 
-/// The closest approach among named surfaces (each a list of balls: its
-/// panels' centres and sizes) and to the plane wall `plane`: the panel with
-/// the largest size over gap, if any surface has another to approach.
-pub fn closest_of(
-    surfaces: &[(&'static str, Vec<(Vector3<f64>, f64)>)],
-    plane: Option<&PlaneWall>,
-) -> Option<Gap> {
-    let b: Vec<_> = surfaces.iter().map(|(_, p)| p.clone()).collect();
-    closest(&b, &|x: &Vector3<f64>| {
+/// A surface as the rule measures it: its name, its panels' balls
+/// (centre, size), and its exact distance function, if it has one (the
+/// other surfaces' panels are measured against it; without one, against
+/// its balls, a lower bound).
+pub type Measured<'a> = (&'static str, Vec<(Vector3<f64>, f64)>, Option<Distance<'a>>);
+
+/// The closest approach among `surfaces` and to the plane wall `plane`:
+/// the panel with the largest size over gap, if any surface has another
+/// to approach.
+pub fn closest_of(surfaces: &[Measured<'_>], plane: Option<&PlaneWall>) -> Option<Gap> {
+    let b: Vec<_> = surfaces.iter().map(|(_, p, _)| p.clone()).collect();
+    let e: Vec<Option<Distance<'_>>> = surfaces.iter().map(|(_, _, e)| *e).collect();
+    closest(&b, &e, &|x: &Vector3<f64>| {
         plane.map_or(f64::INFINITY, |w| w.height(x))
     })
 }
 
-/// Check the rule on named surfaces (balls, as [`closest_of`]) and the
-/// plane wall `plane` at `ratio`: [`Error::Contact`] naming the gap, the
-/// panel and the limit when a panel is larger than `ratio` times its gap.
-pub fn check(
-    surfaces: &[(&'static str, Vec<(Vector3<f64>, f64)>)],
-    plane: Option<&PlaneWall>,
-    ratio: f64,
-) -> Result<()> {
+/// Check the rule on `surfaces` and the plane wall `plane` at `ratio`:
+/// [`Error::Contact`] naming the gap, the panel and the limit when a panel
+/// is larger than `ratio` times its gap.
+pub fn check(surfaces: &[Measured<'_>], plane: Option<&PlaneWall>, ratio: f64) -> Result<()> {
     let Some(g) = closest_of(surfaces, plane) else {
         return Ok(());
     };
-    if g.ratio() <= ratio {
+    // A graded mesh meets its ratio to rounding (its cells were cut to it).
+    if g.ratio() <= ratio * (1.0 + 1e-9) {
         return Ok(());
     }
-    let names: Vec<&'static str> = surfaces.iter().map(|(n, _)| *n).collect();
+    let names: Vec<&'static str> = surfaces.iter().map(|(n, _, _)| *n).collect();
     Err(Error::Contact(format!(
         "{} closed below what the mesh resolves: a panel of size {} is {} of its gap, above mesh.gap_ratio/mesh.refine = {} (this panel resolves gaps down to {}); refine the mesh (mesh.refine) to go closer",
         describe(&g, &names),
@@ -187,15 +188,14 @@ pub fn check(
     )))
 }
 
-/// The closest approach of a meshed scene's surfaces (as [`closest_of`]).
+/// The closest approach of a meshed scene's surfaces (as [`closest_of`],
+/// each measured by its panels).
 pub fn of_scene(surfaces: &[Surface], plane: Option<&PlaneWall>) -> Option<Gap> {
-    let named: Vec<(&'static str, Vec<(Vector3<f64>, f64)>)> = surfaces
+    let named: Vec<Measured<'_>> = surfaces
         .iter()
         .map(|s| {
-            (
-                s.role.name(),
-                s.panels.iter().map(|p| (p.point, p.size)).collect(),
-            )
+            let b = s.panels.iter().map(|p| (p.point, p.size)).collect();
+            (s.role.name(), b, None)
         })
         .collect();
     closest_of(&named, plane)

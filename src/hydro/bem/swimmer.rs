@@ -411,7 +411,40 @@ pub fn drafts(
         .collect();
     let height = |x: &nalgebra::Vector3<f64>| plane.map_or(f64::INFINITY, |w| w.height(x));
     let roles: Vec<Role> = surfaces.iter().map(|(r, _)| *r).collect();
-    let graded = toward_gaps(&mut cells_only, &height, &grading)
+    // Each surface's exact distance, so that the others are cut against its
+    // true shape: the body's profile, the tail's centreline less its
+    // radius, the channel's cylinder (and its ends, when sealed).
+    let body = |x: &nalgebra::Vector3<f64>| swimmer.body.surface_distance(x);
+    let tail = swimmer.tail.as_ref();
+    let tube = |x: &nalgebra::Vector3<f64>| {
+        tail.map_or(f64::INFINITY, |t| t.centerline_distance(x, psi) - t.radius)
+    };
+    let wall_shape = l.wall.as_ref().map(|(cyl, _, disks)| {
+        let ends: Vec<f64> = disks.iter().map(|(d, _)| d.x).collect();
+        (cyl.radius, cyl.offset, ends)
+    });
+    let channel_distance = |x: &nalgebra::Vector3<f64>| {
+        wall_shape
+            .as_ref()
+            .map_or(f64::INFINITY, |(r, (y0, z0), ends)| {
+                let rho = (x.y - y0).hypot(x.z - z0);
+                ends.iter().fold(r - rho, |m, e| m.min((x.x - e).abs()))
+            })
+    };
+    let exact: Vec<Option<crate::geometry::mesh::grading::Distance<'_>>> = roles
+        .iter()
+        .map(
+            |r| -> Option<crate::geometry::mesh::grading::Distance<'_>> {
+                match r {
+                    Role::Body => Some(&body),
+                    Role::Tail => Some(&tube),
+                    Role::ChannelWall => Some(&channel_distance),
+                    Role::Obstacle => None,
+                }
+            },
+        )
+        .collect();
+    let graded = toward_gaps(&mut cells_only, &exact, &height, &grading)
         .map_err(|e| clearance::too_many(e, &roles, mesh, &grading))?;
     for ((_, c), g) in surfaces.iter_mut().zip(cells_only) {
         *c = g;

@@ -255,6 +255,12 @@ struct ChannelWall {
     lu: Lu<f64>,
     /// The same factors rounded to single precision.
     lu32: Lu32,
+    /// Radius.
+    radius: f64,
+    /// Axis offset `(y₀, z₀)`.
+    axis: (f64, f64),
+    /// Whether its ends are closed.
+    capped: bool,
     /// Axial range of the channel (lab frame).
     ends: (f64, f64),
 }
@@ -279,6 +285,9 @@ pub struct Stepper {
     /// plane wall, whose image makes them depend on the placement.
     own: Option<[Mat<f64>; 2]>,
     surroundings: Surroundings,
+    /// The swimmer's shape (body and tail centreline), for the clearance
+    /// rule's exact distances.
+    shape: Swimmer,
     mu: f64,
     /// The smallest gap the mesh resolves where its panels are largest (the
     /// swimmer's largest panel above a plane wall, the wall's largest in a
@@ -383,6 +392,9 @@ impl Stepper {
                         panels: wall,
                         lu32,
                         lu,
+                        radius: 0.5 * channel.diameter,
+                        axis: (channel.offset[0], channel.offset[1]),
+                        capped: channel.capped,
                         ends: (g.start, g.end),
                     })),
                     min_clearance,
@@ -415,6 +427,7 @@ impl Stepper {
             tail0,
             own,
             surroundings,
+            shape: swimmer.clone(),
             mu,
             min_clearance,
             gap_ratio,
@@ -457,24 +470,25 @@ impl Stepper {
             .map(|p| (q * p.point + r, p.size))
             .chain(self.tail0.iter().map(|p| (tail_rot * p.point + r, p.size)))
             .collect();
-        super::clearance::check(&[("swimmer", swimmer)], Some(w), self.gap_ratio).is_ok()
+        super::clearance::check(&[("swimmer", swimmer, None)], Some(w), self.gap_ratio).is_ok()
     }
 
     /// The moved swimmer (body and tail panels, any tilt) must keep the one
     /// clearance rule ([`super::clearance`]) against a plane wall or a
-    /// channel's wall (its panels and the swimmer's, each against the other)
-    /// and stay inside the channel's length; otherwise the configuration is
-    /// a contact ([`Error::Contact`]). The body–tail joint turns with the
+    /// channel's wall (its panels against the channel's cylinder and ends,
+    /// the channel's panels against the swimmer's body and tail) and stay
+    /// inside the channel's length; otherwise the configuration is a
+    /// contact ([`Error::Contact`]). The body–tail joint turns with the
     /// tail about the axis and was graded when meshed: not checked again.
-    fn check_clearance(&self, sw: &[&Panel]) -> Result<()> {
-        let swimmer = super::clearance::balls(sw);
+    fn check_clearance(&self, placed: &Placed) -> Result<()> {
+        let sw = placed.panels();
+        let swimmer = super::clearance::balls(&sw);
         match &self.surroundings {
             Surroundings::Free => Ok(()),
             Surroundings::Wall(w) => {
-                super::clearance::check(&[("swimmer", swimmer)], Some(w), self.gap_ratio)
+                super::clearance::check(&[("swimmer", swimmer, None)], Some(w), self.gap_ratio)
             }
             Surroundings::Channel(c) => {
-                let wall: Vec<&Panel> = c.panels.iter().collect();
                 let (lo, hi) = sw
                     .iter()
                     .fold((f64::INFINITY, f64::NEG_INFINITY), |(lo, hi), p| {
@@ -492,10 +506,34 @@ impl Stepper {
                         "the swimmer reached the channel's {side} end (x = {x:.4e}, end at {end:.4e}): lengthen the channel or run fewer periods"
                     )));
                 }
+                // The swimmer's shape in its placement, and the channel's.
+                let shape = &self.shape;
+                let to_body = |x: &Vector3<f64>| placed.q.transpose() * (x - placed.r);
+                let to_tail = |x: &Vector3<f64>| placed.tail_rot.transpose() * (x - placed.r);
+                let swimmer_distance = |x: &Vector3<f64>| {
+                    let body = shape.body.surface_distance(&to_body(x));
+                    shape.tail.as_ref().map_or(body, |t| {
+                        body.min(t.centerline_distance(&to_tail(x), 0.0) - t.radius)
+                    })
+                };
+                let channel_distance = |x: &Vector3<f64>| {
+                    let rho = (x.y - c.axis.0).hypot(x.z - c.axis.1);
+                    let ends = if c.capped {
+                        (x.x - a).min(b - x.x)
+                    } else {
+                        f64::INFINITY
+                    };
+                    (c.radius - rho).min(ends)
+                };
+                let wall: Vec<&Panel> = c.panels.iter().collect();
                 super::clearance::check(
                     &[
-                        ("swimmer", swimmer),
-                        ("channel", super::clearance::balls(&wall)),
+                        ("swimmer", swimmer, Some(&swimmer_distance)),
+                        (
+                            "channel",
+                            super::clearance::balls(&wall),
+                            Some(&channel_distance),
+                        ),
                     ],
                     None,
                     self.gap_ratio,
@@ -612,7 +650,7 @@ impl Stepper {
             tail_rot,
             r,
         };
-        self.check_clearance(&placed.panels())?;
+        self.check_clearance(&placed)?;
         Ok(placed)
     }
 
