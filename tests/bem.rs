@@ -475,7 +475,10 @@ fn channel_time_stepping_reuses_the_wall_and_matches_the_rotation_model() {
         orientation: UnitQuaternion::identity(),
     };
     let e = stepper.resistance(&cfg).unwrap_err().to_string();
-    assert!(e.contains("contact") && e.contains("channel wall"), "{e}");
+    assert!(
+        e.contains("contact") && e.contains("channel") && e.contains("touch or cross"),
+        "{e}"
+    );
 }
 
 #[test]

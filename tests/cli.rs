@@ -386,8 +386,10 @@ fn dry_run_gives_the_plan_of_the_solve_asked_for() {
         "--dry-run",
         "--json",
     ]));
-    assert_eq!(one["unknowns"], 2916);
-    assert_eq!(step["unknowns"], 2916);
+    // 1029 panels: the uniform 972 with the body and the tail graded
+    // toward the joint (body 368, tail 461, wall 200).
+    assert_eq!(one["unknowns"], 3087);
+    assert_eq!(step["unknowns"], 3087);
     assert!(step["solver"].as_str().unwrap().contains("time stepping"));
     let bytes = |v: &serde_json::Value| v["memory_bytes"].as_u64().unwrap();
     assert!(

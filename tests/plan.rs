@@ -7,11 +7,12 @@ use heliswim::hydro::bem::plan::{ResourcePlan, limit, set_limit};
 fn the_memory_limit_refuses_and_throttles() {
     let input = app::load(&Source::Preset("base-case".into()), &Overrides::default()).unwrap();
     let plan = app::bem::plan_report(&input, &Default::default(), false, None).unwrap();
-    // The base case in its channel: 972 panels (README: 2916 unknowns), by
-    // the mixed-precision dense solve `auto` picks: the 68 MB matrix and its
-    // 34 MB single-precision LU.
-    assert_eq!(plan.plan.unknowns, 2916);
-    assert_eq!(plan.plan.matrix_bytes, 2916 * 2916 * 12);
+    // The base case in its channel: 1029 panels (body 368, tail 461, wall
+    // 200: the uniform 320 + 452 + 200 with the body and the tail cut
+    // toward the joint's gap), by the mixed-precision dense solve `auto`
+    // picks: the 76 MB matrix and its 38 MB single-precision LU.
+    assert_eq!(plan.plan.unknowns, 3087);
+    assert_eq!(plan.plan.matrix_bytes, 3087 * 3087 * 12);
     let need = plan.plan.memory_bytes;
     // Just below the estimate: refused before any meshing, naming both numbers.
     set_limit(Some(need - 1));
@@ -22,11 +23,10 @@ fn the_memory_limit_refuses_and_throttles() {
         e.contains("needs about") && e.contains("--max-memory"),
         "{e}"
     );
-    assert!(
-        !app::bem::plan_report(&input, &Default::default(), false, None)
-            .unwrap()
-            .fits
-    );
+    // The dry run counts the graded mesh past the limit and says it does
+    // not fit.
+    let over = app::bem::plan_report(&input, &Default::default(), false, None).unwrap();
+    assert!(!over.fits && over.plan.unknowns == 3087, "{:?}", over.plan);
     // A sweep of such cases is refused too; with room for one case, it runs one at a time.
     assert!(app::pool_for(need).is_err());
     set_limit(Some(need + need / 2));
@@ -56,6 +56,9 @@ fn the_memory_limit_refuses_and_throttles() {
     // the kept factorisations, the wall's blocks; `--dry-run --time-stepping`
     // reports it), checked against the peak resident memory of a real run
     // (below).
+    // (At a limit the uniform mesh fits in: a plan does not cut a mesh
+    // whose uniform cells are already over.)
+    set_limit(Some(100 * need));
     let step = ResourcePlan::stepping(plan.plan.panels, heliswim::hydro::bem::stepping::KEPT);
     let dry = app::bem::plan_report(&input, &Default::default(), true, None).unwrap();
     assert_eq!(dry.plan.memory_bytes, step.memory_bytes);

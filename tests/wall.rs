@@ -289,11 +289,92 @@ fn swimming_into_a_wall_stops_cleanly() {
     let r = bem_time_stepping(&l, &req, &Silent).unwrap();
     let msg = r.stopped.clone().expect("the run should stop at the wall");
     assert!(
-        msg.contains("plane wall") && msg.contains("minimum clearance"),
+        msg.contains("plane wall") && msg.contains("closed below what the mesh resolves"),
         "{msg}"
     );
     let w = r.wall.unwrap();
     assert!(r.samples > 2 && w.distance_final < w.distance_initial);
     // The body's front (radius 0.5) stopped short of the plane.
     assert!(w.distance_min > 0.5, "{}", w.distance_min);
+}
+
+/// Close approach, as a user calls it: the default `resistance --part body
+/// --estimate-error` of a unit-diameter sphere at gaps 0.1, 0.03 and 0.01
+/// of its radius from a plane wall — across the sphere's mesh axis (its
+/// equator faces the wall) and along it (a pole does) — against Brenner's
+/// series. The bar: within 1 % or an honest error bar (actual ≤
+/// 2 × estimate); measured 0.26–0.70 % with actual/estimate 0.21–0.87.
+/// Every diagonal entry positive. ~15 s.
+#[test]
+fn a_sphere_close_to_a_wall_is_right_or_carries_its_error() {
+    use heliswim::app::error_bars::{ErrorControl, resistance as with_bars};
+    use heliswim::app::error_zoo::sphere_at_wall;
+    let ctl = ErrorControl {
+        tol: None,
+        estimate_error: true,
+    };
+    for normal in [[0.0, 0.0, 1.0], [1.0, 0.0, 0.0]] {
+        for gap in [0.1, 0.03, 0.01] {
+            let (l, checks) = sphere_at_wall(gap, normal).unwrap();
+            let r =
+                with_bars(&l, &BemOverrides::default(), Part::Body, 0.0, &ctl, &Silent).unwrap();
+            let k = checks[0].entries[0];
+            let m = &r.answer.matrix;
+            let got = m[k / 6][k % 6];
+            let err = (got / checks[0].reference[0] - 1.0).abs();
+            let est = r.error_estimate["matrix"][k / 6][k % 6].as_f64().unwrap() / got;
+            eprintln!("normal {normal:?} gap {gap}: error {err:.2e}, estimate {est:.2e}");
+            assert!(
+                err < 0.01 || err <= 2.0 * est,
+                "gap {gap}: {err:e} vs estimate {est:e}"
+            );
+            assert!(
+                err <= 2.0 * est.max(1e-4),
+                "overconfident at gap {gap}: {err:e} vs {est:e}"
+            );
+            for (i, row) in m.iter().enumerate().take(6) {
+                assert!(row[i] > 0.0, "diagonal {i} at gap {gap}: {}", row[i]);
+            }
+        }
+    }
+}
+
+/// A gap below what the default mesh can resolve (0.001 radii: more panels
+/// than the fast solve is known to converge on) is refused before anything
+/// is solved, naming the gap — exit 2 — with the wall normal across the
+/// mesh axis and along it; so is its dry run.
+#[test]
+fn an_unresolvable_gap_is_refused_with_exit_2() {
+    let dir = std::env::temp_dir().join("heliswim-close-gap");
+    std::fs::create_dir_all(&dir).unwrap();
+    for (k, normal) in ["[0.0, 0.0, 1.0]", "[1.0, 0.0, 0.0]"].iter().enumerate() {
+        let path = dir.join(format!("sphere-{k}.toml"));
+        std::fs::write(
+            &path,
+            format!(
+                "units = \"dimensionless\"\n[fluid]\nviscosity = 1.0\n[body]\nshape = \"sphere\"\ndiameter = 1.0\n[wall]\ndistance = 0.5005\nnormal = {normal}\n"
+            ),
+        )
+        .unwrap();
+        for extra in [&[][..], &["--dry-run"][..]] {
+            let out = std::process::Command::new(env!("CARGO_BIN_EXE_heliswim"))
+                .args([
+                    "resistance",
+                    "--config",
+                    path.to_str().unwrap(),
+                    "--part",
+                    "body",
+                ])
+                .args(extra)
+                .output()
+                .unwrap();
+            let err = String::from_utf8_lossy(&out.stderr);
+            assert_eq!(out.status.code(), Some(2), "{err}");
+            assert!(
+                err.contains("resolving the gap between the body and the plane wall")
+                    && err.contains("mesh.gap_ratio"),
+                "{err}"
+            );
+        }
+    }
 }

@@ -20,8 +20,7 @@ use serde::Serialize;
 /// The tolerance of the wall cases' `--tol` runs.
 pub const WALL_TOL: f64 = 1e-3;
 
-/// The tolerance of the tube cases' `--tol` runs.
-pub const TUBE_TOL: f64 = 3e-3;
+pub use super::error_zoo::TUBE_TOL;
 
 /// One solve of a case: its value, error and estimate, size and time.
 #[derive(Debug, Clone, Serialize)]

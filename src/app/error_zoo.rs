@@ -38,6 +38,10 @@ pub const ZOO_TIGHT_TOL: f64 = 1e-4;
 /// The tolerance of the HI case's `--tol` run (see there).
 pub const HI_TOL: f64 = 1e-2;
 
+/// The tolerance of the sealed-tube cases' `--tol` runs (here and in
+/// `validate --close-approach`).
+pub const TUBE_TOL: f64 = 3e-3;
+
 /// Wall normals of the close-approach rows: across the sphere's mesh axis
 /// (its equator faces the wall) and along it (a pole does).
 const Z: [f64; 3] = [0.0, 0.0, 1.0];
@@ -54,6 +58,7 @@ pub fn sphere_at_wall(gap: f64, normal: [f64; 3]) -> Result<(Loaded, Vec<Check>)
     let mut l = body_case(1.0)?;
     l.config.fluid.viscosity = 1.0;
     l.config.tail = None;
+    l.config.actuation = None;
     l.config.wall = Some(crate::hydro::bem::swimmer::WallSpec {
         normal,
         distance: 0.5 * (1.0 + gap),
@@ -80,6 +85,7 @@ pub fn sphere_in_sealed_tube(lambda: f64) -> Result<(Loaded, Vec<Check>)> {
     let mut l = body_case(1.0)?;
     l.config.fluid.viscosity = 1.0;
     l.config.tail = None;
+    l.config.actuation = None;
     let r = 0.5 / lambda;
     l.config.channel = Some(crate::hydro::bem::swimmer::ChannelSpec {
         diameter: 2.0 * r,
@@ -380,7 +386,7 @@ pub fn error_zoo(quick: bool, progress: &dyn Progress) -> Result<ZooReport> {
         // discretisation; Haberman & Sayre's reflection formula is 1.3 %
         // low at this a/R).
         let (l, checks) = sphere_in_sealed_tube(0.5)?;
-        for g in [estimate, tol(super::close_approach::TUBE_TOL)] {
+        for g in [estimate, tol(TUBE_TOL)] {
             let r = error_bars::resistance(&l, &o, Part::Body, 0.0, &g, progress)?;
             rows.push(row(
                 "sphere in a sealed tube, a/R = 0.5",

@@ -229,10 +229,15 @@ impl Helix {
     }
 
     /// Distance from `x` to the centerline at tail phase `psi`:
-    /// `min_s |x − P(s)|` over `s ∈ [0, L]` (32 samples per wavelength and
-    /// at least 64, then golden-section search about the nearest). The
-    /// tube's surface (round ends) is this minus `r_t`.
+    /// `min_s |x − P(s)|` over `s ∈ [0, L]` (as [`Helix::nearest`]).
     pub fn centerline_distance(&self, x: &Vector3<f64>, psi: f64) -> f64 {
+        self.nearest(x, psi).1
+    }
+
+    /// The centreline's point nearest `x` at tail phase `psi`: `(s, |x −
+    /// P(s)|)` minimising over `s ∈ [0, L]` (32 samples per wavelength and
+    /// at least 64, then golden-section search about the nearest sample).
+    pub fn nearest(&self, x: &Vector3<f64>, psi: f64) -> (f64, f64) {
         let n = ((32.0 * self.waves()).ceil() as usize).clamp(64, 1 << 16);
         let d = |s: f64| (x - self.position(s, psi)).norm();
         let ds = self.length / n as f64;
@@ -256,7 +261,52 @@ impl Helix {
                 lo = m1;
             }
         }
-        best.min(d(0.5 * (lo + hi)))
+        // The search's bracket shrinks to 7e-11 of a sample spacing: a
+        // minimum at an end lands within that of it and is snapped there.
+        let snap = 1e-9 * self.length;
+        let s = match 0.5 * (lo + hi) {
+            s if s < snap => 0.0,
+            s if s > self.length - snap => self.length,
+            s => s,
+        };
+        let v = d(s);
+        if v <= best {
+            (s, v)
+        } else {
+            (ds * ib as f64, best)
+        }
+    }
+
+    /// Whether the tube's cap at the start (`at_end` false) or at `s = L`
+    /// closes the ramp piece: the start whenever there is a ramp, the end
+    /// only when the ramp is the whole tail (the caps then take that
+    /// piece's tangent, as its rings do).
+    pub fn cap_on_ramp(&self, at_end: bool) -> bool {
+        let sr = self.ramp_length();
+        if at_end { sr >= self.length } else { sr > 0.0 }
+    }
+
+    /// Distance from `x` (outside the tube) to the tube's surface at tail
+    /// phase `psi`: the centreline distance less `r_t` where the nearest
+    /// centreline point is inside `(0, L)` or the ends are round; beyond a
+    /// flat end, the distance to its disk, `√(max(ρ − r_t, 0)² + a²)` with
+    /// `a` the distance past the end's plane along its tangent and `ρ` the
+    /// distance from its axis (exact for the straight tube the end closes).
+    pub fn surface_distance(&self, x: &Vector3<f64>, psi: f64) -> f64 {
+        let (s, d) = self.nearest(x, psi);
+        let at_end = s >= self.length;
+        if self.end == TubeEnd::Round || (s > 0.0 && !at_end) {
+            return d - self.radius;
+        }
+        let t = self.tangent_on(s, psi, self.cap_on_ramp(at_end));
+        let w = x - self.position(s, psi);
+        let along = w.dot(&t);
+        let past = if at_end { along } else { -along };
+        if past <= 0.0 {
+            return d - self.radius;
+        }
+        let rho = (w - t * along).norm();
+        (rho - self.radius).max(0.0).hypot(past)
     }
 
     /// Unit tangent at `s` of the piece `[0, s_r]` (`ramp`) or `[s_r, L]`,

@@ -157,7 +157,7 @@ pub fn refine<T>(
     for &r in &first[1..] {
         if !fits(r)? {
             return Err(crate::error::Error::TooLarge(format!(
-                "the error estimate's mesh refine {r:.4} does not fit in the memory limit (see --dry-run)"
+                "the error estimate's mesh refine {r:.4} does not fit in the memory limit or the fast solve's range (see --dry-run)"
             )));
         }
     }
@@ -205,7 +205,7 @@ pub fn refine<T>(
                     false
                 } else {
                     stopped = Some(format!(
-                        "the next mesh (refine {next:.4}) does not fit in the memory limit"
+                        "the next mesh (refine {next:.4}) does not fit in the memory limit or the fast solve's range (see --dry-run)"
                     ));
                     true
                 }

@@ -11,7 +11,14 @@
 //! `d₂ = q₃ − q₂`, the observed order `p` from
 //! `|d₁|/|d₂| = (h₁ᵖ − h₂ᵖ)/(h₂ᵖ − h₃ᵖ)` (solved by bisection; with equal
 //! ratios `ρ` it is `ln(|d₁|/|d₂|)/ln ρ`), and the error of the finest
-//! answer `|q₃ − q*| ≈ |d₂| h₃ᵖ/(h₂ᵖ − h₃ᵖ)`.
+//! answer `|q₃ − q*| ≈ |d₂| h₃ᵗ/(h₂ᵗ − h₃ᵗ)` with `t = min(p, p₀)`, `p₀`
+//! the method's nominal order ([`NOMINAL_ORDER`]): a sequence that looks
+//! faster than the method is not trusted to be (the observed order is
+//! limited to the formal one in forming the band: Oberkampf & Roy 2010,
+//! *Verification and Validation in Scientific Computing*, ch. 8). Meshes graded toward a gap change by whole cuts from one
+//! refinement to the next, and such a sequence can show an order of 4–5
+//! by accident: a sphere 0.01 radii from a wall, observed 4.6, was 2.2
+//! times its estimate with it and 0.8 times it at `p₀ = 2`.
 //!
 //! A quantity is a group of numbers (a vector, a matrix, a scalar); the
 //! order is taken from the group's Euclidean norms, so that components
@@ -29,25 +36,27 @@
 //! then the estimate is `max(|d₁|, |d₂|)/(ρ₃₂^{p₀} − 1)` per component,
 //! `ρ₃₂ = h₂/h₃` and `p₀` = [`NOMINAL_ORDER`] — the error a sequence
 //! converging at the method's nominal order would leave after changes as
-//! large as the larger of the two seen. A group whose changes are all at
+//! large as the larger of the two seen — except where the changes grow in
+//! one direction (`|d₂| ≥ |d₁|`, `d₁·d₂ > 0`): the mesh is not yet
+//! resolving what the answer depends on, and the band takes the first
+//! order ([`GROWING_ORDER`]) instead. Measured: the base case's lateral HI
+//! coefficient Υ_T,yz changes by 5e-5, 4.3e-4 and 9.2e-4 from mesh 1 to
+//! 1.25, 1.5625 and 1.95 (and 2.3e-3 on to 2.93); at 1.5625 it was 2.7
+//! times the nominal-order band away from a mesh ×3 solve, 1.2 times the
+//! first-order one. A group whose changes are all at
 //! the solver's round-off ([`FLOOR`], [`Basis::Floor`]) has that floor as its error.
 
 //!
-//! **What it sees, and what it does not (measured 2026-12-18).** The
-//! estimate sees only the error that shrinks under refinement. Panel
-//! integrals choose their Gauss rule by fixed ratios of distance to panel
-//! size ([`crate::hydro::bem::NEAR`]), so their error does not shrink; it
-//! must stay well below the discretisation's. With the one-point far rule
-//! the solver used before, it did not (the sphere's translation error grew
-//! from 1.3e-8 to 3.8e-5 between meshes 1.5625 and 2; the 5:1 spheroid's
-//! stayed at 6–9e-5), and the estimate missed it by up to 12×; without it
-//! the zoo of `heliswim validate --error-bars` (sphere, prolate spheroids
-//! 2:1 and 5:1, sphere beside a wall, the base case's HI coefficients
-//! against a mesh ×3 solve) has actual errors 0.43–1.64 times the
-//! estimate. An answer that depends on the quadrature tiers themselves is
-//! outside what refinement measures: the robots in their narrow open
-//! channel move 11 % between tier ratios — their estimate flags them
-//! anyway (a 26 % bar on the speed; see the README).
+//! **What it sees, and what it does not.** The estimate sees only the
+//! error that shrinks under refinement. Panel integrals are computed to a
+//! fixed tolerance ([`crate::hydro::bem::quadrature`], 1e-7 per integral)
+//! whatever the panel size, so their error stays below the
+//! discretisation's instead of hiding from it (the fixed distance tiers
+//! before 2026-12-23 did not: the zoo's sphere at 0.02 radii from a wall
+//! was 62 % off with a 33 % bar). A gap closer than the mesh resolves is
+//! not estimated at all: it is refused ([`crate::hydro::bem::clearance`]).
+//! The zoo of `heliswim validate --error-bars` measures the estimate
+//! against exact and independent answers, row by row.
 //!
 //! The driver ([`refine`]) solves the three meshes of [`start`], estimates,
 //! and (with a tolerance) refines by [`RATIO`] until every quantity's
@@ -72,6 +81,10 @@ pub const RATIO: f64 = 1.25;
 /// size (flat panels, collocation at centroids: second order, measured by
 /// `tests/bem.rs`'s refinement study).
 pub const NOMINAL_ORDER: f64 = 2.0;
+
+/// The order of the guard's band where the changes grow (see the guard):
+/// the slowest rate a mesh still resolving its geometry shows.
+pub const GROWING_ORDER: f64 = 1.0;
 
 /// Observed orders outside this range are not trusted (see the guard).
 pub const ORDER_RANGE: (f64, f64) = (0.5, 6.0);
@@ -162,7 +175,8 @@ pub fn estimate(r: [f64; 3], q: [&[f64]; 3]) -> GroupEstimate {
     };
     match order {
         Some(p) => {
-            let factor = h[2].powf(p) / (h[1].powf(p) - h[2].powf(p));
+            let t = p.min(NOMINAL_ORDER);
+            let factor = h[2].powf(t) / (h[1].powf(t) - h[2].powf(t));
             GroupEstimate {
                 error: d2.iter().map(|d| d.abs() * factor).collect(),
                 order: Some(p),
@@ -171,7 +185,13 @@ pub fn estimate(r: [f64; 3], q: [&[f64]; 3]) -> GroupEstimate {
         }
         None => {
             let rho = h[1] / h[2];
-            let factor = 1.0 / (rho.powf(NOMINAL_ORDER) - 1.0);
+            let growing = dot > 0.0 && n2 >= n1;
+            let p0 = if growing {
+                GROWING_ORDER
+            } else {
+                NOMINAL_ORDER
+            };
+            let factor = 1.0 / (rho.powf(p0) - 1.0);
             GroupEstimate {
                 error: d1
                     .iter()
@@ -189,8 +209,9 @@ pub fn estimate(r: [f64; 3], q: [&[f64]; 3]) -> GroupEstimate {
 mod tests {
     use super::*;
 
-    /// `q(h) = q* + C hᵖ` exactly: the estimate is the exact error, and the
-    /// order the exact order, for equal and unequal ratios.
+    /// `q(h) = q* + C hᵖ` exactly: the order is the exact order, for equal
+    /// and unequal ratios, and the estimate the exact error up to the
+    /// nominal order; above it, the nominal order's larger estimate.
     #[test]
     fn a_power_law_sequence_is_estimated_exactly() {
         for (r, p) in [
@@ -210,8 +231,17 @@ mod tests {
             // Bisection to 2⁻¹⁰⁰ of the range: the order to round-off.
             assert!((e.order.unwrap() - p).abs() < 1e-9, "{e:?}");
             let exact = [0.3 * (1.0 / r[2]).powf(p), 0.1 * (1.0 / r[2]).powf(p)];
-            for (x, y) in e.error.iter().zip(exact) {
-                assert!((x - y).abs() < 1e-9 * y, "{e:?} against {exact:?}");
+            // Above the nominal order: |d₂| h₃²/(h₂² − h₃²).
+            let t = p.min(NOMINAL_ORDER);
+            let (h2, h3) = (1.0 / r[1], 1.0 / r[2]);
+            let band = h3.powf(t) / (h2.powf(t) - h3.powf(t));
+            for ((x, y), d2) in e.error.iter().zip(exact).zip([c[0] - b[0], c[1] - b[1]]) {
+                let expect = d2.abs() * band;
+                assert!((x - expect).abs() < 1e-9 * expect, "{e:?} against {expect}");
+                assert!(*x >= y * (1.0 - 1e-9), "{e:?} below the exact {y}");
+                if p <= NOMINAL_ORDER {
+                    assert!((x - y).abs() < 1e-9 * y, "{e:?} against {exact:?}");
+                }
             }
         }
     }
@@ -228,11 +258,13 @@ mod tests {
         assert!((e.error[0] - 5e-4 / 0.5625).abs() < 1e-15, "{e:?}");
     }
 
-    /// Changes that grow, and changes at round-off.
+    /// Changes that grow (band at the first order: 2e-3/(1.25 − 1)), and
+    /// changes at round-off.
     #[test]
     fn growing_changes_are_guarded_and_round_off_is_the_floor() {
         let e = estimate([1.0, 1.25, 1.5625], [&[1.0], &[1.001], &[1.003]]);
         assert_eq!(e.basis, Basis::Guarded);
+        assert!((e.error[0] - 2e-3 / 0.25).abs() < 1e-12, "{e:?}");
         let e = estimate([1.0, 1.25, 1.5625], [&[1.0], &[1.0 + 1e-14], &[1.0]]);
         assert_eq!(e.basis, Basis::Floor);
         assert!((e.error[0] - FLOOR).abs() < 1e-20);

@@ -151,14 +151,6 @@ impl Patch for TubePatch {
     }
 }
 
-/// Whether the tube's end cap (`at_end`: at `s = L`) closes the ramp piece:
-/// the start whenever there is a ramp, the end only when the ramp is the
-/// whole tail (the caps then take that piece's tangent, as its rings do).
-fn cap_on_ramp(h: &Helix, at_end: bool) -> bool {
-    let sr = h.ramp_length();
-    if at_end { sr >= h.length } else { sr > 0.0 }
-}
-
 /// Panel aspect ratio at the ramp's kink (see [`TubePatch`]).
 const KINK_ASPECT: f64 = 0.25;
 
@@ -182,7 +174,7 @@ impl Patch for CapPatch {
             &self.helix,
             s,
             self.psi,
-            cap_on_ramp(&self.helix, self.at_end),
+            self.helix.cap_on_ramp(self.at_end),
         );
         let dir = if self.at_end { t } else { -t };
         let r = self.helix.radius;
@@ -222,7 +214,7 @@ impl Patch for DiskCapPatch {
             &self.helix,
             s,
             self.psi,
-            cap_on_ramp(&self.helix, self.at_end),
+            self.helix.cap_on_ramp(self.at_end),
         );
         let rho = self.helix.radius - u;
         [self.helix.position(s, self.psi), e1 * rho, e2 * rho]
@@ -407,6 +399,53 @@ impl Patch for DiskPatch {
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    /// [`Helix::surface_distance`] against the nearest of a dense sampling
+    /// of the meshed tube (20×20 Gauss points on cells of r_t/4: spacing
+    /// ~r_t/80, the nearest to a disk's centre ~1e-3 r_t from it, so the
+    /// sampled minimum is high by well under 1e-3 r_t at the targets' d ≥
+    /// 0.05 r_t; the bar), for targets beside the tube, past each end
+    /// along its tangent, and off each end's rim, with round and flat ends
+    /// and a ramp (whose tangent tilts the start's disk).
+    #[test]
+    fn tube_surface_distance_matches_the_meshed_tube() {
+        use crate::geometry::{Handedness, Helix, TubeEnd};
+        for end in [TubeEnd::Round, TubeEnd::Flat] {
+            let h = Helix::new(0.3, 1.0, 2.0, 0.08, Handedness::Left, 0.25, 0.4)
+                .unwrap()
+                .with_end(end);
+            let r = h.radius;
+            let mut pts = Vec::new();
+            for c in tail_cells(&h, 0.3, r / 4.0, 1.0) {
+                c.gauss(&c.rect(), 20, &mut pts);
+            }
+            let sampled = |x: &Vector3<f64>| {
+                pts.iter()
+                    .map(|(p, _)| (x - p).norm())
+                    .fold(f64::INFINITY, f64::min)
+            };
+            let mut targets = Vec::new();
+            for (s, at_end) in [(0.0, false), (h.length, true)] {
+                let t = h.tangent_on(s, 0.3, h.cap_on_ramp(at_end));
+                let out = if at_end { t } else { -t };
+                let (_, e1, _) = tube_frame_on(&h, s, 0.3, h.cap_on_ramp(at_end));
+                let p = h.position(s, 0.3);
+                let past = |a: f64| out * (h.end_reach() + a * r);
+                targets.push(p + past(0.5));
+                targets.push(p + past(0.3) + e1 * (1.4 * r));
+                targets.push(p + past(0.05) + e1 * (1.2 * r));
+            }
+            let (_, e1, _) = tube_frame_on(&h, 1.0, 0.3, false);
+            targets.push(h.position(1.0, 0.3) + e1 * (1.5 * r));
+            for x in &targets {
+                let (d, s) = (h.surface_distance(x, 0.3), sampled(x));
+                assert!(
+                    d > 0.0 && (d - s).abs() < 1e-3 * r,
+                    "{end:?} at {x:?}: {d} vs sampled {s}"
+                );
+            }
+        }
+    }
 
     #[test]
     fn spheroid_area_is_exact() {

@@ -40,37 +40,58 @@ pub fn resolved_ratio(mesh: &MeshOptions) -> f64 {
     mesh.gap_ratio / mesh.refine
 }
 
+/// What bounds a graded mesh's panel count ([`most_panels`]).
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum Bound {
+    /// The memory limit: the plan of one more panel does not fit; it
+    /// needs these bytes.
+    Memory(u64),
+    /// The fast solve's known range ([`GRADED_UNKNOWNS`]).
+    FastSolve,
+}
+
 /// How the swimmer's cells are cut toward its gaps: at
 /// [`resolved_ratio`], down to [`MIN_CELL`] of the body, to at most
-/// [`most_panels`] (`uniform` panels before cutting).
+/// [`most_panels`] (`uniform` panels before cutting), with what bounds it.
 pub fn grading(
     mesh: &MeshOptions,
     swimmer: &Swimmer,
     rhs: usize,
     wall_share: f64,
     uniform: usize,
-) -> Grading {
-    Grading {
+) -> (Grading, Bound) {
+    let (max_cells, bound) = most_panels(mesh.solver, rhs, wall_share, uniform);
+    let g = Grading {
         ratio: resolved_ratio(mesh),
         min_size: MIN_CELL * swimmer.body.equatorial_diameter(),
-        max_cells: most_panels(mesh.solver, rhs, wall_share, uniform),
-    }
+        max_cells,
+    };
+    (g, bound)
 }
 
-/// The most panels a mesh may be cut into toward its gaps: as many as a
-/// solve by `solver` (`wall_share` of them on a channel wall, which
-/// decides the automatic solver) with `rhs` right-hand sides fits in the
-/// memory limit, and where that solve is the fast one, no more than it is
-/// known to converge on ([`GRADED_UNKNOWNS`]) unless the mesh had more
-/// before any cut (`uniform`).
-pub fn most_panels(solver: Solver, rhs: usize, wall_share: f64, uniform: usize) -> usize {
+/// The most panels a mesh may be cut into toward its gaps, and what bounds
+/// it: as many as a solve by `solver` (`wall_share` of them on a channel
+/// wall, which decides the automatic solver) with `rhs` right-hand sides
+/// fits in the memory limit, and where that solve is the fast one, no more
+/// than it is known to converge on ([`GRADED_UNKNOWNS`]) — unless the mesh
+/// asked for had a third of that before any cut (`uniform`): a mesh
+/// refined that far on purpose is solved as before, and GMRES says if it
+/// does not converge.
+pub fn most_panels(solver: Solver, rhs: usize, wall_share: f64, uniform: usize) -> (usize, Bound) {
     let memory = fitting_panels(solver, rhs, wall_share);
     let fast = solver.is_fast(memory, (memory as f64 * wall_share) as usize);
-    if fast {
-        memory.min((GRADED_UNKNOWNS / 3).max(uniform))
-    } else {
-        memory
+    if fast && uniform < GRADED_UNKNOWNS / 3 && memory > GRADED_UNKNOWNS / 3 {
+        return (GRADED_UNKNOWNS / 3, Bound::FastSolve);
     }
+    let need = memory_need(solver, memory.saturating_add(1), rhs, wall_share);
+    (memory, Bound::Memory(need))
+}
+
+/// The memory of a solve by `solver` of `panels` panels (`wall_share` of
+/// them on a channel wall) with `rhs` right-hand sides.
+pub fn memory_need(solver: Solver, panels: usize, rhs: usize, wall_share: f64) -> u64 {
+    let w = (panels as f64 * wall_share.clamp(0.0, 1.0)) as usize;
+    ResourcePlan::for_solver(solver, [panels - w, 0, w], rhs).memory_bytes
 }
 
 /// The most unknowns at which the fast solve (first-kind single layer,
@@ -86,10 +107,7 @@ pub const GRADED_UNKNOWNS: usize = 60_000;
 /// The most panels whose solve by `solver` (`wall_share` of them on a
 /// channel wall) with `rhs` right-hand sides fits in the memory limit.
 pub fn fitting_panels(solver: Solver, rhs: usize, wall_share: f64) -> usize {
-    let fits = |n: usize| {
-        let w = (n as f64 * wall_share.clamp(0.0, 1.0)) as usize;
-        ResourcePlan::for_solver(solver, [n - w, 0, w], rhs).memory_bytes <= limit().0
-    };
+    let fits = |n: usize| memory_need(solver, n, rhs, wall_share) <= limit().0;
     let (mut lo, mut hi) = (1usize, MAX_PANELS);
     if fits(hi) {
         return hi;
@@ -119,26 +137,33 @@ fn describe(g: &Gap, names: &[&'static str]) -> String {
     )
 }
 
-/// The refusal of a mesh whose grading would need more panels than fit
-/// (`roles`: the graded surfaces, in order).
-pub fn too_many(e: TooManyCells, roles: &[Role], mesh: &MeshOptions, g: &Grading) -> Error {
+/// The refusal of a mesh whose grading would need more panels than its
+/// bound allows (`roles`: the graded surfaces, in order).
+pub fn too_many(
+    e: TooManyCells,
+    roles: &[Role],
+    mesh: &MeshOptions,
+    g: &Grading,
+    b: Bound,
+) -> Error {
     let names: Vec<&'static str> = roles.iter().map(|r| r.name()).collect();
     let what = e
         .gap
         .map_or_else(|| "the surfaces".to_string(), |g| describe(&g, &names));
-    let fits = fitting_panels(mesh.solver, 1, 0.0);
-    let why = if g.max_cells < fits {
-        format!("the most the fast solve is known to converge on ({GRADED_UNKNOWNS} unknowns)")
-    } else {
-        format!(
-            "the most that fit in {} ({}) with mesh.solver = {}",
+    let why = match b {
+        Bound::FastSolve => {
+            format!("the most the fast solve is known to converge on ({GRADED_UNKNOWNS} unknowns);")
+        }
+        Bound::Memory(need) => format!(
+            "whose solve with mesh.solver = {} needs about {}, above the limit of {} ({}); raise --max-memory if the machine has it, or",
+            mesh.solver.name(),
+            human_bytes(need),
             human_bytes(limit().0),
             limit().1,
-            mesh.solver.name()
-        )
+        ),
     };
     Error::TooLarge(format!(
-        "resolving the gap between {what} needs panels of at most mesh.gap_ratio/mesh.refine = {} of the local gap: more than {} panels, {why}; widen the gap, or coarsen mesh.gap_ratio or mesh.refine (less accurate: their error bars say how much)",
+        "resolving the gap between {what} needs panels of at most mesh.gap_ratio/mesh.refine = {} of the local gap: more than {} panels, {why} widen the gap, or coarsen mesh.gap_ratio or mesh.refine (less accurate: their error bars say how much)",
         num(g.ratio),
         g.max_cells,
     ))
@@ -178,6 +203,12 @@ pub fn check(surfaces: &[Measured<'_>], plane: Option<&PlaneWall>, ratio: f64) -
         return Ok(());
     }
     let names: Vec<&'static str> = surfaces.iter().map(|(n, _, _)| *n).collect();
+    if g.distance <= 0.0 {
+        return Err(Error::Contact(format!(
+            "{} touch or cross: rigid surfaces cannot overlap",
+            describe(&g, &names)
+        )));
+    }
     Err(Error::Contact(format!(
         "{} closed below what the mesh resolves: a panel of size {} is {} of its gap, above mesh.gap_ratio/mesh.refine = {} (this panel resolves gaps down to {}); refine the mesh (mesh.refine) to go closer",
         describe(&g, &names),

@@ -506,7 +506,7 @@ pub fn check_positive(diag: &dyn Fn(usize) -> f64, meshed: &[bool]) -> Result<()
         }
         for i in 6 * k..6 * k + 6 {
             let d = diag(i);
-            if !(d > 0.0) {
+            if d.is_nan() || d <= 0.0 {
                 return Err(Error::Singular(format!(
                     "the boundary-integral resistance has a non-positive diagonal entry ({}, row {i}): the mesh does not resolve the scene (surfaces closer than its panels?); refine the mesh",
                     crate::error::num(d)

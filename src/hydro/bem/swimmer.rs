@@ -6,13 +6,13 @@ use super::{Oseen, PlaneWall, Role, Scene, Surface, Symmetry, clearance};
 pub use crate::config::{ChannelSpec, MeshOptions, WallSpec};
 use crate::error::{Error, Result, positive};
 use crate::geometry::Swimmer;
-use crate::geometry::mesh::grading::{Graded, toward_gaps};
+use crate::geometry::mesh::grading::{Distance, Graded, toward_gaps};
 use crate::geometry::mesh::{
     Cell, CylinderPatch, DiskPatch, Patch, body_cells, body_panel_count, build, cells, panel_count,
     tail_cells, tail_panel_count,
 };
 use crate::hydro::{Configuration, GrandResistance, Hydrodynamics, Matrix12, rot_x};
-use nalgebra::Matrix3;
+use nalgebra::{Matrix3, Vector3};
 use std::sync::Arc;
 
 impl WallSpec {
@@ -113,10 +113,26 @@ pub fn scene_for(
         &[Role::Body, Role::Tail],
         12,
         scope,
+        Purpose::Solve,
     )?;
     d.plan(mesh.solver, 12).check()?;
     Ok(scene_of(d.build(), mesh, channel))
 }
+
+/// Whether drafts are cut to be solved, or only counted for a plan.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum Purpose {
+    /// Cut within what the solve can hold (a mesh beyond it is refused
+    /// while cutting).
+    Solve,
+    /// Cut up to [`PLAN_SLACK`] times past what fits in memory, so that a
+    /// plan (`--dry-run`, a stepper's check) says by how much a request is
+    /// over instead of refusing to count it.
+    Count,
+}
+
+/// How far past the memory bound a plan still counts a graded mesh.
+pub const PLAN_SLACK: usize = 8;
 
 /// What a mesh is made for: one placement of the swimmer in its
 /// surroundings, or a run that moves it through them.
@@ -266,6 +282,7 @@ pub fn moving_counts(
         &[Role::Body, Role::Tail],
         12,
         Scope::Moving,
+        Purpose::Count,
     )?;
     Ok(d.counts())
 }
@@ -280,7 +297,17 @@ pub fn plan_near(
     parts: &[Role],
     rhs: usize,
 ) -> Result<ResourcePlan> {
-    let d = drafts(swimmer, mesh, channel, plane, 0.0, parts, rhs, Scope::Fixed)?;
+    let d = drafts(
+        swimmer,
+        mesh,
+        channel,
+        plane,
+        0.0,
+        parts,
+        rhs,
+        Scope::Fixed,
+        Purpose::Count,
+    )?;
     Ok(d.plan(mesh.solver, rhs))
 }
 
@@ -360,7 +387,11 @@ fn uniform_counts(swimmer: &Swimmer, mesh: &MeshOptions, l: &Layout) -> Result<[
 /// the channel's wall (if any), graded toward each other and toward the
 /// plane wall `plane` (if any) at `mesh.gap_ratio / mesh.refine`
 /// ([`crate::hydro::bem::clearance`]); refused when the grading needs more
-/// panels than a solve with `rhs` right-hand sides can hold.
+/// panels than a solve with `rhs` right-hand sides can hold (to be only
+/// counted, [`PLAN_SLACK`] times what fits in memory). A mesh whose
+/// uniform cells already do not fit is not cut: its plan, counted as it
+/// is, is refused by the caller's check with the memory estimate (a dry
+/// run prints it).
 #[allow(clippy::too_many_arguments)]
 pub fn drafts(
     swimmer: &Swimmer,
@@ -371,9 +402,66 @@ pub fn drafts(
     parts: &[Role],
     rhs: usize,
     scope: Scope,
+    purpose: Purpose,
 ) -> Result<Drafts> {
     let l = layout(swimmer, mesh, channel, scope)?;
     let [nb, nt, nw] = uniform_counts(swimmer, mesh, &l)?;
+    let sealed = channel.is_some_and(|c| c.capped);
+    let open = if sealed { 0 } else { nw };
+    let kept = |r: Role, n: usize| if parts.contains(&r) { n } else { 0 };
+    let uniform = [kept(Role::Body, nb), kept(Role::Tail, nt), nw];
+    let uniform_fits = ResourcePlan::for_solver_with(mesh.solver, uniform, rhs, open).memory_bytes
+        <= super::plan::limit().0;
+    let mut surfaces = uniform_cells(swimmer, mesh, &l, psi, parts);
+    let graded = if uniform_fits {
+        // The share of the panels on an open channel's wall (it decides
+        // the automatic solver; a sealed channel's does not).
+        let wall_share = open as f64 / (nb + nt + nw).max(1) as f64;
+        let (mut grading, mut bound) =
+            clearance::grading(mesh, swimmer, rhs, wall_share, nb + nt + nw);
+        if purpose == Purpose::Count && matches!(bound, clearance::Bound::Memory(_)) {
+            grading.max_cells = grading.max_cells.saturating_mul(PLAN_SLACK).min(MAX_PANELS);
+            let over = grading.max_cells.saturating_add(1);
+            bound = clearance::Bound::Memory(clearance::memory_need(
+                mesh.solver,
+                over,
+                rhs,
+                wall_share,
+            ));
+        }
+        let roles: Vec<Role> = surfaces.iter().map(|(r, _)| *r).collect();
+        let mut cells: Vec<Vec<Cell>> = surfaces
+            .iter_mut()
+            .map(|(_, c)| std::mem::take(c))
+            .collect();
+        let shapes = Shapes::new(swimmer, &l, psi);
+        let exact: Vec<Option<Distance<'_>>> = roles.iter().map(|r| shapes.of(*r)).collect();
+        let height = |x: &Vector3<f64>| plane.map_or(f64::INFINITY, |w| w.height(x));
+        let graded = toward_gaps(&mut cells, &exact, &height, &grading)
+            .map_err(|e| clearance::too_many(e, &roles, mesh, &grading, bound))?;
+        for ((_, c), g) in surfaces.iter_mut().zip(cells) {
+            *c = g;
+        }
+        graded
+    } else {
+        Graded::default()
+    };
+    Ok(Drafts {
+        surfaces,
+        graded,
+        sealed,
+    })
+}
+
+/// The uniform cells of the parts `parts` (body, tail at phase `psi`) and
+/// of the channel's wall in layout `l`, in that order.
+fn uniform_cells(
+    swimmer: &Swimmer,
+    mesh: &MeshOptions,
+    l: &Layout,
+    psi: f64,
+    parts: &[Role],
+) -> Vec<(Role, Vec<Cell>)> {
     let mut surfaces: Vec<(Role, Vec<Cell>)> = Vec::new();
     if parts.contains(&Role::Body) {
         surfaces.push((Role::Body, body_cells(&swimmer.body, l.hb)));
@@ -396,64 +484,51 @@ pub fn drafts(
         }
         surfaces.push((Role::ChannelWall, wall));
     }
-    // The share of the panels on an open channel's wall (it decides the
-    // automatic solver; a sealed channel's does not).
-    let open = if channel.is_some_and(|c| c.capped) {
-        0
-    } else {
-        nw
-    };
-    let wall_share = open as f64 / (nb + nt + nw).max(1) as f64;
-    let grading = clearance::grading(mesh, swimmer, rhs, wall_share, nb + nt + nw);
-    let mut cells_only: Vec<Vec<Cell>> = surfaces
-        .iter_mut()
-        .map(|(_, c)| std::mem::take(c))
-        .collect();
-    let height = |x: &nalgebra::Vector3<f64>| plane.map_or(f64::INFINITY, |w| w.height(x));
-    let roles: Vec<Role> = surfaces.iter().map(|(r, _)| *r).collect();
-    // Each surface's exact distance, so that the others are cut against its
-    // true shape: the body's profile, the tail's centreline less its
-    // radius, the channel's cylinder (and its ends, when sealed).
-    let body = |x: &nalgebra::Vector3<f64>| swimmer.body.surface_distance(x);
-    let tail = swimmer.tail.as_ref();
-    let tube = |x: &nalgebra::Vector3<f64>| {
-        tail.map_or(f64::INFINITY, |t| t.centerline_distance(x, psi) - t.radius)
-    };
-    let wall_shape = l.wall.as_ref().map(|(cyl, _, disks)| {
-        let ends: Vec<f64> = disks.iter().map(|(d, _)| d.x).collect();
-        (cyl.radius, cyl.offset, ends)
-    });
-    let channel_distance = |x: &nalgebra::Vector3<f64>| {
-        wall_shape
-            .as_ref()
-            .map_or(f64::INFINITY, |(r, (y0, z0), ends)| {
-                let rho = (x.y - y0).hypot(x.z - z0);
-                ends.iter().fold(r - rho, |m, e| m.min((x.x - e).abs()))
-            })
-    };
-    let exact: Vec<Option<crate::geometry::mesh::grading::Distance<'_>>> = roles
-        .iter()
-        .map(
-            |r| -> Option<crate::geometry::mesh::grading::Distance<'_>> {
-                match r {
-                    Role::Body => Some(&body),
-                    Role::Tail => Some(&tube),
-                    Role::ChannelWall => Some(&channel_distance),
-                    Role::Obstacle => None,
-                }
-            },
-        )
-        .collect();
-    let graded = toward_gaps(&mut cells_only, &exact, &height, &grading)
-        .map_err(|e| clearance::too_many(e, &roles, mesh, &grading))?;
-    for ((_, c), g) in surfaces.iter_mut().zip(cells_only) {
-        *c = g;
+    surfaces
+}
+
+/// The exact distance functions of a scene's surfaces, so that each is cut
+/// against the others' true shape: the body's profile, the tail's tube
+/// (round or flat ends), the channel's cylinder (and its ends, when
+/// sealed).
+struct Shapes<'a> {
+    body: DistanceFn<'a>,
+    tail: DistanceFn<'a>,
+    channel: DistanceFn<'a>,
+}
+
+/// An owned distance function (see [`Distance`]).
+type DistanceFn<'a> = Box<dyn Fn(&Vector3<f64>) -> f64 + Sync + 'a>;
+
+impl<'a> Shapes<'a> {
+    fn new(swimmer: &'a Swimmer, l: &'a Layout, psi: f64) -> Self {
+        let tail = swimmer.tail.as_ref();
+        let wall = l.wall.as_ref().map(|(cyl, _, disks)| {
+            let ends: Vec<f64> = disks.iter().map(|(d, _)| d.x).collect();
+            (cyl.radius, cyl.offset, ends)
+        });
+        Shapes {
+            body: Box::new(|x| swimmer.body.surface_distance(x)),
+            tail: Box::new(move |x| tail.map_or(f64::INFINITY, |t| t.surface_distance(x, psi))),
+            channel: Box::new(move |x| {
+                wall.as_ref().map_or(f64::INFINITY, |(r, (y0, z0), ends)| {
+                    let rho = (x.y - y0).hypot(x.z - z0);
+                    ends.iter().fold(r - rho, |m, e| m.min((x.x - e).abs()))
+                })
+            }),
+        }
     }
-    Ok(Drafts {
-        surfaces,
-        graded,
-        sealed: channel.is_some_and(|c| c.capped),
-    })
+
+    /// The distance function of role `r` (none for an obstacle: measured by
+    /// its cells' balls).
+    fn of(&self, r: Role) -> Option<Distance<'_>> {
+        match r {
+            Role::Body => Some(&*self.body),
+            Role::Tail => Some(&*self.tail),
+            Role::ChannelWall => Some(&*self.channel),
+            Role::Obstacle => None,
+        }
+    }
 }
 
 /// Build the body, tail (at phase `psi`) and wall surfaces, in that order,
@@ -486,7 +561,17 @@ pub fn surfaces_near(
     parts: &[Role],
     rhs: usize,
 ) -> Result<Vec<Surface>> {
-    let d = drafts(swimmer, mesh, channel, plane, psi, parts, rhs, Scope::Fixed)?;
+    let d = drafts(
+        swimmer,
+        mesh,
+        channel,
+        plane,
+        psi,
+        parts,
+        rhs,
+        Scope::Fixed,
+        Purpose::Solve,
+    )?;
     d.plan(mesh.solver, rhs).check()?;
     Ok(d.build())
 }

@@ -205,36 +205,53 @@ mod tests {
     }
 
     #[test]
-    fn a_sphere_in_a_sealed_tube_converges_to_haberman_and_sayre_at_small_lambda() {
-        for (lam, bar) in [(0.1, 1e-3), (0.2, 1e-3)] {
-            let sphere = Body::sphere(1.0).unwrap();
+    fn a_sphere_in_a_sealed_tube_converges_and_matches_haberman_sayre_where_it_holds() {
+        let sphere = Body::sphere(1.0).unwrap();
+        for (lam, hs_bar) in [
+            (0.1, 1e-4),
+            (0.2, 2e-4),
+            (0.3, 2e-4),
+            (0.5, 0.02),
+            (0.7, 0.2),
+        ] {
             let r = 0.5 / lam;
-            let k = sealed_tube(&sphere, r, 16.0 * r, 1.0, &Resolution::default())
-                .unwrap()
-                .factor;
-            eprintln!("lam {lam}: K = {k}, HS {}", haberman(lam));
-            assert!((k / haberman(lam) - 1.0).abs() < bar, "{k}");
+            let len = 2.0 * (0.5 + 4.0 * r);
+            let at =
+                |k| sealed_tube(&sphere, r, len, 1.0, &Resolution::default().refined(k)).unwrap();
+            let (fine, finer) = (at(2), at(3));
+            // Converged: one more halving of every panel moves it by < 1e-7
+            // (measured ≤ 6e-10 up to a/R = 0.5, 2e-8 at 0.7).
+            assert!(
+                (fine.factor / finer.factor - 1.0).abs() < 1e-7,
+                "{fine:?} {finer:?}"
+            );
+            // Haberman & Sayre's formula: within 1.4e-4 of it up to a/R =
+            // 0.3 (measured 7e-5, 1.4e-4, 1.7e-4 low … high); at 0.5 and 0.7
+            // its truncated reflection series is 1.3 % and 13 % low.
+            let hs = haberman(lam);
+            assert!(
+                (hs / fine.factor - 1.0).abs() < hs_bar,
+                "a/R {lam}: K {} vs HS {hs}",
+                fine.factor
+            );
+            // Drag symmetric in the tube's direction; lateral drag exceeds free space.
+            assert!(fine.lateral_translation > 3.0 * PI && fine.factor > 1.0);
         }
+        // The ends: a tube 4 radii beyond the sphere and one 8 radii beyond
+        // agree (the fluid is at rest between; measured 1e-9 axial, 2e-8
+        // lateral at a/R = 0.5).
+        let (r, res) = (1.0, Resolution::default().refined(2));
+        let short = sealed_tube(&sphere, r, 9.0, 1.0, &res).unwrap();
+        let long = sealed_tube(&sphere, r, 17.0, 1.0, &res).unwrap();
+        assert!((short.factor / long.factor - 1.0).abs() < 1e-7);
+        assert!((short.lateral_translation / long.lateral_translation - 1.0).abs() < 1e-7);
     }
-}
-#[cfg(test)]
-mod probe {
-    use super::*;
+
     #[test]
-    fn probe_values() {
-        for lam in [0.1, 0.2, 0.3, 0.5, 0.7] {
-            let sphere = Body::sphere(1.0).unwrap();
-            let r = 0.5 / lam;
-            for d in [1.0, 2.0, 3.0, 4.0, 6.0, 8.0] {
-                let len = 2.0 * (0.5 + d * r);
-                let t =
-                    sealed_tube(&sphere, r, len, 1.0, &Resolution::default().refined(2)).unwrap();
-                eprintln!(
-                    "lam {lam} reach {d} R: K {:.12} lateral/6πa {:.12}",
-                    t.factor,
-                    t.lateral_translation / (3.0 * PI)
-                );
-            }
-        }
+    fn a_body_that_does_not_fit_is_refused() {
+        let sphere = Body::sphere(1.0).unwrap();
+        assert!(sealed_tube(&sphere, 0.5, 10.0, 1.0, &Resolution::default()).is_err());
+        assert!(sealed_tube(&sphere, 1.0, 0.9, 1.0, &Resolution::default()).is_err());
+        assert!(sealed_tube(&sphere, 1.0, 10.0, f64::NAN, &Resolution::default()).is_err());
     }
 }

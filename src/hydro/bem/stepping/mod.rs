@@ -512,9 +512,10 @@ impl Stepper {
                 let to_tail = |x: &Vector3<f64>| placed.tail_rot.transpose() * (x - placed.r);
                 let swimmer_distance = |x: &Vector3<f64>| {
                     let body = shape.body.surface_distance(&to_body(x));
-                    shape.tail.as_ref().map_or(body, |t| {
-                        body.min(t.centerline_distance(&to_tail(x), 0.0) - t.radius)
-                    })
+                    shape
+                        .tail
+                        .as_ref()
+                        .map_or(body, |t| body.min(t.surface_distance(&to_tail(x), 0.0)))
                 };
                 let channel_distance = |x: &Vector3<f64>| {
                     let rho = (x.y - c.axis.0).hypot(x.z - c.axis.1);
