@@ -707,19 +707,17 @@ fn swimmer_flow_field_is_rigid_inside_the_body_and_force_free_far_away() {
 fn time_stepping_stops_at_the_channel_end_and_keeps_what_it_computed() {
     use heliswim::geometry::mesh::body_surface;
     // The base case swims body-first (−x) at about 0.034 D per period; put
-    // the channel's −x end just ahead of the body's clearance margin.
+    // the channel's −x end 0.005 D ahead of the body's front panels (the
+    // run stops when a panel's ball leaves the channel).
     let mut config = heliswim::config::presets::get("base-case").unwrap().config;
     let p = Problem::from_config(&config, None).unwrap();
     let ch = p.channel.unwrap();
-    let probe =
-        heliswim::hydro::bem::stepping::ChannelStepper::new(&p.swimmer, p.viscosity, &p.mesh, &ch)
-            .unwrap();
     let hb = p.mesh.body_spacing * p.swimmer.body.equatorial_diameter() / p.mesh.refine;
     let lo = body_surface(&p.swimmer.body, hb)
         .iter()
         .map(|q| q.point.x - q.size)
         .fold(f64::INFINITY, f64::min);
-    let a = lo - probe.min_clearance - 0.005;
+    let a = lo - 0.005;
     config.channel.as_mut().unwrap().center = Some(a + 0.5 * ch.length);
     let input = app::load(
         &Source::Config(Box::new(config), "test".into()),
