@@ -282,35 +282,20 @@ mod tests {
         ]
     }
 
-    fn check<K: Kernel>(
-        kernel: &K,
-        p: &Panel,
-        fluid: &dyn Fn(&Vector3<f64>) -> bool,
-        bar: f64,
-    ) -> f64 {
-        let mut worst = 0.0f64;
+    fn check<K: Kernel>(kernel: &K, p: &Panel, fluid: &dyn Fn(&Vector3<f64>) -> bool, bar: f64) {
         for distance in [1e-3, 1e-2, 0.1, 0.3, 0.7, 1.0, 1.5, 3.0, 8.0, 25.0] {
-            for (ti, x) in targets(p, distance)
-                .into_iter()
-                .enumerate()
-                .filter(|(_, x)| fluid(x))
-            {
+            for x in targets(p, distance).into_iter().filter(|x| fluid(x)) {
                 let got = panel_integral(kernel, &x, p, false);
                 let want = reference(kernel, &x, p);
                 // Relative to the free Stokeslet's integral: a wall kernel
                 // vanishes at the wall, where its terms cancel.
                 let err = (got - want).norm() / reference(&Oseen, &x, p).norm();
-                worst = worst.max(err);
-                eprintln!("d {distance} t {ti} size {} err {err:e}", p.size);
-                if false {
-                    assert!(
-                        err < bar,
-                        "distance {distance} × size: relative error {err:e} ({got} vs {want})"
-                    );
-                }
+                assert!(
+                    err < bar,
+                    "distance {distance} × size: relative error {err:e} ({got} vs {want})"
+                );
             }
         }
-        worst
     }
 
     #[test]
