@@ -70,7 +70,7 @@ pub struct CloseApproachReport {
 fn cell(s: &Option<std::result::Result<Solved, String>>) -> String {
     match s {
         None => "| – | – | – | – |".into(),
-        Some(Err(e)) => format!("| refused | – | – | {} |", e.replace('|', "/")),
+        Some(Err(e)) => format!("| refused: {} | – | – | – |", e.replace('|', "/")),
         Some(Ok(s)) => format!(
             "| {:+.3} % | {:.3} %{} | {} | {:.1} |",
             100.0 * s.error,
