@@ -169,6 +169,20 @@ pub fn too_many(
     ))
 }
 
+/// Distance from `x`, inside a channel along `x` of radius `radius` about
+/// the axis `(y, z) = axis`, to its wall: the cylinder, and the end disks
+/// at `x = ends.0` and `x = ends.1` when it is sealed (`ends` given).
+pub fn channel_distance(
+    x: &Vector3<f64>,
+    radius: f64,
+    axis: (f64, f64),
+    ends: Option<(f64, f64)>,
+) -> f64 {
+    let rho = (x.y - axis.0).hypot(x.z - axis.1);
+    let to_ends = ends.map_or(f64::INFINITY, |(a, b)| (x.x - a).min(b - x.x));
+    (radius - rho).min(to_ends)
+}
+
 /// Balls (centre, size) of panels.
 pub fn balls(panels: &[&Panel]) -> Vec<(Vector3<f64>, f64)> {
     panels.iter().map(|p| (p.point, p.size)).collect()

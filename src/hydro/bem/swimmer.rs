@@ -504,16 +504,19 @@ impl<'a> Shapes<'a> {
     fn new(swimmer: &'a Swimmer, l: &'a Layout, psi: f64) -> Self {
         let tail = swimmer.tail.as_ref();
         let wall = l.wall.as_ref().map(|(cyl, _, disks)| {
-            let ends: Vec<f64> = disks.iter().map(|(d, _)| d.x).collect();
-            (cyl.radius, cyl.offset, ends)
+            let (a, b) = disks
+                .iter()
+                .fold((f64::INFINITY, f64::NEG_INFINITY), |(a, b), (d, _)| {
+                    (a.min(d.x), b.max(d.x))
+                });
+            (cyl.radius, cyl.offset, (a <= b).then_some((a, b)))
         });
         Shapes {
             body: Box::new(|x| swimmer.body.surface_distance(x)),
             tail: Box::new(move |x| tail.map_or(f64::INFINITY, |t| t.surface_distance(x, psi))),
             channel: Box::new(move |x| {
-                wall.as_ref().map_or(f64::INFINITY, |(r, (y0, z0), ends)| {
-                    let rho = (x.y - y0).hypot(x.z - z0);
-                    ends.iter().fold(r - rho, |m, e| m.min((x.x - e).abs()))
+                wall.map_or(f64::INFINITY, |(r, axis, ends)| {
+                    clearance::channel_distance(x, r, axis, ends)
                 })
             }),
         }

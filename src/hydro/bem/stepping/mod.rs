@@ -517,14 +517,9 @@ impl Stepper {
                         .as_ref()
                         .map_or(body, |t| body.min(t.surface_distance(&to_tail(x), 0.0)))
                 };
+                let sealed = c.capped.then_some((a, b));
                 let channel_distance = |x: &Vector3<f64>| {
-                    let rho = (x.y - c.axis.0).hypot(x.z - c.axis.1);
-                    let ends = if c.capped {
-                        (x.x - a).min(b - x.x)
-                    } else {
-                        f64::INFINITY
-                    };
-                    (c.radius - rho).min(ends)
+                    super::clearance::channel_distance(x, c.radius, c.axis, sealed)
                 };
                 let wall: Vec<&Panel> = c.panels.iter().collect();
                 super::clearance::check(
