@@ -379,3 +379,25 @@ fn the_orbit_search_follows_the_drift_to_the_wall() {
     .to_string();
     assert!(e.contains("--table"), "{e}");
 }
+
+#[test]
+fn a_one_period_run_near_the_wall_is_plotted_not_lost() {
+    // Issue #48, item 3: a one-period run's wall plot ("need at least two
+    // points") threw the finished run away; now the heading panel draws
+    // the period's turning as a step and the run returns with its plot.
+    let (l, out) = shared();
+    let input = Loaded {
+        config: table_config(l, out),
+        ..l.clone()
+    };
+    let plot = dir("one-period").join("wall.svg");
+    let req = heliswim::app::rft::TrajectoryRequest {
+        periods: 1,
+        plot: Some(plot.clone()),
+        ..Default::default()
+    };
+    let r = heliswim::app::rft::trajectory(&input, &req, &Silent).unwrap();
+    assert_eq!(r.written[1].as_ref(), Some(&plot));
+    let svg = std::fs::read_to_string(&plot).unwrap();
+    assert!(svg.contains("<svg") && svg.len() > 1000);
+}

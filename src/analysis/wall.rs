@@ -190,13 +190,18 @@ pub fn wall_series(
         .map(|s| (s.position.dot(&e1), s.position.dot(&e2)))
         .collect();
     let per = (traj.samples.len() - 1) / motion.periods.max(1);
+    // The turning per period is one number per period: drawn as a step over
+    // the period it belongs to, so a one-period run has a line (two points)
+    // rather than a lone point the plot cannot draw.
     let heading = motion
         .heading_per_period
         .iter()
         .enumerate()
-        .map(|(k, th)| {
-            let mid = 0.5 * (traj.samples[k * per].time + traj.samples[(k + 1) * per].time);
-            (mid, th * 1e3)
+        .flat_map(|(k, th)| {
+            [
+                (traj.samples[k * per].time, th * 1e3),
+                (traj.samples[(k + 1) * per].time, th * 1e3),
+            ]
         })
         .collect();
     let distance = traj
@@ -279,6 +284,12 @@ mod tests {
         assert!(wall_motion(&circling(4.0, 0.1, 16, 0), &wall, 16).is_none());
         let one = wall_motion(&circling(4.0, 0.1, 16, 1), &wall, 16).unwrap();
         assert!(one.turning_rate.is_none() && one.circling.starts_with("undetermined"));
+        // Issue #48: a one-period run's plot series each have a line to draw
+        // (the heading panel had one point, and the plot refused the run).
+        let t = circling(4.0, 0.1, 16, 1);
+        for s in wall_series(&t, &one, &wall) {
+            assert!(s.len() >= 2, "{s:?}");
+        }
         // A straight run along x spinning about it: no turning.
         let m = wall_motion(&circling(1e9, 0.0, 16, 4), &wall, 16).unwrap();
         assert_eq!((m.circling, m.radius_of_curvature), ("straight", None));

@@ -92,6 +92,9 @@ pub fn bem(input: &Loaded, req: &BemRequest, progress: &dyn Progress) -> Result<
         .as_ref()
         .map(|_| intervals(req.periods, 64))
         .transpose()?;
+    if let Some(path) = &req.out {
+        crate::output::check_writable(path, "--out")?;
+    }
     let config = configured(input, &req.overrides)?;
     let p = super::problem(&config)?;
     progress.begin(1, "assembling and solving the boundary-integral problem");
@@ -149,6 +152,9 @@ pub fn bem_time_stepping(
     positive("--rtol", req.rtol)?;
     if let Some(path) = &req.plot {
         crate::output::plot::check_format(path)?;
+    }
+    if let Some(path) = &req.out {
+        crate::output::check_writable(path, "--out")?;
     }
     let config = configured(input, &req.overrides)?;
     let p = super::problem_with_loads(&config)?;

@@ -389,6 +389,9 @@ pub fn brownian(
     if let Some(p) = &req.plot {
         crate::output::plot::check_format(p)?;
     }
+    if let Some(p) = &req.out {
+        crate::output::check_writable(p, "--out")?;
+    }
     let d = dynamics(input, req, progress)?;
     let thermal = d.problem.thermal.expect("checked in dynamics");
     let thermal = Thermal {

@@ -33,6 +33,10 @@ pub struct Conventions {
     pub frames: &'static str,
     /// Unit system.
     pub units: String,
+    /// The fluid domain the model saw, in words (`unbounded fluid`, a
+    /// channel, a plane wall). An RFT model of a config with a `[channel]`
+    /// says that it did not see it (the boundary-integral model does).
+    pub domain: String,
 }
 
 const FRAMES: &str = "swimmer frame: origin at body centre, x along the body axis, tail on +x; torques about the body centre; forces are those the fluid exerts; angular velocities in rad per time unit";
@@ -61,7 +65,29 @@ impl Conventions {
                 }),
             frames: FRAMES,
             units: units.to_string(),
+            domain: domain(problem, model),
         }
+    }
+}
+
+/// [`Conventions::domain`]: the channel or wall the model `model` (its
+/// [`crate::hydro::Hydrodynamics::name`]) solves with, or a plain statement
+/// that an RFT model leaves the config's channel out.
+fn domain(p: &Problem, model: &str) -> String {
+    let sees_walls = model.starts_with("bem") || model == "wall-table";
+    match (&p.channel, &p.wall) {
+        (Some(c), _) if sees_walls => format!(
+            "channel {} × {} ({} ends)",
+            crate::error::num(c.diameter),
+            crate::error::num(c.length),
+            if c.capped { "sealed" } else { "open" }
+        ),
+        (Some(_), _) => "unbounded fluid: RFT has no walls, so the config's [channel] is left out (it is used by `heliswim bem`; improved-RFT factors fitted in a channel carry its effect)".into(),
+        (None, Some(w)) if sees_walls => format!(
+            "plane wall {} from the body axis",
+            crate::error::num(w.distance)
+        ),
+        _ => "unbounded fluid".into(),
     }
 }
 
@@ -348,6 +374,7 @@ impl AverageReport {
             "conventions: actuation frame = {}, dofs = {}, coefficients = {}, {}-handed tail; units: {}",
             c.actuation_frame, c.dofs, c.coefficients, c.handedness, c.units
         );
+        let _ = writeln!(s, "domain: {}", c.domain);
         let _ = writeln!(s, "  ({})", c.frames);
         let _ = writeln!(s);
         s.push_str(&self.headline());
@@ -545,13 +572,16 @@ impl AverageReport {
                         (o.mean_angular_velocity[0] / (2.0 * PI)).abs()
                     );
                 }
-                let _ = writeln!(s, "  (differences: see README, 'Reproducing Table III')");
+                let _ = writeln!(
+                    s,
+                    "  (the first two rows are the paper's numbers, not computed here; the differences: docs/guide/table3.md, 'Reproducing Table III')"
+                );
             }
             if let Some(t) = p.table6 {
                 let _ = writeln!(s);
                 let _ = writeln!(
                     s,
-                    "Table VI HI coefficients (for model.kind = \"improved-rft\"): Υ_T,x = {}, Υ_T,yz = {}, Υ_R,x = {}, φ = {}π",
+                    "the paper's Table VI HI coefficients (quoted from the paper, not computed by this run; heliswim's own: `heliswim hi`): Υ_T,x = {}, Υ_T,yz = {}, Υ_R,x = {}, φ = {}π",
                     t.upsilon_t_x, t.upsilon_t_lateral, t.upsilon_r_x, t.phase_angle_pi
                 );
             }
@@ -846,6 +876,7 @@ impl TrajectoryReport {
             "conventions: actuation frame = {}, dofs = {}, model = {}",
             c.actuation_frame, c.dofs, c.model
         );
+        let _ = writeln!(s, "domain: {}", c.domain);
         let row = |s: &mut String, name: &str, v: [f64; 3]| {
             let _ = writeln!(
                 s,

@@ -321,6 +321,9 @@ pub fn trajectory(
     if let Some(path) = &req.plot {
         crate::output::plot::check_format(path)?;
     }
+    if let Some(path) = &req.out {
+        crate::output::check_writable(path, "--out")?;
+    }
     let p = super::problem_with_loads(&input.config)?;
     // The config's model: RFT (classic or improved) or the wall table.
     let model = p.model(crate::problem::ModelSpec::Rft)?;

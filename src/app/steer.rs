@@ -201,6 +201,11 @@ pub fn steer_path(
     if let Some(p) = &req.plot {
         crate::output::plot::check_format(p)?;
     }
+    for (flag, p) in [("--out", &req.out), ("--table-out", &req.table_out)] {
+        if let Some(p) = p {
+            crate::output::check_writable(p, flag)?;
+        }
+    }
     let waypoints = read_waypoints(&req.path)?;
     let p = super::problem_with_loads(&input.config)?;
     let model = p.model(spec)?;

@@ -199,6 +199,9 @@ pub fn wall_orbit(
     if let Some(p) = &req.plot {
         crate::output::plot::check_format(p)?;
     }
+    if let Some(p) = &req.out {
+        crate::output::check_writable(p, "--out")?;
+    }
     let mut c = input.config.clone();
     if let Some(tb) = &req.table {
         c.model.kind = ModelKind::WallTable;

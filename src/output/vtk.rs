@@ -70,7 +70,7 @@ pub fn check_extension(path: &Path, ext: &str, flag: &str) -> Result<()> {
         .and_then(|e| e.to_str())
         .is_some_and(|e| e.eq_ignore_ascii_case(ext));
     if ok {
-        Ok(())
+        crate::output::check_writable(path, flag)
     } else {
         Err(Error::input(
             flag,

@@ -135,8 +135,18 @@ impl Problem {
     }
 
     /// Build the RFT model (classic or improved). RFT is a free-space model:
-    /// a `[channel]` is ignored.
+    /// a `[wall]` is refused (the answer would be the free-space one,
+    /// silently). A `[channel]` is kept for the boundary-integral model and
+    /// stated in every report (`conventions.domain`): the paper's own RFT
+    /// runs beside its channel CFD, and improved-RFT factors fitted in a
+    /// channel carry its effect.
     pub fn rft_model(&self) -> Result<RftModel> {
+        if self.wall.is_some() {
+            return Err(Error::input(
+                "wall",
+                "resistive force theory has no [wall]: its answer would be the free-space one with the [wall] ignored; near a wall use kind = \"wall-table\" (a table from `heliswim wall-table build`) or `heliswim bem --time-stepping`, or remove [wall] for free-space numbers",
+            ));
+        }
         if self.kind == ModelKind::WallTable {
             return Err(Error::input(
                 "model.kind",

@@ -203,7 +203,7 @@ pub fn check_format(path: &Path) -> Result<()> {
         .and_then(|e| e.to_str())
         .map(|e| e.to_ascii_lowercase())
     {
-        Some(e) if e == "svg" || e == "png" => Ok(()),
+        Some(e) if e == "svg" || e == "png" => crate::output::check_writable(path, "--plot"),
         _ => Err(Error::input(
             "--plot",
             format!(
