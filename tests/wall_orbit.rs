@@ -74,7 +74,14 @@ fn a_settling_swimmer_is_found_at_its_fixed_point_with_the_observed_contraction(
     let n = Vector3::from(spec.normal).normalize();
     let wall = PlaneWall::new(-n * spec.distance, n);
     let model = Restoring {
-        inner: p.rft_model().unwrap(),
+        // The free-space RFT model under the test's restoring wall force
+        // (RFT itself refuses a [wall]).
+        inner: heliswim::problem::Problem {
+            wall: None,
+            ..p.clone()
+        }
+        .rft_model()
+        .unwrap(),
         wall,
         h_star: 0.9,
         kappa: -2.1,

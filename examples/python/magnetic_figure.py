@@ -13,7 +13,10 @@ import pathlib
 import sys
 import tempfile
 
-import matplotlib
+try:
+    import matplotlib
+except ImportError:
+    sys.exit('this figure needs matplotlib: pip install "./python[plot]" (or pip install matplotlib)')
 
 matplotlib.use("Agg")
 import matplotlib.pyplot as plt

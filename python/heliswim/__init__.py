@@ -69,18 +69,54 @@ def _documented(native, command):
     ``inspect``): the native function computes them from the same structs and
     shows only ``...``."""
 
-    @_functools.wraps(native)
-    def call(*args, **kwargs):
-        return native(*args, **kwargs)
-
     sig = _inspect.signature(native)
-    call.__signature__ = sig.replace(
+    shown = sig.replace(
         parameters=[
             p.replace(default=_D[command][p.name]) if p.default is Ellipsis else p
             for p in sig.parameters.values()
         ]
     )
+
+    @_functools.wraps(native)
+    def call(*args, **kwargs):
+        try:
+            bound = shown.bind(*args, **kwargs)
+        except TypeError as e:
+            raise ConfigError(f"{native.__name__}(): {e}") from None
+        for name, value in bound.arguments.items():
+            _check_argument(name, value, shown.parameters[name].default)
+        try:
+            return native(*args, **kwargs)
+        except (TypeError, OverflowError) as e:
+            # An argument the native signature could not convert (PyO3's
+            # words name it): bad input, so a ConfigError.
+            raise ConfigError(f"{native.__name__}(): {e}") from None
+
+    call.__signature__ = shown
     return call
+
+
+def _check_argument(name, value, default):
+    """A keyword argument against the type of its default (the library's
+    request field): whole numbers where the default is one (never negative:
+    they are counts, periods or seeds), numbers where it is a float, True or
+    False where it is a bool. ``None`` is left to the native call."""
+    import numbers
+
+    if value is None or default is None or default is _inspect.Parameter.empty:
+        return
+    what = f"{type(value).__name__} {value!r}"
+    if isinstance(default, bool):
+        if not isinstance(value, bool) and type(value).__name__ != "bool_":
+            raise ConfigError(f"invalid input `{name}`: expected True or False (got {what})")
+    elif isinstance(default, int):
+        if isinstance(value, bool) or not isinstance(value, numbers.Integral):
+            raise ConfigError(f"invalid input `{name}`: expected a whole number (got {what})")
+        if value < 0:
+            raise ConfigError(f"invalid input `{name}`: must be ≥ 0 (got {value})")
+    elif isinstance(default, float):
+        if isinstance(value, bool) or not isinstance(value, numbers.Real):
+            raise ConfigError(f"invalid input `{name}`: expected a number (got {what})")
 
 
 rft = _documented(_heliswim.rft, "rft")

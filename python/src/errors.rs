@@ -19,6 +19,15 @@ pub(crate) fn error_type<'py>(py: Python<'py>, name: &str) -> PyResult<Bound<'py
 /// `KeyboardInterrupt`.
 pub(crate) fn to_py(e: heliswim::Error) -> PyErr {
     use heliswim::Error as E;
+    // The library names a command's option by its CLI flag (`--phases`);
+    // from Python it is the keyword argument (`phases`).
+    let e = match e {
+        E::Input { field, message } => E::Input {
+            field: python_name(&field),
+            message,
+        },
+        other => other,
+    };
     let kind = match &e {
         E::Input { .. } | E::ConfigFile { .. } | E::UnknownPreset { .. } => "ConfigError",
         E::TooLarge(_) => "ResourceError",
@@ -35,4 +44,14 @@ pub(crate) fn to_py(e: heliswim::Error) -> PyErr {
 
 pub(crate) fn input_err(field: &str, message: impl Into<String>) -> PyErr {
     to_py(heliswim::Error::input(field, message))
+}
+
+/// A CLI flag named in a library message as the Python keyword argument:
+/// `--samples-per-period` → `samples_per_period`; a config field
+/// (`tail.radius`) or anything else is kept.
+pub(crate) fn python_name(field: &str) -> String {
+    match field.strip_prefix("--") {
+        Some(flag) if !flag.is_empty() => flag.replace('-', "_"),
+        _ => field.to_string(),
+    }
 }

@@ -9,15 +9,35 @@ use numpy::ndarray::{Array2, Array3};
 use numpy::{IntoPyArray, PyArray1, PyArrayMethods};
 use pyo3::exceptions::PyRuntimeError;
 use pyo3::prelude::*;
-use pyo3::types::{PyFloat, PyInt};
+use pyo3::types::{PyBool, PyFloat, PyInt};
 
 /// Phases from a float or a 1-D array-like: `(values, was_scalar)`.
 pub(crate) fn phases_of(phase: &Bound<'_, PyAny>) -> PyResult<(Vec<f64>, bool)> {
-    let bad = || input_err("phase", "expected a float or a 1-D array of floats");
+    let got = phase.get_type().name().map(|n| n.to_string()).unwrap_or_default();
+    let bad = || {
+        input_err(
+            "phase",
+            format!("expected a float or a 1-D array of floats (got {got})"),
+        )
+    };
+    if phase.is_instance_of::<PyBool>() {
+        return Err(bad());
+    }
     if phase.is_instance_of::<PyFloat>() || phase.is_instance_of::<PyInt>() {
         return Ok((vec![phase.extract::<f64>()?], true));
     }
     let np = phase.py().import("numpy")?;
+    // Numbers only: numpy would read "0.3" (a str, or an array of them) as
+    // 0.3, and True as 1.
+    let kind: String = np
+        .call_method1("asarray", (phase,))
+        .map_err(|_| bad())?
+        .getattr("dtype")?
+        .getattr("kind")?
+        .extract()?;
+    if !matches!(kind.as_str(), "i" | "u" | "f") {
+        return Err(bad());
+    }
     let a = np
         .call_method1("asarray", (phase, "float64"))
         .map_err(|_| bad())?;

@@ -141,7 +141,23 @@ pub fn apply(base: &Config, axes: &[Axis], values: &[f64]) -> Result<Config> {
         set_key(&mut tree, &a.key, toml::Value::Float(*v))?;
     }
     let text = toml::to_string(&tree).map_err(|e| Error::Output(e.to_string()))?;
-    Config::from_toml(&text, "sweep case")
+    // The case's TOML is written here, not by the user: a key it does not
+    // take is the `--vary` axis's fault, told without a line of a file the
+    // user never saw.
+    Config::from_toml(&text, "sweep case").map_err(|e| match e {
+        Error::ConfigFile { message, .. } => {
+            let message = match message.strip_prefix("line ") {
+                Some(rest) => rest.split_once(", ").map_or(rest, |(_, m)| m).to_string(),
+                None => message,
+            };
+            let keys: Vec<&str> = axes.iter().map(|a| a.key.as_str()).collect();
+            Error::input(
+                "--vary",
+                format!("the case with {} = {values:?}: {message}", keys.join(", ")),
+            )
+        }
+        other => other,
+    })
 }
 
 fn set_key(tree: &mut toml::Value, key: &str, value: toml::Value) -> Result<()> {
