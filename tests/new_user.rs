@@ -38,7 +38,9 @@ fn rft_refuses_the_wall_and_states_the_channel() {
         let text = String::from_utf8_lossy(&o.stdout);
         assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
         assert!(
-            text.contains("domain: unbounded fluid: RFT has no walls, so the config's [channel] is left out"),
+            text.contains(
+                "domain: unbounded fluid: RFT has no walls, so the config's [channel] is left out"
+            ),
             "{text}"
         );
     }
@@ -63,5 +65,55 @@ fn the_papers_numbers_are_labelled_as_the_papers() {
         line.starts_with("the paper's Table VI") && line.contains("not computed by this run"),
         "{line}"
     );
-    assert!(text.contains("domain: channel 10 × 10 (open ends)"), "{text}");
+    assert!(
+        text.contains("domain: channel 10 × 10 (open ends)"),
+        "{text}"
+    );
+}
+
+#[test]
+fn a_unit_slip_is_warned_and_no_preset_looks_like_one() {
+    // Item 7: a 0.82 m body with a 6 µm tail ran with exit 0 and "swims
+    // 41.92 pm/s", without a word.
+    for p in heliswim::config::presets::all() {
+        assert_eq!(p.config.unit_slip(), None, "{}", p.name);
+    }
+    let mut c = heliswim::config::presets::get("e-coli-minicell")
+        .unwrap()
+        .config;
+    c.body.length = Some(0.82);
+    c.body.diameter = Some(0.82);
+    let w = c.unit_slip().expect("a warning");
+    assert!(w.contains("tail.radius") && w.contains("0.82"), "{w}");
+    let path = tmp("slip.toml");
+    std::fs::write(&path, toml::to_string(&c).unwrap()).unwrap();
+    let o = heliswim(&["rft", "--config", path.to_str().unwrap()]);
+    let err = String::from_utf8_lossy(&o.stderr);
+    assert!(o.status.success() && err.starts_with("warning: "), "{err}");
+}
+
+#[test]
+fn text_tables_carry_readable_units() {
+    // Item 7: `trajectory` printed bare SI numbers (-1.488128e-5) where
+    // `rft` prints µm/s.
+    let o = heliswim(&[
+        "trajectory",
+        "--preset",
+        "e-coli-minicell",
+        "--periods",
+        "1",
+    ]);
+    let text = String::from_utf8_lossy(&o.stdout);
+    assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
+    let v = text
+        .lines()
+        .find(|l| l.contains("mean velocity (swimmer frame)"))
+        .unwrap();
+    assert!(v.contains("[µm/s]"), "{v}");
+    // The same speed as `rft` to the 4 digits both print (the trajectory's
+    // mean over one period of 65 samples against RFT's 64-phase average:
+    // equal to ~1e-5 relative for this swimmer).
+    assert!(v.contains("-14.88"), "{v}");
+    assert!(text.contains("(1 period, "), "{text}");
+    assert!(text.contains("final lab position [nm]"), "{text}");
 }

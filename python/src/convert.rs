@@ -209,7 +209,14 @@ pub(crate) fn loaded(cfg: &Bound<'_, PyAny>) -> PyResult<Loaded> {
     } else {
         return Err(input_err("cfg", "give a preset name or a config dict"));
     };
-    app::load(&source, &Overrides::default()).map_err(to_py)
+    let l = app::load(&source, &Overrides::default()).map_err(to_py)?;
+    if let Some(w) = l.config.unit_slip() {
+        let py = cfg.py();
+        let category = py.get_type::<pyo3::exceptions::PyUserWarning>();
+        let message = std::ffi::CString::new(w).unwrap_or_default();
+        PyErr::warn(py, &category, &message, 1)?;
+    }
+    Ok(l)
 }
 
 /// A serialisable value → plain Python objects (dicts, lists, floats, str,

@@ -13,7 +13,11 @@ use pyo3::types::{PyBool, PyFloat, PyInt};
 
 /// Phases from a float or a 1-D array-like: `(values, was_scalar)`.
 pub(crate) fn phases_of(phase: &Bound<'_, PyAny>) -> PyResult<(Vec<f64>, bool)> {
-    let got = phase.get_type().name().map(|n| n.to_string()).unwrap_or_default();
+    let got = phase
+        .get_type()
+        .name()
+        .map(|n| n.to_string())
+        .unwrap_or_default();
     let bad = || {
         input_err(
             "phase",

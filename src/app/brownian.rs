@@ -562,8 +562,10 @@ fn plot(r: &BrownianReport, path: &std::path::Path) -> Result<()> {
     crate::output::plot::plot_diffusion(
         path,
         &format!(
-            "heliswim brownian — {} ({}, {} trajectories)",
-            r.source, r.model, r.trajectories
+            "heliswim brownian — {} ({}, {})",
+            r.source,
+            r.model,
+            crate::output::units::count(r.trajectories, "trajectory", "trajectories")
         ),
         crate::output::units::System::from_label(&r.units),
         &crate::output::plot::DiffusionSeries {
@@ -580,29 +582,36 @@ fn plot(r: &BrownianReport, path: &std::path::Path) -> Result<()> {
 impl BrownianReport {
     /// Human-readable summary.
     pub fn human(&self) -> String {
+        use crate::output::units::{Quantity as Q, System, readable};
         use std::fmt::Write as _;
+        let sys = System::from_label(&self.units);
         let p = &self.prediction;
         let s = &self.statistics;
         let part = self.part.name();
-        let opt = |v: Option<f64>| v.map_or("—".to_string(), |x| format!("{x:.4e}"));
+        let r = |q: Q, x: f64| readable(sys, q, x);
+        let opt = |q: Q, v: Option<f64>| v.map_or("—".to_string(), |x| r(q, x));
+        let kt = match sys {
+            System::Si => format!("{:.4e} J", self.thermal.kt),
+            _ => format!("{:.4e}", self.thermal.kt),
+        };
         let mut o = format!(
             "heliswim brownian — {} — {part}, model {}\nunits: {}\n",
             self.source, self.model, self.units
         );
         let _ = writeln!(
             o,
-            "  kT {:.4e}, seed {}, {} trajectories × {} samples, duration {:.4e}, dt {:.4e} ({} steps per sample){}",
-            self.thermal.kt,
+            "  kT {kt}, seed {}, {} × {} samples, duration {}, dt {} ({} steps per sample){}",
             self.thermal.seed,
-            self.trajectories,
+            crate::output::units::count(self.trajectories, "trajectory", "trajectories"),
             self.samples,
-            self.duration,
-            self.dt,
+            r(Q::Time, self.duration),
+            r(Q::Time, self.dt),
             self.steps_per_sample,
             if self.thermal.tumble_rate > 0.0 {
                 format!(
-                    ", tumble rate {:.4e} ({} tumbles)",
-                    self.thermal.tumble_rate, self.tumbles
+                    ", tumble rate {} ({} tumbles)",
+                    r(Q::Frequency, self.thermal.tumble_rate),
+                    self.tumbles
                 )
             } else {
                 String::new()
@@ -614,48 +623,49 @@ impl BrownianReport {
         );
         let _ = writeln!(
             o,
-            "  long-time diffusion D           {:>12}  {} (= {:.4e} at the centre of mobility + v²/(6 D_r))",
-            opt(s.translational_diffusion),
-            opt(p.effective_diffusion),
-            p.long_time_translational_diffusion
+            "  long-time diffusion D           {:>14}  {} (= {} at the centre of mobility + v²/(6 D_r))",
+            opt(Q::Diffusivity, s.translational_diffusion),
+            opt(Q::Diffusivity, p.effective_diffusion),
+            r(Q::Diffusivity, p.long_time_translational_diffusion)
         );
         let _ = writeln!(
             o,
-            "  short-time diffusion (centre)                 {:.4e}",
-            p.translational_diffusion
+            "  short-time diffusion (centre)                   {}",
+            r(Q::Diffusivity, p.translational_diffusion)
         );
         let _ = writeln!(
             o,
-            "  rotational diffusion D_r        {:>12}  {:.4e}  (reorientation time 1/(2 D_r) = {})",
-            opt(s.rotational_diffusion),
-            p.rotational_diffusion,
-            opt(p.reorientation_time)
+            "  rotational diffusion D_r        {:>14}  {}  (reorientation time 1/(2 D_r) = {})",
+            opt(Q::RotationalDiffusivity, s.rotational_diffusion),
+            r(Q::RotationalDiffusivity, p.rotational_diffusion),
+            opt(Q::Time, p.reorientation_time)
         );
         let _ = writeln!(
             o,
-            "  speed along the axis            {:>12.4e}  {:.4e}",
-            s.mean_speed, p.speed
+            "  speed along the axis            {:>14}  {}",
+            r(Q::Speed, s.mean_speed),
+            r(Q::Speed, p.speed)
         );
         let _ = writeln!(
             o,
-            "  spin diffusion about the axis                 {:.4e}",
-            p.spin_diffusion
+            "  spin diffusion about the axis                   {}",
+            r(Q::RotationalDiffusivity, p.spin_diffusion)
         );
         let _ = writeln!(
             o,
-            "\n  fits: MSD slope over lags {:.3e}–{:.3e}; ln C over {:.3e}–{:.3e}; long-time regime reached: {}",
-            s.translational_fit_lags[0],
-            s.translational_fit_lags[1],
-            s.rotational_fit_lags[0],
-            s.rotational_fit_lags[1],
+            "\n  fits: MSD slope over lags {}–{}; ln C over {}–{}; long-time regime reached: {}",
+            r(Q::Time, s.translational_fit_lags[0]),
+            r(Q::Time, s.translational_fit_lags[1]),
+            r(Q::Time, s.rotational_fit_lags[0]),
+            r(Q::Time, s.rotational_fit_lags[1]),
             if s.long_time_reached { "yes" } else { "no" }
         );
         let _ = writeln!(
             o,
-            "  {} steps in {:.2} s on {} threads ({:.3e} steps/s){}",
+            "  {} steps in {:.2} s on {} ({:.3e} steps/s){}",
             self.steps,
             self.seconds,
-            self.threads,
+            crate::output::units::count(self.threads, "thread", "threads"),
             self.steps_per_second,
             if self.turned {
                 ""

@@ -172,8 +172,10 @@ impl CompareReport {
         let h = &self.hi;
         let _ = writeln!(
             s,
-            "heliswim compare — {} — 6 DOF, free space, {} periods (t = {:.4e})",
-            self.source, self.periods, self.duration
+            "heliswim compare — {} — 6 DOF, free space, {} (t = {:.4e})",
+            self.source,
+            crate::output::units::count(self.periods, "period", "periods"),
+            self.duration
         );
         let _ = writeln!(
             s,

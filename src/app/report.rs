@@ -385,38 +385,10 @@ impl AverageReport {
         );
         // Each row in the prefixed unit of its largest entry (SI configs),
         // the scaling's units (dimensionless) or none (unstated units).
-        use crate::output::units::{Quantity as Q, System, scale};
+        use crate::output::units::{Quantity as Q, System};
         let sys = System::from_label(&c.units);
         let row = |s: &mut String, name: &str, q: Q, v: [f64; 3]| {
-            let m = v.iter().fold(0.0f64, |m, x| m.max(x.abs()));
-            let sc = scale(sys, q, m);
-            let label = if sc.unit.is_empty() {
-                name.to_string()
-            } else {
-                format!("{name} [{}]", sc.unit)
-            };
-            let cell = |x: f64| {
-                let y = x * sc.factor;
-                if y == 0.0 {
-                    format!("{:>13}", "0")
-                } else if sys == System::Unstated || !(1e-3..1e4).contains(&(m * sc.factor)) {
-                    format!("{y:>13.6e}")
-                } else if y.abs() < 5e-7 * m * sc.factor {
-                    // Round-off of a zero component (1e-22 beside 1e-5).
-                    format!("{:>13}", "0")
-                } else {
-                    // Six significant digits.
-                    let d = (5 - y.abs().log10().floor() as i32).clamp(0, 9) as usize;
-                    format!("{y:>13.d$}")
-                }
-            };
-            let _ = writeln!(
-                s,
-                "  {label:<37} {} {} {}",
-                cell(v[0]),
-                cell(v[1]),
-                cell(v[2])
-            );
+            let _ = writeln!(s, "{}", crate::output::units::row(sys, name, q, v, 37));
         };
         row(&mut s, "velocity U", Q::Speed, self.mean_velocity);
         row(
@@ -865,7 +837,7 @@ impl TrajectoryReport {
             "heliswim trajectory — {} ({}, {} samples)",
             self.source,
             if self.periods > 0 {
-                format!("{} periods", self.periods)
+                crate::output::units::count(self.periods, "period", "periods")
             } else {
                 format!("duration {:.6e}", self.duration)
             },
@@ -877,26 +849,35 @@ impl TrajectoryReport {
             c.actuation_frame, c.dofs, c.model
         );
         let _ = writeln!(s, "domain: {}", c.domain);
-        let row = |s: &mut String, name: &str, v: [f64; 3]| {
-            let _ = writeln!(
-                s,
-                "  {name:<34} {:>13.6e} {:>13.6e} {:>13.6e}",
-                v[0], v[1], v[2]
-            );
+        use crate::output::units::{Quantity as Q, System, readable};
+        let sys = System::from_label(&c.units);
+        let row = |s: &mut String, name: &str, q: Q, v: [f64; 3]| {
+            let _ = writeln!(s, "{}", crate::output::units::row(sys, name, q, v, 40));
         };
-        row(&mut s, "mean velocity (swimmer frame)", self.mean_velocity);
+        row(
+            &mut s,
+            "mean velocity (swimmer frame)",
+            Q::Speed,
+            self.mean_velocity,
+        );
         row(
             &mut s,
             "mean angular velocity (swimmer)",
+            Q::AngularVelocity,
             self.mean_angular_velocity,
         );
         row(
             &mut s,
             "mean lab velocity (displacement/t)",
+            Q::Speed,
             self.mean_lab_velocity,
         );
-        row(&mut s, "final lab position", self.final_position);
-        let _ = writeln!(s, "  mean motor power {:.6e}", self.motor_power_mean);
+        row(&mut s, "final lab position", Q::Length, self.final_position);
+        let _ = writeln!(
+            s,
+            "  mean motor power {}",
+            readable(sys, Q::Power, self.motor_power_mean)
+        );
         let _ = writeln!(
             s,
             "  integrator: {} steps ({} rejected), {} evaluations",
@@ -912,36 +893,37 @@ impl TrajectoryReport {
             let _ = writeln!(s, "  linear solves: {l}");
         }
         if let Some(w) = &self.wall {
+            let len = |x: f64| readable(sys, Q::Length, x);
             let _ = writeln!(
                 s,
-                "  wall (normal {:?}): distance {:.6e} → {:.6e} (min {:.6e}, max {:.6e}), drift {:+.4e} per time unit",
+                "  wall (normal {:?}): distance {} → {} (min {}, max {}), drift {}",
                 w.normal,
-                w.distance_initial,
-                w.distance_final,
-                w.distance_min,
-                w.distance_max,
-                w.drift_velocity
+                len(w.distance_initial),
+                len(w.distance_final),
+                len(w.distance_min),
+                len(w.distance_max),
+                readable(sys, Q::Speed, w.drift_velocity)
             );
             let radius = w
                 .radius_of_curvature
-                .map_or("none (straight)".to_string(), |r| format!("{r:.6e}"));
+                .map_or("none (straight)".to_string(), len);
             let _ = writeln!(
                 s,
-                "  circling {} seen from the fluid side over {} periods: turning rate {} rad per time unit, radius of curvature {radius}",
+                "  circling {} seen from the fluid side over {}: turning rate {}, radius of curvature {radius}",
                 w.circling,
-                w.periods,
+                crate::output::units::count(w.periods, "period", "periods"),
                 w.turning_rate
-                    .map_or("none".into(), |v| format!("{v:+.6e}"))
+                    .map_or("none".into(), |v| readable(sys, Q::AngularVelocity, v))
             );
         }
         if let Some(w) = &self.wall_free_space {
             let _ = writeln!(
                 s,
-                "  the same swimmer in free space, against the same plane: {}, turning rate {} rad per time unit, drift {:+.4e}",
+                "  the same swimmer in free space, against the same plane: {}, turning rate {}, drift {}",
                 w.circling,
                 w.turning_rate
-                    .map_or("none".into(), |v| format!("{v:+.6e}")),
-                w.drift_velocity
+                    .map_or("none".into(), |v| readable(sys, Q::AngularVelocity, v)),
+                readable(sys, Q::Speed, w.drift_velocity)
             );
         }
         if let Some(m) = &self.stopped {

@@ -93,37 +93,48 @@ pub fn steer(input: &Loaded, req: &SteerRequest, progress: &dyn Progress) -> Res
 impl SteerReport {
     /// Human-readable summary.
     pub fn human(&self) -> String {
+        use crate::output::units::{Quantity as Q, System, readable, row};
+        let sys = System::from_label(&self.conventions.units);
         let s = &self.steering;
         let mut o = String::new();
         let _ = writeln!(o, "heliswim steer — {}", self.source);
-        let v = self.target_velocity;
         let _ = writeln!(
             o,
-            "  target velocity (lab)     {:>13.5e} {:>13.5e} {:>13.5e}{}",
-            v[0],
-            v[1],
-            v[2],
+            "{}{}",
+            row(
+                sys,
+                "target velocity (lab)",
+                Q::Speed,
+                self.target_velocity,
+                30
+            ),
             if self.gravity {
                 "  (gravity compensated)"
             } else {
                 ""
             }
         );
+        let _ = writeln!(o, "{}", row(sys, "field axis (lab)", Q::Number, s.axis, 30));
         let _ = writeln!(
             o,
-            "  field axis (lab)          {:>13.6} {:>13.6} {:>13.6}",
-            s.axis[0], s.axis[1], s.axis[2]
+            "  field frequency {} (step-out {}), strength {} (at least {})",
+            readable(sys, Q::Frequency, s.frequency),
+            readable(sys, Q::Frequency, s.step_out_frequency),
+            readable(sys, Q::MagneticField, s.strength),
+            readable(sys, Q::MagneticField, s.minimum_strength)
         );
         let _ = writeln!(
             o,
-            "  field frequency {:.6e} (step-out {:.4e}), strength {:.4e} (at least {:.4e})",
-            s.frequency, s.step_out_frequency, s.strength, s.minimum_strength
-        );
-        let a = s.achieved_velocity;
-        let _ = writeln!(
-            o,
-            "  achieved velocity (lab)   {:>13.5e} {:>13.5e} {:>13.5e}  (error {:.2e}, {} iterations)",
-            a[0], a[1], a[2], s.relative_error, s.iterations
+            "{}  (error {:.2e}, {} iterations)",
+            row(
+                sys,
+                "achieved velocity (lab)",
+                Q::Speed,
+                s.achieved_velocity,
+                30
+            ),
+            s.relative_error,
+            s.iterations
         );
         let _ = writeln!(o, "  {:.2} s", self.seconds);
         o
@@ -303,25 +314,43 @@ pub fn steer_path(
 impl SteerPathReport {
     /// Human-readable summary.
     pub fn human(&self) -> String {
+        use crate::output::units::{Quantity as Q, System, readable, scale};
+        let sys = System::from_label(&self.conventions.units);
         let mut o = String::new();
         let _ = writeln!(o, "heliswim steer --path — {}", self.source);
+        let most = |f: &dyn Fn(&crate::analysis::steer::Leg) -> f64| {
+            self.legs.iter().fold(0.0f64, |m, l| m.max(f(l).abs()))
+        };
+        let t = scale(sys, Q::Time, most(&|l| l.end));
+        let f = scale(sys, Q::Frequency, most(&|l| l.steering.frequency));
+        let head = |name: &str, u: &str| {
+            if u.is_empty() {
+                name.to_string()
+            } else {
+                format!("{name} [{u}]")
+            }
+        };
         let _ = writeln!(
             o,
-            "  {:>4} {:>12} {:>12} {:>30} {:>12}",
-            "leg", "from", "to", "field axis (lab)", "frequency"
+            "  {:>4} {:>12} {:>12} {:>30} {:>16}",
+            "leg",
+            head("from", &t.unit),
+            head("to", &t.unit),
+            "field axis (lab)",
+            head("frequency", &f.unit)
         );
         for (i, l) in self.legs.iter().enumerate() {
             let a = l.steering.axis;
             let _ = writeln!(
                 o,
-                "  {:>4} {:>12.4e} {:>12.4e} {:>9.5} {:>9.5} {:>9.5} {:>12.5e}",
+                "  {:>4} {:>12.5} {:>12.5} {:>9.5} {:>9.5} {:>9.5} {:>16.6}",
                 i + 1,
-                l.start,
-                l.end,
+                l.start * t.factor,
+                l.end * t.factor,
                 a[0],
                 a[1],
                 a[2],
-                l.steering.frequency
+                l.steering.frequency * f.factor
             );
         }
         for (i, e) in self.leg_velocity_error.iter().enumerate() {
@@ -335,8 +364,12 @@ impl SteerPathReport {
         for (w, e) in self.waypoints.iter().zip(&self.errors) {
             let _ = writeln!(
                 o,
-                "  at t = {:.4e}: {:.4e} from the waypoint ({:.4e}, {:.4e}, {:.4e})",
-                w[0], e, w[1], w[2], w[3]
+                "  at t = {}: {} from the waypoint ({}, {}, {})",
+                readable(sys, Q::Time, w[0]),
+                readable(sys, Q::Length, *e),
+                readable(sys, Q::Length, w[1]),
+                readable(sys, Q::Length, w[2]),
+                readable(sys, Q::Length, w[3])
             );
         }
         let _ = writeln!(

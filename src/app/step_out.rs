@@ -159,25 +159,48 @@ pub fn step_out(
 impl StepOutReport {
     /// Human-readable table.
     pub fn human(&self) -> String {
+        use crate::output::units::{Quantity as Q, System, readable, scale};
+        let sys = System::from_label(&self.conventions.units);
         let mut s = String::new();
         let _ = writeln!(s, "heliswim step-out — {}", self.source);
         let _ = writeln!(
             s,
-            "  step-out frequency {:.6e} ± {:.1e} (linear estimate {:.6e}), model {}",
-            self.step_out_frequency, self.bracket_half_width, self.estimate, self.conventions.model
+            "  step-out frequency {} ± {} (linear estimate {}), model {}",
+            readable(sys, Q::Frequency, self.step_out_frequency),
+            readable(sys, Q::Frequency, self.bracket_half_width),
+            readable(sys, Q::Frequency, self.estimate),
+            self.conventions.model
         );
+        // Each column in the prefixed unit of its largest entry.
+        let most = |f: &dyn Fn(&StepOutPoint) -> f64| {
+            self.curve.iter().fold(0.0f64, |m, c| m.max(f(c).abs()))
+        };
+        let fq = scale(sys, Q::Frequency, most(&|c| c.frequency));
+        let sp = scale(sys, Q::Speed, most(&|c| c.speed));
+        let spin = scale(sys, Q::Frequency, most(&|c| c.rotation_hz));
+        let head = |name: &str, u: &str| {
+            if u.is_empty() {
+                name.to_string()
+            } else {
+                format!("{name} [{u}]")
+            }
+        };
         let _ = writeln!(
             s,
-            "  {:>13} {:>13} {:>13} {:>6} {:>8}",
-            "frequency", "speed", "spin", "sync", "wobble°"
+            "  {:>16} {:>16} {:>16} {:>6} {:>8}",
+            head("frequency", &fq.unit),
+            head("speed", &sp.unit),
+            head("spin", &spin.unit),
+            "sync",
+            "wobble°"
         );
         for c in &self.curve {
             let _ = writeln!(
                 s,
-                "  {:>13.5e} {:>13.5e} {:>13.5e} {:>6} {:>8.2}",
-                c.frequency,
-                c.speed,
-                c.rotation_hz,
+                "  {:>16.6} {:>16.6} {:>16.6} {:>6} {:>8.2}",
+                c.frequency * fq.factor,
+                c.speed * sp.factor,
+                c.rotation_hz * spin.factor,
                 if c.synchronous { "yes" } else { "no" },
                 c.wobble_angle
             );

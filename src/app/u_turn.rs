@@ -126,29 +126,31 @@ pub fn u_turn(input: &Loaded, req: &UTurnRequest, progress: &dyn Progress) -> Re
 impl UTurnReport {
     /// Human-readable summary.
     pub fn human(&self) -> String {
+        use crate::output::units::{Quantity as Q, System, readable};
+        let sys = System::from_label(&self.conventions.units);
         let t = &self.turn;
         let mut s = String::new();
         let _ = writeln!(s, "heliswim u-turn — {}", self.source);
         let _ = writeln!(
             s,
-            "  time     {:.6e}  (alignment law {:.6e}: {:+.2} %)",
-            t.time,
-            t.predicted_time,
+            "  time     {}  (alignment law {}: {:+.2} %)",
+            readable(sys, Q::Time, t.time),
+            readable(sys, Q::Time, t.predicted_time),
             100.0 * self.time_error
         );
         let _ = writeln!(
             s,
-            "  diameter {:.6e}  (π v ζ_r/(m B) law {:.6e}{})",
-            t.diameter,
-            t.predicted_diameter,
+            "  diameter {}  (π v ζ_r/(m B) law {}{})",
+            readable(sys, Q::Length, t.diameter),
+            readable(sys, Q::Length, t.predicted_diameter),
             self.diameter_error
                 .map_or(String::new(), |e| format!(": {:+.2} %", 100.0 * e))
         );
         let _ = writeln!(
             s,
-            "  τ = ζ_r/(m B) = {:.4e}, v = {:.4e}, wobble {:.2} % of v, δ = {}°",
-            t.alignment_time,
-            t.speed,
+            "  τ = ζ_r/(m B) = {}, v = {}, wobble {:.2} % of v, δ = {}°",
+            readable(sys, Q::Time, t.alignment_time),
+            readable(sys, Q::Speed, t.speed),
             100.0 * t.wobble,
             t.initial_angle_deg
         );

@@ -105,14 +105,14 @@ impl OrbitReport {
     /// Human-readable summary (lengths and times in the config's units).
     pub fn human(&self) -> String {
         let mut s = format!(
-            "heliswim wall-orbit — {} (table {})\n  fate: {} after {} periods ({:.2} s, {:.3} ms per period)\n",
+            "heliswim wall-orbit — {} (table {})\n  fate: {} after {} ({:.2} s, {:.3} ms per period)\n",
             self.source,
             self.table,
             serde_json::to_value(&self.fate)
                 .ok()
                 .and_then(|v| v.as_str().map(String::from))
                 .unwrap_or_default(),
-            self.periods,
+            crate::output::units::count(self.periods, "period", "periods"),
             self.seconds,
             self.ms_per_period
         );

@@ -146,7 +146,7 @@ impl BuildReport {
     pub fn human(&self) -> String {
         let g = &self.grid;
         let mut s = format!(
-            "heliswim wall-table {} — {}\n  grid: {} heights {:.4e}…{:.4e} (uniform in ln(h − {:.4e})) × {} pitches {:+.3}…{:+.3} rad × {} rolls; {} of {} (height, pitch) pairs clear the wall\n  solves: {} ({} nodes + {} held out), {} unknowns each, {} per solve × {} threads\n",
+            "heliswim wall-table {} — {}\n  grid: {} heights {:.4e}…{:.4e} (uniform in ln(h − {:.4e})) × {} pitches {:+.3}…{:+.3} rad × {} rolls; {} of {} (height, pitch) pairs clear the wall\n  solves: {} ({} nodes + {} held out), {} unknowns each, {} per solve × {}\n",
             self.kind,
             self.source,
             g.heights.len(),
@@ -164,13 +164,13 @@ impl BuildReport {
             self.solves - self.node_solves,
             self.unknowns,
             crate::hydro::bem::plan::human_bytes(self.memory_bytes),
-            self.threads,
+            crate::output::units::count(self.threads, "thread", "threads"),
         );
         match (self.kind.as_str(), self.seconds_per_solve) {
             ("plan", Some(t)) => s.push_str(&format!(
-                "  time: {t:.2} s per solve (one timed now) → about {:.1} min on {} threads\n",
+                "  time: {t:.2} s per solve (one timed now) → about {:.1} min on {}\n",
                 self.seconds / 60.0,
-                self.threads
+                crate::output::units::count(self.threads, "thread", "threads")
             )),
             (_, t) => s.push_str(&format!(
                 "  ran {} solves in {:.1} s{}\n",

@@ -94,7 +94,49 @@ impl Config {
     pub fn units_label(&self) -> &'static str {
         self.units.map_or(UNSTATED_UNITS, Units::label)
     }
+
+    /// A warning when the config's sizes span more than
+    /// [`UNIT_SLIP_RATIO`] (body length and diameter, the tail's
+    /// amplitude, wavelength, length and radius, a channel's diameter, a
+    /// wall's distance; not the tail's gap, which may be tiny): the sign of
+    /// a unit slip, e.g. a body of 0.82 (m) with a tail of 6e-6 (m), which
+    /// otherwise runs and "swims 41.92 pm/s". The fronts print it; the
+    /// computation is not refused (a very slender design can be meant).
+    pub fn unit_slip(&self) -> Option<String> {
+        let mut sizes: Vec<(&str, f64)> = Vec::new();
+        sizes.extend(self.body.length.map(|v| ("body.length", v)));
+        sizes.extend(self.body.diameter.map(|v| ("body.diameter", v)));
+        if let Some(t) = &self.tail {
+            sizes.extend([
+                ("tail.amplitude", t.amplitude),
+                ("tail.wavelength", t.wavelength),
+                ("tail.length", t.length),
+                ("tail.radius", t.radius),
+            ]);
+        }
+        sizes.extend(self.channel.map(|c| ("channel.diameter", c.diameter)));
+        sizes.extend(self.wall.as_ref().map(|w| ("wall.distance", w.distance)));
+        sizes.retain(|(_, v)| v.is_finite() && *v > 0.0);
+        let lo = sizes.iter().min_by(|a, b| a.1.total_cmp(&b.1))?;
+        let hi = sizes.iter().max_by(|a, b| a.1.total_cmp(&b.1))?;
+        (hi.1 > UNIT_SLIP_RATIO * lo.1).then(|| {
+            format!(
+                "`{}` = {} and `{}` = {} differ by a factor {:.0e}: are they in the same unit? (a length in µm beside one in m runs, and gives nonsense)",
+                hi.0,
+                crate::error::num(hi.1),
+                lo.0,
+                crate::error::num(lo.1),
+                hi.1 / lo.1
+            )
+        })
+    }
 }
+
+/// Sizes of one config further apart than this are reported as a possible
+/// unit slip ([`Config::unit_slip`]): the presets span at most ~10³ (a
+/// bacterium's 12 nm tail radius beside its 6 µm tail; a robot's 0.5 mm
+/// tail radius beside its 35 mm channel).
+pub const UNIT_SLIP_RATIO: f64 = 1e4;
 
 use crate::error::{Error, Result};
 use serde::{Deserialize, Serialize};

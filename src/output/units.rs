@@ -57,6 +57,13 @@ pub enum Quantity {
     Power,
     /// A pure number (HI coefficients, ratios): never scaled.
     Number,
+    /// T (magnetic flux density: mT for the fields that steer bacteria).
+    MagneticField,
+    /// m²/s (translational diffusion): the largest length prefix that
+    /// leaves the value at least 0.01 (µm²/s for bacteria and colloids).
+    Diffusivity,
+    /// rad²/s (rotational diffusion): never prefixed.
+    RotationalDiffusivity,
 }
 
 /// A scale factor and the unit it produces: plotted value = SI value × `factor`.
@@ -119,8 +126,25 @@ pub fn scale(system: System, q: Quantity, max_abs: f64) -> Scaled {
             Quantity::Torque => s(1.0, "μD³f"),
             Quantity::Power => s(1.0, "μD³f²"),
             Quantity::Number => s(1.0, ""),
+            // A dimensionless config's field is in its own scaling (the
+            // field times the moment over μ D³ f): no unit to give.
+            Quantity::MagneticField => s(1.0, ""),
+            Quantity::Diffusivity => s(1.0, "D²f"),
+            Quantity::RotationalDiffusivity => s(1.0, "rad²·f"),
         },
         System::Si => {
+            if q == Quantity::Diffusivity {
+                if !(max_abs.is_finite() && max_abs > 0.0) {
+                    return s(1.0, "m²/s");
+                }
+                let (e, p) = PREFIXES
+                    .iter()
+                    .rev()
+                    .find(|(k, _)| max_abs * 10f64.powi(-2 * k) >= 0.01)
+                    .copied()
+                    .unwrap_or(PREFIXES[0]);
+                return s(10f64.powi(-2 * e), &format!("{p}m²/s"));
+            }
             if q == Quantity::Area {
                 let e = prefix_exponent(max_abs.sqrt());
                 let p = PREFIXES
@@ -138,6 +162,9 @@ pub fn scale(system: System, q: Quantity, max_abs: f64) -> Scaled {
                 Quantity::Force => "N",
                 Quantity::Torque => "N·m",
                 Quantity::Power => "W",
+                Quantity::MagneticField => "T",
+                Quantity::Diffusivity => "m²/s",
+                Quantity::RotationalDiffusivity => return s(1.0, "rad²/s"),
                 Quantity::AngularVelocity => return s(1.0, "rad/s"),
                 Quantity::Number => return s(1.0, ""),
             };
@@ -180,12 +207,61 @@ pub fn readable(system: System, q: Quantity, value: f64) -> String {
     }
 }
 
+/// `n` and the noun for it: `1 period`, `3 periods`, `1 trajectory`.
+pub fn count(n: usize, one: &str, many: &str) -> String {
+    format!("{n} {}", if n == 1 { one } else { many })
+}
+
+/// One line of a text table of a 3-vector: `  name [unit]` padded to
+/// `width`, then the three components in the prefixed unit of the largest
+/// ([`scale`]), six significant digits (exponent form for unstated units or
+/// values outside [1e-3, 1e4) after scaling); a component below 5e-7 of
+/// the largest is the round-off of a zero and printed as 0.
+pub fn row(system: System, name: &str, q: Quantity, v: [f64; 3], width: usize) -> String {
+    let m = v.iter().fold(0.0f64, |m, x| m.max(x.abs()));
+    let sc = scale(system, q, m);
+    let label = if sc.unit.is_empty() {
+        name.to_string()
+    } else {
+        format!("{name} [{}]", sc.unit)
+    };
+    let cell = |x: f64| {
+        let y = x * sc.factor;
+        if y == 0.0 {
+            format!("{:>13}", "0")
+        } else if system == System::Unstated || !(1e-3..1e4).contains(&(m * sc.factor)) {
+            format!("{y:>13.6e}")
+        } else if y.abs() < 5e-7 * m * sc.factor {
+            format!("{:>13}", "0")
+        } else {
+            let d = (5 - y.abs().log10().floor() as i32).clamp(0, 9) as usize;
+            format!("{y:>13.d$}")
+        }
+    };
+    format!(
+        "  {label:<width$} {} {} {}",
+        cell(v[0]),
+        cell(v[1]),
+        cell(v[2])
+    )
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;
 
     #[test]
     fn si_prefixes_put_the_largest_value_between_1_and_1000() {
+        // Diffusion coefficients in µm²/s (a bacterium's 0.2 µm²/s), and
+        // counts with their nouns (issue #48: "1 periods").
+        let d = scale(System::Si, Quantity::Diffusivity, 2e-13);
+        assert_eq!(d.unit, "µm²/s");
+        assert!((d.factor * 2e-13 - 0.2).abs() < 1e-12);
+        assert_eq!(scale(System::Si, Quantity::Diffusivity, 3e-9).unit, "mm²/s");
+        assert_eq!(
+            (count(1, "period", "periods"), count(2, "period", "periods")),
+            ("1 period".into(), "2 periods".into())
+        );
         let l = scale(System::Si, Quantity::Length, 3.2e-6);
         assert_eq!(l.unit, "µm");
         assert!((l.factor * 3.2e-6 - 3.2).abs() < 1e-12);

@@ -754,7 +754,11 @@ impl Input {
             dofs: self.dofs.clone(),
             coefficients: self.coefficients,
         };
-        app::load(&source, &overrides)
+        let l = app::load(&source, &overrides)?;
+        if let Some(w) = l.config.unit_slip() {
+            eprintln!("warning: {w}");
+        }
+        Ok(l)
     }
 }
 
