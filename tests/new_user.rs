@@ -117,3 +117,79 @@ fn text_tables_carry_readable_units() {
     assert!(text.contains("(1 period, "), "{text}");
     assert!(text.contains("final lab position [nm]"), "{text}");
 }
+
+#[test]
+fn a_range_gives_the_values_a_user_would_type() {
+    // Item 8: a sweep's CSV had 0.17500000000000004 where 0.175 was meant.
+    let a = heliswim::analysis::sweep::Axis::parse("tail.amplitude=0.1:0.25:7").unwrap();
+    assert_eq!(a.values, [0.1, 0.125, 0.15, 0.175, 0.2, 0.225, 0.25]);
+    let a = heliswim::analysis::sweep::Axis::parse("x=0:1:4").unwrap();
+    // Thirds keep 12 significant digits (within 5e-13 of the exact grid).
+    for (i, v) in a.values.iter().enumerate() {
+        assert!((v - i as f64 / 3.0).abs() < 5e-13, "{v}");
+    }
+}
+
+#[test]
+fn a_negative_number_reaches_the_check_that_names_it() {
+    // Item 8: `--mesh -1` gave "unexpected argument '-1'".
+    let err = refused(
+        &heliswim(&["bem", "--preset", "base-case", "--mesh", "-1"]),
+        "mesh",
+    );
+    assert!(err.contains("must be positive"), "{err}");
+}
+
+#[test]
+fn a_flow_dry_run_checks_the_request_before_saying_it_fits() {
+    // Item 8: `flow --dry-run --resolution 100000` said "fits", the run refused.
+    let args = [
+        "flow",
+        "--preset",
+        "base-case",
+        "--plane",
+        "xz",
+        "--dry-run",
+    ];
+    let mut bad = args.to_vec();
+    bad.extend(["--resolution", "100000"]);
+    refused(&heliswim(&bad), "--resolution");
+    let o = heliswim(&args);
+    assert!(String::from_utf8_lossy(&o.stdout).contains("fits"));
+}
+
+#[test]
+fn outputs_are_checked_before_the_work_naming_the_path() {
+    // Item 3: `flow` and `step-out` into a missing (or read-only) folder
+    // computed first, then failed naming no path; results lost.
+    let missing = tmp("no-such-folder").join("f.png");
+    let m = missing.to_str().unwrap();
+    for args in [
+        vec![
+            "flow",
+            "--preset",
+            "base-case",
+            "--plane",
+            "xz",
+            "--plot",
+            m,
+        ],
+        vec!["trajectory", "--preset", "e-coli-minicell", "--out", m],
+        vec!["bem", "--preset", "base-case", "--out", m],
+        vec![
+            "step-out",
+            "--config",
+            "examples/configs/magnetic-helix.toml",
+            "--plot",
+            m,
+        ],
+    ] {
+        let err = refused(&heliswim(&args), "no-such-folder");
+        assert!(err.contains("does not exist"), "{err}");
+    }
+    // A probe leaves no file behind.
+    let ok = tmp("probe.svg");
+    let _ = std::fs::remove_file(&ok);
+    heliswim::output::check_writable(&ok, "--plot").unwrap();
+    assert!(!ok.exists());
+}

@@ -100,8 +100,12 @@ impl Axis {
             if n == 1 {
                 vec![a]
             } else {
+                // Each grid value rounded to 12 significant digits: the
+                // range's arithmetic leaves 0.17500000000000004 where the
+                // user means 0.175 (a change below 5e-13 relative), and the
+                // table and the cases carry the value the user would type.
                 (0..n)
-                    .map(|i| a + (b - a) * i as f64 / (n - 1) as f64)
+                    .map(|i| tidy(a + (b - a) * i as f64 / (n - 1) as f64))
                     .collect()
             }
         } else {
@@ -115,6 +119,12 @@ impl Axis {
             values,
         })
     }
+}
+
+/// `v` rounded to 12 significant digits (exact for every value a user
+/// types with fewer).
+fn tidy(v: f64) -> f64 {
+    format!("{v:.11e}").parse().unwrap_or(v)
 }
 
 /// All cases (Cartesian product, last axis fastest).

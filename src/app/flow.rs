@@ -315,9 +315,25 @@ fn inside_tail(h: &crate::geometry::Helix, psi: f64, x: &Vector3<f64>) -> bool {
     false
 }
 
+/// A checked flow request: the problem, the evaluation points and the
+/// plane grid they form (if any).
+type Prepared = (crate::problem::Problem, Vec<[f64; 3]>, Option<GridReport>);
+
+/// Check a flow request without solving anything (what `flow --dry-run`
+/// runs before its resource plan, so a plan that "fits" is one that runs).
+pub fn check(input: &Loaded, req: &FlowRequest) -> Result<()> {
+    prepared(input, req).map(|_| ())
+}
+
 /// The flow around the swimmer at `req.points`.
 pub fn flow(input: &Loaded, req: &FlowRequest, progress: &dyn Progress) -> Result<FlowReport> {
     let t = std::time::Instant::now();
+    let (p, points, grid) = prepared(input, req)?;
+    flow_at(input, req, progress, t, p, points, grid)
+}
+
+/// Every check of a flow request, and its points.
+fn prepared(input: &Loaded, req: &FlowRequest) -> Result<Prepared> {
     crate::error::finite("--phase", req.phase)?;
     let grid_request = req.grid();
     if grid_request.is_some() && !req.points.is_empty() {
@@ -382,6 +398,19 @@ pub fn flow(input: &Loaded, req: &FlowRequest, progress: &dyn Progress) -> Resul
             (pts, Some(gr))
         }
     };
+    Ok((p, points, grid))
+}
+
+/// [`flow`] after its checks: solve the swimmer's motion, then the field.
+fn flow_at(
+    input: &Loaded,
+    req: &FlowRequest,
+    progress: &dyn Progress,
+    t: std::time::Instant,
+    p: crate::problem::Problem,
+    points: Vec<[f64; 3]>,
+    grid: Option<GridReport>,
+) -> Result<FlowReport> {
     progress.begin(2, "solving the swimmer's motion");
     // Above a plane wall the swimmer's resistance has no axial symmetry:
     // the time stepper's model at the initial placement (lab = swimmer frame).

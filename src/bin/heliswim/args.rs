@@ -44,16 +44,16 @@ pub(crate) enum Command {
         #[arg(long, default_value_t = app::rft::TrajectoryRequest::default().samples_per_period)]
         samples_per_period: usize,
         /// Run for this long instead of --periods (the config's time unit, e.g. s): a passive body, a static field, or part of a period.
-        #[arg(long)]
+        #[arg(long, allow_negative_numbers = true)]
         duration: Option<f64>,
         /// Output intervals of a --duration run (default: --samples-per-period per period, or 512 without a period).
         #[arg(long)]
         samples: Option<usize>,
         /// Relative tolerance of the integrator.
-        #[arg(long, default_value_t = app::rft::TrajectoryRequest::default().rtol)]
+        #[arg(long, default_value_t = app::rft::TrajectoryRequest::default().rtol, allow_negative_numbers = true)]
         rtol: f64,
         /// Absolute tolerance (positions in units of the body length; quaternion and phase as is).
-        #[arg(long, default_value_t = app::rft::TrajectoryRequest::default().atol)]
+        #[arg(long, default_value_t = app::rft::TrajectoryRequest::default().atol, allow_negative_numbers = true)]
         atol: f64,
         /// Write the time series to this CSV file.
         #[arg(long)]
@@ -76,7 +76,7 @@ pub(crate) enum Command {
         #[arg(long, allow_negative_numbers = true)]
         observed_rotation_hz: Option<f64>,
         /// Relative tolerance on both targets.
-        #[arg(long, default_value_t = app::rft::CalibrateRequest::default().tol)]
+        #[arg(long, default_value_t = app::rft::CalibrateRequest::default().tol, allow_negative_numbers = true)]
         tol: f64,
         /// Print JSON instead of a table.
         #[arg(long)]
@@ -103,7 +103,7 @@ pub(crate) enum Command {
         #[arg(long)]
         time_stepping: bool,
         /// Relative tolerance of the time stepping.
-        #[arg(long, default_value_t = app::bem::BemRequest::default().rtol)]
+        #[arg(long, default_value_t = app::bem::BemRequest::default().rtol, allow_negative_numbers = true)]
         rtol: f64,
         /// With --time-stepping above a wall: plot (.svg/.png) the path seen
         /// from the fluid side, the direction of travel and the wall distance.
@@ -150,10 +150,10 @@ pub(crate) enum Command {
         #[arg(long, default_value_t = app::brownian::BrownianRequest::default().trajectories)]
         trajectories: usize,
         /// Duration (time units; default: 20 decorrelation times of the swimmer axis).
-        #[arg(long)]
+        #[arg(long, allow_negative_numbers = true)]
         duration: Option<f64>,
         /// Time step (default: the smallest of 1/16 tail period, 0.01/(kT tr M_ΩΩ), 0.01/tumble rate, the sample interval).
-        #[arg(long)]
+        #[arg(long, allow_negative_numbers = true)]
         dt: Option<f64>,
         /// Output intervals per trajectory.
         #[arg(long, default_value_t = app::brownian::BrownianRequest::default().samples)]
@@ -162,7 +162,7 @@ pub(crate) enum Command {
         #[arg(long)]
         seed: Option<u64>,
         /// Mesh refinement of the boundary-integral model (mesh.refine).
-        #[arg(long)]
+        #[arg(long, allow_negative_numbers = true)]
         mesh: Option<f64>,
         /// Write every sample to this CSV file (trajectory, t, x, y, z, qw, qx, qy, qz).
         #[arg(long)]
@@ -241,13 +241,13 @@ pub(crate) enum Command {
         #[arg(long, value_enum, default_value_t = app::optimize_tail::OptimizeTailRequest::default().fix)]
         fix: app::optimize_tail::TailFix,
         /// Starting values of the varied parameters, comma-separated (default: the config's tail).
-        #[arg(long, value_delimiter = ',')]
+        #[arg(long, value_delimiter = ',', allow_negative_numbers = true)]
         start: Option<Vec<f64>>,
         /// Objective evaluations at most.
         #[arg(long, default_value_t = app::optimize_tail::OptimizeTailRequest::default().max_evaluations)]
         max_evaluations: u64,
         /// Stop when the simplex's relative objectives differ by less than this.
-        #[arg(long, default_value_t = app::optimize_tail::OptimizeTailRequest::default().tolerance)]
+        #[arg(long, default_value_t = app::optimize_tail::OptimizeTailRequest::default().tolerance, allow_negative_numbers = true)]
         tolerance: f64,
         /// Grid points per axis of the map (with --plot).
         #[arg(long, default_value_t = app::optimize_tail::OptimizeTailRequest::default().map_points)]
@@ -271,7 +271,7 @@ pub(crate) enum Command {
         #[arg(long, default_value_t = app::optimize::OptimizeRequest::default().options.max_iterations)]
         max_iterations: u64,
         /// Stop when the simplex's drag ratios differ by less than this.
-        #[arg(long, default_value_t = app::optimize::OptimizeRequest::default().options.tolerance)]
+        #[arg(long, default_value_t = app::optimize::OptimizeRequest::default().options.tolerance, allow_negative_numbers = true)]
         tolerance: f64,
         /// Plot of the meridians (optimum, best spheroid, sphere): .svg or .png.
         #[arg(long)]
@@ -361,7 +361,7 @@ pub(crate) enum Command {
         #[arg(long)]
         max_memory: Option<String>,
         /// Refine each case's mesh (×1.25 a step) until its estimated relative errors are ≤ TOL (--model bem or hi; adds KEY_error, relative_error, mesh_refine, solves, converged columns; one case at a time).
-        #[arg(long)]
+        #[arg(long, allow_negative_numbers = true)]
         tol: Option<f64>,
         /// Each case's error estimate at the requested mesh (two coarser solves; the KEY_error columns).
         #[arg(long)]
@@ -385,7 +385,7 @@ pub(crate) enum Command {
     /// The paper's validation cases (sections III.B–D) with the boundary-integral solver.
     Validate {
         /// Mesh refinement factor.
-        #[arg(long, default_value_t = app::validate::ValidateRequest::default().mesh)]
+        #[arg(long, default_value_t = app::validate::ValidateRequest::default().mesh, allow_negative_numbers = true)]
         mesh: f64,
         /// Instead: the refinement study on isolated bodies with exact resistances.
         #[arg(long)]
@@ -413,7 +413,7 @@ pub(crate) enum Command {
         #[arg(long)]
         quick: bool,
         /// Refine each species' mesh (×1.25 a step) until the boundary integral's speed, rotation and extracted factors have estimated relative errors ≤ TOL (replaces the ×1.5 check).
-        #[arg(long, conflicts_with = "quick")]
+        #[arg(long, conflicts_with = "quick", allow_negative_numbers = true)]
         tol: Option<f64>,
         /// Each species' boundary-integral columns with their error estimate (two coarser solves; replaces the ×1.5 check).
         #[arg(long, conflicts_with = "quick")]
@@ -441,10 +441,10 @@ pub(crate) enum Command {
         #[arg(long, default_value_t = app::wall_orbit::OrbitRequest::default().samples_per_period)]
         samples_per_period: usize,
         /// Relative tolerance of the integrator.
-        #[arg(long, default_value_t = app::wall_orbit::OrbitRequest::default().rtol)]
+        #[arg(long, default_value_t = app::wall_orbit::OrbitRequest::default().rtol, allow_negative_numbers = true)]
         rtol: f64,
         /// Settled when successive section points differ by less than this (height in body lengths, pitch in rad).
-        #[arg(long, default_value_t = app::wall_orbit::OrbitRequest::default().settle)]
+        #[arg(long, default_value_t = app::wall_orbit::OrbitRequest::default().settle, allow_negative_numbers = true)]
         settle: f64,
         /// Plot height and pitch against time and the path seen from the fluid side (.svg or .png).
         #[arg(long)]
@@ -467,7 +467,7 @@ pub(crate) enum Command {
         #[arg(long, default_value_t = app::step_out::StepOutRequest::default().points)]
         points: usize,
         /// Relative width of the final bisection bracket on the step-out frequency.
-        #[arg(long, default_value_t = app::step_out::StepOutRequest::default().rtol)]
+        #[arg(long, default_value_t = app::step_out::StepOutRequest::default().rtol, allow_negative_numbers = true)]
         rtol: f64,
         /// Field periods integrated per curve point (means over the second half, or over whole slip cycles).
         #[arg(long, default_value_t = app::step_out::StepOutRequest::default().periods)]
@@ -508,7 +508,7 @@ pub(crate) enum Command {
         #[arg(long, default_value_t = app::steer::SteerRequest::default().model)]
         model: String,
         /// Relative velocity error at which the iteration stops.
-        #[arg(long, default_value_t = app::steer::SteerRequest::default().tol)]
+        #[arg(long, default_value_t = app::steer::SteerRequest::default().tol, allow_negative_numbers = true)]
         tol: f64,
         /// Field periods averaged over after the swimmer settles.
         #[arg(long, default_value_t = app::steer::SteerRequest::default().periods)]
@@ -525,7 +525,7 @@ pub(crate) enum Command {
         #[arg(long, default_value_t = app::u_turn::UTurnRequest::default().model)]
         model: String,
         /// Initial tilt of the moment from the field before it reverses (degrees): the turn's seed, and where it counts as done.
-        #[arg(long, default_value_t = app::u_turn::UTurnRequest::default().initial_angle)]
+        #[arg(long, default_value_t = app::u_turn::UTurnRequest::default().initial_angle, allow_negative_numbers = true)]
         initial_angle: f64,
         /// Output intervals over three predicted U-turn times.
         #[arg(long, default_value_t = app::u_turn::UTurnRequest::default().samples)]
@@ -579,10 +579,10 @@ pub(crate) enum WallTableAction {
         #[arg(long, default_value_t = heliswim::analysis::wall_table::TableSettings::default().heights)]
         heights: usize,
         /// Top height of the body centre (length; default h_ref plus twice the swimmer's length).
-        #[arg(long)]
+        #[arg(long, allow_negative_numbers = true)]
         top: Option<f64>,
         /// Largest pitch |θ| of the table (rad).
-        #[arg(long, default_value_t = heliswim::analysis::wall_table::TableSettings::default().pitch_max)]
+        #[arg(long, default_value_t = heliswim::analysis::wall_table::TableSettings::default().pitch_max, allow_negative_numbers = true)]
         pitch_max: f64,
         /// Pitches over [−pitch-max, pitch-max].
         #[arg(long, default_value_t = heliswim::analysis::wall_table::TableSettings::default().pitches)]
@@ -619,7 +619,7 @@ pub(crate) enum WallTableAction {
         #[arg(long, default_value_t = app::wall_table::ValidateRequest::default().periods)]
         periods: usize,
         /// Relative tolerance of both integrations.
-        #[arg(long, default_value_t = app::wall_table::ValidateRequest::default().rtol)]
+        #[arg(long, default_value_t = app::wall_table::ValidateRequest::default().rtol, allow_negative_numbers = true)]
         rtol: f64,
         /// Print JSON instead of the Markdown table.
         #[arg(long)]
@@ -656,16 +656,16 @@ pub(crate) enum SweepAction {
 #[derive(Args)]
 pub(crate) struct BemArgs {
     /// Mesh refinement factor (overrides mesh.refine; 2 = panels half as large).
-    #[arg(long)]
+    #[arg(long, allow_negative_numbers = true)]
     mesh: Option<f64>,
     /// Linear solver (overrides mesh.solver): auto (mixed-precision dense solve up to 6,000 unknowns, H-matrix + GMRES above), dense (double-precision LU, the reference), mixed, hmatrix.
     #[arg(long, value_enum)]
     solver: Option<Solver>,
     /// Put the swimmer in a coaxial channel of this diameter (overrides [channel]).
-    #[arg(long)]
+    #[arg(long, allow_negative_numbers = true)]
     channel_diameter: Option<f64>,
     /// Channel length (default: the config's, or 10 × the diameter).
-    #[arg(long)]
+    #[arg(long, allow_negative_numbers = true)]
     channel_length: Option<f64>,
     /// Ignore any [channel]: unbounded fluid.
     #[arg(long, conflicts_with_all = ["channel_diameter", "channel_length"])]
@@ -677,7 +677,7 @@ pub(crate) struct BemArgs {
     #[arg(long)]
     pub(crate) max_memory: Option<String>,
     /// Refine the mesh (×1.25 a step, from --mesh) until every reported quantity's estimated relative error is at most TOL; reports the finest answer with its error bars (bem, hi, resistance --model bem).
-    #[arg(long)]
+    #[arg(long, allow_negative_numbers = true)]
     pub(crate) tol: Option<f64>,
     /// Report every quantity's error estimate at the requested mesh, from two coarser solves (mesh/1.25², mesh/1.25; together ~1/3 of the requested solve's cost).
     #[arg(long)]
@@ -763,6 +763,54 @@ impl Input {
 }
 
 impl Command {
+    /// The request of a `flow` command (its points file read), `None` for
+    /// the other commands.
+    pub(crate) fn flow_request(&self) -> Option<Result<app::flow::FlowRequest>> {
+        let Command::Flow {
+            bem,
+            points,
+            plane,
+            extent,
+            resolution,
+            offset,
+            plot,
+            vtk,
+            tail_rotating,
+            phase,
+            flow_frame,
+            ..
+        } = self
+        else {
+            return None;
+        };
+        if let Some(e) = extent.as_ref().filter(|e| e.len() != 4) {
+            return Some(Err(Error::input(
+                "--extent",
+                format!("expected a0,a1,b0,b1 (4 numbers), got {}", e.len()),
+            )));
+        }
+        let points = match points {
+            Some(p) => match app::flow::read_points(p) {
+                Ok(v) => v,
+                Err(e) => return Some(Err(e)),
+            },
+            None => Vec::new(),
+        };
+        Some(Ok(app::flow::FlowRequest {
+            points,
+            plane: *plane,
+            extent: extent.as_ref().map(|e| [e[0], e[1], e[2], e[3]]),
+            resolution: *resolution,
+            offset: *offset,
+            plot: plot.clone(),
+            vtk: vtk.clone(),
+            tail_rotating: *tail_rotating,
+            phase: *phase,
+            flow_frame: *flow_frame,
+            overrides: bem.overrides(),
+        }))
+    }
+
     /// The boundary-integral options of the commands that have them.
     pub(crate) fn bem_args(&self) -> Option<&BemArgs> {
         match self {

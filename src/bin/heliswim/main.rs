@@ -136,8 +136,11 @@ fn run(cmd: &Command) -> Result<()> {
                 Command::Resistance { part, .. } => Some(*part),
                 _ => None,
             };
-            let r =
-                app::error_bars::plan(&input.load()?, &b.overrides(), part, &b.error_control())?;
+            let l = input.load()?;
+            if let Some(req) = cmd.flow_request() {
+                app::flow::check(&l, &req?)?;
+            }
+            let r = app::error_bars::plan(&l, &b.overrides(), part, &b.error_control())?;
             return emit(&r, cmd.json(), |r| r.human());
         }
         if b.dry_run {
@@ -153,7 +156,12 @@ fn run(cmd: &Command) -> Result<()> {
                 Command::Resistance { part, .. } => Some(*part),
                 _ => None,
             };
-            let r = app::bem::plan_report(&input.load()?, &b.overrides(), stepping, part)?;
+            let l = input.load()?;
+            // The command's own checks first: a plan that "fits" runs.
+            if let Some(req) = cmd.flow_request() {
+                app::flow::check(&l, &req?)?;
+            }
+            let r = app::bem::plan_report(&l, &b.overrides(), stepping, part)?;
             return emit(&r, cmd.json(), |r| r.human());
         }
     }
@@ -308,42 +316,9 @@ fn run(cmd: &Command) -> Result<()> {
             emit(&r, *json, |r| r.human())
         }
         Command::Flow {
-            input,
-            bem,
-            points,
-            plane,
-            extent,
-            resolution,
-            offset,
-            plot,
-            vtk,
-            tail_rotating,
-            phase,
-            flow_frame,
-            json,
+            input, bem, json, ..
         } => {
-            if let Some(e) = extent.as_ref().filter(|e| e.len() != 4) {
-                return Err(heliswim::error::Error::input(
-                    "--extent",
-                    format!("expected a0,a1,b0,b1 (4 numbers), got {}", e.len()),
-                ));
-            }
-            let req = app::flow::FlowRequest {
-                points: match points {
-                    Some(p) => app::flow::read_points(p)?,
-                    None => Vec::new(),
-                },
-                plane: *plane,
-                extent: extent.as_ref().map(|e| [e[0], e[1], e[2], e[3]]),
-                resolution: *resolution,
-                offset: *offset,
-                plot: plot.clone(),
-                vtk: vtk.clone(),
-                tail_rotating: *tail_rotating,
-                phase: *phase,
-                flow_frame: *flow_frame,
-                overrides: bem.overrides(),
-            };
+            let req = cmd.flow_request().expect("a flow command")?;
             if bem.error_control().goal().is_some() {
                 let r = app::error_bars::flow(&input.load()?, &req, &bem.error_control(), &bar)?;
                 warn_unconverged(&r);
