@@ -214,7 +214,8 @@ pub(crate) fn loaded(cfg: &Bound<'_, PyAny>) -> PyResult<Loaded> {
         let py = cfg.py();
         let category = py.get_type::<pyo3::exceptions::PyUserWarning>();
         let message = std::ffi::CString::new(w).unwrap_or_default();
-        PyErr::warn(py, &category, &message, 1)?;
+        // Level 2: the user's call, through the package's Python wrapper.
+        PyErr::warn(py, &category, &message, 2)?;
     }
     Ok(l)
 }

@@ -54,8 +54,8 @@ def test_same_message_as_cli(tmp_path):
     [
         (lambda: hs.rft("no-such-bug"), "no-such-bug"),
         (lambda: hs.rft(42), "cfg"),
-        (lambda: hs.rft("e-coli-minicell", phases=0), "--phases"),
-        (lambda: hs.trajectory("e-coli-minicell", periods=10**9, samples_per_period=10**9), "--periods"),
+        (lambda: hs.rft("e-coli-minicell", phases=0), "`phases`"),
+        (lambda: hs.trajectory("e-coli-minicell", periods=10**9, samples_per_period=10**9), "`periods`"),
         (lambda: hs.resistance("e-coli-minicell", part="wing"), "part"),
         (lambda: hs.resistance("e-coli-minicell", model="cfd"), "model"),
         (lambda: hs.Model("e-coli-minicell", kind="magic"), "kind"),
@@ -65,7 +65,7 @@ def test_same_message_as_cli(tmp_path):
         (lambda: hs.loads("[fluid]\nviscosity = 'x'"), "viscosity"),
         (lambda: hs.bem("e-coli-minicell", mesh=-1.0), "mesh.refine"),
         (lambda: hs.bem("base-case", solver="magic"), "solver"),
-        (lambda: hs.calibrate(hs.preset("base-case")), "--observed-speed"),
+        (lambda: hs.calibrate(hs.preset("base-case")), "`observed_speed`"),
     ],
 )
 def test_bad_calls(call, field):

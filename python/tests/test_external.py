@@ -29,7 +29,7 @@ def test_a_passive_sphere_sinks_at_stokes_velocity():
 
 
 def test_a_passive_body_needs_a_duration():
-    with pytest.raises(hs.ConfigError, match="--duration"):
+    with pytest.raises(hs.ConfigError, match="`duration`"):
         hs.trajectory(sinking_sphere())
 
 

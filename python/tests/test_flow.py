@@ -28,8 +28,8 @@ def test_flow_equals_cli_and_marks_inside_points(tmp_path):
     [
         (dict(points=np.zeros((2, 2))), "points"),
         (dict(points=np.zeros((1, 3)), flow_frame="body"), "flow_frame"),
-        (dict(points=np.zeros((0, 3))), "--points"),
-        (dict(points=np.array([[np.nan, 0.0, 0.0]])), "--points (row 1)"),
+        (dict(points=np.zeros((0, 3))), "`points`"),
+        (dict(points=np.array([[np.nan, 0.0, 0.0]])), "`points (row 1)`"),
     ],
 )
 def test_flow_bad_input(kwargs, field):

@@ -41,3 +41,11 @@ def test_a_sweep_with_an_unknown_key_names_the_axis():
         hs.sweep("base-case", {"tail.amplitde": [0.1, 0.2]})
     msg = str(e.value)
     assert "tail.amplitde" in msg and "sweep case: line" not in msg, msg
+
+
+def test_a_unit_slip_warns():
+    # Item 7: a 0.82 m body with a 6 µm tail ran without a word.
+    cfg = hs.preset("e-coli-minicell")
+    cfg["body"]["length"] = cfg["body"]["diameter"] = 0.82
+    with pytest.warns(UserWarning, match="same unit"):
+        hs.rft(cfg)

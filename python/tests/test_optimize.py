@@ -29,7 +29,7 @@ def test_optimize_body_small_search_equals_cli(tmp_path):
 
 @pytest.mark.parametrize(
     "kwargs, field",
-    [(dict(modes=0), "--modes"), (dict(nodes=2), "--nodes"), (dict(nodes=50), "--nodes"), (dict(max_iterations=0), "--max-iterations")],
+    [(dict(modes=0), "`modes`"), (dict(nodes=2), "`nodes`"), (dict(nodes=50), "`nodes`"), (dict(max_iterations=0), "`max_iterations`")],
 )
 def test_optimize_body_bad_settings(kwargs, field):
     with pytest.raises(hs.ConfigError) as e:

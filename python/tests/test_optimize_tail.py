@@ -26,7 +26,7 @@ def test_optimize_tail_equals_cli_and_maps(tmp_path):
 
 @pytest.mark.parametrize(
     "kwargs, field",
-    [(dict(objective="fast"), "objective"), (dict(vary=["pitch"]), "vary"), (dict(fix="none"), "fix"), (dict(model="sbt"), "--model")],
+    [(dict(objective="fast"), "objective"), (dict(vary=["pitch"]), "vary"), (dict(fix="none"), "fix"), (dict(model="sbt"), "`model`")],
 )
 def test_optimize_tail_bad_settings(kwargs, field):
     with pytest.raises(hs.ConfigError) as e:

@@ -89,7 +89,7 @@ def test_a_dask_build_equals_the_local_one(table, tmp_path):
 
 def test_bad_inputs_are_config_errors(table, tmp_path):
     out, _ = table
-    with pytest.raises(hs.ConfigError, match="pitch-max"):
+    with pytest.raises(hs.ConfigError, match="`pitch_max`"):
         hs.wall_table(coarse(), out=str(tmp_path / "x.npz"), pitch_max=2.0)
     cfg = coarse()
     cfg["model"]["kind"] = "wall-table"

@@ -121,12 +121,15 @@ impl Config {
         let hi = sizes.iter().max_by(|a, b| a.1.total_cmp(&b.1))?;
         (hi.1 > UNIT_SLIP_RATIO * lo.1).then(|| {
             format!(
-                "`{}` = {} and `{}` = {} differ by a factor {:.0e}: are they in the same unit? (a length in µm beside one in m runs, and gives nonsense)",
+                "`{}` = {} and `{}` = {} differ by a factor {}: are they in the same unit? (a length in µm beside one in m runs, and gives nonsense)",
                 hi.0,
                 crate::error::num(hi.1),
                 lo.0,
                 crate::error::num(lo.1),
-                hi.1 / lo.1
+                match hi.1 / lo.1 {
+                    r if r.is_finite() => format!("{r:.0e}"),
+                    _ => "beyond 1e308".into(),
+                }
             )
         })
     }
