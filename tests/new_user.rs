@@ -193,3 +193,100 @@ fn outputs_are_checked_before_the_work_naming_the_path() {
     heliswim::output::check_writable(&ok, "--plot").unwrap();
     assert!(!ok.exists());
 }
+
+#[test]
+fn threads_are_a_flag() {
+    // Item 8: only an undocumented RAYON_NUM_THREADS set the thread count.
+    let o = heliswim(&[
+        "brownian",
+        "--preset",
+        "e-coli-minicell",
+        "--trajectories",
+        "20",
+        "--threads",
+        "1",
+        "--json",
+    ]);
+    assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
+    let v: serde_json::Value = serde_json::from_slice(&o.stdout).unwrap();
+    assert_eq!(v["threads"], 1);
+    refused(
+        &heliswim(&["rft", "--preset", "base-case", "--threads", "0"]),
+        "--threads",
+    );
+}
+
+#[test]
+fn a_sweep_holds_its_journal_and_says_what_ctrl_c_kept() {
+    // Item 8: two sweeps on one --out both computed everything (no lock);
+    // Ctrl-C said nothing of the cases saved; a resumed run did not say how
+    // many came from the journal.
+    let out = tmp("locked.csv");
+    let journal = tmp("locked.csv.journal.jsonl");
+    let _ = std::fs::remove_file(&journal);
+    // Boundary-integral cases on a coarse mesh: long enough to interrupt
+    // (an RFT case takes microseconds), short enough for the fast tier.
+    let mut c = heliswim::config::presets::get("e-coli-minicell")
+        .unwrap()
+        .config;
+    c.mesh = Some(heliswim::config::MeshOptions {
+        // ~3 s a case with sequential algebra (tail_around × refine ≥ 6): 40 cases outlast the
+        // checks below by far.
+        refine: 0.8,
+        ..Default::default()
+    });
+    let cfg = tmp("locked.toml");
+    std::fs::write(&cfg, toml::to_string(&c).unwrap()).unwrap();
+    let args = [
+        "sweep",
+        "--config",
+        cfg.to_str().unwrap(),
+        "--vary",
+        "tail.amplitude=1e-7:2e-7:40",
+        "--model",
+        "bem",
+        "--out",
+        out.to_str().unwrap(),
+    ];
+    let child = Command::new(env!("CARGO_BIN_EXE_heliswim"))
+        .args(args)
+        .stdout(std::process::Stdio::piped())
+        .stderr(std::process::Stdio::piped())
+        .spawn()
+        .unwrap();
+    // Wait for the first case in the journal (a line after the header).
+    let start = std::time::Instant::now();
+    while std::fs::read_to_string(&journal).map_or(0, |t| t.lines().count()) < 2 {
+        assert!(start.elapsed().as_secs() < 300, "no case journaled");
+        std::thread::sleep(std::time::Duration::from_millis(50));
+    }
+    let err = refused(&heliswim(&args), "--out");
+    assert!(err.contains("another run is writing the journal"), "{err}");
+    // SAFETY: signalling our own child process.
+    unsafe {
+        libc::kill(child.id() as libc::pid_t, libc::SIGINT);
+    }
+    let o = child.wait_with_output().unwrap();
+    let err = String::from_utf8_lossy(&o.stderr);
+    let line = err
+        .split(['\n', '\r'])
+        .find(|l| l.starts_with("sweep interrupted: "))
+        .unwrap_or_else(|| panic!("{err}"));
+    let kept: usize = line["sweep interrupted: ".len()..]
+        .split('/')
+        .next()
+        .unwrap()
+        .parse()
+        .unwrap();
+    assert!(kept >= 1 && line.contains("/40 cases saved in"), "{line}");
+    let mut more = args.to_vec();
+    more.extend(["--max-cases", "1"]);
+    let o = heliswim(&more);
+    let text = String::from_utf8_lossy(&o.stdout);
+    assert!(
+        text.contains(&format!(
+            "({kept} from the journal of an earlier run, 1 computed now)"
+        )),
+        "{text}"
+    );
+}

@@ -316,6 +316,9 @@ pub fn run_indexed(
     let mine: Vec<usize> = (0..count)
         .filter(|i| shard.is_none_or(|s| s.contains(*i)))
         .collect();
+    // One run per journal: a second run on the same output would compute
+    // every case again beside the first. Held until this function returns.
+    let _lock = journal.map(lock_journal).transpose()?;
     let mut done = match journal {
         Some(j) => read_journal(j, signature)?,
         None => BTreeMap::new(),
@@ -373,6 +376,31 @@ pub fn run_indexed(
         done.insert(i, v);
     }
     Ok(done)
+}
+
+/// Take the journal's exclusive lock (an advisory file lock, released by
+/// the system when the process ends, so a killed run leaves none behind),
+/// or refuse: another run is writing it.
+fn lock_journal(journal: &Path) -> Result<std::fs::File> {
+    let file = std::fs::OpenOptions::new()
+        .create(true)
+        .append(true)
+        .open(journal)
+        .map_err(|e| Error::Output(format!("{}: {e}", journal.display())))?;
+    match file.try_lock() {
+        Ok(()) => Ok(file),
+        Err(std::fs::TryLockError::WouldBlock) => Err(Error::input(
+            "--out",
+            format!(
+                "another run is writing the journal {} (it holds its lock): wait for it to finish, or give this run another --out",
+                journal.display()
+            ),
+        )),
+        Err(std::fs::TryLockError::Error(e)) => Err(Error::Output(format!(
+            "{}: cannot lock: {e}",
+            journal.display()
+        ))),
+    }
 }
 
 /// Open a journal for appending: a line torn by a kill is closed off, and a

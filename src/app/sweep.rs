@@ -92,6 +92,8 @@ pub struct SweepReport {
     pub cases: usize,
     /// Cases done (this run and earlier ones).
     pub done: usize,
+    /// Of them, the cases read from the journal of an earlier run.
+    pub resumed: usize,
     /// Table written (when complete and `out` was given).
     pub table: Option<PathBuf>,
     /// Journal used.
@@ -122,6 +124,15 @@ impl SweepReport {
             .as_ref()
             .map(|j| j.display().to_string())
             .unwrap_or_else(|| "none".into());
+        let resumed = if self.resumed > 0 {
+            format!(
+                " ({} from the journal of an earlier run, {} computed now)",
+                self.resumed,
+                self.done - self.resumed
+            )
+        } else {
+            String::new()
+        };
         let failed = if self.failed > 0 {
             format!(
                 ", {} failed (see the table's status and error columns)",
@@ -133,19 +144,19 @@ impl SweepReport {
         match (&self.table, self.done == self.cases) {
             (Some(t), true) => match &self.shard {
                 Some(k) => format!(
-                    "sweep shard {k} complete: {} cases{failed} → {} (journal {journal}); merge the parts with `heliswim sweep merge`\n",
+                    "sweep shard {k} complete: {} cases{resumed}{failed} → {} (journal {journal}); merge the parts with `heliswim sweep merge`\n",
                     self.cases,
                     t.display()
                 ),
                 None => format!(
-                    "sweep complete: {} cases{failed} → {} (journal {journal})\n",
+                    "sweep complete: {} cases{resumed}{failed} → {} (journal {journal})\n",
                     self.cases,
                     t.display()
                 ),
             },
-            (None, true) => format!("sweep complete: {} cases{failed}\n", self.cases),
+            (None, true) => format!("sweep complete: {} cases{resumed}{failed}\n", self.cases),
             _ => format!(
-                "sweep paused: {}/{} cases done (journal {journal}); run the same command again to continue\n",
+                "sweep paused: {}/{} cases done{resumed} (journal {journal}); run the same command again to continue\n",
                 self.done, self.cases
             ),
         }
@@ -205,12 +216,10 @@ pub fn case_result(model: SweepModel, cfg: &Config) -> Result<serde_json::Value>
     })
 }
 
-/// `heliswim sweep`: run the grid (resuming from the journal), write the table
-/// when every case is done.
-pub fn sweep(base: &Config, req: &SweepRequest, progress: &dyn Progress) -> Result<SweepReport> {
-    if req.axes.is_empty() {
-        return Err(Error::input("--vary", "give at least one axis"));
-    }
+/// A sweep's journal path (beside `--out`, unless `--journal` names one),
+/// its whole-grid signature and the signature its journal records (the
+/// whole one, or with the shard).
+fn identity(base: &Config, req: &SweepRequest) -> (Option<PathBuf>, String, String) {
     let journal = req.out.as_ref().map(|out| {
         req.journal.clone().unwrap_or_else(|| {
             let mut s = out.as_os_str().to_owned();
@@ -241,6 +250,29 @@ pub fn sweep(base: &Config, req: &SweepRequest, progress: &dyn Progress) -> Resu
         Some(k) => format!("{whole}|shard {}/{}", k.index(), k.count()),
         None => whole.clone(),
     };
+    (journal, whole, signature)
+}
+
+/// What an interrupted sweep kept: `(cases saved, cases of the grid or
+/// shard, journal)`, read from its journal; `None` without one (no `--out`).
+pub fn saved(base: &Config, req: &SweepRequest) -> Result<Option<(usize, usize, PathBuf)>> {
+    let (journal, _, signature) = identity(base, req);
+    let Some(j) = journal else { return Ok(None) };
+    let grid = sweep::case_count(&req.axes)?;
+    let total = match req.shard {
+        Some(k) => (0..grid).filter(|i| k.contains(*i)).count(),
+        None => grid,
+    };
+    Ok(Some((read_journal(&j, &signature)?.len(), total, j)))
+}
+
+/// `heliswim sweep`: run the grid (resuming from the journal), write the table
+/// when every case is done.
+pub fn sweep(base: &Config, req: &SweepRequest, progress: &dyn Progress) -> Result<SweepReport> {
+    if req.axes.is_empty() {
+        return Err(Error::input("--vary", "give at least one axis"));
+    }
+    let (journal, whole, signature) = identity(base, req);
     if req.error.goal().is_some() && matches!(req.model, SweepModel::Rft | SweepModel::Brownian) {
         return Err(Error::input(
             if req.error.tol.is_some() {
@@ -327,6 +359,7 @@ pub fn sweep(base: &Config, req: &SweepRequest, progress: &dyn Progress) -> Resu
     Ok(SweepReport {
         cases: total,
         done: results.len(),
+        resumed: already,
         table,
         journal,
         failed: status.iter().filter(|s| *s == "failed").count(),

@@ -18,6 +18,10 @@ use std::path::PathBuf;
 pub(crate) struct Cli {
     #[command(subcommand)]
     pub(crate) command: Command,
+    /// Threads for the parallel work (sweep cases, ensembles, phases, the
+    /// dense linear algebra); default: every core (or RAYON_NUM_THREADS).
+    #[arg(long, global = true)]
+    pub(crate) threads: Option<usize>,
 }
 
 #[derive(Subcommand)]

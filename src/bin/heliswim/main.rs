@@ -33,7 +33,33 @@ impl Bar {
     }
 }
 
+/// Set by the first Ctrl-C while a sweep runs ([`stop_on_ctrl_c`]).
+static INTERRUPTED: std::sync::atomic::AtomicBool = std::sync::atomic::AtomicBool::new(false);
+
+extern "C" fn on_sigint(_: libc::c_int) {
+    INTERRUPTED.store(true, std::sync::atomic::Ordering::SeqCst);
+    // A second Ctrl-C ends the process at once (the default action).
+    // SAFETY: signal() is async-signal-safe; SIG_DFL has no preconditions.
+    unsafe {
+        libc::signal(libc::SIGINT, libc::SIG_DFL);
+    }
+}
+
+/// The first Ctrl-C asks the work to stop at its next check (a sweep then
+/// keeps its journal and says what it saved); the second ends the process.
+/// Only for commands that check (the sweep); elsewhere Ctrl-C stops at once.
+fn stop_on_ctrl_c() {
+    #[cfg(unix)]
+    // SAFETY: the handler only stores an atomic and calls signal().
+    unsafe {
+        libc::signal(libc::SIGINT, on_sigint as *const () as libc::sighandler_t);
+    }
+}
+
 impl Progress for Bar {
+    fn cancelled(&self) -> bool {
+        INTERRUPTED.load(std::sync::atomic::Ordering::SeqCst)
+    }
     fn begin(&self, total: u64, what: &str) {
         let b = if total <= 1 {
             let b = indicatif::ProgressBar::new_spinner();
@@ -467,9 +493,25 @@ fn run(cmd: &Command) -> Result<()> {
                     .map(heliswim::analysis::sweep::Shard::parse)
                     .transpose()?,
             };
-            let r = app::sweep::sweep(&input.load()?.config, &req, &bar)?;
-            print!("{}", r.human());
-            Ok(())
+            let base = input.load()?.config;
+            stop_on_ctrl_c();
+            match app::sweep::sweep(&base, &req, &bar) {
+                Ok(r) => {
+                    print!("{}", r.human());
+                    Ok(())
+                }
+                Err(Error::Cancelled) => {
+                    // Say what was kept, and how to go on.
+                    if let Ok(Some((kept, total, journal))) = app::sweep::saved(&base, &req) {
+                        eprintln!(
+                            "sweep interrupted: {kept}/{total} cases saved in {}; run the same command again to continue",
+                            journal.display()
+                        );
+                    }
+                    Err(Error::Cancelled)
+                }
+                Err(e) => Err(e),
+            }
         }
         Command::Compare {
             input,
@@ -735,6 +777,28 @@ fn run(cmd: &Command) -> Result<()> {
     }
 }
 
+/// `--threads N`: the process's rayon pool and faer's parallelism, set once
+/// before any work (the one place the binary sets them).
+fn threads(n: Option<usize>) -> heliswim::Result<()> {
+    let Some(n) = n else { return Ok(()) };
+    if n == 0 || n > 4096 {
+        return Err(heliswim::Error::input(
+            "--threads",
+            format!("must be 1 to 4096 (got {n})"),
+        ));
+    }
+    rayon::ThreadPoolBuilder::new()
+        .num_threads(n)
+        .build_global()
+        .map_err(|e| heliswim::Error::input("--threads", e.to_string()))?;
+    faer::set_global_parallelism(if n == 1 {
+        faer::Par::Seq
+    } else {
+        faer::Par::rayon(n)
+    });
+    Ok(())
+}
+
 fn main() -> ExitCode {
     // A closed pipe (`heliswim schema | head`) ends the process quietly, as
     // for any Unix filter, instead of a panic in `println!`: restore the
@@ -768,6 +832,10 @@ fn main() -> ExitCode {
     // uses it to check that every command the guide shows still parses.
     if std::env::var_os("HELISWIM_CHECK_ARGS").is_some() {
         return ExitCode::SUCCESS;
+    }
+    if let Err(e) = threads(cli.threads) {
+        eprintln!("error: {e}");
+        return ExitCode::from(2);
     }
     match run(&cli.command) {
         Ok(()) => ExitCode::SUCCESS,
