@@ -290,3 +290,49 @@ fn a_sweep_holds_its_journal_and_says_what_ctrl_c_kept() {
         "{text}"
     );
 }
+
+#[test]
+fn the_step_out_plot_marks_the_step_out_and_a_reference_stays_visible() {
+    // Item 8: the step-out plot had no marker at the step-out frequency;
+    // in the report's Fig. 7 the boundary-integral curve hid under the
+    // improved one (the same numbers, drawn on top).
+    let svg = tmp("step-out.svg");
+    let o = heliswim(&[
+        "step-out",
+        "--config",
+        "examples/configs/magnetic-helix.toml",
+        "--points",
+        "6",
+        "--plot",
+        svg.to_str().unwrap(),
+    ]);
+    assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
+    let text = std::fs::read_to_string(&svg).unwrap();
+    assert_eq!(
+        text.matches("\nstep-out\n").count(),
+        3,
+        "one marker per panel"
+    );
+    use heliswim::output::plot::{axis, plot_grid};
+    use heliswim::output::units::{Quantity, System};
+    let curve: Vec<(f64, f64)> = (0..64).map(|k| (k as f64, (k as f64).sin())).collect();
+    let fig = tmp("overlap.svg");
+    plot_grid(
+        &fig,
+        "two equal curves",
+        System::Unstated,
+        &[(
+            "overlap",
+            axis("t", Quantity::Time),
+            axis("F", Quantity::Force),
+            vec![("reference", curve.clone()), ("model", curve)],
+        )],
+    )
+    .unwrap();
+    let text = std::fs::read_to_string(&fig).unwrap();
+    assert_eq!(
+        text.matches("<circle").count(),
+        32,
+        "the reference's markers"
+    );
+}

@@ -114,13 +114,30 @@ pub fn step_out(
         let pts = |f: &dyn Fn(&StepOutPoint) -> f64| -> Vec<(f64, f64)> {
             report.curve.iter().map(|c| (c.frequency, f(c))).collect()
         };
+        // The step-out frequency as a vertical line over each panel's data.
+        let marker = |f: &dyn Fn(&StepOutPoint) -> f64| -> Vec<(f64, f64)> {
+            let (lo, hi) = report
+                .curve
+                .iter()
+                .map(f)
+                .fold((f64::INFINITY, f64::NEG_INFINITY), |(a, b), y| {
+                    (a.min(y), b.max(y))
+                });
+            vec![
+                (report.step_out_frequency, lo),
+                (report.step_out_frequency, hi),
+            ]
+        };
         let fx = axis("field frequency", Quantity::Frequency);
         let panels: Vec<Panel<'_>> = vec![
             (
                 "speed along the field's axis",
                 fx,
                 axis("speed", Quantity::Speed),
-                vec![("speed", pts(&|c| c.speed))],
+                vec![
+                    ("speed", pts(&|c| c.speed)),
+                    ("step-out", marker(&|c| c.speed)),
+                ],
             ),
             (
                 "mean spin",
@@ -129,21 +146,29 @@ pub fn step_out(
                 vec![
                     ("swimmer", pts(&|c| c.rotation_hz)),
                     ("field", pts(&|c| c.frequency)),
+                    ("step-out", marker(&|c| c.frequency.max(c.rotation_hz))),
                 ],
             ),
             (
                 "wobble",
                 fx,
                 axis("axis to field axis (deg)", Quantity::Number),
-                vec![("wobble", pts(&|c| c.wobble_angle))],
+                vec![
+                    ("wobble", pts(&|c| c.wobble_angle)),
+                    ("step-out", marker(&|c| c.wobble_angle)),
+                ],
             ),
         ];
         plot_grid(
             path,
             &format!(
-                "{} — step-out at {:.4e} ({})",
+                "{} — step-out at {} ({})",
                 input.source,
-                report.step_out_frequency,
+                crate::output::units::readable(
+                    system,
+                    Quantity::Frequency,
+                    report.step_out_frequency
+                ),
                 model.name()
             ),
             system,

@@ -183,6 +183,18 @@ fn multi_panel<DB: DrawingBackend>(
             .map_err(oerr)?
             .label(*name)
             .legend(move |(a, b)| PathElement::new(vec![(a, b), (a + 20, b)], c.stroke_width(w)));
+        // The first curve (the reference) also gets open circles, at most
+        // 32 of them: a model lying exactly on it leaves them visible.
+        if several && i == 0 && v.len() > 2 {
+            let every = v.len().div_ceil(32);
+            chart
+                .draw_series(
+                    v.iter()
+                        .step_by(every)
+                        .map(|&p| Circle::new(p, 4, c.stroke_width(2))),
+                )
+                .map_err(oerr)?;
+        }
     }
     if several {
         chart
