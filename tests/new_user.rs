@@ -47,6 +47,15 @@ fn rft_refuses_the_wall_and_states_the_channel() {
     let o = heliswim(&["rft", "--preset", "e-coli-minicell", "--json"]);
     let v: serde_json::Value = serde_json::from_slice(&o.stdout).unwrap();
     assert_eq!(v["conventions"]["domain"], "unbounded fluid");
+    // The sections a run leaves out are stated: the preset's [thermal]
+    // (for `brownian`) in a deterministic RFT run.
+    let unused = v["conventions"]["unused"].as_array().unwrap();
+    assert!(
+        unused.len() == 1 && unused[0].as_str().unwrap().starts_with("[thermal]"),
+        "{unused:?}"
+    );
+    let o = heliswim(&["rft", "--preset", "e-coli-minicell"]);
+    assert!(String::from_utf8_lossy(&o.stdout).contains("not used by this run: [thermal]"));
 }
 
 #[test]

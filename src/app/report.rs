@@ -37,6 +37,22 @@ pub struct Conventions {
     /// channel, a plane wall). An RFT model of a config with a `[channel]`
     /// says that it did not see it (the boundary-integral model does).
     pub domain: String,
+    /// Config sections this run does not use, each with what uses it
+    /// (`[thermal]` outside `brownian`, `[mesh]` outside the
+    /// boundary-integral model): stated rather than silently ignored.
+    pub unused: Vec<String>,
+}
+
+impl Conventions {
+    /// `not used by this run: …` as a line of the human output ("" when
+    /// every section is used).
+    pub fn unused_line(&self) -> String {
+        if self.unused.is_empty() {
+            String::new()
+        } else {
+            format!("not used by this run: {}\n", self.unused.join("; "))
+        }
+    }
 }
 
 const FRAMES: &str = "swimmer frame: origin at body centre, x along the body axis, tail on +x; torques about the body centre; forces are those the fluid exerts; angular velocities in rad per time unit";
@@ -66,8 +82,32 @@ impl Conventions {
             frames: FRAMES,
             units: units.to_string(),
             domain: domain(problem, model),
+            unused: unused(problem, model),
         }
     }
+}
+
+/// [`Conventions::unused`]: the sections of the problem that the model
+/// `model` and a deterministic command leave out.
+fn unused(p: &Problem, model: &str) -> Vec<String> {
+    let mut out = Vec::new();
+    if p.thermal.is_some() {
+        out.push(
+            "[thermal] (thermal noise is used by `heliswim brownian`; this run is deterministic)"
+                .to_string(),
+        );
+    }
+    // The wall table checks the config's mesh against the one it was built
+    // with: used there.
+    if p.mesh != crate::config::MeshOptions::default()
+        && !model.starts_with("bem")
+        && model != "wall-table"
+    {
+        out.push(format!(
+            "[mesh] (the boundary-integral resolution; the {model} model has no mesh)"
+        ));
+    }
+    out
 }
 
 /// [`Conventions::domain`]: the channel or wall the model `model` (its
@@ -375,6 +415,7 @@ impl AverageReport {
             c.actuation_frame, c.dofs, c.coefficients, c.handedness, c.units
         );
         let _ = writeln!(s, "domain: {}", c.domain);
+        s.push_str(&c.unused_line());
         let _ = writeln!(s, "  ({})", c.frames);
         let _ = writeln!(s);
         s.push_str(&self.headline());
@@ -849,6 +890,7 @@ impl TrajectoryReport {
             c.actuation_frame, c.dofs, c.model
         );
         let _ = writeln!(s, "domain: {}", c.domain);
+        s.push_str(&c.unused_line());
         use crate::output::units::{Quantity as Q, System, readable};
         let sys = System::from_label(&c.units);
         let row = |s: &mut String, name: &str, q: Q, v: [f64; 3]| {

@@ -98,6 +98,7 @@ impl SteerReport {
         let s = &self.steering;
         let mut o = String::new();
         let _ = writeln!(o, "heliswim steer — {}", self.source);
+        o.push_str(&self.conventions.unused_line());
         let _ = writeln!(
             o,
             "{}{}",
@@ -318,6 +319,7 @@ impl SteerPathReport {
         let sys = System::from_label(&self.conventions.units);
         let mut o = String::new();
         let _ = writeln!(o, "heliswim steer --path — {}", self.source);
+        o.push_str(&self.conventions.unused_line());
         let most = |f: &dyn Fn(&crate::analysis::steer::Leg) -> f64| {
             self.legs.iter().fold(0.0f64, |m, l| m.max(f(l).abs()))
         };

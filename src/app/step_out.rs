@@ -188,6 +188,7 @@ impl StepOutReport {
         let sys = System::from_label(&self.conventions.units);
         let mut s = String::new();
         let _ = writeln!(s, "heliswim step-out — {}", self.source);
+        s.push_str(&self.conventions.unused_line());
         let _ = writeln!(
             s,
             "  step-out frequency {} ± {} (linear estimate {}), model {}",

@@ -131,6 +131,7 @@ impl UTurnReport {
         let t = &self.turn;
         let mut s = String::new();
         let _ = writeln!(s, "heliswim u-turn — {}", self.source);
+        s.push_str(&self.conventions.unused_line());
         let _ = writeln!(
             s,
             "  time     {}  (alignment law {}: {:+.2} %)",
