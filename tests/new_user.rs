@@ -345,3 +345,27 @@ fn the_step_out_plot_marks_the_step_out_and_a_reference_stays_visible() {
         "the reference's markers"
     );
 }
+
+#[test]
+fn the_text_points_at_pages_that_exist() {
+    // Item 6: `rft` referred to a README section "Reproducing Table III"
+    // that no longer existed. Every "docs/…md, 'Section'" a report names is
+    // a page with that heading.
+    let root = std::path::Path::new(env!("CARGO_MANIFEST_DIR"));
+    let o = heliswim(&["rft", "--preset", "e-coli-minicell"]);
+    let text = String::from_utf8_lossy(&o.stdout);
+    assert!(!text.contains("README"), "{text}");
+    let mut seen = 0;
+    for part in text.split("docs/").skip(1) {
+        let (page, rest) = part.split_once(".md").unwrap();
+        let heading = rest.split('\'').nth(1).unwrap();
+        let body = std::fs::read_to_string(root.join(format!("docs/{page}.md"))).unwrap();
+        assert!(
+            body.lines()
+                .any(|l| l.starts_with('#') && l.ends_with(heading)),
+            "docs/{page}.md has no heading {heading}"
+        );
+        seen += 1;
+    }
+    assert!(seen >= 1, "{text}");
+}
