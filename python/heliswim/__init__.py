@@ -96,6 +96,28 @@ def _documented(native, command):
     return call
 
 
+def _checked(fn):
+    """A Python-level function with the same argument checks as the wrapped
+    native ones: keyword arguments against their defaults' types, and a
+    TypeError/OverflowError from converting them a ConfigError."""
+    sig = _inspect.signature(fn)
+
+    @_functools.wraps(fn)
+    def call(*args, **kwargs):
+        try:
+            bound = sig.bind(*args, **kwargs)
+        except TypeError as e:
+            raise ConfigError(f"{fn.__name__}(): {e}") from None
+        for name, value in bound.arguments.items():
+            _check_argument(name, value, sig.parameters[name].default)
+        try:
+            return fn(*args, **kwargs)
+        except (TypeError, OverflowError) as e:
+            raise ConfigError(f"{fn.__name__}(): {e}") from None
+
+    return call
+
+
 def _check_argument(name, value, default):
     """A keyword argument against the type of its default (the library's
     request field): whole numbers where the default is one (never negative:
@@ -161,6 +183,7 @@ compare = _documented(_heliswim.compare, "compare")
 report = _documented(_heliswim.report, "report")
 
 
+@_checked
 def flow(
     cfg,
     points=None,
@@ -247,6 +270,7 @@ def flow(
     return d
 
 
+@_checked
 def optimize_body(
     modes=_D["optimize_body"]["modes"],
     nodes=_D["optimize_body"]["nodes"],
@@ -360,6 +384,7 @@ def _table_part(cfg, k, n, settings):
         os.remove(path)
 
 
+@_checked
 def wall_table(
     cfg,
     out=None,

@@ -49,3 +49,12 @@ def test_a_unit_slip_warns():
     cfg["body"]["length"] = cfg["body"]["diameter"] = 0.82
     with pytest.warns(UserWarning, match="same unit"):
         hs.rft(cfg)
+
+
+def test_python_level_functions_check_their_arguments_too():
+    # flow, optimize_body and wall_table are Python functions over the
+    # native ones: the same checks (was: OverflowError from the native call).
+    with pytest.raises(hs.ConfigError, match="`resolution`"):
+        hs.flow("base-case", plane="xz", resolution=-1)
+    with pytest.raises(hs.ConfigError, match="`modes`.*whole number"):
+        hs.optimize_body(modes=2.5)

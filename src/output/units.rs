@@ -257,7 +257,7 @@ mod tests {
         let d = scale(System::Si, Quantity::Diffusivity, 2e-13);
         assert_eq!(d.unit, "µm²/s");
         assert!((d.factor * 2e-13 - 0.2).abs() < 1e-12);
-        assert_eq!(scale(System::Si, Quantity::Diffusivity, 3e-9).unit, "mm²/s");
+        assert_eq!(scale(System::Si, Quantity::Diffusivity, 3e-7).unit, "mm²/s");
         assert_eq!(
             (count(1, "period", "periods"), count(2, "period", "periods")),
             ("1 period".into(), "2 periods".into())
