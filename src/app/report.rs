@@ -124,7 +124,7 @@ fn domain(p: &Problem, model: &str) -> String {
         ),
         (Some(_), _) => "unbounded fluid: RFT has no walls, so the config's [channel] is left out (it is used by `heliswim bem`; improved-RFT factors fitted in a channel carry its effect)".into(),
         (None, Some(w)) if sees_walls => format!(
-            "plane wall {} from the body axis",
+            "plane wall {} from the body centre at the start",
             crate::error::num(w.distance)
         ),
         _ => "unbounded fluid".into(),
