@@ -79,21 +79,26 @@ def _documented(native, command):
 
     @_functools.wraps(native)
     def call(*args, **kwargs):
-        try:
-            bound = shown.bind(*args, **kwargs)
-        except TypeError as e:
-            raise ConfigError(f"{native.__name__}(): {e}") from None
-        for name, value in bound.arguments.items():
-            _check_argument(name, value, shown.parameters[name].default)
-        try:
-            return native(*args, **kwargs)
-        except (TypeError, OverflowError) as e:
-            # An argument the native signature could not convert (PyO3's
-            # words name it): bad input, so a ConfigError.
-            raise ConfigError(f"{native.__name__}(): {e}") from None
+        return _call_checked(native, shown, args, kwargs)
 
     call.__signature__ = shown
     return call
+
+
+def _call_checked(fn, sig, args, kwargs):
+    """``fn(*args, **kwargs)`` after checking the arguments against ``sig``
+    (:func:`_check_argument`); a TypeError/OverflowError from converting
+    them (PyO3's words name the argument) is bad input: a ConfigError."""
+    try:
+        bound = sig.bind(*args, **kwargs)
+    except TypeError as e:
+        raise ConfigError(f"{fn.__name__}(): {e}") from None
+    for name, value in bound.arguments.items():
+        _check_argument(name, value, sig.parameters[name].default)
+    try:
+        return fn(*args, **kwargs)
+    except (TypeError, OverflowError) as e:
+        raise ConfigError(f"{fn.__name__}(): {e}") from None
 
 
 def _checked(fn):
@@ -104,16 +109,7 @@ def _checked(fn):
 
     @_functools.wraps(fn)
     def call(*args, **kwargs):
-        try:
-            bound = sig.bind(*args, **kwargs)
-        except TypeError as e:
-            raise ConfigError(f"{fn.__name__}(): {e}") from None
-        for name, value in bound.arguments.items():
-            _check_argument(name, value, sig.parameters[name].default)
-        try:
-            return fn(*args, **kwargs)
-        except (TypeError, OverflowError) as e:
-            raise ConfigError(f"{fn.__name__}(): {e}") from None
+        return _call_checked(fn, sig, args, kwargs)
 
     return call
 
