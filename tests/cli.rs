@@ -1,19 +1,13 @@
 //! The `heliswim` command line: contract keys, outputs, and bad input.
 
 use std::path::PathBuf;
-use std::process::{Command, Output};
+use std::process::Output;
 
-fn heliswim(args: &[&str]) -> Output {
-    Command::new(env!("CARGO_BIN_EXE_heliswim"))
-        .args(args)
-        .output()
-        .expect("runs")
-}
+mod common;
+use common::cli::heliswim;
 
 fn tmp(name: &str) -> PathBuf {
-    let dir = std::env::temp_dir().join(format!("heliswim-cli-{}", std::process::id()));
-    std::fs::create_dir_all(&dir).unwrap();
-    dir.join(name)
+    common::cli::scratch("cli", name)
 }
 
 const CONTRACT: &str = r#"

@@ -4,17 +4,11 @@
 use std::path::PathBuf;
 use std::process::{Command, Output};
 
-fn heliswim(args: &[&str]) -> Output {
-    Command::new(env!("CARGO_BIN_EXE_heliswim"))
-        .args(args)
-        .output()
-        .expect("runs")
-}
+mod common;
+use common::cli::heliswim;
 
 fn tmp(name: &str) -> PathBuf {
-    let dir = std::env::temp_dir().join(format!("heliswim-new-user-{}", std::process::id()));
-    std::fs::create_dir_all(&dir).unwrap();
-    dir.join(name)
+    common::cli::scratch("new-user", name)
 }
 
 /// Exit code 2 and one message naming `field`.

@@ -23,4 +23,5 @@ pub fn bem_state_at_phase_0(p: &Problem) -> heliswim::swim::SwimState {
         .unwrap();
     heliswim::swim::solve(&r, &p.actuation, &p.dofs).unwrap()
 }
+pub mod cli;
 pub mod loads;
