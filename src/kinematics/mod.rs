@@ -11,6 +11,7 @@
 //! with `U`, `Ω_b` (swimmer frame) and `ω_m` from the force-free solve.
 
 pub mod brownian;
+pub mod brownian_wall;
 pub mod integrator;
 pub mod trajectory;
 

@@ -147,6 +147,24 @@ pub fn fourier_basis(chi: f64, n: usize, out: &mut [f64]) {
     }
 }
 
+/// The derivative of [`fourier_basis`] in `chi`: `[0, −sin χ, cos χ,
+/// −2 sin 2χ, 2 cos 2χ, …]`, ending with `−(n/2) sin(n/2 χ)` for even `n`.
+pub fn fourier_slope(chi: f64, n: usize, out: &mut [f64]) {
+    out[0] = 0.0;
+    let mut k = 1;
+    let mut m = 1;
+    while m < n {
+        let kf = k as f64;
+        let (s, c) = (kf * chi).sin_cos();
+        out[m] = -kf * s;
+        if m + 1 < n {
+            out[m + 1] = kf * c;
+        }
+        m += 2;
+        k += 1;
+    }
+}
+
 /// Coefficients of the trigonometric interpolant of `values` (`n` samples
 /// at `χ_j = 2πj/n`, `stride` apart, `width` interleaved series), in the
 /// order of [`fourier_basis`]: `A₀ = Σf/n`, `A_k = 2Σ f cos(kχ_j)/n`,

@@ -45,16 +45,20 @@
 
 pub mod file;
 pub mod interp;
+pub mod sphere;
 
 use crate::error::{Error, Result};
 use crate::hydro::bem::PlaneWall;
 use crate::hydro::bem::swimmer::rotate12;
-use crate::hydro::{Configuration, GrandResistance, Hydrodynamics, Matrix12, rot_x};
+use crate::hydro::{Configuration, GrandResistance, Hydrodynamics, Matrix6, Matrix12, rot_x};
 use nalgebra::{Matrix3, UnitQuaternion, Vector3};
 use std::sync::Arc;
 
 /// Entries of one grand resistance.
 pub const ENTRIES: usize = 144;
+
+/// Most rolls a table may have (a file with more is refused).
+pub const MAX_ROLLS: usize = 256;
 
 /// The table's grid.
 #[derive(Debug, Clone, PartialEq)]
@@ -123,6 +127,15 @@ impl TableGrid {
     pub fn check(&self) -> Result<()> {
         let bad = |f: &str, m: String| Error::input(format!("wall table `{f}`"), m);
         let (nh, nt) = (self.heights.len(), self.pitches.len());
+        if self.rolls > MAX_ROLLS {
+            return Err(bad(
+                "grid",
+                format!(
+                    "has {} rolls, more than the {MAX_ROLLS} a table may have",
+                    self.rolls
+                ),
+            ));
+        }
         if nh < 5 || nt < 5 || self.rolls < 3 {
             return Err(bad(
                 "grid",
@@ -241,7 +254,65 @@ pub struct WallTable {
 }
 
 /// See [`WallTable::interpolate`].
-type CellCache = std::sync::Mutex<Option<([usize; 4], Vec<f64>)>>;
+type CellCache = std::sync::Mutex<Cell>;
+
+/// One caller's cache of the cells it last queried: each cell's nodes
+/// combined per power of the local coordinates (`D_{pqm}`, and its rigid
+/// block sums for the derivatives), kept while the swimmer stays nearby
+/// (the last [`CELLS`] cells, so that a walker going back and forth over a
+/// cell boundary does not rebuild at each crossing). Each Brownian walker
+/// or simulator owns one, so parallel callers do not evict each other's.
+#[derive(Debug, Clone, Default)]
+pub struct Cell {
+    entries: Vec<CellEntry>,
+    /// Index of the entry the last query used.
+    current: usize,
+}
+
+/// Cells one [`Cell`] keeps.
+pub const CELLS: usize = 8;
+
+#[derive(Debug, Clone)]
+struct CellEntry {
+    key: [usize; 4],
+    /// `D_{pqm}`, `[(p 4 + q) n_χ + m][144]`.
+    d: Vec<f64>,
+    /// The rigid sums `Pᵀ D P` of `d`, `[(p 4 + q) n_χ + m][36]`.
+    rigid: Vec<f64>,
+    /// Query count at the last use (least recently used goes first).
+    used: u64,
+}
+
+impl Cell {
+    fn entry(&self) -> &CellEntry {
+        &self.entries[self.current]
+    }
+}
+
+/// Where a query falls in its cell, and the chain-rule factors to `h`, `θ`.
+struct Local {
+    tu: f64,
+    tt: f64,
+    per_height: f64,
+    per_pitch: f64,
+}
+
+/// The interpolated `R_W/μ` and the partial derivatives of its rigid
+/// block sum `R̃ = Pᵀ R_W P/μ` (`P = [I; I]`: body and tail moving
+/// together; wall frame; per unit height, per radian of pitch, per radian
+/// of roll): what Brownian motion near a wall needs
+/// ([`crate::kinematics::brownian_wall`]).
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Derivatives {
+    /// `R_W/μ` (12×12).
+    pub value: Matrix12,
+    /// `∂R̃/∂h` (6×6).
+    pub height: Matrix6,
+    /// `∂R̃/∂θ`.
+    pub pitch: Matrix6,
+    /// `∂R̃/∂χ`.
+    pub roll: Matrix6,
+}
 
 impl WallTable {
     /// Assemble a table (checks shapes and finiteness; precomputes the
@@ -307,14 +378,62 @@ impl WallTable {
             metadata,
             coefficients,
             lowest,
-            cell: std::sync::Mutex::new(None),
+            cell: std::sync::Mutex::new(Cell::default()),
         })
     }
 
     /// `R_W/μ` at `(h, θ, χ)` (wall frame), or why the table cannot serve it
     /// ([`Error::Contact`]: below the lowest admissible height at this pitch,
-    /// above the top, or a pitch outside the range).
+    /// above the top, or a pitch outside the range). Keeps the last cell's
+    /// data in the table (shared by every caller: one swimmer at a time;
+    /// [`WallTable::interpolate_in`] gives each caller its own).
     pub fn interpolate(&self, h: f64, theta: f64, chi: f64) -> Result<Matrix12> {
+        let mut guard = self.cell.lock().ok();
+        let mut local = Cell::default();
+        let cell = guard.as_deref_mut().unwrap_or(&mut local);
+        self.interpolate_in(cell, h, theta, chi)
+    }
+
+    /// [`WallTable::interpolate`] with the caller's own cell cache.
+    pub fn interpolate_in(
+        &self,
+        cell: &mut Cell,
+        h: f64,
+        theta: f64,
+        chi: f64,
+    ) -> Result<Matrix12> {
+        let l = self.locate(cell, h, theta, chi)?;
+        let nr = self.grid.rolls;
+        let mut basis = [0.0; MAX_ROLLS];
+        interp::fourier_basis(chi, nr, &mut basis[..nr]);
+        Ok(Self::combine(&cell.entry().d, l.tu, l.tt, &basis[..nr]))
+    }
+
+    /// The interpolant and its exact partial derivatives in `h`, `θ` and
+    /// `χ` (the derivatives of the piecewise polynomial and trigonometric
+    /// interpolant itself, continuous in `h` and `θ`: it is `C¹`).
+    pub fn interpolate_with_derivatives(
+        &self,
+        cell: &mut Cell,
+        h: f64,
+        theta: f64,
+        chi: f64,
+    ) -> Result<Derivatives> {
+        let l = self.locate(cell, h, theta, chi)?;
+        let nr = self.grid.rolls;
+        let (mut basis, mut slope) = ([0.0; MAX_ROLLS], [0.0; MAX_ROLLS]);
+        interp::fourier_basis(chi, nr, &mut basis[..nr]);
+        interp::fourier_slope(chi, nr, &mut slope[..nr]);
+        let e = cell.entry();
+        Ok(Derivatives {
+            value: Self::combine(&e.d, l.tu, l.tt, &basis[..nr]),
+            ..Self::combine_derivatives(&e.rigid, &l, &basis[..nr], &slope[..nr])
+        })
+    }
+
+    /// Check the query, find its cell and fill `cell` with the cell's
+    /// combined data `D_{pqm}` unless it holds them already.
+    fn locate(&self, cell: &mut Cell, h: f64, theta: f64, chi: f64) -> Result<Local> {
         let g = &self.grid;
         let (nh, nt, nr) = (g.heights.len(), g.pitches.len(), g.rolls);
         let href = g.height_reference;
@@ -391,53 +510,81 @@ impl WallTable {
         }
         let ct = interp::hermite_cell(st - ja as f64, jb - ja + 1).ok_or_else(too_close)?;
         let iu = (su.floor() as usize).min(nh - 2);
-        let tu = su - iu as f64;
         let key = [iu, ja, jb, ct.cell];
-        let mut basis = vec![0.0; nr];
-        interp::fourier_basis(chi, nr, &mut basis);
-        // R = Σ_{p,q,m} t_u^p t_θ^q b_m(χ) D_{pqm}: the cell's nodes combined
-        // once per power of the local coordinates (cached while the swimmer
-        // stays in the cell), then 16 nr products of 144 entries per query.
-        let mut guard = self.cell.lock().ok();
-        let cached = guard
-            .as_deref()
-            .and_then(|c| c.as_ref())
-            .is_some_and(|(k, _)| *k == key);
-        if !cached {
-            let mut d = vec![0.0; 16 * nr * ENTRIES];
+        let tick = cell.entries.iter().map(|e| e.used).max().unwrap_or(0) + 1;
+        if let Some(k) = cell.entries.iter().position(|e| e.key == key) {
+            cell.current = k;
+            cell.entries[k].used = tick;
+        } else {
+            // Separably: per pitch line G_p = Σ_i a_{p,i} C_i over its
+            // height stencil, then D_pq = Σ_j a_{q,j} G_{p,j} (2.4× fewer
+            // products than all 16 powers per node).
+            let width = nr * ENTRIES;
+            let mut d = vec![0.0; 16 * width];
+            let mut gp = vec![0.0; 4 * width];
             for &(jj, aq) in ct.pairs() {
                 let j = ja + jj;
                 let lo = self.lowest[j];
                 let cu = interp::hermite_cell(su - lo as f64, nh - lo).ok_or_else(too_close)?;
+                gp.iter_mut().for_each(|x| *x = 0.0);
                 for &(ii, ap) in cu.pairs() {
                     let start = g.index(lo + ii, j, 0) * ENTRIES;
-                    let c = &self.coefficients[start..start + nr * ENTRIES];
-                    for p in 0..4 {
-                        for q in 0..4 {
-                            let w = ap[p] * aq[q];
-                            if w == 0.0 {
-                                continue;
+                    let c = &self.coefficients[start..start + width];
+                    for (p, &w) in ap.iter().enumerate() {
+                        if w != 0.0 {
+                            for (x, v) in gp[p * width..(p + 1) * width].iter_mut().zip(c) {
+                                *x += w * v;
                             }
-                            let o =
-                                &mut d[(p * 4 + q) * nr * ENTRIES..(p * 4 + q + 1) * nr * ENTRIES];
-                            for (x, v) in o.iter_mut().zip(c) {
+                        }
+                    }
+                }
+                for p in 0..4 {
+                    for (q, &w) in aq.iter().enumerate() {
+                        if w != 0.0 {
+                            let o = &mut d[(p * 4 + q) * width..(p * 4 + q + 1) * width];
+                            for (x, v) in o.iter_mut().zip(&gp[p * width..(p + 1) * width]) {
                                 *x += w * v;
                             }
                         }
                     }
                 }
             }
-            match guard.as_deref_mut() {
-                Some(slot) => *slot = Some((key, d)),
-                None => return Ok(Self::combine(&d, tu, ct.t, &basis)),
+            let rigid = d
+                .chunks_exact(ENTRIES)
+                .flat_map(|m| {
+                    (0..36).map(move |e| {
+                        let (r, c) = (e / 6, e % 6);
+                        m[12 * r + c]
+                            + m[12 * r + c + 6]
+                            + m[12 * (r + 6) + c]
+                            + m[12 * (r + 6) + c + 6]
+                    })
+                })
+                .collect();
+            let entry = CellEntry {
+                key,
+                d,
+                rigid,
+                used: tick,
+            };
+            if cell.entries.len() < CELLS {
+                cell.entries.push(entry);
+                cell.current = cell.entries.len() - 1;
+            } else {
+                let k = (0..CELLS)
+                    .min_by_key(|&k| cell.entries[k].used)
+                    .expect("CELLS > 0");
+                cell.entries[k] = entry;
+                cell.current = k;
             }
         }
-        let d = &guard
-            .as_deref()
-            .and_then(|c| c.as_ref())
-            .expect("filled above")
-            .1;
-        Ok(Self::combine(d, tu, ct.t, &basis))
+        Ok(Local {
+            tu: su - iu as f64,
+            tt: ct.t,
+            // d t_u/dh = 1/(Δu (h − h_ref)), d t_θ/dθ = 1/Δθ.
+            per_height: 1.0 / (du * (h - href)),
+            per_pitch: 1.0 / dt,
+        })
     }
 
     /// `Σ_{p,q,m} t_u^p t_θ^q b_m D_{pqm}` as a 12×12 matrix (row-major entries).
@@ -465,6 +612,50 @@ impl WallTable {
         debug_assert_eq!(k, 16 * nr);
         // Row-major storage: entry (r, c) at 12 r + c.
         Matrix12::from_row_slice(&acc)
+    }
+
+    /// The three partial derivatives of the rigid block sums from the
+    /// cell's data (`value` left zero: the caller fills it): first
+    /// contracted over the rolls with `b_m(χ)` and `b_m'(χ)` (`E_pq`,
+    /// `E'_pq`, one pass), then over the powers (`∂_u t_u^p = p t_u^{p−1}`,
+    /// the same in `t_θ`).
+    fn combine_derivatives(rigid: &[f64], l: &Local, basis: &[f64], slope: &[f64]) -> Derivatives {
+        const R: usize = 36;
+        let nr = basis.len();
+        let mut e = [0.0; 2 * 16 * R];
+        let (ev, ed) = e.split_at_mut(16 * R);
+        for pq in 0..16 {
+            let (ev, ed) = (&mut ev[pq * R..(pq + 1) * R], &mut ed[pq * R..(pq + 1) * R]);
+            for m in 0..nr {
+                let c = &rigid[(pq * nr + m) * R..(pq * nr + m + 1) * R];
+                let (b, s) = (basis[m], slope[m]);
+                for ((x, y), v) in ev.iter_mut().zip(ed.iter_mut()).zip(c) {
+                    *x += b * v;
+                    *y += s * v;
+                }
+            }
+        }
+        let pow = |t: f64| [1.0, t, t * t, t * t * t];
+        let dpow = |t: f64| [0.0, 1.0, 2.0 * t, 3.0 * t * t];
+        let (pu, pt, du, dt) = (pow(l.tu), pow(l.tt), dpow(l.tu), dpow(l.tt));
+        let mut acc = [[0.0; R]; 3];
+        for p in 0..4 {
+            for q in 0..4 {
+                let k = p * 4 + q;
+                let w = [du[p] * pt[q], pu[p] * dt[q], pu[p] * pt[q]];
+                for i in 0..R {
+                    acc[0][i] += w[0] * ev[k * R + i];
+                    acc[1][i] += w[1] * ev[k * R + i];
+                    acc[2][i] += w[2] * ed[k * R + i];
+                }
+            }
+        }
+        Derivatives {
+            value: Matrix12::zeros(),
+            height: Matrix6::from_row_slice(&acc[0]) * l.per_height,
+            pitch: Matrix6::from_row_slice(&acc[1]) * l.per_pitch,
+            roll: Matrix6::from_row_slice(&acc[2]),
+        }
     }
 
     /// Whether `(i, j)` (height, pitch) was solved.
