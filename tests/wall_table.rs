@@ -464,3 +464,47 @@ fn the_simulator_steps_the_wall_table_model_as_the_trajectory() {
         .unwrap();
     assert!(sim.step(0.125, &Command::default()).unwrap().is_none());
 }
+
+#[test]
+fn the_near_wall_drift_of_the_swimmer_is_the_divergence_of_its_mobility() {
+    // The swimmer's table (pitch-, roll- and height-dependent in every
+    // entry): the drift from the interpolant's derivatives against central
+    // differences of the lab mobility along the six coordinates (steps
+    // 1e-5 of the body length and 1e-5 rad: truncation ~1e-10 on a smooth
+    // piece, round-off ~1e-11 of |∇·M|), at heights across the table and
+    // pitches and rolls between nodes; the bar 1e-3 relative.
+    use heliswim::hydro::wall_table::Cell;
+    use heliswim::kinematics::brownian_wall::{Floor, Motion, WallBrownian};
+    let (l, out) = shared();
+    let p = heliswim::app::problem(&table_config(l, out)).unwrap();
+    let model = p.wall_table_model().unwrap();
+    let wb = WallBrownian {
+        table: model.table.clone(),
+        wall: model.wall,
+        mu: model.mu,
+        motion: Motion::Swimmer(p.actuation),
+        dofs: heliswim::swim::DofMask::ALL,
+        loads: p.loads.clone(),
+        floor: Floor::Stop,
+    };
+    let length = p.swimmer.body.axial_length();
+    let d = wb.wall.height(&Vector3::zeros());
+    let mut worst = 0.0f64;
+    for (h, pitch, roll, phase) in [
+        (1.05, 0.03, 0.4, 0.0),
+        (1.4, -0.07, 2.0, 1.0),
+        (2.2, 0.05, -1.0, 4.0),
+    ] {
+        let c = Configuration {
+            tail_phase: phase,
+            position: Vector3::new(0.1, 0.2, h - d),
+            orientation: UnitQuaternion::from_euler_angles(roll, pitch, 0.3),
+        };
+        let ev = wb.evaluate(&mut Cell::default(), 0.0, &c).unwrap();
+        let fd = wb.divergence_by_differences(&c, length, 1e-5).unwrap();
+        let rel = (ev.divergence - fd).norm() / fd.norm();
+        worst = worst.max(rel);
+        assert!(rel < 1e-3, "h = {h}: {rel:e}\n{}\n{}", ev.divergence, fd);
+    }
+    eprintln!("swimmer drift against differences: worst relative {worst:.2e}");
+}
