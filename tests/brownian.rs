@@ -76,7 +76,7 @@ fn passive(body: &str) -> BrownianReport {
 fn sphere_obeys_stokes_einstein() {
     // a = 1, μ = 1, kT = 1: D_t = kT/(6πμa), D_r = kT/(8πμa³).
     let r = passive("shape = \"sphere\"\ndiameter = 2.0");
-    let s = &r.statistics;
+    let s = r.statistics.as_ref().unwrap();
     let (dt, dr) = (1.0 / (6.0 * PI), 1.0 / (8.0 * PI));
     let (ft, fr) = (
         s.translational_diffusion.unwrap(),
@@ -107,7 +107,7 @@ fn prolate_spheroid_obeys_perrin() {
     let d_avg = s_ / (12.0 * PI);
     let d_perp =
         3.0 * ((2.0 * a * a - b * b) * s_ - 2.0 * a) / (32.0 * PI * (a.powi(4) - b.powi(4)));
-    let s = &r.statistics;
+    let s = r.statistics.as_ref().unwrap();
     let (ft, fr) = (
         s.translational_diffusion.unwrap(),
         s.rotational_diffusion.unwrap(),
@@ -166,7 +166,7 @@ fn check_short_time(l: &Loaded, part: BrownianPart, res_part: app::bem::Part, mo
             ..Default::default()
         },
     );
-    let s = &r.statistics;
+    let s = r.statistics.as_ref().unwrap();
     let tau = s.lag[0];
     let msd_rate = s.msd[0] / tau;
     let decay = (1.0 - s.orientation_correlation[0]) / tau;
@@ -226,7 +226,7 @@ fn passive_helix_diffuses_like_its_centre_of_mobility_at_long_times() {
         },
     );
     let p = &r.prediction;
-    let d = r.statistics.translational_diffusion.unwrap();
+    let d = r.statistics.as_ref().unwrap().translational_diffusion.unwrap();
     eprintln!(
         "helix: long-time D {d:.5e} vs centre of mobility {:.5e} ({:.2} %); short-time at the body centre {:.5e}",
         p.long_time_translational_diffusion,
@@ -259,7 +259,7 @@ fn swimmer_long_time_diffusion_is_active_brownian() {
         },
     );
     let p = &r.prediction;
-    let s = &r.statistics;
+    let s = r.statistics.as_ref().unwrap();
     let (d, want) = (
         s.translational_diffusion.unwrap(),
         p.effective_diffusion.unwrap(),
@@ -302,7 +302,7 @@ fn run_and_tumble_without_noise() {
             ..Default::default()
         },
     );
-    let s = &r.statistics;
+    let s = r.statistics.as_ref().unwrap();
     let v = r.prediction.speed;
     let (d, dr) = (
         s.translational_diffusion.unwrap(),
@@ -525,7 +525,7 @@ mod fuzz {
                 ..Default::default()
             };
             if let Ok(r) = brownian(&l, &req, &Silent) {
-                prop_assert!(r.statistics.msd.iter().all(|v| v.is_finite()));
+                prop_assert!(r.statistics.as_ref().unwrap().msd.iter().all(|v| v.is_finite()));
                 prop_assert!(r.ensemble.position.iter().all(|v| v.is_finite()));
             }
         }

@@ -508,3 +508,83 @@ fn the_near_wall_drift_of_the_swimmer_is_the_divergence_of_its_mobility() {
     }
     eprintln!("swimmer drift against differences: worst relative {worst:.2e}");
 }
+
+#[test]
+fn brownian_near_the_wall_runs_through_the_table_and_refuses_what_it_cannot_do() {
+    // `heliswim brownian --model wall-table` on the coarse table: every
+    // walker's fate is accounted for, the samples are finite until a walker
+    // stops and NaN after, the run is reproducible by seed; the inputs the
+    // near-wall path cannot use are refused by name.
+    use heliswim::app::brownian::{BrownianPart, BrownianRequest, brownian};
+    use heliswim::kinematics::brownian_wall::Fate;
+    let (l, out) = shared();
+    let mut cfg = table_config(l, out);
+    // kT 1e-3 (μ D³ f): D_r ~ 1e-3 rad² per turn; 40 turns.
+    cfg.thermal = Some(heliswim::config::ThermalConfig {
+        kt: Some(1e-3),
+        ..Default::default()
+    });
+    let input = Loaded {
+        config: cfg,
+        ..l.clone()
+    };
+    let req = BrownianRequest {
+        model: "wall-table".into(),
+        trajectories: 24,
+        duration: Some(40.0),
+        samples: 40,
+        ..BrownianRequest::default()
+    };
+    let r = brownian(&input, &req, &Silent).unwrap();
+    let w = r.near_wall.as_ref().unwrap();
+    assert_eq!(
+        w.running + w.escaped + w.reached_wall + w.pitch_range,
+        24,
+        "{w:?}"
+    );
+    let n_t = r.ensemble.time.len();
+    for (i, f) in w.fates.iter().enumerate() {
+        let z = |k: usize| r.ensemble.position[(i * n_t + k) * 3 + 2];
+        let last = (w.end_times[i] / (40.0 / 40.0)).floor() as usize;
+        assert!(z(last.min(n_t - 1)).is_finite());
+        if *f != Fate::Running {
+            assert!(z(n_t - 1).is_nan());
+        }
+    }
+    let again = brownian(&input, &req, &Silent).unwrap();
+    assert_eq!(again.ensemble.position.len(), r.ensemble.position.len());
+    assert!(
+        again
+            .ensemble
+            .position
+            .iter()
+            .zip(&r.ensemble.position)
+            .all(|(a, b)| a == b || (a.is_nan() && b.is_nan()))
+    );
+    assert!(r.human().contains("near the wall"));
+    let bad = |req: BrownianRequest, field: &str| {
+        let e = brownian(&input, &req, &Silent).unwrap_err().to_string();
+        assert!(e.contains(field), "{field}: {e}");
+    };
+    bad(
+        BrownianRequest {
+            model: "rft".into(),
+            ..req.clone()
+        },
+        "model",
+    );
+    bad(
+        BrownianRequest {
+            part: BrownianPart::Body,
+            ..req.clone()
+        },
+        "part",
+    );
+    bad(
+        BrownianRequest {
+            plot: Some("x.svg".into()),
+            ..req.clone()
+        },
+        "plot",
+    );
+}

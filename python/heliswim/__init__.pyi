@@ -291,7 +291,7 @@ def resistance(
 def brownian(
     cfg: ConfigLike,
     part: Literal["swimmer", "locked", "body", "tail"] = "swimmer",
-    model: Literal["rft", "improved-rft", "bem"] = "rft",
+    model: Literal["rft", "improved-rft", "bem", "wall-table"] = "rft",
     trajectories: int = 1000,
     duration: Optional[float] = None,
     dt: Optional[float] = None,
@@ -313,7 +313,14 @@ def brownian(
     ``rotational_diffusion``, ``mean_speed``), the model's ``prediction``,
     and the samples ``t`` (n_t,), ``position`` (N, n_t, 3), ``quaternion``
     (N, n_t, 4). The same seed gives the same ensemble on any number of
-    threads."""
+    threads.
+
+    With the config's ``[wall]`` and ``model="wall-table"`` (its ``[model]
+    table``) the walkers move next to the wall with the table's mobility and
+    the drift kT ∇·M; a walker that leaves the table stops (NaN samples
+    after), and ``near_wall`` gives the fates, escape probability, time in
+    the table, height and pitch histograms and circle radii; the MSD
+    statistics are present only when every walker stayed to the end."""
 
 def brownian_statistics(
     t: Any,

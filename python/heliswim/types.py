@@ -4,7 +4,7 @@ and readers: every vector and matrix in a report is a float64 ``numpy.ndarray``
 CLI's ``--json``."""
 
 from os import PathLike
-from typing import Any, Dict, List, Mapping, Optional, TypedDict, Union
+from typing import Any, Dict, List, Mapping, NotRequired, Optional, TypedDict, Union
 
 import numpy as np
 import numpy.typing as npt
@@ -231,6 +231,12 @@ class BrownianReport(BrownianStatistics):
     threads: int
     notes: List[str]
     written: List[Optional[str]]
+    near_wall: NotRequired[Dict[str, Any]]
+    """Next to a wall: ``running``, ``escaped``, ``reached_wall``,
+    ``pitch_range`` counts, ``escape_probability``, ``wall_probability``,
+    ``residence_time``, ``time_to_wall`` (``{value, error}``), ``height``
+    and ``pitch`` histograms (``{edges, fraction}``), ``radius_quantiles``,
+    ``radius_convergence``, ``fates``, ``end_times``."""
     t: Vec
     position: Vec
     quaternion: Vec

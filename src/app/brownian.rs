@@ -188,9 +188,13 @@ pub struct BrownianReport {
     pub turned: bool,
     /// The model's prediction.
     pub prediction: Prediction,
-    /// The ensemble's statistics (MSD, correlation, fits).
+    /// The ensemble's statistics (MSD, correlation, fits); `None` near a
+    /// wall when walkers left the table before the end.
     #[serde(flatten)]
-    pub statistics: Statistics,
+    pub statistics: Option<Statistics>,
+    /// Near a wall: fates, escape probability, histograms, circle radii.
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub near_wall: Option<super::brownian_wall::NearWall>,
     /// Seconds for the trajectories.
     pub seconds: f64,
     /// Steps per second (all threads).
@@ -392,6 +396,21 @@ pub fn brownian(
     if let Some(p) = &req.out {
         crate::output::check_writable(p, "--out")?;
     }
+    if input.config.wall.is_some() || req.model == "wall-table" {
+        if req.plot.is_some() {
+            return Err(Error::input(
+                "plot",
+                "near a wall the ensemble's walkers may leave the table, so there is no MSD plot; use --out (CSV) or the Python arrays",
+            ));
+        }
+        if input.config.wall.is_none() {
+            return Err(Error::input(
+                "model",
+                "the wall table model needs the config's [wall]",
+            ));
+        }
+        return super::brownian_wall::brownian(input, req, progress);
+    }
     let d = dynamics(input, req, progress)?;
     let thermal = d.problem.thermal.expect("checked in dynamics");
     let thermal = Thermal {
@@ -518,7 +537,8 @@ pub fn brownian(
         memory_bytes: memory,
         turned: matches!(drive, Drive::Turned(_)),
         prediction: pred,
-        statistics: stats,
+        statistics: Some(stats),
+        near_wall: None,
         seconds,
         steps_per_second: ens.steps as f64 / seconds.max(1e-9),
         threads: rayon::current_num_threads(),
@@ -526,18 +546,25 @@ pub fn brownian(
         written: [None, None],
         ensemble: ens,
     };
+    write_outputs(&mut report, req)?;
+    Ok(report)
+}
+
+/// Write the CSV and the plot the request asks for.
+pub(super) fn write_outputs(report: &mut BrownianReport, req: &BrownianRequest) -> Result<()> {
     if let Some(path) = &req.out {
         write_csv(&report.ensemble, path)?;
         report.written[0] = Some(path.clone());
     }
     if let Some(path) = &req.plot {
-        plot(&report, path)?;
+        plot(report, path)?;
         report.written[1] = Some(path.clone());
     }
-    Ok(report)
+    Ok(())
 }
 
-/// Every sample as CSV: `trajectory, t, x, y, z, qw, qx, qy, qz` (lab frame).
+/// Every sample as CSV: `trajectory, t, x, y, z, qw, qx, qy, qz` (lab
+/// frame); a walker that stopped near a wall has no rows after it stopped.
 pub fn write_csv(e: &Ensemble, path: &std::path::Path) -> Result<()> {
     let oerr = |err: csv::Error| Error::Output(format!("{}: {err}", path.display()));
     let mut w = csv::Writer::from_path(path).map_err(oerr)?;
@@ -548,6 +575,9 @@ pub fn write_csv(e: &Ensemble, path: &std::path::Path) -> Result<()> {
         for (k, t) in e.time.iter().enumerate() {
             let p = &e.position[(i * n_t + k) * 3..][..3];
             let q = &e.quaternion[(i * n_t + k) * 4..][..4];
+            if !p[0].is_finite() {
+                break;
+            }
             let mut rec = vec![i.to_string(), format!("{t:e}")];
             rec.extend(p.iter().chain(q).map(|v| format!("{v:e}")));
             w.write_record(&rec).map_err(oerr)?;
@@ -558,7 +588,10 @@ pub fn write_csv(e: &Ensemble, path: &std::path::Path) -> Result<()> {
 }
 
 fn plot(r: &BrownianReport, path: &std::path::Path) -> Result<()> {
-    let s = &r.statistics;
+    let s = r
+        .statistics
+        .as_ref()
+        .ok_or_else(|| Error::input("plot", "no MSD statistics to plot"))?;
     crate::output::plot::plot_diffusion(
         path,
         &format!(
@@ -586,7 +619,6 @@ impl BrownianReport {
         use std::fmt::Write as _;
         let sys = System::from_label(&self.units);
         let p = &self.prediction;
-        let s = &self.statistics;
         let part = self.part.name();
         let r = |q: Q, x: f64| readable(sys, q, x);
         let opt = |q: Q, v: Option<f64>| v.map_or("—".to_string(), |x| r(q, x));
@@ -617,49 +649,12 @@ impl BrownianReport {
                 String::new()
             }
         );
-        let _ = writeln!(
-            o,
-            "\n                                   ensemble      model (mobility)"
-        );
-        let _ = writeln!(
-            o,
-            "  long-time diffusion D           {:>14}  {} (= {} at the centre of mobility + v²/(6 D_r))",
-            opt(Q::Diffusivity, s.translational_diffusion),
-            opt(Q::Diffusivity, p.effective_diffusion),
-            r(Q::Diffusivity, p.long_time_translational_diffusion)
-        );
-        let _ = writeln!(
-            o,
-            "  short-time diffusion (centre)                   {}",
-            r(Q::Diffusivity, p.translational_diffusion)
-        );
-        let _ = writeln!(
-            o,
-            "  rotational diffusion D_r        {:>14}  {}  (reorientation time 1/(2 D_r) = {})",
-            opt(Q::RotationalDiffusivity, s.rotational_diffusion),
-            r(Q::RotationalDiffusivity, p.rotational_diffusion),
-            opt(Q::Time, p.reorientation_time)
-        );
-        let _ = writeln!(
-            o,
-            "  speed along the axis            {:>14}  {}",
-            r(Q::Speed, s.mean_speed),
-            r(Q::Speed, p.speed)
-        );
-        let _ = writeln!(
-            o,
-            "  spin diffusion about the axis                   {}",
-            r(Q::RotationalDiffusivity, p.spin_diffusion)
-        );
-        let _ = writeln!(
-            o,
-            "\n  fits: MSD slope over lags {}–{}; ln C over {}–{}; long-time regime reached: {}",
-            r(Q::Time, s.translational_fit_lags[0]),
-            r(Q::Time, s.translational_fit_lags[1]),
-            r(Q::Time, s.rotational_fit_lags[0]),
-            r(Q::Time, s.rotational_fit_lags[1]),
-            if s.long_time_reached { "yes" } else { "no" }
-        );
+        if let Some(s) = &self.statistics {
+            diffusion_table(&mut o, s, p, &r, &opt);
+        }
+        if let Some(w) = &self.near_wall {
+            o.push_str(&w.human(sys, self.trajectories));
+        }
         let _ = writeln!(
             o,
             "  {} steps in {:.2} s on {} ({:.3e} steps/s){}",
@@ -681,4 +676,59 @@ impl BrownianReport {
         }
         o
     }
+}
+
+/// The ensemble's diffusion against the model's mobility.
+fn diffusion_table(
+    o: &mut String,
+    s: &Statistics,
+    p: &Prediction,
+    r: &dyn Fn(crate::output::units::Quantity, f64) -> String,
+    opt: &dyn Fn(crate::output::units::Quantity, Option<f64>) -> String,
+) {
+    use crate::output::units::Quantity as Q;
+    use std::fmt::Write as _;
+    let _ = writeln!(
+        o,
+        "\n                                   ensemble      model (mobility)"
+    );
+    let _ = writeln!(
+        o,
+        "  long-time diffusion D           {:>14}  {} (= {} at the centre of mobility + v²/(6 D_r))",
+        opt(Q::Diffusivity, s.translational_diffusion),
+        opt(Q::Diffusivity, p.effective_diffusion),
+        r(Q::Diffusivity, p.long_time_translational_diffusion)
+    );
+    let _ = writeln!(
+        o,
+        "  short-time diffusion (centre)                   {}",
+        r(Q::Diffusivity, p.translational_diffusion)
+    );
+    let _ = writeln!(
+        o,
+        "  rotational diffusion D_r        {:>14}  {}  (reorientation time 1/(2 D_r) = {})",
+        opt(Q::RotationalDiffusivity, s.rotational_diffusion),
+        r(Q::RotationalDiffusivity, p.rotational_diffusion),
+        opt(Q::Time, p.reorientation_time)
+    );
+    let _ = writeln!(
+        o,
+        "  speed along the axis            {:>14}  {}",
+        r(Q::Speed, s.mean_speed),
+        r(Q::Speed, p.speed)
+    );
+    let _ = writeln!(
+        o,
+        "  spin diffusion about the axis                   {}",
+        r(Q::RotationalDiffusivity, p.spin_diffusion)
+    );
+    let _ = writeln!(
+        o,
+        "\n  fits: MSD slope over lags {}–{}; ln C over {}–{}; long-time regime reached: {}",
+        r(Q::Time, s.translational_fit_lags[0]),
+        r(Q::Time, s.translational_fit_lags[1]),
+        r(Q::Time, s.rotational_fit_lags[0]),
+        r(Q::Time, s.rotational_fit_lags[1]),
+        if s.long_time_reached { "yes" } else { "no" }
+    );
 }

@@ -205,9 +205,9 @@ pub fn case_result(model: SweepModel, cfg: &Config) -> Result<serde_json::Value>
             let b = super::brownian::brownian(&l, &Default::default(), &super::Silent)?;
             let (s, m) = (&b.statistics, &b.prediction);
             serde_json::json!({
-                "translational_diffusion": s.translational_diffusion,
-                "rotational_diffusion": s.rotational_diffusion,
-                "mean_speed": s.mean_speed,
+                "translational_diffusion": s.as_ref().and_then(|s| s.translational_diffusion),
+                "rotational_diffusion": s.as_ref().and_then(|s| s.rotational_diffusion),
+                "mean_speed": s.as_ref().map(|s| s.mean_speed),
                 "predicted_effective_diffusion": m.effective_diffusion,
                 "predicted_rotational_diffusion": m.rotational_diffusion,
                 "kT": b.thermal.kt,

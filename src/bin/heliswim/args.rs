@@ -147,7 +147,7 @@ pub(crate) enum Command {
         /// What moves: swimmer (motor running), locked (motor stopped), body or tail alone.
         #[arg(long, value_enum, default_value_t = app::brownian::BrownianRequest::default().part)]
         part: app::brownian::BrownianPart,
-        /// Which model gives the resistance: rft, improved-rft or bem (boundary integral, free space).
+        /// Which model gives the resistance: rft, improved-rft, bem (boundary integral, free space) or wall-table (next to the config's [wall], with the drift kT ∇·M from the table's derivatives).
         #[arg(long, default_value_t = app::brownian::BrownianRequest::default().model)]
         model: String,
         /// Number of trajectories.
