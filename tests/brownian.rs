@@ -447,13 +447,14 @@ fn bad_inputs_name_their_field() {
         msg.contains("`thermal`") && msg.contains("temperature"),
         "{msg}"
     );
-    // A wall or (with the boundary integral) a channel: no drift term.
+    // A wall with a model that has none (RFT): the wall table is named.
     let wall = loaded(
         body,
         1.0,
         "[wall]\nnormal = [0.0, 0.0, 1.0]\ndistance = 2.0",
     );
-    assert!(error_of(&wall, BrownianRequest::default()).contains("`wall`"));
+    let msg = error_of(&wall, BrownianRequest::default());
+    assert!(msg.contains("`model`") && msg.contains("wall-table"), "{msg}");
 }
 
 fn presets_without_thermal() -> Loaded {

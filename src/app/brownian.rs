@@ -9,7 +9,8 @@
 //! the report gives the model's own prediction from its mobility `M`
 //! (phase-averaged): `D_t = kT tr M_UU / 3`, `D_r = kT (M_ΩΩ,yy + M_ΩΩ,zz)/2`
 //! (the swimmer axis is `x`), and for a swimmer of axial speed `v` the
-//! long-time effective diffusion `D_t + v²/(6 D_r)`.
+//! long-time effective diffusion `D_t + v²/(6 D_r)`. Next to a `[wall]`
+//! the wall table model runs instead ([`super::brownian_wall`]).
 
 use super::{Loaded, Progress, check_cancel};
 use crate::analysis::diffusion::{self, Statistics};
@@ -238,12 +239,6 @@ fn dynamics(input: &Loaded, req: &BrownianRequest, progress: &dyn Progress) -> R
         return Err(Error::input(
             "thermal",
             "the brownian command needs a [thermal] table: temperature = 293.15 (K, units = \"si\") or kT = … (the config's units)",
-        ));
-    }
-    if problem.wall.is_some() {
-        return Err(Error::input(
-            "wall",
-            "near a wall the mobility depends on the height and tilt and the Langevin equation needs the drift kT ∇·M; Brownian ensembles are free-space only (remove [wall])",
         ));
     }
     if spec == ModelSpec::Bem && problem.channel.is_some() {

@@ -61,12 +61,11 @@
 //! (counter-based: the same numbers whatever the thread that runs it), so an
 //! ensemble is bit-identical for any thread count.
 //!
-//! # Walls (not here)
+//! # Walls: [`crate::kinematics::brownian_wall`]
 //! Near a wall `M` depends on the height and the tilt; the Itô equation
-//! then has the drift `kT ∂·M`, which a wall table model (`R(h, θ, χ)`)
-//! would supply by differentiating its interpolant (or by a random finite
-//! difference, Delong et al. 2015, J. Chem. Phys. 143, 144107). Refused
-//! until then.
+//! then has the drift `kT ∇·M`, which the wall table model supplies by
+//! differentiating its interpolant (Delong et al. 2015, J. Chem. Phys.
+//! 143, 144107, for the equation).
 
 use crate::error::{Error, Result, all_finite};
 use crate::hydro::{GrandResistance, Hydrodynamics, Matrix6};
