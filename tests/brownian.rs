@@ -226,7 +226,12 @@ fn passive_helix_diffuses_like_its_centre_of_mobility_at_long_times() {
         },
     );
     let p = &r.prediction;
-    let d = r.statistics.as_ref().unwrap().translational_diffusion.unwrap();
+    let d = r
+        .statistics
+        .as_ref()
+        .unwrap()
+        .translational_diffusion
+        .unwrap();
     eprintln!(
         "helix: long-time D {d:.5e} vs centre of mobility {:.5e} ({:.2} %); short-time at the body centre {:.5e}",
         p.long_time_translational_diffusion,
@@ -454,7 +459,10 @@ fn bad_inputs_name_their_field() {
         "[wall]\nnormal = [0.0, 0.0, 1.0]\ndistance = 2.0",
     );
     let msg = error_of(&wall, BrownianRequest::default());
-    assert!(msg.contains("`model`") && msg.contains("wall-table"), "{msg}");
+    assert!(
+        msg.contains("`model`") && msg.contains("wall-table"),
+        "{msg}"
+    );
 }
 
 fn presets_without_thermal() -> Loaded {
