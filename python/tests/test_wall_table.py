@@ -75,6 +75,28 @@ def test_trajectory_with_the_table_has_the_wall_block(table):
     assert len(w["heading_per_period"]) == 3
 
 
+def test_brownian_next_to_the_wall_gives_numpy_samples_and_fates(table):
+    # hs.brownian with [wall] and the table: NaN samples after a walker
+    # stops, one fate per walker, counts that add up, the same run twice.
+    out, _ = table
+    cfg = coarse()
+    cfg["model"]["kind"] = "wall-table"
+    cfg["model"]["table"] = str(out)
+    cfg["thermal"] = {"kT": 1e-3, "seed": 3}
+    r = hs.brownian(cfg, model="wall-table", trajectories=8, duration=20.0, samples=20)
+    w = r["near_wall"]
+    assert r["position"].shape == (8, 21, 3)
+    assert len(w["fates"]) == 8
+    assert w["running"] + w["escaped"] + w["reached_wall"] + w["pitch_range"] == 8
+    for i, f in enumerate(w["fates"]):
+        assert np.isfinite(r["position"][i, 0]).all()
+        assert (f == "running") == bool(np.isfinite(r["position"][i, -1]).all())
+    again = hs.brownian(cfg, model="wall-table", trajectories=8, duration=20.0, samples=20)
+    assert np.array_equal(again["position"], r["position"], equal_nan=True)
+    with pytest.raises(hs.ConfigError, match="model"):
+        hs.brownian(cfg, model="rft", trajectories=8, duration=20.0)
+
+
 def test_a_dask_build_equals_the_local_one(table, tmp_path):
     from dask.distributed import Client, LocalCluster
 
