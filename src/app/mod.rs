@@ -26,7 +26,6 @@
 
 pub mod bem;
 pub mod brownian;
-pub mod brownian_wall;
 pub mod close_approach;
 pub mod compare;
 pub mod control;

@@ -3,8 +3,8 @@
 //! near-wall statistics — fates, escape probability, time in the table,
 //! height and pitch histograms, the radii of the circles walkers swim.
 
-use super::brownian::{BrownianPart, BrownianReport, BrownianRequest, Prediction};
-use super::{Loaded, Progress, check_cancel};
+use super::{BrownianPart, BrownianReport, BrownianRequest, Prediction};
+use crate::app::{Loaded, Progress, check_cancel};
 use crate::error::{Error, Result};
 use crate::hydro::Configuration;
 use crate::hydro::bem::PlaneWall;
@@ -103,7 +103,7 @@ pub fn brownian(
     }
     let mut config = input.config.clone();
     config.model.kind = crate::config::ModelKind::WallTable;
-    let problem = super::problem_with_loads(&config)?;
+    let problem = crate::app::problem_with_loads(&config)?;
     let thermal = problem.thermal.ok_or_else(|| {
         Error::input(
             "thermal",
@@ -317,7 +317,7 @@ pub fn brownian(
             steps,
         },
     };
-    super::brownian::write_outputs(&mut report, req)?;
+    super::write_outputs(&mut report, req)?;
     Ok(report)
 }
 

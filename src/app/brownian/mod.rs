@@ -10,7 +10,9 @@
 //! (phase-averaged): `D_t = kT tr M_UU / 3`, `D_r = kT (M_ΩΩ,yy + M_ΩΩ,zz)/2`
 //! (the swimmer axis is `x`), and for a swimmer of axial speed `v` the
 //! long-time effective diffusion `D_t + v²/(6 D_r)`. Next to a `[wall]`
-//! the wall table model runs instead ([`super::brownian_wall`]).
+//! the wall table model runs instead ([`wall`]).
+
+pub mod wall;
 
 use super::{Loaded, Progress, check_cancel};
 use crate::analysis::diffusion::{self, Statistics};
@@ -195,7 +197,7 @@ pub struct BrownianReport {
     pub statistics: Option<Statistics>,
     /// Near a wall: fates, escape probability, histograms, circle radii.
     #[serde(skip_serializing_if = "Option::is_none")]
-    pub near_wall: Option<super::brownian_wall::NearWall>,
+    pub near_wall: Option<wall::NearWall>,
     /// Seconds for the trajectories.
     pub seconds: f64,
     /// Steps per second (all threads).
@@ -404,7 +406,7 @@ pub fn brownian(
                 "the wall table model needs the config's [wall]",
             ));
         }
-        return super::brownian_wall::brownian(input, req, progress);
+        return wall::brownian(input, req, progress);
     }
     let d = dynamics(input, req, progress)?;
     let thermal = d.problem.thermal.expect("checked in dynamics");
@@ -546,7 +548,7 @@ pub fn brownian(
 }
 
 /// Write the CSV and the plot the request asks for.
-pub(super) fn write_outputs(report: &mut BrownianReport, req: &BrownianRequest) -> Result<()> {
+fn write_outputs(report: &mut BrownianReport, req: &BrownianRequest) -> Result<()> {
     if let Some(path) = &req.out {
         write_csv(&report.ensemble, path)?;
         report.written[0] = Some(path.clone());
