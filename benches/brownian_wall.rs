@@ -6,7 +6,7 @@
 //!   1,000 steps of 0.05 — the Gibbs–Boltzmann test's walker.
 //! * `swimmer/64x1000`: the E. coli minicell on its wall table (6 DOF,
 //!   the motor running, kT at 293.15 K), 64 walkers × 1,000 steps of
-//!   1/16 of the tail's relative period, from the preset's start. The
+//!   1/16 of the tail's relative period, from 3 µm above the glass. The
 //!   table is `HELISWIM_WALL_TABLE_ECOLI` (built by `heliswim wall-table
 //!   build --preset e-coli-near-wall --out T.npz`, ~20–40 min); without
 //!   it this case is skipped.
@@ -92,7 +92,12 @@ fn benches(c: &mut Criterion) {
             seed: 1,
             tumble_rate: 0.0,
             drift: true,
-            start: Configuration::at_phase(0.0),
+            // 3 µm above the glass (the table of the guide resolves down
+            // to 1.15 µm at zero pitch).
+            start: Configuration {
+                position: Vector3::new(0.0, 0.0, 3e-6 - t.wall.height(&Vector3::zeros())),
+                ..Configuration::at_phase(0.0)
+            },
         };
         g.bench_function("swimmer/64x1000", |b| {
             b.iter(|| run(&swimmer, &opts, &|| true).unwrap())
