@@ -428,70 +428,18 @@ pub fn brownian(
     if d.problem.channel.is_some() {
         notes.push("RFT is a free-space model: the config's [channel] is ignored".to_string());
     }
-    // Decorrelation rate of the axis: thermal 2 D_r plus tumbles 2λ/3.
-    let gamma = 2.0 * pred.rotational_diffusion + 2.0 / 3.0 * thermal.tumble_rate;
-    let duration = match req.duration {
-        Some(t) => crate::error::positive("duration", t)?,
-        None if gamma > 0.0 && gamma.is_finite() => 20.0 / gamma,
-        None => {
-            return Err(Error::input(
-                "duration",
-                "no default: the axis does not decorrelate (no rotational diffusion, no tumbles); give a duration",
-            ));
-        }
-    };
-    let interval = duration / req.samples as f64;
-    let mut dt = interval;
-    if pred.motor_rate_hz != 0.0 {
-        dt = dt.min(1.0 / (16.0 * pred.motor_rate_hz.abs()));
-    }
-    let m = &d.local.mobility;
-    let rot_trace = kt * (m[(3, 3)] + m[(4, 4)] + m[(5, 5)]);
-    if rot_trace > 0.0 {
-        dt = dt.min(0.01 / rot_trace);
-    }
-    if thermal.tumble_rate > 0.0 {
-        dt = dt.min(0.01 / thermal.tumble_rate);
-    }
-    if let Some(u) = req.dt {
-        crate::error::positive("dt", u)?;
-        if u >= duration {
-            return Err(Error::input(
-                "dt",
-                format!("must be shorter than the duration {duration:e} (got {u:e})"),
-            ));
-        }
-        dt = u;
-    }
-    let per = (interval / dt).ceil();
-    if !(1.0..1e15).contains(&per) {
-        let whose = if req.dt.is_some() {
-            ""
-        } else {
-            "the default step "
-        };
-        return Err(Error::input(
-            "dt",
-            format!(
-                "{whose}{dt:e} gives {per:e} steps per sample interval {interval:e}: give a larger dt, more samples or a shorter duration"
-            ),
-        ));
-    }
-    let steps_per_sample = per as usize;
-    let dt = interval / steps_per_sample as f64;
-    let memory = brownian::storage_bytes(req.trajectories, req.samples)
-        .ok_or_else(|| Error::input("trajectories", "trajectories × samples overflows"))?;
-    // Samples plus the axes the statistics compute per trajectory.
-    let (limit, how) = crate::hydro::bem::plan::limit();
-    if memory > limit {
-        return Err(Error::TooLarge(format!(
-            "trajectories × (samples + 1) = {} × {} samples of 7 numbers need {}, above the limit of {} ({how}); fewer trajectories or samples",
-            req.trajectories,
-            req.samples + 1,
-            crate::hydro::bem::plan::human_bytes(memory),
-            crate::hydro::bem::plan::human_bytes(limit)
-        )));
-    }
+    let Schedule {
+        duration,
+        dt,
+        steps_per_sample,
+        memory,
+    } = schedule(
+        req,
+        &thermal,
+        &d.local.mobility,
+        pred.motor_rate_hz,
+        pred.rotational_diffusion,
+    )?;
     let opts = EnsembleOptions {
         trajectories: req.trajectories,
         samples: req.samples,
@@ -545,6 +493,97 @@ pub fn brownian(
     };
     write_outputs(&mut report, req)?;
     Ok(report)
+}
+
+/// A run's duration, step and steps per output interval, and the samples' memory.
+struct Schedule {
+    duration: f64,
+    dt: f64,
+    steps_per_sample: usize,
+    memory: u64,
+}
+
+/// The request's duration and step, or the defaults from the mobility `m`
+/// (swimmer frame), the motor rate (Hz) and the axis' rotational
+/// diffusion `dr`: 20 decorrelation times `1/(2 D_r + 2λ/3)`, and a step
+/// the smallest of 1/16 of the motor's period, `0.01/(kT tr M_ΩΩ)`,
+/// `0.01/λ` and the sample interval (rounded down to divide it). The
+/// samples' memory is checked against the limit before anything is allocated.
+fn schedule(
+    req: &BrownianRequest,
+    thermal: &Thermal,
+    m: &Matrix6,
+    rate_hz: f64,
+    dr: f64,
+) -> Result<Schedule> {
+    let kt = thermal.kt;
+    // Decorrelation rate of the axis: thermal 2 D_r plus tumbles 2λ/3.
+    let gamma = 2.0 * dr + 2.0 / 3.0 * thermal.tumble_rate;
+    let duration = match req.duration {
+        Some(t) => crate::error::positive("duration", t)?,
+        None if gamma > 0.0 && gamma.is_finite() => 20.0 / gamma,
+        None => {
+            return Err(Error::input(
+                "duration",
+                "no default: the axis does not decorrelate (no rotational diffusion, no tumbles); give a duration",
+            ));
+        }
+    };
+    let interval = duration / req.samples as f64;
+    let mut dt = interval;
+    if rate_hz != 0.0 {
+        dt = dt.min(1.0 / (16.0 * rate_hz.abs()));
+    }
+    let rot_trace = kt * (m[(3, 3)] + m[(4, 4)] + m[(5, 5)]);
+    if rot_trace > 0.0 {
+        dt = dt.min(0.01 / rot_trace);
+    }
+    if thermal.tumble_rate > 0.0 {
+        dt = dt.min(0.01 / thermal.tumble_rate);
+    }
+    if let Some(u) = req.dt {
+        crate::error::positive("dt", u)?;
+        if u >= duration {
+            return Err(Error::input(
+                "dt",
+                format!("must be shorter than the duration {duration:e} (got {u:e})"),
+            ));
+        }
+        dt = u;
+    }
+    let per = (interval / dt).ceil();
+    if !(1.0..1e15).contains(&per) {
+        let whose = if req.dt.is_some() {
+            ""
+        } else {
+            "the default step "
+        };
+        return Err(Error::input(
+            "dt",
+            format!(
+                "{whose}{dt:e} gives {per:e} steps per sample interval {interval:e}: give a larger dt, more samples or a shorter duration"
+            ),
+        ));
+    }
+    let steps_per_sample = per as usize;
+    let memory = brownian::storage_bytes(req.trajectories, req.samples)
+        .ok_or_else(|| Error::input("trajectories", "trajectories × samples overflows"))?;
+    let (limit, how) = crate::hydro::bem::plan::limit();
+    if memory > limit {
+        return Err(Error::TooLarge(format!(
+            "trajectories × (samples + 1) = {} × {} samples of 7 numbers need {}, above the limit of {} ({how}); fewer trajectories or samples",
+            req.trajectories,
+            req.samples + 1,
+            crate::hydro::bem::plan::human_bytes(memory),
+            crate::hydro::bem::plan::human_bytes(limit)
+        )));
+    }
+    Ok(Schedule {
+        duration,
+        dt: interval / steps_per_sample as f64,
+        steps_per_sample,
+        memory,
+    })
 }
 
 /// Write the CSV and the plot the request asks for.

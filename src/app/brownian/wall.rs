@@ -165,60 +165,12 @@ pub fn brownian(
     let v = q6.transpose() * ev.velocity;
     let dr = kt * 0.5 * (m[(4, 4)] + m[(5, 5)]);
     let rate_hz = ev.motor_rate / std::f64::consts::TAU;
-    let gamma = 2.0 * dr + 2.0 / 3.0 * thermal.tumble_rate;
-    let duration = match req.duration {
-        Some(t) => crate::error::positive("duration", t)?,
-        None if gamma > 0.0 && gamma.is_finite() => 20.0 / gamma,
-        None => {
-            return Err(Error::input(
-                "duration",
-                "no default: the axis does not decorrelate; give a duration",
-            ));
-        }
-    };
-    let interval = duration / req.samples as f64;
-    let mut dt = interval;
-    if rate_hz != 0.0 {
-        dt = dt.min(1.0 / (16.0 * rate_hz.abs()));
-    }
-    let rot_trace = kt * (m[(3, 3)] + m[(4, 4)] + m[(5, 5)]);
-    if rot_trace > 0.0 {
-        dt = dt.min(0.01 / rot_trace);
-    }
-    if thermal.tumble_rate > 0.0 {
-        dt = dt.min(0.01 / thermal.tumble_rate);
-    }
-    if let Some(u) = req.dt {
-        crate::error::positive("dt", u)?;
-        if u >= duration {
-            return Err(Error::input(
-                "dt",
-                format!("must be shorter than the duration {duration:e} (got {u:e})"),
-            ));
-        }
-        dt = u;
-    }
-    let per = (interval / dt).ceil();
-    if !(1.0..1e15).contains(&per) {
-        return Err(Error::input(
-            "dt",
-            format!("{dt:e} gives {per:e} steps per sample interval {interval:e}"),
-        ));
-    }
-    let steps_per_sample = per as usize;
-    let dt = interval / steps_per_sample as f64;
-    let memory = crate::kinematics::brownian::storage_bytes(req.trajectories, req.samples)
-        .ok_or_else(|| Error::input("trajectories", "trajectories × samples overflows"))?;
-    let (limit, how) = crate::hydro::bem::plan::limit();
-    if memory > limit {
-        return Err(Error::TooLarge(format!(
-            "{} trajectories × {} samples need {}, above the limit of {} ({how}); fewer trajectories or samples",
-            req.trajectories,
-            req.samples + 1,
-            crate::hydro::bem::plan::human_bytes(memory),
-            crate::hydro::bem::plan::human_bytes(limit)
-        )));
-    }
+    let super::Schedule {
+        duration,
+        dt,
+        steps_per_sample,
+        memory,
+    } = super::schedule(req, &thermal, &m, rate_hz, dr)?;
     let opts = WallEnsembleOptions {
         trajectories: req.trajectories,
         samples: req.samples,
@@ -266,24 +218,7 @@ pub fn brownian(
         ));
         None
     };
-    let (c, long) = centre_of_mobility(&m);
-    let speed = v[0];
-    let long = kt * long / 3.0;
-    let prediction = Prediction {
-        diffusion_tensor: (0..6)
-            .map(|i| (0..6).map(|j| kt * m[(i, j)]).collect())
-            .collect(),
-        translational_diffusion: kt * (m[(0, 0)] + m[(1, 1)] + m[(2, 2)]) / 3.0,
-        long_time_translational_diffusion: long,
-        centre_of_mobility: [c.x, c.y, c.z],
-        rotational_diffusion: dr,
-        spin_diffusion: kt * m[(3, 3)],
-        speed,
-        effective_diffusion: (dr > 0.0).then(|| long + speed * speed / (6.0 * dr)),
-        reorientation_time: (dr > 0.0).then(|| 0.5 / dr),
-        motor_rate_hz: rate_hz,
-        resistance_asymmetry: 0.0,
-    };
+    let prediction = prediction_at(&m, &v, kt, rate_hz);
     let steps = ens.steps;
     let mut report = BrownianReport {
         source: input.source.clone(),
@@ -319,6 +254,35 @@ pub fn brownian(
     };
     super::write_outputs(&mut report, req)?;
     Ok(report)
+}
+
+/// The model's prediction from the mobility `m` and velocity `v` at the
+/// start (swimmer frame).
+fn prediction_at(
+    m: &crate::hydro::Matrix6,
+    v: &nalgebra::Vector6<f64>,
+    kt: f64,
+    rate_hz: f64,
+) -> Prediction {
+    let dr = kt * 0.5 * (m[(4, 4)] + m[(5, 5)]);
+    let (c, long) = centre_of_mobility(m);
+    let speed = v[0];
+    let long = kt * long / 3.0;
+    Prediction {
+        diffusion_tensor: (0..6)
+            .map(|i| (0..6).map(|j| kt * m[(i, j)]).collect())
+            .collect(),
+        translational_diffusion: kt * (m[(0, 0)] + m[(1, 1)] + m[(2, 2)]) / 3.0,
+        long_time_translational_diffusion: long,
+        centre_of_mobility: [c.x, c.y, c.z],
+        rotational_diffusion: dr,
+        spin_diffusion: kt * m[(3, 3)],
+        speed,
+        effective_diffusion: (dr > 0.0).then(|| long + speed * speed / (6.0 * dr)),
+        reorientation_time: (dr > 0.0).then(|| 0.5 / dr),
+        motor_rate_hz: rate_hz,
+        resistance_asymmetry: 0.0,
+    }
 }
 
 fn estimate(v: &[f64]) -> Option<Estimate> {
