@@ -114,6 +114,12 @@ pub fn brownian(
         seed: req.seed.unwrap_or(thermal.seed),
         ..thermal
     };
+    if problem.channel.is_some() {
+        return Err(Error::input(
+            "channel",
+            "the wall table is of a swimmer above a plane wall alone; a [channel] with it is not modelled (remove one of them)",
+        ));
+    }
     if req.mesh.is_some() {
         return Err(Error::input(
             "mesh",
