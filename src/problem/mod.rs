@@ -186,11 +186,11 @@ impl Problem {
             .wall
             .as_ref()
             .ok_or_else(|| Error::input("wall", "kind = \"wall-table\" needs a [wall] table"))?;
-        Ok(crate::hydro::wall_table::WallTableModel {
+        Ok(crate::hydro::wall_table::WallTableModel::new(
             table,
-            wall: crate::hydro::bem::swimmer::check_wall(&self.swimmer, wall)?,
-            mu: self.viscosity,
-        })
+            crate::hydro::bem::swimmer::check_wall(&self.swimmer, wall)?,
+            self.viscosity,
+        ))
     }
 
     /// Reynolds number `ρ U L / μ` at speed `speed`, with `L` the swimmer's

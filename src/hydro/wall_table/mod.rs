@@ -680,6 +680,31 @@ pub struct WallTableModel {
     pub wall: PlaneWall,
     /// Viscosity.
     pub mu: f64,
+    /// This model's own cell cache: models of one table in parallel (a
+    /// batch of simulators) do not evict each other's cells.
+    cell: CellSlot,
+}
+
+/// A [`Cell`] behind a mutex (the seam takes `&self`); a clone starts empty.
+#[derive(Debug, Default)]
+struct CellSlot(std::sync::Mutex<Cell>);
+
+impl Clone for CellSlot {
+    fn clone(&self) -> Self {
+        CellSlot::default()
+    }
+}
+
+impl WallTableModel {
+    /// The table's model above `wall` in a fluid of viscosity `mu`.
+    pub fn new(table: Arc<WallTable>, wall: PlaneWall, mu: f64) -> Self {
+        WallTableModel {
+            table,
+            wall,
+            mu,
+            cell: CellSlot::default(),
+        }
+    }
 }
 
 impl Hydrodynamics for WallTableModel {
@@ -687,7 +712,13 @@ impl Hydrodynamics for WallTableModel {
     fn resistance(&self, config: &Configuration) -> Result<GrandResistance> {
         let pose = WallPose::of(config, &self.wall);
         let chi = pose.body_roll + config.tail_phase;
-        let rw = self.table.interpolate(pose.height, pose.pitch, chi)? * self.mu;
+        let mut guard = self.cell.0.lock().ok();
+        let mut local = Cell::default();
+        let cell = guard.as_deref_mut().unwrap_or(&mut local);
+        let rw = self
+            .table
+            .interpolate_in(cell, pose.height, pose.pitch, chi)?
+            * self.mu;
         Ok(GrandResistance(rotate12(&rw, &rot_x(-pose.body_roll))))
     }
 
