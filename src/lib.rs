@@ -110,6 +110,7 @@ pub mod geometry;
 pub mod hydro;
 pub mod kinematics;
 pub mod output;
+pub mod parallel;
 pub mod problem;
 pub mod quadrature;
 pub mod swim;

@@ -102,3 +102,47 @@ fn every_command_and_flag_has_a_help_line() {
     assert!(missing.is_empty(), "undocumented:\n{}", missing.join("\n"));
     assert!(flags > 100, "only {flags} flags described");
 }
+
+/// What users read carries no rustdoc syntax: neither the config reference
+/// (the schema's descriptions) nor any command's `--help`.
+#[test]
+fn help_and_config_docs_have_no_rustdoc_paths() {
+    let bad = |s: &str| s.contains("crate::") || s.contains("[`");
+    let schema = heliswim::config::schema().to_string();
+    if let Some(i) = schema.find("crate::").or(schema.find("[`")) {
+        let at: String = schema[i..].chars().take(120).collect();
+        panic!("the config schema has a rustdoc link: {at}…");
+    }
+    let bin = env!("CARGO_BIN_EXE_heliswim");
+    let help = |args: &[&str]| {
+        let out = Command::new(bin).args(args).arg("--help").output().unwrap();
+        String::from_utf8(out.stdout).unwrap()
+    };
+    let subcommands = |text: &str| -> Vec<String> {
+        text.lines()
+            .skip_while(|l| !l.starts_with("Commands:"))
+            .skip(1)
+            .take_while(|l| !l.trim().is_empty())
+            .filter_map(|l| l.split_whitespace().next().map(String::from))
+            .filter(|c| c != "help")
+            .collect()
+    };
+    let top = help(&[]);
+    assert!(!bad(&top), "heliswim --help: {top}");
+    let commands = subcommands(&top);
+    assert!(commands.len() > 20, "{commands:?}");
+    let mut pages = 0;
+    for c in &commands {
+        let text = help(&[c]);
+        let mut texts = vec![(c.clone(), text.clone())];
+        for sub in subcommands(&text) {
+            texts.push((format!("{c} {sub}"), help(&[c, &sub])));
+        }
+        for (name, text) in texts {
+            pages += 1;
+            let lines: Vec<&str> = text.lines().filter(|l| bad(l)).collect();
+            assert!(lines.is_empty(), "heliswim {name} --help: {lines:#?}");
+        }
+    }
+    assert!(pages > commands.len(), "subcommands' pages read too");
+}

@@ -432,3 +432,75 @@ fn an_impossible_case_is_a_failed_row_and_the_sweep_goes_on() {
     let e = heliswim::app::sweep::sweep(&base, &bad, &heliswim::app::Silent).unwrap_err();
     assert!(e.to_string().contains("amplitud"), "{e}");
 }
+
+/// Two calls at once do not change each other's dense parallelism: a
+/// sweep's cases run their linear algebra sequentially on their worker
+/// threads, while a call beside it (another thread, as a second Python
+/// call with the GIL released) keeps the pool's width, during the sweep and
+/// after it, and faer's process-wide setting is never touched. The old
+/// toggle (`faer::set_global_parallelism(Seq)` for the sweep's duration)
+/// fails this test.
+#[test]
+fn a_sweep_beside_another_call_leaves_its_parallelism_alone() {
+    use heliswim::parallel::dense_threads;
+    use std::sync::atomic::{AtomicBool, AtomicUsize, Ordering};
+    // The process's pool (the one a Python call or the CLI runs in).
+    let width = dense_threads();
+    let sweeping = AtomicBool::new(true);
+    let inside_max = AtomicUsize::new(0);
+    let beside_min = AtomicUsize::new(usize::MAX);
+    let beside_seen = AtomicUsize::new(0);
+    let global_moved = AtomicBool::new(false);
+    let global_before = faer::get_global_parallelism();
+    std::thread::scope(|s| {
+        s.spawn(|| {
+            let compute = |_i: usize| {
+                inside_max.fetch_max(dense_threads(), Ordering::SeqCst);
+                // Long enough for the other call to look meanwhile.
+                std::thread::sleep(std::time::Duration::from_millis(20));
+                Ok(serde_json::json!(null))
+            };
+            let r = heliswim::analysis::sweep::run_indexed(
+                16,
+                "concurrency",
+                None,
+                None,
+                None,
+                &compute,
+                &|i| serde_json::json!(i),
+                &|| Ok(()),
+            );
+            sweeping.store(false, Ordering::SeqCst);
+            assert_eq!(r.unwrap().len(), 16);
+        });
+        // A plain thread, not a pool worker: a worker looping here could be
+        // handed the sweep's own tasks' wait and deadlock.
+        s.spawn(|| {
+            while sweeping.load(Ordering::SeqCst) {
+                beside_min.fetch_min(dense_threads(), Ordering::SeqCst);
+                beside_seen.fetch_add(1, Ordering::SeqCst);
+                if faer::get_global_parallelism() != global_before {
+                    global_moved.store(true, Ordering::SeqCst);
+                }
+                std::thread::sleep(std::time::Duration::from_millis(1));
+            }
+        });
+    });
+    assert_eq!(
+        inside_max.load(Ordering::SeqCst),
+        1,
+        "cases run sequential algebra"
+    );
+    assert!(beside_seen.load(Ordering::SeqCst) > 0);
+    assert_eq!(
+        beside_min.load(Ordering::SeqCst),
+        width,
+        "the call beside kept the pool's width"
+    );
+    assert_eq!(dense_threads(), width, "and after");
+    assert!(
+        !global_moved.load(Ordering::SeqCst),
+        "faer's global setting untouched"
+    );
+    assert_eq!(faer::get_global_parallelism(), global_before);
+}

@@ -61,7 +61,7 @@ from .types import (
     Vec,
 )
 from . import _heliswim
-from ._heliswim import Model, Simulator, Simulators, __version__, defaults, dumps, load, loads, preset, presets
+from ._heliswim import Model, Simulator, Simulators, __version__, defaults, dumps, load, loads, preset, presets, threads
 
 # Option defaults from the library's request structs (the CLI's too).
 _D = _heliswim.defaults()
@@ -484,6 +484,7 @@ __all__ = [
     "steer",
     "step_out",
     "sweep",
+    "threads",
     "trajectory",
     "u_turn",
     "wall_orbit",

@@ -85,6 +85,9 @@ from .types import (
 def presets() -> List[str]:
     """Names of the built-in presets (every case of the paper), as `heliswim presets list`."""
 
+def threads() -> int:
+    """Threads heliswim's parallel work uses when called from this thread (its pool's width; dense algebra follows it, and concurrent calls do not change it)."""
+
 def preset(name: str) -> Config:
     """A preset as a config dict (SI units)."""
 

@@ -40,6 +40,14 @@ fn presets() -> Vec<&'static str> {
     app::presets::list().iter().map(|p| p.name).collect()
 }
 
+/// Threads heliswim's parallel work uses when called from this thread: the
+/// width of its thread pool (dense linear algebra follows it; a sweep's
+/// cases run theirs on one thread each, without changing this).
+#[pyfunction]
+fn threads() -> usize {
+    heliswim::parallel::dense_threads()
+}
+
 /// A preset as a config dict (the TOML schema).
 #[pyfunction]
 fn preset(py: Python<'_>, name: &str) -> PyResult<Py<PyAny>> {
@@ -708,6 +716,7 @@ fn _heliswim(m: &Bound<'_, PyModule>) -> PyResult<()> {
     m.add_class::<control::Simulator>()?;
     m.add_class::<control::Simulators>()?;
     m.add_function(wrap_pyfunction!(presets, m)?)?;
+    m.add_function(wrap_pyfunction!(threads, m)?)?;
     m.add_function(wrap_pyfunction!(defaults, m)?)?;
     m.add_function(wrap_pyfunction!(flow_dict, m)?)?;
     m.add_function(wrap_pyfunction!(preset, m)?)?;

@@ -73,13 +73,12 @@ pub fn run(
     samples: usize,
     progress: &(dyn Fn() + Sync),
 ) -> Result<Vec<StudyRow>> {
-    let prev = faer::get_global_parallelism();
-    faer::set_global_parallelism(faer::Par::Seq);
     let rows: Result<Vec<StudyRow>> = values
         .par_iter()
         .map(|&v| {
             let p = Problem::from_config(&case(base, param, v)?, None)?;
-            let (hi, unknowns, _) = hi_of_problem(&p, samples)?;
+            // The values run side by side: each one's dense algebra on its thread.
+            let (hi, unknowns, _) = crate::parallel::sequential(|| hi_of_problem(&p, samples))?;
             progress();
             Ok(StudyRow {
                 value: v,
@@ -88,7 +87,6 @@ pub fn run(
             })
         })
         .collect();
-    faer::set_global_parallelism(prev);
     rows
 }
 

@@ -341,12 +341,12 @@ pub fn run_indexed(
         Some(j) => Some(Mutex::new(open_journal(j, signature, done.is_empty())?)),
         None => None,
     };
-    let prev = faer::get_global_parallelism();
-    faer::set_global_parallelism(faer::Par::Seq);
+    // Each case's dense algebra on its own worker thread (the cases run side
+    // by side): `parallel::sequential`, scoped to the task.
     let results: Vec<Result<(usize, CaseResult)>> = todo
         .par_iter()
         .map(|&i| {
-            let outcome = match compute(i) {
+            let outcome = match crate::parallel::sequential(|| compute(i)) {
                 Ok(v) => Ok(v),
                 Err(Error::Cancelled) => return Err(Error::Cancelled),
                 Err(e) => Err(e.to_string()),
@@ -370,7 +370,6 @@ pub fn run_indexed(
             Ok((i, outcome))
         })
         .collect();
-    faer::set_global_parallelism(prev);
     for r in results {
         let (i, v) = r?;
         done.insert(i, v);

@@ -26,6 +26,7 @@
 
 pub mod bem;
 pub mod brownian;
+pub mod cli_values;
 pub mod close_approach;
 pub mod compare;
 pub mod control;

@@ -495,10 +495,7 @@ pub fn run_case(
     cfg: &Config,
     error: &super::error_bars::ErrorControl,
 ) -> Result<sweep::CaseResult> {
-    let prev = faer::get_global_parallelism();
-    faer::set_global_parallelism(faer::Par::Seq);
-    let r = case_result_controlled(model, cfg, error);
-    faer::set_global_parallelism(prev);
+    let r = crate::parallel::sequential(|| case_result_controlled(model, cfg, error));
     match r {
         Ok(v) => Ok(Ok(v)),
         Err(crate::Error::Cancelled) => Err(crate::Error::Cancelled),

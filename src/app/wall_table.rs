@@ -251,21 +251,20 @@ pub fn build(input: &Loaded, req: &BuildRequest, progress: &dyn Progress) -> Res
     if req.dry_run {
         // One solve timed on one thread, as the build runs them.
         progress.begin(1, "timing one solve");
-        let prev = faer::get_global_parallelism();
-        faer::set_global_parallelism(faer::Par::Seq);
         let t1 = std::time::Instant::now();
-        let st = crate::hydro::bem::stepping::Stepper::with(
-            &p.swimmer,
-            p.viscosity,
-            &p.mesh,
-            None,
-            Some(&crate::hydro::bem::swimmer::WallSpec {
-                normal: [0.0, 0.0, 1.0],
-                distance: *pl.heights.last().unwrap_or(&1.0),
-            }),
-        )
-        .and_then(|st| solve_task(&p, &pl, &st, 0));
-        faer::set_global_parallelism(prev);
+        let st = crate::parallel::sequential(|| {
+            crate::hydro::bem::stepping::Stepper::with(
+                &p.swimmer,
+                p.viscosity,
+                &p.mesh,
+                None,
+                Some(&crate::hydro::bem::swimmer::WallSpec {
+                    normal: [0.0, 0.0, 1.0],
+                    distance: *pl.heights.last().unwrap_or(&1.0),
+                }),
+            )
+            .and_then(|st| solve_task(&p, &pl, &st, 0))
+        });
         progress.finish();
         st?;
         let one = t1.elapsed().as_secs_f64();

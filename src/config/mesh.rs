@@ -66,11 +66,11 @@ pub struct MeshOptions {
     #[serde(default = "gap_ratio")]
     #[schemars(extend("x-unit" = "1"))]
     pub gap_ratio: f64,
-    /// Linear solver: `"auto"` (default: the fast H-matrix solve above
-    /// [`crate::hydro::bem::fast::AUTO_THRESHOLD`] unknowns unless a channel wall holds
-    /// more than [`crate::hydro::bem::fast::AUTO_WALL_SHARE`] of the panels, the
-    /// mixed-precision dense solve otherwise), `"dense"` (the
-    /// double-precision LU, the reference), `"mixed"` or `"hmatrix"`.
+    /// Linear solver: `"auto"` (default: the fast H-matrix solve for large
+    /// systems, unless a channel wall holds a large share of the panels, the
+    /// mixed-precision dense solve otherwise; `heliswim bem --help` states
+    /// the thresholds), `"dense"` (the double-precision LU, the reference),
+    /// `"mixed"` or `"hmatrix"`.
     #[serde(default)]
     pub solver: Solver,
 }
@@ -156,33 +156,26 @@ impl MeshOptions {
 /// Linear solver of the boundary-integral system (`mesh.solver`): `auto`,
 /// `dense`, `mixed` or `hmatrix`.
 #[derive(
-    Debug,
-    Clone,
-    Copy,
-    PartialEq,
-    Eq,
-    Default,
-    Serialize,
-    Deserialize,
-    schemars::JsonSchema,
-    clap::ValueEnum,
+    Debug, Clone, Copy, PartialEq, Eq, Default, Serialize, Deserialize, schemars::JsonSchema,
 )]
 #[serde(rename_all = "lowercase")]
 pub enum Solver {
-    /// The fast solve above [`crate::hydro::bem::fast::AUTO_THRESHOLD`] unknowns when the channel
-    /// wall holds at most [`crate::hydro::bem::fast::AUTO_WALL_SHARE`] of the panels; the
-    /// mixed-precision dense solve ([`Solver::Mixed`]) otherwise.
+    /// The fast solve for large systems unless a channel wall holds a large
+    /// share of the panels; the mixed-precision dense solve otherwise.
     #[default]
     Auto,
     /// Dense LU in double precision (the reference).
     Dense,
-    /// H-matrix, GMRES and overlapping Schwarz ([`crate::hydro::bem::fast::solve`]).
+    /// H-matrix, GMRES and overlapping Schwarz.
     Hmatrix,
     /// Dense LU in single precision preconditioning GMRES on the
-    /// double-precision matrix, to a relative residual of
-    /// [`crate::hydro::bem::mixed::DENSE_TOL`] ([`crate::hydro::bem::mixed::solve_dense`]); the
-    /// double-precision LU when that fails.
+    /// double-precision matrix; the double-precision LU when that fails.
     Mixed,
+}
+
+impl Solver {
+    /// Every solver, in the order `--help` lists them.
+    pub const ALL: [Solver; 4] = [Solver::Auto, Solver::Dense, Solver::Hmatrix, Solver::Mixed];
 }
 
 impl Solver {

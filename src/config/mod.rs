@@ -206,8 +206,8 @@ pub struct Config {
     /// `[mesh]`: boundary-integral resolution.
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub mesh: Option<MeshOptions>,
-    /// `[thermal]`: thermal noise for Brownian ensembles
-    /// ([`ThermalConfig`]); other commands ignore it.
+    /// `[thermal]`: thermal noise, for the commands that simulate it
+    /// (`brownian`).
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub thermal: Option<ThermalConfig>,
     /// `[magnet]`: a permanent magnetic moment on the body or the tail.
@@ -390,7 +390,7 @@ pub enum ModelKind {
     Rft,
     /// RFT with the HI body block of eq. (19).
     ImprovedRft,
-    /// The wall table ([`crate::hydro::wall_table`]): the boundary-integral
+    /// The wall table: the boundary-integral
     /// resistance above a plane wall, tabulated by `heliswim wall-table
     /// build` and interpolated (`model.table`; needs `[wall]`).
     WallTable,

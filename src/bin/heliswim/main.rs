@@ -777,8 +777,8 @@ fn run(cmd: &Command) -> Result<()> {
     }
 }
 
-/// `--threads N`: the process's rayon pool and faer's parallelism, set once
-/// before any work (the one place the binary sets them).
+/// `--threads N`: the process's rayon pool, set once before any work (the
+/// one place the binary sets it; dense algebra follows its width).
 fn threads(n: Option<usize>) -> heliswim::Result<()> {
     let Some(n) = n else { return Ok(()) };
     if n == 0 || n > 4096 {
@@ -791,11 +791,7 @@ fn threads(n: Option<usize>) -> heliswim::Result<()> {
         .num_threads(n)
         .build_global()
         .map_err(|e| heliswim::Error::input("--threads", e.to_string()))?;
-    faer::set_global_parallelism(if n == 1 {
-        faer::Par::Seq
-    } else {
-        faer::Par::rayon(n)
-    });
+    // faer follows: the library passes `parallel::dense()`, the pool's width.
     Ok(())
 }
 

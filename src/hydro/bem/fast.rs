@@ -288,16 +288,8 @@ pub fn solve<K: Kernel>(
     opts: &FastOptions,
     budget: u64,
 ) -> Result<(Mat<f64>, FastStats)> {
-    // The work is parallel over blocks (rayon); faer's own kernels inside
-    // run sequentially, restored on every return.
-    struct Restore(faer::Par);
-    impl Drop for Restore {
-        fn drop(&mut self) {
-            faer::set_global_parallelism(self.0);
-        }
-    }
-    let _restore = Restore(faer::get_global_parallelism());
-    faer::set_global_parallelism(faer::Par::Seq);
+    // The work is parallel over blocks (rayon); faer's kernels inside each
+    // block are called with `Par::Seq` explicitly.
     let t = std::time::Instant::now();
     let h = HMatrix::with_budget(kernel, panels, &opts.h, budget)?;
     let seconds_hmatrix = t.elapsed().as_secs_f64();

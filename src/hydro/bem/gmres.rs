@@ -52,7 +52,7 @@ impl Operator for Mat<f64> {
             self.as_ref(),
             x,
             1.0,
-            faer::get_global_parallelism(),
+            crate::parallel::dense(),
         );
     }
 }

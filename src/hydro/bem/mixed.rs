@@ -118,7 +118,7 @@ pub fn subtract_product<T: faer::traits::ComplexField>(
         a,
         b,
         T::from_f64_impl(-1.0),
-        faer::get_global_parallelism(),
+        crate::parallel::dense(),
     );
     crate::zeroupper();
 }
@@ -138,7 +138,7 @@ impl<T: faer::traits::ComplexField + Copy + Into<f64>> Lu<T> {
     /// whose smallest pivot is not above `pivot_ratio` of the largest.
     pub fn factor_with(mut a: Mat<T>, pivot_ratio: f64) -> Result<Self> {
         let n = a.nrows();
-        let par = faer::get_global_parallelism();
+        let par = crate::parallel::dense();
         let mut perm = vec![0usize; n];
         let mut perm_inv = vec![0usize; n];
         let mut mem = MemBuffer::new(factor::lu_in_place_scratch::<usize, T>(
@@ -333,27 +333,68 @@ pub fn low_rank_rows_from(
     if k >= m.min(n) / 2 {
         return None;
     }
+    let par = crate::parallel::dense();
+    let mul = |a: MatRef<'_, f64>, b: MatRef<'_, f64>| crate::parallel::product(a, b, par);
     let error = |q: &Mat<f64>, probes: MatRef<'_, f64>| {
-        let rest = probes - q * (q.transpose() * probes);
+        let rest = probes - mul(q.as_ref(), mul(q.transpose(), probes).as_ref());
         crate::zeroupper();
         rest.norm_l2() / probes.norm_l2()
     };
     if let Some(q) = q.filter(|q| q.nrows() == m && q.ncols() == k) {
-        let probes = a * test_matrix(n, PROBES, 0x3c6e_f372_fe94_f82b);
+        let probes = mul(
+            a.as_ref(),
+            test_matrix(n, PROBES, 0x3c6e_f372_fe94_f82b).as_ref(),
+        );
         let err = error(q, probes.as_ref());
         if err.is_finite() && err <= tol {
-            let p = q.transpose() * a;
+            let p = mul(q.transpose(), a.as_ref());
             return Some((to_f32(q.as_ref()), to_f32(p.as_ref()), q.clone()));
         }
     }
-    let z = a * test_matrix(n, k + PROBES, 0x9e37_79b9_7f4a_7c15);
-    let q = z.as_ref().subcols(0, k).qr().compute_thin_Q();
+    let z = mul(
+        a.as_ref(),
+        test_matrix(n, k + PROBES, 0x9e37_79b9_7f4a_7c15).as_ref(),
+    );
+    let q = thin_q(z.as_ref().subcols(0, k), par);
     let err = error(&q, z.as_ref().subcols(k, PROBES));
     if !(err.is_finite() && err <= tol) {
         return None;
     }
-    let p = q.transpose() * a;
+    let p = mul(q.transpose(), a.as_ref());
     Some((to_f32(q.as_ref()), to_f32(p.as_ref()), q))
+}
+
+/// The thin `Q` (`m × k`, orthonormal columns) of the Householder QR of
+/// `z` (`m × k`, `m ≥ k`), with the given parallelism (faer's `Qr` reads
+/// the process-wide setting).
+fn thin_q(z: MatRef<'_, f64>, par: faer::Par) -> Mat<f64> {
+    use faer::linalg::householder as hh;
+    use faer::linalg::qr::no_pivoting::factor;
+    let (m, k) = z.shape();
+    let mut qr = z.to_owned();
+    let block = factor::recommended_block_size::<f64>(m, k);
+    let mut coeff = Mat::<f64>::zeros(block, k);
+    let scratch = factor::qr_in_place_scratch::<f64>(m, k, block, par, Default::default());
+    factor::qr_in_place(
+        qr.as_mut(),
+        coeff.as_mut(),
+        par,
+        MemStack::new(&mut MemBuffer::new(scratch)),
+        Default::default(),
+    );
+    let mut q = Mat::<f64>::identity(m, k);
+    let scratch =
+        hh::apply_block_householder_sequence_on_the_left_in_place_scratch::<f64>(m, block, k);
+    hh::apply_block_householder_sequence_on_the_left_in_place_with_conj(
+        qr.as_ref(),
+        coeff.as_ref(),
+        faer::Conj::No,
+        q.as_mut(),
+        par,
+        MemStack::new(&mut MemBuffer::new(scratch)),
+    );
+    crate::zeroupper();
+    q
 }
 
 /// Random vectors that estimate the error of [`low_rank_rows`].

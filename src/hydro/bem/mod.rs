@@ -287,7 +287,7 @@ pub fn solve_in_place(a: &mut Mat<f64>, b: &mut Mat<f64>) -> Result<()> {
     use faer::dyn_stack::{MemBuffer, MemStack};
     use faer::linalg::lu::partial_pivoting::{factor, solve};
     let n = a.nrows();
-    let par = faer::get_global_parallelism();
+    let par = crate::parallel::dense();
     let mut perm = vec![0usize; n];
     let mut perm_inv = vec![0usize; n];
     let mut mem = MemBuffer::new(

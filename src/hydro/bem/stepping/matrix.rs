@@ -92,7 +92,7 @@ impl SwimmerMatrix<'_> {
 
     /// `y ← A_ss x` in double precision.
     pub(super) fn apply(&self, x: MatRef<'_, f64>, mut y: MatMut<'_, f64>) {
-        let par = faer::get_global_parallelism();
+        let par = crate::parallel::dense();
         let mm = |dst: MatMut<'_, f64>, acc: Accum, a: MatRef<'_, f64>, b: MatRef<'_, f64>| {
             faer::linalg::matmul::matmul(dst, acc, a, b, 1.0, par)
         };
