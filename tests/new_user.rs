@@ -357,3 +357,92 @@ fn the_text_points_at_pages_that_exist() {
     }
     assert!(seen >= 1, "{text}");
 }
+
+// Issue #47: a uniform helix and the keys a message names.
+
+/// The base case with a slender uniform tail (`ramp = 0`: the Rodenborn et
+/// al. 2013 geometry), in free space.
+fn uniform_helix() -> heliswim::config::Config {
+    let mut c = heliswim::config::presets::get("base-case").unwrap().config;
+    c.channel = None;
+    let t = c.tail.as_mut().unwrap();
+    (t.amplitude, t.wavelength, t.length, t.radius) = (0.2, 1.0, 2.0, 0.01);
+    t.ramp = 0.0;
+    t.gap = Some(0.05);
+    c
+}
+
+#[test]
+fn a_uniform_helix_alone_runs_and_a_motor_driven_one_is_refused() {
+    use heliswim::problem::{Attachment, Problem};
+    let c = uniform_helix();
+    let path = tmp("uniform.toml");
+    std::fs::write(&path, toml::to_string(&c).unwrap()).unwrap();
+    let cfg = path.to_str().unwrap();
+    // Alone in the fluid: runs. Its resistance against slender-body theory
+    // for the same helix (r_t/λ = 0.01, two turns): the check of
+    // tests/bem.rs measured drag +0.8 %, thrust coupling +1.7 %, axial
+    // torque −1.1 %, lateral +0.2 % for four turns; 3 % bar as there.
+    let o = heliswim(&[
+        "resistance",
+        "--config",
+        cfg,
+        "--part",
+        "tail",
+        "--model",
+        "bem",
+        "--json",
+    ]);
+    assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
+    let j: serde_json::Value = serde_json::from_slice(&o.stdout).unwrap();
+    let r = &j["matrix"];
+    let bem = |i: usize, k: usize| r[i][k].as_f64().unwrap();
+    let tail = Problem::from_config_with(&c, None, Attachment::None)
+        .unwrap()
+        .swimmer
+        .tail
+        .clone()
+        .expect("a tail");
+    let sbt = heliswim::hydro::sbt::tail_resistance_sbt(&tail, c.fluid.viscosity, 200).unwrap();
+    for (i, k) in [(0, 0), (0, 3), (3, 3), (1, 1), (2, 2)] {
+        let rel = (sbt[(i, k)] - bem(i, k)).abs() / bem(i, k).abs();
+        assert!(
+            rel < 0.03,
+            "R[{i}{k}]: SBT {} vs BEM {}",
+            sbt[(i, k)],
+            bem(i, k)
+        );
+    }
+    // The whole swimmer, its tail turned by the motor on the axis: refused,
+    // naming the ramp.
+    let o = heliswim(&["resistance", "--config", cfg, "--model", "bem"]);
+    let err = refused(&o, "tail.ramp");
+    assert!(err.contains("motor"), "{err}");
+    // A magnetic swimmer (body and tail rigidly joined): runs.
+    let mut m = heliswim::config::presets::get("magnetic-helix")
+        .unwrap()
+        .config;
+    m.tail.as_mut().unwrap().ramp = 0.0;
+    let path = tmp("uniform-magnetic.toml");
+    std::fs::write(&path, toml::to_string(&m).unwrap()).unwrap();
+    let o = heliswim(&["resistance", "--config", path.to_str().unwrap()]);
+    assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
+}
+
+#[test]
+fn a_changed_key_is_the_key_the_message_names() {
+    // `tail.length = 8` typed in an SI config (metres meant as mm, say): the
+    // unit warning names it, and so does the channel that no longer holds
+    // the swimmer (beside the channel's own key).
+    let mut c = heliswim::config::presets::get("robot-tail-1")
+        .unwrap()
+        .config;
+    c.tail.as_mut().unwrap().length = 8.0;
+    let w = c.unit_slip().expect("a warning");
+    assert!(w.contains("`tail.length` = 8"), "{w}");
+    let path = tmp("length8.toml");
+    std::fs::write(&path, toml::to_string(&c).unwrap()).unwrap();
+    let o = heliswim(&["bem", "--config", path.to_str().unwrap()]);
+    let err = refused(&o, "channel.length");
+    assert!(err.contains("tail.length"), "{err}");
+}

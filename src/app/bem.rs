@@ -401,7 +401,11 @@ pub fn resistance(
 ) -> Result<ResistanceReport> {
     crate::error::finite("--phase", psi)?;
     let config = configured(input, overrides)?;
-    let p = super::problem_with_loads(&config)?;
+    let attachment = match part {
+        Part::Swimmer => crate::problem::Attachment::Motor,
+        Part::Body | Part::Tail => crate::problem::Attachment::None,
+    };
+    let p = super::problem_with_loads_for(&config, attachment)?;
     progress.begin(1, "assembling and solving the boundary-integral problem");
     let t = std::time::Instant::now();
     let roles: &[Role] = match part {

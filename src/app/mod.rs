@@ -197,13 +197,22 @@ pub fn problem(config: &Config) -> Result<Problem> {
 /// `[field]`, `[gravity]`), for the commands that balance them; a
 /// `"table"` field's CSV is read here.
 pub fn problem_with_loads(config: &Config) -> Result<Problem> {
+    problem_with_loads_for(config, crate::problem::Attachment::Motor)
+}
+
+/// [`problem_with_loads`] for a use with the given [`crate::problem::Attachment`]
+/// (a part alone in the fluid needs no tail on the motor's axis).
+pub fn problem_with_loads_for(
+    config: &Config,
+    attachment: crate::problem::Attachment,
+) -> Result<Problem> {
     let mut p = match &config.model.hi_table {
         Some(path) => {
             let table = HiTable::read(path)?;
             let h = table.interpolate(&table.point_of(config)?)?;
-            Problem::from_config(config, Some(&h))
+            Problem::from_config_with(config, Some(&h), attachment)
         }
-        None => Problem::from_config(config, None),
+        None => Problem::from_config_with(config, None, attachment),
     }?;
     if let (crate::config::ModelKind::WallTable, Some(path)) = (p.kind, &config.model.table) {
         p.wall_table = Some(std::sync::Arc::new(wall_table::read_for(path, config)?));

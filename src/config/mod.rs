@@ -308,8 +308,12 @@ pub struct TailConfig {
     /// `"left"` (the paper's, default) or `"right"`: the sign `h` of eq. (4).
     #[serde(default = "default_left")]
     pub handedness: Handedness,
-    /// Length of the amplitude ramp `1 − e^{−(k_E s)²}` at the joint, as a
-    /// fraction of `L` (default 0.1; eq. 4).
+    /// Length of the linear amplitude ramp at the joint, as a fraction of
+    /// `L`: the amplitude grows as `B₀ min(1, s/(ramp·L))` from the tail's
+    /// start (eq. 4, the paper's `min(1, χ/0.1)`; default 0.1). `0` is a
+    /// uniform helix: accepted for a magnetic swimmer (body and tail rigidly
+    /// joined) and for a tail alone (`resistance --part tail`), refused for
+    /// a tail a motor turns on the axis (it would start off the shaft).
     #[serde(default = "default_ramp")]
     #[schemars(extend("x-unit" = "1"))]
     pub ramp: f64,

@@ -39,6 +39,7 @@ fn vector(field: &str, v: [f64; 3]) -> Result<Vector3<f64>> {
 pub(super) fn swimmer_and_actuation(
     config: &Config,
     body: Body,
+    attachment: super::Attachment,
 ) -> Result<(Swimmer, Actuation, f64)> {
     let field_frequency = || {
         config
@@ -89,7 +90,12 @@ pub(super) fn swimmer_and_actuation(
             "is 0: the tail tube would touch the body it turns against (a sliding contact, whose friction is not modelled and where the Stokes stresses diverge); give a clearance > 0 (default: the tail radius)",
         ));
     }
-    if t.ramp == 0.0 && t.amplitude > 0.0 {
+    // Only a tail that a motor turns on the axis must start on the axis: a
+    // magnetic swimmer's tail is rigidly joined to its body (a straight
+    // connector, its moment turning both), and a part alone in the fluid
+    // has no shaft to meet.
+    let motor_driven = a.kind == ActuationKind::Motor && attachment == super::Attachment::Motor;
+    if t.ramp == 0.0 && t.amplitude > 0.0 && motor_driven {
         return Err(Error::input(
             "tail.ramp",
             format!(

@@ -110,6 +110,18 @@ pub struct Thermal {
     pub tumble_rate: f64,
 }
 
+/// Whether a motor-driven tail must be attached to the motor's shaft on
+/// the body's axis: its centreline must then start on the axis, which needs
+/// an amplitude ramp (`tail.ramp > 0`, eq. 4 of the paper).
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum Attachment {
+    /// The swimmer as a whole, its tail turned by the motor (the default).
+    Motor,
+    /// A part alone in the fluid (`resistance --part body|tail`): nothing
+    /// to attach to, any ramp accepted.
+    None,
+}
+
 impl Problem {
     /// Put `field` in place of the config's (a table read from its file, a
     /// frequency changed by an analysis): the loads' field, and for a
@@ -218,13 +230,24 @@ impl Problem {
     /// table (`model.hi_table`); the table is loaded by the caller (see
     /// [`crate::app::problem`]), never here, so that validation does no I/O.
     pub fn from_config(config: &Config, hi: Option<&HiValues>) -> Result<Problem> {
+        Self::from_config_with(config, hi, Attachment::Motor)
+    }
+
+    /// [`Problem::from_config`] for a use where the tail need not meet a
+    /// motor shaft on the axis ([`Attachment::None`]: a body or a tail alone
+    /// in the fluid), so a uniform helix (`tail.ramp = 0`) is accepted.
+    pub fn from_config_with(
+        config: &Config,
+        hi: Option<&HiValues>,
+        attachment: Attachment,
+    ) -> Result<Problem> {
         let this = config;
         let mu = positive("fluid.viscosity", this.fluid.viscosity)?;
         if let Some(rho) = this.fluid.density {
             positive("fluid.density", rho)?;
         }
         let body = body_from_config(&this.body)?;
-        let (swimmer, actuation, f) = external::swimmer_and_actuation(this, body)?;
+        let (swimmer, actuation, f) = external::swimmer_and_actuation(this, body, attachment)?;
         let loads = external::loads(this, &swimmer)?;
         let m = &this.model;
         let dofs = DofMask::parse(&m.dofs)?;

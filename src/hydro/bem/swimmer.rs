@@ -624,7 +624,7 @@ pub fn check_channel(swimmer: &Swimmer, c: &ChannelSpec) -> Result<ChannelGeomet
         return Err(Error::input(
             "channel.diameter",
             format!(
-                "the swimmer touches the channel wall (radial reach {reach:.4e} ≥ channel radius {r:.4e})"
+                "the swimmer touches the channel wall (radial reach {reach:.4e}: body.diameter, tail.amplitude and tail.radius, ≥ channel radius {r:.4e})"
             ),
         ));
     }
@@ -633,7 +633,7 @@ pub fn check_channel(swimmer: &Swimmer, c: &ChannelSpec) -> Result<ChannelGeomet
         return Err(Error::input(
             "channel.length",
             format!(
-                "the swimmer ({x0:.4e} to {x1:.4e} along x) does not fit inside the channel ({a:.4e} to {b:.4e})"
+                "the swimmer ({x0:.4e} to {x1:.4e} along x: body.length, tail.gap and tail.length) does not fit inside the channel ({a:.4e} to {b:.4e}): shorten the swimmer or lengthen the channel"
             ),
         ));
     }
