@@ -484,19 +484,57 @@ fn balance(
             b[i] = 0.0;
         }
     }
-    let lu = a.lu();
-    let x = lu
-        .solve(&b)
-        .ok_or_else(|| Error::Singular("the swimmer's mobility problem has no unique solution (zero resistance in a free degree of freedom?)".into()))?;
-    all_finite("swimming velocities", x.as_slice())?;
-    // Condition check: a nearly singular system gives garbage, not an answer.
-    let resid = (a * x - b).norm();
-    if resid > 1e-8 * (b.norm() + (a.norm() * x.norm())).max(f64::MIN_POSITIVE) {
+    let x = solve_conditioned(&a, &b)?;
+    Ok((x.fixed_rows::<6>(0).into_owned(), x[6]))
+}
+
+/// Largest condition number [`solve_conditioned`] accepts: the solution's
+/// relative error is bounded by about `κ ε` (Golub & Van Loan, *Matrix
+/// Computations*, 4th ed., §2.6.2; ε = 2.2e-16), ≈ 2e-6 here.
+pub const MAX_CONDITION: f64 = 1e10;
+
+/// Solve the balance `a x = b`, refusing ([`Error::Singular`]) a system
+/// whose solution cannot be trusted. The system mixes forces and torques
+/// (rows) and velocities and rates (columns), so its condition number is
+/// measured unit-free: of `D a D` with `D = diag(|a_ii|^{-1/2})` (Jacobi
+/// equilibration, which removes the choice of length and time units), in
+/// the 1-norm, `κ₁ = ‖DaD‖₁ ‖(DaD)⁻¹‖₁`, from the LU's exact inverse (a
+/// 7×7). A residual check cannot do this: the LU is backward stable, so the
+/// residual of a nearly singular system is as small as a regular one's.
+pub fn solve_conditioned(a: &SMatrix<f64, 7, 7>, b: &SVector<f64, 7>) -> Result<SVector<f64, 7>> {
+    let singular = || {
+        Error::Singular(
+            "the swimmer's mobility problem has no unique solution (zero resistance in a free degree of freedom?)"
+                .into(),
+        )
+    };
+    let d = SVector::<f64, 7>::from_fn(|i, _| {
+        let v = a[(i, i)].abs();
+        if v > 0.0 && v.is_finite() {
+            1.0 / v.sqrt()
+        } else {
+            1.0
+        }
+    });
+    let scaled = SMatrix::<f64, 7, 7>::from_fn(|i, j| d[i] * a[(i, j)] * d[j]);
+    let lu = scaled.lu();
+    let inv = lu.try_inverse().ok_or_else(singular)?;
+    let norm1 = |m: &SMatrix<f64, 7, 7>| {
+        (0..7)
+            .map(|j| m.column(j).iter().map(|v| v.abs()).sum::<f64>())
+            .fold(0.0, f64::max)
+    };
+    let kappa = norm1(&scaled) * norm1(&inv);
+    if !kappa.is_finite() || kappa > MAX_CONDITION {
         return Err(Error::Singular(format!(
-            "ill-conditioned mobility problem (residual {resid:.3e})"
+            "the swimmer's mobility problem is ill-conditioned (condition number {kappa:.2e} after equilibration, above {MAX_CONDITION:.0e}): two of its free motions are nearly indistinguishable to the fluid; freeze one (model.dofs) or check the resistance"
         )));
     }
-    Ok((x.fixed_rows::<6>(0).into_owned(), x[6]))
+    // x = D (DaD)⁻¹ D b.
+    let y = lu.solve(&b.component_mul(&d)).ok_or_else(singular)?;
+    let x = y.component_mul(&d);
+    all_finite("swimming velocities", x.as_slice())?;
+    Ok(x)
 }
 
 /// The force-free state at a configuration: the model's own force-free
@@ -590,5 +628,42 @@ mod tests {
         let e = DofMask::parse("tx,bogus").unwrap_err().to_string();
         assert!(e.contains("model.dofs") && e.contains("bogus"), "{e}");
         assert!(DofMask::parse("").is_err());
+    }
+
+    /// Two free motions the fluid can barely tell apart: the equilibrated
+    /// condition number is ~4e13 (the 2×2 block [[1, 1−δ], [1−δ, 1]] has
+    /// eigenvalues 2 and δ = 1e-13, κ ≈ 2/δ), so the solve is refused,
+    /// while its residual is at rounding level (what the old check read).
+    /// The same system with δ = 1e-3 (κ ≈ 2e3) solves to the exact answer.
+    #[test]
+    fn a_nearly_singular_balance_is_refused_and_a_regular_one_solved() {
+        let build = |delta: f64| {
+            let mut a = SMatrix::<f64, 7, 7>::identity();
+            // Units apart, as force and torque rows are (1e6 and 1e-6).
+            for (i, s) in [(0, 1e6), (3, 1e-6)] {
+                a[(i, i)] = s;
+            }
+            a[(1, 2)] = 1.0 - delta;
+            a[(2, 1)] = 1.0 - delta;
+            a
+        };
+        let b = SVector::<f64, 7>::from_fn(|i, _| 1.0 + i as f64);
+        let near = build(1e-13);
+        let x = near.lu().solve(&b).unwrap();
+        let resid = (near * x - b).norm();
+        assert!(
+            resid <= 1e-8 * (b.norm() + near.norm() * x.norm()),
+            "the residual passes"
+        );
+        let e = solve_conditioned(&near, &b).unwrap_err().to_string();
+        assert!(e.contains("ill-conditioned"), "{e}");
+        let ok = build(1e-3);
+        let x = solve_conditioned(&ok, &b).unwrap();
+        // Exact: the 2×2 block by Cramer's rule; the scaled rows directly.
+        let c = 1.0 - 1e-3;
+        let det = 1.0 - c * c;
+        let (x1, x2) = ((b[1] - c * b[2]) / det, (b[2] - c * b[1]) / det);
+        assert!((x[1] - x1).abs() <= 1e-12 * x1.abs() && (x[2] - x2).abs() <= 1e-12 * x2.abs());
+        assert!((x[0] - 1e-6).abs() <= 1e-20 && (x[3] - 4e6).abs() <= 1e-6);
     }
 }

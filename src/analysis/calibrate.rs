@@ -100,7 +100,10 @@ pub fn calibrate(
     )?;
     let mut x = Vector2::new(base.upsilon_t[0].ln(), base.upsilon_r[0].ln());
     let mut r = resid(&x)?;
-    let bound = 30.0; // |ln Υ| ≤ 30: Υ between 1e-13 and 1e13.
+    // |ln Υ| ≤ 20: Υ between 2e-9 and 5e8, far beyond any physical correction
+    // (the paper's are 0.5 to 3); beyond it the balance's condition number
+    // (∝ 1/Υ) passes `swim::MAX_CONDITION` and its solve is refused.
+    let bound = 20.0;
     let mut iterations = 0;
     while r.amax() > tol {
         iterations += 1;
@@ -133,7 +136,15 @@ pub fn calibrate(
                     lam *= 0.5;
                     continue;
                 }
-                let rn = resid(&xn)?;
+                let rn = match resid(&xn) {
+                    Ok(v) => v,
+                    // A trial point the balance cannot be trusted at: shorter step.
+                    Err(Error::Singular(_)) => {
+                        lam *= 0.5;
+                        continue;
+                    }
+                    Err(e) => return Err(e),
+                };
                 if rn.norm() < r.norm() * (1.0 - 1e-4 * lam) {
                     x = xn;
                     r = rn;

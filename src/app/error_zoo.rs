@@ -286,6 +286,57 @@ fn diagonal(translation: [f64; 3], rotation: [f64; 3]) -> Vec<Check> {
     ]
 }
 
+/// The zoo's flow row: the base case's flow at five points in the fluid
+/// (0.8 to 3.5 body diameters from the body centre) against a mesh ×3
+/// solve.
+fn flow_row(o: &BemOverrides, estimate: &ErrorControl, progress: &dyn Progress) -> Result<ZooRow> {
+    let o = o.clone();
+    let l = base_case()?;
+    let points = vec![
+        [0.0, 1.5, 0.0],
+        [2.0, 0.8, 0.0],
+        [-1.0, 0.0, 1.2],
+        [3.5, 0.0, 0.6],
+        [1.0, 2.0, 2.0],
+    ];
+    let req = super::flow::FlowRequest {
+        points: points.clone(),
+        ..Default::default()
+    };
+    let fine = super::flow::flow(
+        &l,
+        &super::flow::FlowRequest {
+            overrides: BemOverrides {
+                mesh: Some(3.0),
+                ..o
+            },
+            ..req.clone()
+        },
+        progress,
+    )?;
+    let reference: Vec<f64> = fine
+        .velocity
+        .iter()
+        .map(|v| v.ok_or_else(|| Error::Output("a zoo flow point lies inside a part".into())))
+        .collect::<Result<Vec<_>>>()?
+        .into_iter()
+        .flatten()
+        .collect();
+    let checks = [Check {
+        name: "velocity",
+        key: "velocity",
+        entries: (0..reference.len()).collect(),
+        reference,
+    }];
+    let r = error_bars::flow(&l, &req, estimate, progress)?;
+    row(
+        "base case flow at 5 points, channel",
+        "mesh ×3 solve",
+        &r,
+        &checks,
+    )
+}
+
 /// Run the zoo (`quick`: the resistance cases only, ~10 s; otherwise also
 /// the base case's HI coefficients against a mesh ×3 solve, ~1 min on two
 /// cores).
@@ -395,52 +446,8 @@ pub fn error_zoo(quick: bool, progress: &dyn Progress) -> Result<ZooReport> {
                 &checks,
             )?);
         }
-        // The base case's flow at five points in the fluid (0.8 to 3.5
-        // body diameters from the body centre) against a mesh ×3 solve.
+        rows.push(flow_row(&o, &estimate, progress)?);
         let l = base_case()?;
-        let points = vec![
-            [0.0, 1.5, 0.0],
-            [2.0, 0.8, 0.0],
-            [-1.0, 0.0, 1.2],
-            [3.5, 0.0, 0.6],
-            [1.0, 2.0, 2.0],
-        ];
-        let req = super::flow::FlowRequest {
-            points: points.clone(),
-            ..Default::default()
-        };
-        let fine = super::flow::flow(
-            &l,
-            &super::flow::FlowRequest {
-                overrides: BemOverrides {
-                    mesh: Some(3.0),
-                    ..o
-                },
-                ..req.clone()
-            },
-            progress,
-        )?;
-        let reference: Vec<f64> = fine
-            .velocity
-            .iter()
-            .map(|v| v.ok_or_else(|| Error::Output("a zoo flow point lies inside a part".into())))
-            .collect::<Result<Vec<_>>>()?
-            .into_iter()
-            .flatten()
-            .collect();
-        let checks = [Check {
-            name: "velocity",
-            key: "velocity",
-            entries: (0..reference.len()).collect(),
-            reference,
-        }];
-        let r = error_bars::flow(&l, &req, &estimate, progress)?;
-        rows.push(row(
-            "base case flow at 5 points, channel",
-            "mesh ×3 solve",
-            &r,
-            &checks,
-        )?);
         let fine = super::hi::hi(
             &l,
             &HiRequest {

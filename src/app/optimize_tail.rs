@@ -305,19 +305,12 @@ impl Evaluator<'_> {
     }
 }
 
-/// Run the search.
-pub fn optimize_tail(
-    input: &Loaded,
-    req: &OptimizeTailRequest,
-    progress: &dyn Progress,
-) -> Result<OptimizeTailReport> {
-    use argmin::core::{CostFunction, Executor, State};
-    use argmin::solver::neldermead::NelderMead;
-    let t0 = std::time::Instant::now();
+/// The request's own checks, before any work (a plot's format, the varied
+/// parameters, the budgets).
+fn check_request(req: &OptimizeTailRequest) -> Result<()> {
     if let Some(p) = &req.plot {
         crate::output::plot::check_format(p)?;
     }
-    let spec = ModelSpec::parse("--model", &req.model)?;
     if req.vary.is_empty() {
         return Err(Error::input(
             "--vary",
@@ -353,6 +346,20 @@ pub fn optimize_tail(
     if !(3..=101).contains(&req.map_points) {
         return Err(Error::input("--map-points", "must be 3 to 101"));
     }
+    Ok(())
+}
+
+/// Run the search.
+pub fn optimize_tail(
+    input: &Loaded,
+    req: &OptimizeTailRequest,
+    progress: &dyn Progress,
+) -> Result<OptimizeTailReport> {
+    use argmin::core::{CostFunction, Executor, State};
+    use argmin::solver::neldermead::NelderMead;
+    let t0 = std::time::Instant::now();
+    check_request(req)?;
+    let spec = ModelSpec::parse("--model", &req.model)?;
     let p0 = super::problem(&input.config)?;
     let body = crate::hydro::body::body_resistance(&p0.swimmer.body, p0.viscosity)?;
     let t = input.config.tail()?;

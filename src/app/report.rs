@@ -291,6 +291,73 @@ impl AverageReport {
         s
     }
 
+    /// The paper's own numbers for a preset (Table III, Table VI, its CFD)
+    /// beside this run's, labelled as the paper's.
+    fn papers_numbers(&self, p: &Preset) -> String {
+        let mut s = String::new();
+        let c = &self.conventions;
+        if let Some(t) = p.table3 {
+            let _ = writeln!(s);
+            let _ = writeln!(s, "Table III of the paper ({}):", p.name);
+            let _ = writeln!(s, "                     U_x [µm/s]   Ω_x [Hz]");
+            let _ = writeln!(
+                s,
+                "  observed [50]      {:>10.3} {:>10.3}",
+                t.observed_speed * 1e6,
+                t.observed_rotation_hz
+            );
+            let _ = writeln!(
+                s,
+                "  paper's RFT        {:>10.3} {:>10.3}",
+                t.rft_speed * 1e6,
+                t.rft_rotation_hz
+            );
+            let _ = writeln!(
+                s,
+                "  heliswim ({:<5})   {:>10.3} {:>10.3}   (magnitudes; swimming is body-first, toward −x)",
+                c.actuation_frame,
+                self.mean_velocity[0].abs() * 1e6,
+                self.mean_body_rotation_hz.abs()
+            );
+            if let Some(o) = &self.other_frame {
+                let _ = writeln!(
+                    s,
+                    "  heliswim ({:<5})   {:>10.3} {:>10.3}",
+                    o.actuation_frame,
+                    o.mean_velocity[0].abs() * 1e6,
+                    (o.mean_angular_velocity[0] / (2.0 * PI)).abs()
+                );
+            }
+            let _ = writeln!(
+                s,
+                "  (the first two rows are the paper's numbers, not computed here; the differences: docs/guide/table3.md, 'Reproducing Table III')"
+            );
+        }
+        if let Some(t) = p.table6 {
+            let _ = writeln!(s);
+            let _ = writeln!(
+                s,
+                "the paper's Table VI HI coefficients (quoted from the paper, not computed by this run; heliswim's own: `heliswim hi`): Υ_T,x = {}, Υ_T,yz = {}, Υ_R,x = {}, φ = {}π",
+                t.upsilon_t_x, t.upsilon_t_lateral, t.upsilon_r_x, t.phase_angle_pi
+            );
+        }
+        if let Some(cf) = p.cfd {
+            let _ = writeln!(s);
+            let _ = writeln!(
+                s,
+                "paper's CFD (channel {} × {}): V_x = {} D f, Ω_x = {} f;  heliswim {}: |U_x| = {:.4}, |Ω_x|/2π = {:.4}",
+                cf.channel_diameter,
+                cf.channel_length,
+                cf.velocity,
+                cf.rotation,
+                c.model,
+                self.mean_velocity[0].abs(),
+                self.mean_body_rotation_hz.abs()
+            );
+        }
+        s
+    }
+
     /// Human-readable table.
     pub fn human(&self, preset: Option<&Preset>) -> String {
         let mut s = String::new();
@@ -440,65 +507,7 @@ impl AverageReport {
             );
         }
         if let Some(p) = preset {
-            if let Some(t) = p.table3 {
-                let _ = writeln!(s);
-                let _ = writeln!(s, "Table III of the paper ({}):", p.name);
-                let _ = writeln!(s, "                     U_x [µm/s]   Ω_x [Hz]");
-                let _ = writeln!(
-                    s,
-                    "  observed [50]      {:>10.3} {:>10.3}",
-                    t.observed_speed * 1e6,
-                    t.observed_rotation_hz
-                );
-                let _ = writeln!(
-                    s,
-                    "  paper's RFT        {:>10.3} {:>10.3}",
-                    t.rft_speed * 1e6,
-                    t.rft_rotation_hz
-                );
-                let _ = writeln!(
-                    s,
-                    "  heliswim ({:<5})   {:>10.3} {:>10.3}   (magnitudes; swimming is body-first, toward −x)",
-                    c.actuation_frame,
-                    self.mean_velocity[0].abs() * 1e6,
-                    self.mean_body_rotation_hz.abs()
-                );
-                if let Some(o) = &self.other_frame {
-                    let _ = writeln!(
-                        s,
-                        "  heliswim ({:<5})   {:>10.3} {:>10.3}",
-                        o.actuation_frame,
-                        o.mean_velocity[0].abs() * 1e6,
-                        (o.mean_angular_velocity[0] / (2.0 * PI)).abs()
-                    );
-                }
-                let _ = writeln!(
-                    s,
-                    "  (the first two rows are the paper's numbers, not computed here; the differences: docs/guide/table3.md, 'Reproducing Table III')"
-                );
-            }
-            if let Some(t) = p.table6 {
-                let _ = writeln!(s);
-                let _ = writeln!(
-                    s,
-                    "the paper's Table VI HI coefficients (quoted from the paper, not computed by this run; heliswim's own: `heliswim hi`): Υ_T,x = {}, Υ_T,yz = {}, Υ_R,x = {}, φ = {}π",
-                    t.upsilon_t_x, t.upsilon_t_lateral, t.upsilon_r_x, t.phase_angle_pi
-                );
-            }
-            if let Some(cf) = p.cfd {
-                let _ = writeln!(s);
-                let _ = writeln!(
-                    s,
-                    "paper's CFD (channel {} × {}): V_x = {} D f, Ω_x = {} f;  heliswim {}: |U_x| = {:.4}, |Ω_x|/2π = {:.4}",
-                    cf.channel_diameter,
-                    cf.channel_length,
-                    cf.velocity,
-                    cf.rotation,
-                    c.model,
-                    self.mean_velocity[0].abs(),
-                    self.mean_body_rotation_hz.abs()
-                );
-            }
+            s.push_str(&self.papers_numbers(p));
         }
         s
     }

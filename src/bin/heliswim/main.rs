@@ -121,8 +121,18 @@ fn warn_unconverged<T>(r: &heliswim::analysis::refinement::Refined<T>) {
     }
 }
 
+/// Run one parsed command: the BEM options' checks and dry runs, then the
+/// command itself.
 fn run(cmd: &Command) -> Result<()> {
-    let bar = Bar::new();
+    if bem_checks(cmd)? {
+        return Ok(());
+    }
+    run_solves(cmd)
+}
+
+/// The checks of the boundary-integral options every BEM command shares,
+/// and their dry runs (`Ok(true)`: answered here).
+fn bem_checks(cmd: &Command) -> Result<bool> {
     match cmd {
         Command::Bem { input, .. }
         | Command::Flow { input, .. }
@@ -167,7 +177,8 @@ fn run(cmd: &Command) -> Result<()> {
                 app::flow::check(&l, &req?)?;
             }
             let r = app::error_bars::plan(&l, &b.overrides(), part, &b.error_control())?;
-            return emit(&r, cmd.json(), |r| r.human());
+            emit(&r, cmd.json(), |r| r.human())?;
+            return Ok(true);
         }
         if b.dry_run {
             let input = cmd.input().expect("BEM commands have an input");
@@ -188,9 +199,17 @@ fn run(cmd: &Command) -> Result<()> {
                 app::flow::check(&l, &req?)?;
             }
             let r = app::bem::plan_report(&l, &b.overrides(), stepping, part)?;
-            return emit(&r, cmd.json(), |r| r.human());
+            emit(&r, cmd.json(), |r| r.human())?;
+            return Ok(true);
         }
     }
+    Ok(false)
+}
+
+/// The models and solves: `rft` to `flow` (the dispatch runs through four
+/// such parts in turn, each a screenful of commands).
+fn run_solves(cmd: &Command) -> Result<()> {
+    let bar = Bar::new();
     match cmd {
         Command::Rft {
             input,
@@ -355,6 +374,14 @@ fn run(cmd: &Command) -> Result<()> {
             let r = app::flow::flow(&input.load()?, &req, &bar)?;
             emit(&r, *json, |r| r.human())
         }
+        _ => run_studies(cmd),
+    }
+}
+
+/// Reports, optimisations, HI and sweeps: `report` to `sweep`.
+fn run_studies(cmd: &Command) -> Result<()> {
+    let bar = Bar::new();
+    match cmd {
         Command::Report {
             out_dir,
             quick,
@@ -513,6 +540,14 @@ fn run(cmd: &Command) -> Result<()> {
                 Err(e) => Err(e),
             }
         }
+        _ => run_validation(cmd),
+    }
+}
+
+/// Comparisons, validation, Table III, wall orbits and steering: `compare` to `steer`.
+fn run_validation(cmd: &Command) -> Result<()> {
+    let bar = Bar::new();
+    match cmd {
         Command::Compare {
             input,
             periods,
@@ -676,6 +711,14 @@ fn run(cmd: &Command) -> Result<()> {
                 }
             }
         }
+        _ => run_tables(cmd),
+    }
+}
+
+/// U-turns, wall tables, the schema and presets: the last part.
+fn run_tables(cmd: &Command) -> Result<()> {
+    let bar = Bar::new();
+    match cmd {
         Command::UTurn {
             input,
             model,
@@ -774,8 +817,10 @@ fn run(cmd: &Command) -> Result<()> {
                 Ok(())
             }
         },
+        _ => Err(heliswim::error::Error::input("command", "not handled by this binary (a bug: please report it)")),
     }
 }
+
 
 /// `--threads N`: the process's rayon pool, set once before any work (the
 /// one place the binary sets it; dense algebra follows its width).

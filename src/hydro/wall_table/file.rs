@@ -36,8 +36,14 @@ fn out_err(e: impl std::fmt::Display) -> Error {
     Error::Output(format!("writing the wall table: {e}"))
 }
 
+/// The `.npz` container: a zip archive of `.npy` entries, written stored
+/// (uncompressed) with fixed timestamps so that a table's bytes depend on
+/// its numbers only. Written with `zip` directly (no compression codecs)
+/// and `npyz` for each entry's `.npy` encoding.
+type Npz = zip::ZipWriter<Cursor<Vec<u8>>>;
+
 fn put<T: npyz::AutoSerialize + Copy>(
-    npz: &mut npyz::npz::NpzWriter<Cursor<Vec<u8>>>,
+    npz: &mut Npz,
     name: &str,
     shape: &[u64],
     data: &[T],
@@ -45,11 +51,12 @@ fn put<T: npyz::AutoSerialize + Copy>(
     let opts = zip::write::FileOptions::default()
         .compression_method(zip::CompressionMethod::Stored)
         .last_modified_time(zip::DateTime::default());
-    let mut w = npz
-        .array::<T>(name, opts)
-        .map_err(out_err)?
+    npz.start_file(format!("{name}.npy"), opts)
+        .map_err(out_err)?;
+    let mut w = npyz::WriteOptions::new()
         .default_dtype()
         .shape(shape)
+        .writer(&mut *npz)
         .begin_nd()
         .map_err(out_err)?;
     w.extend(data.iter().copied()).map_err(out_err)?;
@@ -64,7 +71,7 @@ pub fn to_bytes(t: &WallTable, held_out: &[([f64; 3], [f64; 2])]) -> Result<Vec<
         g.pitches.len() as u64,
         g.rolls as u64,
     );
-    let mut npz = npyz::npz::NpzWriter::new(Cursor::new(Vec::new()));
+    let mut npz: Npz = zip::ZipWriter::new(Cursor::new(Vec::new()));
     put(&mut npz, "heights", &[nh], &g.heights)?;
     put(&mut npz, "pitches", &[nt], &g.pitches)?;
     let rolls: Vec<f64> = (0..g.rolls).map(|k| g.roll(k)).collect();
@@ -79,21 +86,25 @@ pub fn to_bytes(t: &WallTable, held_out: &[([f64; 3], [f64; 2])]) -> Result<Vec<
     put(&mut npz, "held_out_errors", &[k, 2], &errs)?;
     let meta = serde_json::to_vec(&t.metadata).map_err(out_err)?;
     put(&mut npz, "metadata", &[meta.len() as u64], &meta)?;
-    let cursor = npz.zip_writer().finish().map_err(out_err)?;
+    let cursor = npz.finish().map_err(out_err)?;
     Ok(cursor.into_inner())
 }
 
 fn read_array<T: npyz::Deserialize, R: Read + Seek>(
-    npz: &mut npyz::npz::NpzArchive<R>,
+    npz: &mut zip::ZipArchive<R>,
     path: &str,
     name: &str,
     shape: Option<&[u64]>,
 ) -> Result<Vec<T>> {
     let bad = |m: String| Error::input("model.table", format!("{path}: array `{name}`: {m}"));
-    let arr = npz
-        .by_name(name)
-        .map_err(|e| bad(e.to_string()))?
-        .ok_or_else(|| bad("missing (not a heliswim wall table?)".into()))?;
+    let entry = match npz.by_name(&format!("{name}.npy")) {
+        Ok(e) => e,
+        Err(zip::result::ZipError::FileNotFound) => {
+            return Err(bad("missing (not a heliswim wall table?)".into()));
+        }
+        Err(e) => return Err(bad(e.to_string())),
+    };
+    let arr = npyz::NpyFile::new(entry).map_err(|e| bad(e.to_string()))?;
     if let Some(s) = shape
         && arr.shape() != s
     {
@@ -113,7 +124,7 @@ fn read_array<T: npyz::Deserialize, R: Read + Seek>(
 /// Read a table written by [`to_bytes`] (`path` names it in messages).
 /// Every array's shape is checked against the axes before its data is read.
 pub fn from_bytes(bytes: &[u8], path: &str) -> Result<(WallTable, HeldOut)> {
-    let mut npz = npyz::npz::NpzArchive::new(Cursor::new(bytes)).map_err(|e| {
+    let mut npz = zip::ZipArchive::new(Cursor::new(bytes)).map_err(|e| {
         Error::input(
             "model.table",
             format!(
