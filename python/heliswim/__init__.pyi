@@ -52,6 +52,7 @@ __all__ = [
     "steer",
     "step_out",
     "sweep",
+    "threads",
     "trajectory",
     "u_turn",
     "wall_orbit",

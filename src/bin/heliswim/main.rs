@@ -817,10 +817,12 @@ fn run_tables(cmd: &Command) -> Result<()> {
                 Ok(())
             }
         },
-        _ => Err(heliswim::error::Error::input("command", "not handled by this binary (a bug: please report it)")),
+        _ => Err(heliswim::error::Error::input(
+            "command",
+            "not handled by this binary (a bug: please report it)",
+        )),
     }
 }
-
 
 /// `--threads N`: the process's rayon pool, set once before any work (the
 /// one place the binary sets it; dense algebra follows its width).
