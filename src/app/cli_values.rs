@@ -25,6 +25,7 @@ pub fn solver_help(s: Solver) -> String {
     }
 }
 
+#[cfg(feature = "cli")]
 impl clap::ValueEnum for Solver {
     fn value_variants<'a>() -> &'a [Self] {
         &Solver::ALL
@@ -35,7 +36,7 @@ impl clap::ValueEnum for Solver {
     }
 }
 
-#[cfg(test)]
+#[cfg(all(test, feature = "cli"))]
 mod tests {
     use super::*;
 

@@ -290,7 +290,7 @@ fn diagonal(translation: [f64; 3], rotation: [f64; 3]) -> Vec<Check> {
 /// (0.8 to 3.5 body diameters from the body centre) against a mesh ×3
 /// solve.
 fn flow_row(o: &BemOverrides, estimate: &ErrorControl, progress: &dyn Progress) -> Result<ZooRow> {
-    let o = o.clone();
+    let o = *o;
     let l = base_case()?;
     let points = vec![
         [0.0, 1.5, 0.0],

@@ -28,7 +28,8 @@ use serde::Serialize;
 use std::fmt::Write as _;
 
 /// Frame of the reported velocities.
-#[derive(Debug, Clone, Copy, PartialEq, Eq, Default, Serialize, clap::ValueEnum)]
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Default, Serialize)]
+#[cfg_attr(feature = "cli", derive(clap::ValueEnum))]
 #[serde(rename_all = "lowercase")]
 pub enum FlowFrame {
     /// The fluid's velocity (at rest far away).
@@ -39,7 +40,8 @@ pub enum FlowFrame {
 }
 
 /// A coordinate plane of the swimmer frame.
-#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, clap::ValueEnum)]
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize)]
+#[cfg_attr(feature = "cli", derive(clap::ValueEnum))]
 #[serde(rename_all = "lowercase")]
 pub enum Plane {
     /// `z = offset`; in-plane components `(u, v)`.

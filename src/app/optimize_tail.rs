@@ -33,7 +33,8 @@ use serde::{Deserialize, Serialize};
 use std::path::PathBuf;
 
 /// What the search maximises.
-#[derive(Debug, Clone, Copy, PartialEq, Eq, Default, Serialize, Deserialize, clap::ValueEnum)]
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Default, Serialize, Deserialize)]
+#[cfg_attr(feature = "cli", derive(clap::ValueEnum))]
 #[serde(rename_all = "kebab-case")]
 pub enum TailObjective {
     /// Distance swum per motor turn, `U / f_m`.
@@ -44,7 +45,8 @@ pub enum TailObjective {
 }
 
 /// A tail parameter the search may vary.
-#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize, clap::ValueEnum)]
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize)]
+#[cfg_attr(feature = "cli", derive(clap::ValueEnum))]
 #[serde(rename_all = "kebab-case")]
 pub enum TailParameter {
     /// Helix amplitude `B` (`tail.amplitude`).
@@ -67,7 +69,8 @@ impl TailParameter {
 }
 
 /// What is held while the others vary.
-#[derive(Debug, Clone, Copy, PartialEq, Eq, Default, Serialize, Deserialize, clap::ValueEnum)]
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Default, Serialize, Deserialize)]
+#[cfg_attr(feature = "cli", derive(clap::ValueEnum))]
 #[serde(rename_all = "kebab-case")]
 pub enum TailFix {
     /// The tail's axial length `L` (unless varied).

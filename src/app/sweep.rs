@@ -13,7 +13,8 @@ use serde::Serialize;
 use std::path::PathBuf;
 
 /// What each case computes.
-#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, clap::ValueEnum)]
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize)]
+#[cfg_attr(feature = "cli", derive(clap::ValueEnum))]
 #[serde(rename_all = "lowercase")]
 pub enum SweepModel {
     /// Period averages from RFT.

@@ -4,17 +4,9 @@ use serde::{Deserialize, Serialize};
 
 /// Which local resistance coefficients to use for the tail.
 #[derive(
-    Debug,
-    Clone,
-    Copy,
-    PartialEq,
-    Eq,
-    Serialize,
-    Deserialize,
-    schemars::JsonSchema,
-    Default,
-    clap::ValueEnum,
+    Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize, schemars::JsonSchema, Default,
 )]
+#[cfg_attr(feature = "cli", derive(clap::ValueEnum))]
 #[serde(rename_all = "kebab-case")]
 pub enum CoefficientSet {
     /// Lighthill (1976), eqs. (5)–(6) of the paper:

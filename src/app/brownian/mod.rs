@@ -24,7 +24,8 @@ use serde::Serialize;
 use std::path::PathBuf;
 
 /// What moves.
-#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, clap::ValueEnum)]
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize)]
+#[cfg_attr(feature = "cli", derive(clap::ValueEnum))]
 #[serde(rename_all = "lowercase")]
 pub enum BrownianPart {
     /// The swimmer, motor running (the tail turns at its rate relative to the body).

@@ -2,10 +2,15 @@
 //! orientation correlation against lag, on log axes, with the ballistic
 //! (`∝ τ²`) and diffusive (`∝ τ`) slopes and the fitted exponential.
 
+#![cfg_attr(not(feature = "plot"), allow(unused_imports))]
+
+#[cfg(feature = "plot")]
 use super::{COLORS, Figure, oerr, render, tick};
 use crate::error::{Error, Result};
 use crate::output::units::{Quantity, System, scale};
+#[cfg(feature = "plot")]
 use plotters::coord::Shift;
+#[cfg(feature = "plot")]
 use plotters::prelude::*;
 use std::path::Path;
 
@@ -26,12 +31,14 @@ pub struct DiffusionSeries<'a> {
     pub speed: f64,
 }
 
+#[cfg(feature = "plot")]
 struct DiffusionFigure<'a> {
     title: &'a str,
     system: System,
     s: DiffusionSeries<'a>,
 }
 
+#[cfg(feature = "plot")]
 impl Figure for DiffusionFigure<'_> {
     fn draw<DB: DrawingBackend>(&self, root: DrawingArea<DB, Shift>) -> Result<()> {
         root.fill(&WHITE).map_err(oerr)?;
@@ -185,30 +192,36 @@ impl Figure for DiffusionFigure<'_> {
 }
 
 /// Plot an ensemble's MSD and orientation correlation to `path` (`.svg`/`.png`).
+#[cfg_attr(not(feature = "plot"), allow(unused_variables))]
 pub fn plot_diffusion(
     path: &Path,
     title: &str,
     system: System,
     s: &DiffusionSeries<'_>,
 ) -> Result<()> {
-    let positive = s
-        .lag
-        .iter()
-        .zip(s.msd)
-        .filter(|(t, m)| **t > 0.0 && **m > 0.0)
-        .count();
-    if positive < 2 || s.correlation.len() != s.lag.len() {
-        return Err(Error::Output(
-            "plot: need at least two lags with a positive MSD".into(),
-        ));
+    #[cfg(not(feature = "plot"))]
+    return Err(super::disabled());
+    #[cfg(feature = "plot")]
+    {
+        let positive = s
+            .lag
+            .iter()
+            .zip(s.msd)
+            .filter(|(t, m)| **t > 0.0 && **m > 0.0)
+            .count();
+        if positive < 2 || s.correlation.len() != s.lag.len() {
+            return Err(Error::Output(
+                "plot: need at least two lags with a positive MSD".into(),
+            ));
+        }
+        render(
+            path,
+            (1240, 560),
+            &DiffusionFigure {
+                title,
+                system,
+                s: *s,
+            },
+        )
     }
-    render(
-        path,
-        (1240, 560),
-        &DiffusionFigure {
-            title,
-            system,
-            s: *s,
-        },
-    )
 }

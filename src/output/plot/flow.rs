@@ -10,11 +10,17 @@
 //! the plane, at a stagnation point (speed below 1e-6 of the largest) or
 //! when it closes on itself.
 
+#![cfg_attr(not(feature = "plot"), allow(unused_imports))]
+
+#[cfg(feature = "plot")]
 use super::{Figure, oerr, render, tick};
 use crate::error::{Error, Result};
 use crate::output::units::{Quantity, System, scale};
+#[cfg(feature = "plot")]
 use plotters::coord::Shift;
+#[cfg(feature = "plot")]
 use plotters::prelude::*;
+#[cfg(feature = "plot")]
 use plotters::style::colors::colormaps::ViridisRGB;
 use std::path::Path;
 
@@ -259,6 +265,7 @@ pub fn equal_scale(extent: [f64; 4], px: (f64, f64)) -> [f64; 4] {
     ]
 }
 
+#[cfg(feature = "plot")]
 struct FlowFigure<'a> {
     title: &'a str,
     system: System,
@@ -266,6 +273,7 @@ struct FlowFigure<'a> {
     lines: Vec<Vec<(f64, f64)>>,
 }
 
+#[cfg(feature = "plot")]
 impl Figure for FlowFigure<'_> {
     fn draw<DB: DrawingBackend>(&self, root: DrawingArea<DB, Shift>) -> Result<()> {
         let f = self.field;
@@ -414,27 +422,33 @@ impl Figure for FlowFigure<'_> {
 
 /// Plot the flow on a plane to `path` (`.svg` or `.png`): speed as colour,
 /// streamlines 1/24 of the plane's longer side apart, grey inside parts.
+#[cfg_attr(not(feature = "plot"), allow(unused_variables))]
 pub fn plot_flow(path: &Path, title: &str, system: System, field: &PlaneField<'_>) -> Result<()> {
-    field.check()?;
-    let [a0, a1, b0, b1] = field.extent;
-    let sep = (a1 - a0).max(b1 - b0) / 24.0;
-    let lines = streamlines(field, sep)?;
-    let ratio = ((b1 - b0) / (a1 - a0)).clamp(0.2, 3.0);
-    let w = 1100u32;
-    let h = ((w - 210) as f64 * ratio) as u32 + 110;
-    render(
-        path,
-        (w, h.clamp(300, 1400)),
-        &FlowFigure {
-            title,
-            system,
-            field,
-            lines,
-        },
-    )
+    #[cfg(not(feature = "plot"))]
+    return Err(super::disabled());
+    #[cfg(feature = "plot")]
+    {
+        field.check()?;
+        let [a0, a1, b0, b1] = field.extent;
+        let sep = (a1 - a0).max(b1 - b0) / 24.0;
+        let lines = streamlines(field, sep)?;
+        let ratio = ((b1 - b0) / (a1 - a0)).clamp(0.2, 3.0);
+        let w = 1100u32;
+        let h = ((w - 210) as f64 * ratio) as u32 + 110;
+        render(
+            path,
+            (w, h.clamp(300, 1400)),
+            &FlowFigure {
+                title,
+                system,
+                field,
+                lines,
+            },
+        )
+    }
 }
 
-#[cfg(test)]
+#[cfg(all(test, feature = "plot"))]
 mod tests {
     use super::*;
 

@@ -2,11 +2,17 @@
 //! cells coloured by value (viridis), invalid cells grey, the optimum
 //! marked; the grid log-spaced, the axes in readable length units.
 
+#![cfg_attr(not(feature = "plot"), allow(unused_imports))]
+
+#[cfg(feature = "plot")]
 use super::{Figure, oerr, register_font, render, tick};
 use crate::error::{Error, Result};
 use crate::output::units::{Quantity, System, scale};
+#[cfg(feature = "plot")]
 use plotters::coord::Shift;
+#[cfg(feature = "plot")]
 use plotters::prelude::*;
+#[cfg(feature = "plot")]
 use plotters::style::colors::colormaps::ViridisRGB;
 use std::path::Path;
 
@@ -27,12 +33,14 @@ pub struct Map<'a> {
     pub optimum: (f64, f64),
 }
 
+#[cfg(feature = "plot")]
 struct MapFigure<'a> {
     title: &'a str,
     system: System,
     map: &'a Map<'a>,
 }
 
+#[cfg(feature = "plot")]
 /// Cell edges: geometric midpoints between grid values.
 fn edges(v: &[f64]) -> Vec<f64> {
     let n = v.len();
@@ -45,6 +53,7 @@ fn edges(v: &[f64]) -> Vec<f64> {
     e
 }
 
+#[cfg(feature = "plot")]
 impl Figure for MapFigure<'_> {
     fn draw<DB: DrawingBackend>(&self, root: DrawingArea<DB, Shift>) -> Result<()> {
         let m = self.map;
@@ -124,12 +133,18 @@ impl Figure for MapFigure<'_> {
 }
 
 /// Plot `map` to `path` (`.svg` or `.png`).
+#[cfg_attr(not(feature = "plot"), allow(unused_variables))]
 pub fn plot_map(path: &Path, title: &str, system: System, map: &Map<'_>) -> Result<()> {
-    register_font();
-    if map.x.len() < 2 || map.y.len() < 2 || map.values.len() != map.y.len() {
-        return Err(Error::Output(
-            "plot: a map needs a grid of at least 2×2".into(),
-        ));
+    #[cfg(not(feature = "plot"))]
+    return Err(super::disabled());
+    #[cfg(feature = "plot")]
+    {
+        register_font();
+        if map.x.len() < 2 || map.y.len() < 2 || map.values.len() != map.y.len() {
+            return Err(Error::Output(
+                "plot: a map needs a grid of at least 2×2".into(),
+            ));
+        }
+        render(path, (900, 720), &MapFigure { title, system, map })
     }
-    render(path, (900, 720), &MapFigure { title, system, map })
 }

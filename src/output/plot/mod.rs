@@ -7,6 +7,8 @@
 //! DejaVu Sans font (assets/, Bitstream Vera licence) through plotters'
 //! `ab_glyph` backend, so no system font libraries are needed.
 
+#![cfg_attr(not(feature = "plot"), allow(unused_imports))]
+
 pub mod diffusion;
 pub mod flow;
 pub mod map;
@@ -16,14 +18,20 @@ pub use diffusion::{DiffusionSeries, plot_diffusion};
 use crate::error::{Error, Result};
 use crate::kinematics::Trajectory;
 use crate::output::units::{Quantity, System, scale};
+#[cfg(feature = "plot")]
 use plotters::coord::Shift;
+#[cfg(feature = "plot")]
 use plotters::prelude::*;
 use std::path::Path;
+#[cfg(feature = "plot")]
 use std::sync::Once;
 
+#[cfg(feature = "plot")]
 static FONT: &[u8] = include_bytes!("../../../assets/DejaVuSans.ttf");
+#[cfg(feature = "plot")]
 static REGISTER: Once = Once::new();
 
+#[cfg(feature = "plot")]
 fn register_font() {
     REGISTER.call_once(|| {
         // The embedded font is a valid TTF; failure would only mean no text.
@@ -31,10 +39,12 @@ fn register_font() {
     });
 }
 
+#[cfg(feature = "plot")]
 fn oerr<E: std::fmt::Display>(e: E) -> Error {
     Error::Output(format!("plot: {e}"))
 }
 
+#[cfg(feature = "plot")]
 fn range(vals: impl Iterator<Item = f64>) -> (f64, f64) {
     let (mut lo, mut hi) = (f64::INFINITY, f64::NEG_INFINITY);
     for v in vals {
@@ -55,6 +65,7 @@ fn range(vals: impl Iterator<Item = f64>) -> (f64, f64) {
     (lo - pad, hi + pad)
 }
 
+#[cfg(feature = "plot")]
 const COLORS: [RGBColor; 4] = [
     RGBColor(31, 119, 180),
     RGBColor(214, 39, 40),
@@ -62,11 +73,13 @@ const COLORS: [RGBColor; 4] = [
     RGBColor(148, 103, 189),
 ];
 
+#[cfg(feature = "plot")]
 /// A figure drawn on any plotters backend.
 trait Figure {
     fn draw<DB: DrawingBackend>(&self, root: DrawingArea<DB, Shift>) -> Result<()>;
 }
 
+#[cfg(feature = "plot")]
 /// Render `fig` to `path` (`.svg` or `.png`, checked by [`check_format`]).
 fn render(path: &Path, size: (u32, u32), fig: &impl Figure) -> Result<()> {
     register_font();
@@ -82,6 +95,7 @@ fn render(path: &Path, size: (u32, u32), fig: &impl Figure) -> Result<()> {
     }
 }
 
+#[cfg(feature = "plot")]
 /// Tick label: a fixed number of decimals for the span, `0` for a tick at
 /// round-off distance from zero (no `3.4e-21` labels).
 fn tick(v: f64, span: f64) -> String {
@@ -110,10 +124,12 @@ pub fn axis(name: &str, quantity: Quantity) -> Axis<'_> {
     Axis { name, quantity }
 }
 
+#[cfg(feature = "plot")]
 fn max_abs(v: impl Iterator<Item = f64>) -> f64 {
     v.filter(|x| x.is_finite()).fold(0.0, |m, x| m.max(x.abs()))
 }
 
+#[cfg(feature = "plot")]
 /// Curves `y(x)` in one chart, both axes scaled to readable units.
 fn multi_panel<DB: DrawingBackend>(
     area: &DrawingArea<DB, Shift>,
@@ -208,8 +224,21 @@ fn multi_panel<DB: DrawingBackend>(
     Ok(())
 }
 
-/// Check that a plot path ends in `.svg` or `.png` (before any work is done).
+/// The refusal of a plot by a build without the `plot` feature.
+#[cfg_attr(feature = "plot", allow(dead_code))]
+fn disabled() -> Error {
+    Error::input(
+        "--plot",
+        "this heliswim was built without plots (cargo feature `plot`): rebuild with default features, or leave the plot out",
+    )
+}
+
+/// Check that a plot path ends in `.svg` or `.png` and can be written
+/// (before any work is done); a build without plots refuses every plot.
 pub fn check_format(path: &Path) -> Result<()> {
+    if cfg!(not(feature = "plot")) {
+        return Err(disabled());
+    }
     match path
         .extension()
         .and_then(|e| e.to_str())
@@ -226,12 +255,14 @@ pub fn check_format(path: &Path) -> Result<()> {
     }
 }
 
+#[cfg(feature = "plot")]
 struct TrajectoryFigure<'a> {
     traj: &'a Trajectory,
     title: &'a str,
     system: System,
 }
 
+#[cfg(feature = "plot")]
 impl Figure for TrajectoryFigure<'_> {
     fn draw<DB: DrawingBackend>(&self, root: DrawingArea<DB, Shift>) -> Result<()> {
         root.fill(&WHITE).map_err(oerr)?;
@@ -299,74 +330,88 @@ impl Figure for TrajectoryFigure<'_> {
 
 /// Plot a trajectory to `path` (`.svg` or `.png`): the lab path (two
 /// projections) and the swimmer-frame velocities over time.
+#[cfg_attr(not(feature = "plot"), allow(unused_variables))]
 pub fn plot_trajectory(traj: &Trajectory, path: &Path, title: &str, system: System) -> Result<()> {
-    if traj.samples.len() < 2 {
-        return Err(Error::Output("plot: need at least two samples".into()));
+    #[cfg(not(feature = "plot"))]
+    return Err(disabled());
+    #[cfg(feature = "plot")]
+    {
+        if traj.samples.len() < 2 {
+            return Err(Error::Output("plot: need at least two samples".into()));
+        }
+        render(
+            path,
+            (1200, 900),
+            &TrajectoryFigure {
+                traj,
+                title,
+                system,
+            },
+        )
     }
-    render(
-        path,
-        (1200, 900),
-        &TrajectoryFigure {
-            traj,
-            title,
-            system,
-        },
-    )
 }
 
 /// Time series of the swimmer-frame velocities V_x, V_y, V_z and Ω_x in four
 /// panels (the paper's Fig. 4).
+#[cfg_attr(not(feature = "plot"), allow(unused_variables))]
 pub fn plot_velocities(traj: &Trajectory, path: &Path, title: &str, system: System) -> Result<()> {
-    let s = &traj.samples;
-    if s.len() < 2 {
-        return Err(Error::Output("plot: need at least two samples".into()));
+    #[cfg(not(feature = "plot"))]
+    return Err(disabled());
+    #[cfg(feature = "plot")]
+    {
+        let s = &traj.samples;
+        if s.len() < 2 {
+            return Err(Error::Output("plot: need at least two samples".into()));
+        }
+        let series = |f: &dyn Fn(&crate::kinematics::Sample) -> f64| -> Vec<(f64, f64)> {
+            s.iter().map(|p| (p.time, f(p))).collect()
+        };
+        let t = axis("t", Quantity::Time);
+        plot_grid(
+            path,
+            title,
+            system,
+            &[
+                (
+                    "V_x",
+                    t,
+                    axis("V_x", Quantity::Speed),
+                    vec![("V_x", series(&|p| p.state.velocity.x))],
+                ),
+                (
+                    "V_y",
+                    t,
+                    axis("V_y", Quantity::Speed),
+                    vec![("V_y", series(&|p| p.state.velocity.y))],
+                ),
+                (
+                    "V_z",
+                    t,
+                    axis("V_z", Quantity::Speed),
+                    vec![("V_z", series(&|p| p.state.velocity.z))],
+                ),
+                (
+                    "Ω_x",
+                    t,
+                    axis("Ω_x", Quantity::AngularVelocity),
+                    vec![("Ω_x", series(&|p| p.state.angular_velocity.x))],
+                ),
+            ],
+        )
     }
-    let series = |f: &dyn Fn(&crate::kinematics::Sample) -> f64| -> Vec<(f64, f64)> {
-        s.iter().map(|p| (p.time, f(p))).collect()
-    };
-    let t = axis("t", Quantity::Time);
-    plot_grid(
-        path,
-        title,
-        system,
-        &[
-            (
-                "V_x",
-                t,
-                axis("V_x", Quantity::Speed),
-                vec![("V_x", series(&|p| p.state.velocity.x))],
-            ),
-            (
-                "V_y",
-                t,
-                axis("V_y", Quantity::Speed),
-                vec![("V_y", series(&|p| p.state.velocity.y))],
-            ),
-            (
-                "V_z",
-                t,
-                axis("V_z", Quantity::Speed),
-                vec![("V_z", series(&|p| p.state.velocity.z))],
-            ),
-            (
-                "Ω_x",
-                t,
-                axis("Ω_x", Quantity::AngularVelocity),
-                vec![("Ω_x", series(&|p| p.state.angular_velocity.x))],
-            ),
-        ],
-    )
 }
 
 /// One panel of [`plot_grid`]: title, axes, curves.
 pub type Panel<'a> = (&'a str, Axis<'a>, Axis<'a>, Vec<(&'a str, Vec<(f64, f64)>)>);
 
+#[cfg(feature = "plot")]
 struct GridFigure<'a> {
     title: &'a str,
     system: System,
     panels: &'a [Panel<'a>],
 }
 
+#[cfg(feature = "plot")]
 impl Figure for GridFigure<'_> {
     fn draw<DB: DrawingBackend>(&self, root: DrawingArea<DB, Shift>) -> Result<()> {
         root.fill(&WHITE).map_err(oerr)?;
@@ -384,37 +429,45 @@ impl Figure for GridFigure<'_> {
 }
 
 /// Panels of curves, two per row (one row for up to three panels).
+#[cfg_attr(not(feature = "plot"), allow(unused_variables))]
 pub fn plot_grid(path: &Path, title: &str, system: System, panels: &[Panel<'_>]) -> Result<()> {
-    if panels.is_empty() || panels.iter().any(|p| p.3.iter().any(|c| c.1.len() < 2)) {
-        return Err(Error::Output("plot: need at least two points".into()));
+    #[cfg(not(feature = "plot"))]
+    return Err(disabled());
+    #[cfg(feature = "plot")]
+    {
+        if panels.is_empty() || panels.iter().any(|p| p.3.iter().any(|c| c.1.len() < 2)) {
+            return Err(Error::Output("plot: need at least two points".into()));
+        }
+        let rows = if panels.len() <= 3 {
+            1
+        } else {
+            panels.len().div_ceil(2)
+        };
+        let size = if rows == 1 {
+            (500 * panels.len() as u32, 500)
+        } else {
+            (1200, 450 * rows as u32)
+        };
+        render(
+            path,
+            size,
+            &GridFigure {
+                title,
+                system,
+                panels,
+            },
+        )
     }
-    let rows = if panels.len() <= 3 {
-        1
-    } else {
-        panels.len().div_ceil(2)
-    };
-    let size = if rows == 1 {
-        (500 * panels.len() as u32, 500)
-    } else {
-        (1200, 450 * rows as u32)
-    };
-    render(
-        path,
-        size,
-        &GridFigure {
-            title,
-            system,
-            panels,
-        },
-    )
 }
 
+#[cfg(feature = "plot")]
 struct OutlineFigure<'a> {
     title: &'a str,
     system: System,
     curves: &'a [(&'a str, Vec<(f64, f64)>)],
 }
 
+#[cfg(feature = "plot")]
 impl Figure for OutlineFigure<'_> {
     fn draw<DB: DrawingBackend>(&self, root: DrawingArea<DB, Shift>) -> Result<()> {
         root.fill(&WHITE).map_err(oerr)?;
@@ -484,71 +537,83 @@ impl Figure for OutlineFigure<'_> {
 }
 
 /// Closed outlines (body meridians) drawn at equal scales on both axes.
+#[cfg_attr(not(feature = "plot"), allow(unused_variables))]
 pub fn plot_outlines(
     path: &Path,
     title: &str,
     system: System,
     curves: &[(&str, Vec<(f64, f64)>)],
 ) -> Result<()> {
-    if curves.is_empty() || curves.iter().any(|c| c.1.len() < 2) {
-        return Err(Error::Output("plot: need at least two points".into()));
+    #[cfg(not(feature = "plot"))]
+    return Err(disabled());
+    #[cfg(feature = "plot")]
+    {
+        if curves.is_empty() || curves.iter().any(|c| c.1.len() < 2) {
+            return Err(Error::Output("plot: need at least two points".into()));
+        }
+        render(
+            path,
+            (1000, 560),
+            &OutlineFigure {
+                title,
+                system,
+                curves,
+            },
+        )
     }
-    render(
-        path,
-        (1000, 560),
-        &OutlineFigure {
-            title,
-            system,
-            curves,
-        },
-    )
 }
 
 /// Several trajectories together (lab x(t), y(x), z(x), z(y)).
+#[cfg_attr(not(feature = "plot"), allow(unused_variables))]
 pub fn plot_compare(
     path: &Path,
     title: &str,
     system: System,
     runs: &[(&str, &Trajectory)],
 ) -> Result<()> {
-    let get =
-        |f: &dyn Fn(&crate::kinematics::Sample) -> (f64, f64)| -> Vec<(&str, Vec<(f64, f64)>)> {
-            runs.iter()
-                .map(|(n, t)| (*n, t.samples.iter().map(f).collect()))
-                .collect()
-        };
-    let len = Quantity::Length;
-    plot_grid(
-        path,
-        title,
-        system,
-        &[
-            (
-                "lab x against time",
-                axis("t", Quantity::Time),
-                axis("x (lab)", len),
-                get(&|s| (s.time, s.position.x)),
-            ),
-            (
-                "lab y against x",
-                axis("x (lab)", len),
-                axis("y (lab)", len),
-                get(&|s| (s.position.x, s.position.y)),
-            ),
-            (
-                "lab z against x",
-                axis("x (lab)", len),
-                axis("z (lab)", len),
-                get(&|s| (s.position.x, s.position.z)),
-            ),
-            (
-                "lateral path: z against y",
-                axis("y (lab)", len),
-                axis("z (lab)", len),
-                get(&|s| (s.position.y, s.position.z)),
-            ),
-        ],
-    )
+    #[cfg(not(feature = "plot"))]
+    return Err(disabled());
+    #[cfg(feature = "plot")]
+    {
+        let get =
+            |f: &dyn Fn(&crate::kinematics::Sample) -> (f64, f64)| -> Vec<(&str, Vec<(f64, f64)>)> {
+                runs.iter()
+                    .map(|(n, t)| (*n, t.samples.iter().map(f).collect()))
+                    .collect()
+            };
+        let len = Quantity::Length;
+        plot_grid(
+            path,
+            title,
+            system,
+            &[
+                (
+                    "lab x against time",
+                    axis("t", Quantity::Time),
+                    axis("x (lab)", len),
+                    get(&|s| (s.time, s.position.x)),
+                ),
+                (
+                    "lab y against x",
+                    axis("x (lab)", len),
+                    axis("y (lab)", len),
+                    get(&|s| (s.position.x, s.position.y)),
+                ),
+                (
+                    "lab z against x",
+                    axis("x (lab)", len),
+                    axis("z (lab)", len),
+                    get(&|s| (s.position.x, s.position.z)),
+                ),
+                (
+                    "lateral path: z against y",
+                    axis("y (lab)", len),
+                    axis("z (lab)", len),
+                    get(&|s| (s.position.y, s.position.z)),
+                ),
+            ],
+        )
+    }
 }
 
 /// One run for [`plot_wall`]: a label and its three series, as
@@ -559,77 +624,89 @@ pub type WallRun<'a> = (&'a str, [&'a [(f64, f64)]; 3]);
 
 /// Plot runs above a plane wall: the path seen from the fluid side, the
 /// direction of travel per period, and the distance to the wall.
+#[cfg_attr(not(feature = "plot"), allow(unused_variables))]
 pub fn plot_wall(path: &Path, title: &str, system: System, runs: &[WallRun<'_>]) -> Result<()> {
-    let series = |k: usize| -> Vec<(&str, Vec<(f64, f64)>)> {
-        runs.iter().map(|(l, s)| (*l, s[k].to_vec())).collect()
-    };
-    let len = Quantity::Length;
-    plot_grid(
-        path,
-        title,
-        system,
-        &[
-            (
-                "path on the wall, seen from the fluid side",
-                axis("along e₁", len),
-                axis("along e₂", len),
-                series(0),
-            ),
-            (
-                "direction of travel about the normal (< 0 clockwise)",
-                axis("t", Quantity::Time),
-                axis("heading (mrad)", Quantity::Number),
-                series(1),
-            ),
-            (
-                "body-centre distance to the wall",
-                axis("t", Quantity::Time),
-                axis("distance", len),
-                series(2),
-            ),
-        ],
-    )
+    #[cfg(not(feature = "plot"))]
+    return Err(disabled());
+    #[cfg(feature = "plot")]
+    {
+        let series = |k: usize| -> Vec<(&str, Vec<(f64, f64)>)> {
+            runs.iter().map(|(l, s)| (*l, s[k].to_vec())).collect()
+        };
+        let len = Quantity::Length;
+        plot_grid(
+            path,
+            title,
+            system,
+            &[
+                (
+                    "path on the wall, seen from the fluid side",
+                    axis("along e₁", len),
+                    axis("along e₂", len),
+                    series(0),
+                ),
+                (
+                    "direction of travel about the normal (< 0 clockwise)",
+                    axis("t", Quantity::Time),
+                    axis("heading (mrad)", Quantity::Number),
+                    series(1),
+                ),
+                (
+                    "body-centre distance to the wall",
+                    axis("t", Quantity::Time),
+                    axis("distance", len),
+                    series(2),
+                ),
+            ],
+        )
+    }
 }
 
 /// Plot a long run above a plane wall: the path seen from the fluid side
 /// (`[path, height, pitch]`: in-plane `(e₁, e₂)` points, then the section
 /// points' height and pitch in degrees against time).
+#[cfg_attr(not(feature = "plot"), allow(unused_variables))]
 pub fn plot_wall_orbit(
     path: &Path,
     title: &str,
     system: System,
     series: [&[(f64, f64)]; 3],
 ) -> Result<()> {
-    let len = Quantity::Length;
-    let one = |k: usize| vec![("wall table", series[k].to_vec())];
-    plot_grid(
-        path,
-        title,
-        system,
-        &[
-            (
-                "path on the wall, seen from the fluid side",
-                axis("along e₁", len),
-                axis("along e₂", len),
-                one(0),
-            ),
-            (
-                "height of the body centre, once per tail turn",
-                axis("t", Quantity::Time),
-                axis("height", len),
-                one(1),
-            ),
-            (
-                "pitch toward the wall, once per tail turn",
-                axis("t", Quantity::Time),
-                axis("pitch (deg)", Quantity::Number),
-                one(2),
-            ),
-        ],
-    )
+    #[cfg(not(feature = "plot"))]
+    return Err(disabled());
+    #[cfg(feature = "plot")]
+    {
+        let len = Quantity::Length;
+        let one = |k: usize| vec![("wall table", series[k].to_vec())];
+        plot_grid(
+            path,
+            title,
+            system,
+            &[
+                (
+                    "path on the wall, seen from the fluid side",
+                    axis("along e₁", len),
+                    axis("along e₂", len),
+                    one(0),
+                ),
+                (
+                    "height of the body centre, once per tail turn",
+                    axis("t", Quantity::Time),
+                    axis("height", len),
+                    one(1),
+                ),
+                (
+                    "pitch toward the wall, once per tail turn",
+                    axis("t", Quantity::Time),
+                    axis("pitch (deg)", Quantity::Number),
+                    one(2),
+                ),
+            ],
+        )
+    }
 }
 
-#[cfg(test)]
+#[cfg(all(test, feature = "plot"))]
 mod tests {
     use super::tick;
 
