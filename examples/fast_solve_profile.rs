@@ -17,7 +17,12 @@ use heliswim::problem::Problem;
 
 fn velocities(p: &Problem, s: &Scene) -> heliswim::Result<(f64, f64, f64)> {
     let t = std::time::Instant::now();
-    let (r, unknowns, fast, solver) = s.resistance_stats(&[Role::Body, Role::Tail], p.viscosity)?;
+    let heliswim::hydro::bem::SolvedResistance {
+        matrix: r,
+        unknowns,
+        fast,
+        solver,
+    } = s.resistance_stats(&[Role::Body, Role::Tail], p.viscosity)?;
     let seconds = t.elapsed().as_secs_f64();
     if let Some(f) = fast {
         println!("{f:#?}");

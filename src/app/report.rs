@@ -86,7 +86,7 @@ pub struct AverageReport {
     pub memory_bytes: Option<u64>,
     /// Linear solver of the boundary-integral system (`dense LU` or `H-matrix + GMRES`).
     #[serde(skip_serializing_if = "Option::is_none")]
-    pub solver: Option<&'static str>,
+    pub solver: Option<crate::hydro::bem::Solved>,
     /// What the fast solve did (H-matrix sizes, GMRES iterations, seconds per stage).
     #[serde(skip_serializing_if = "Option::is_none")]
     pub fast_solve: Option<crate::hydro::bem::fast::FastStats>,
@@ -112,8 +112,8 @@ pub struct BemInfo {
     pub memory_bytes: u64,
     /// What the fast solve did, if it was used.
     pub fast: Option<crate::hydro::bem::fast::FastStats>,
-    /// The solve that answered ([`crate::hydro::bem::Solved`]).
-    pub solver: &'static str,
+    /// The solve that answered.
+    pub solver: crate::hydro::bem::Solved,
 }
 
 /// Result under the other actuation convention.
@@ -478,7 +478,9 @@ impl AverageReport {
                 p[2],
                 crate::hydro::bem::fast::describe(
                     self.fast_solve.as_ref(),
-                    self.solver.unwrap_or(crate::hydro::bem::Solved::DENSE),
+                    self.solver
+                        .unwrap_or(crate::hydro::bem::Solved::Dense)
+                        .name(),
                     self.memory_bytes
                 )
             );

@@ -289,7 +289,7 @@ pub(crate) enum Command {
         /// Output folder.
         #[arg(long, default_value_os_t = app::paper::PaperRequest::default().out_dir)]
         out_dir: std::path::PathBuf,
-        /// No mesh refinements, no joint table, robot tails in free space (59 s on two idle cores of the development machine; longer on a shared one).
+        /// No mesh refinements, no joint table, robot tails in free space (about a minute on two cores).
         #[arg(long)]
         quick: bool,
         /// Print the JSON (also written to report.json) instead of a summary.

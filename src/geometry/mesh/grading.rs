@@ -13,7 +13,7 @@
 //! Why the gap and not its square root (the width of a lubrication layer,
 //! `√(a δ)` for a sphere of radius `a` at gap `δ`): a sphere's drag
 //! normal to a wall at gaps `δ/a` = 0.1, 0.03 and 0.01 (Blake's kernel,
-//! dense solve, 2-core AMD EPYC) was within 0.29 %, 0.62 % and 0.70 % of
+//! dense solve) was within 0.29 %, 0.62 % and 0.70 % of
 //! Brenner's series with cells at most `0.5 δ_local` (1,359, 1,941 and
 //! 3,663 panels), and within 0.12 %, 0.76 % and 4.7 % with cells at most
 //! `0.15 √(a δ_local)` (1,509, 1,830, 2,115 panels): the kernel's image

@@ -424,9 +424,8 @@ impl Rings {
     /// The point at `v` and the surface Jacobian `|X_u × X_v|` there: `X_u`
     /// by central differences in `u` (step `ε`), `X_v = −a sin v + b cos v`
     /// exactly. Three ring evaluations serve every `v` of a ring (an 8 × 8
-    /// rule took 320 point evaluations, now 24 ring evaluations; the mesh of
-    /// the E. coli minicell in its channel, 4,212 panels: 0.37–0.43 →
-    /// 0.14–0.18 s on 2 cores). The Jacobians differ from the former
+    /// rule took 320 point evaluations, now 24 ring evaluations; meshing
+    /// ~2.5× faster, `docs/numerics/performance-notes.md`). The Jacobians differ from the former
     /// all-difference ones by the differences' error, ~1e-10 relative
     /// (base case: velocities and forces moved by ≤ 2e-11).
     fn point_and_jacobian(&self, v: f64) -> (Vector3<f64>, f64) {

@@ -99,7 +99,7 @@ pub fn memory_need(solver: Solver, panels: usize, rhs: usize, wall_share: f64) -
 /// toward a close gap: a unit-diameter sphere 0.01 radii from a plane wall
 /// converged at 50,979 unknowns (`--tol 1e-3`, the finest of its
 /// sequence) and stalled at 81,807 at 0.001 radii (GMRES at 1.5e-5 of its
-/// 1e-5 target after 300 iterations, 152 s, 2-core AMD EPYC). A mesh whose
+/// 1e-5 target after 300 iterations; `docs/numerics/performance-notes.md`). A mesh whose
 /// cutting would go beyond is refused before anything is solved, not
 /// solved for minutes into a non-convergence.
 pub const GRADED_UNKNOWNS: usize = 60_000;

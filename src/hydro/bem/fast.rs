@@ -30,8 +30,8 @@ use rayon::prelude::*;
 use serde::Serialize;
 
 /// Unknowns above which [`Solver::Auto`] uses the fast solve. Below it
-/// the dense LU is faster on 2 cores (base case in its channel, 2,916
-/// unknowns: dense 0.33 s; the fast solve's fixed costs do not pay).
+/// the dense LU is faster: the fast solve's fixed costs do not pay (the
+/// timings: `docs/numerics/performance-notes.md`).
 pub const AUTO_THRESHOLD: usize = 6000;
 
 /// Largest share of the panels on an open channel's wall for which
@@ -44,7 +44,7 @@ pub const AUTO_THRESHOLD: usize = 6000;
 /// wall, without the open rim and its edge singularity, does not count: a
 /// sphere on the axis of sealed tubes at `a/R` = 0.5 and 0.7 (over 80 % of
 /// the panels on the wall) converged in 33 and 48 iterations at 15,222 and
-/// 28,767 unknowns (3.7 and 8.8 s, 2-core AMD EPYC).
+/// 28,767 unknowns (timings in `docs/numerics/performance-notes.md`).
 pub const AUTO_WALL_SHARE: f64 = 0.25;
 
 impl Solver {
@@ -355,13 +355,15 @@ mod tests {
         let (mu, mut s) = base_case_scene();
         let parts = [Role::Body, Role::Tail];
         s.solver = Solver::Dense;
-        let (dense, n, none, _) = s.resistance_stats(&parts, mu).unwrap();
+        let r = s.resistance_stats(&parts, mu).unwrap();
+        let (dense, n, none) = (r.matrix, r.unknowns, r.fast);
         assert!(none.is_none());
         s.solver = Solver::Hmatrix;
         s.fast.h.tol = 1e-12;
         s.fast.h.single = false;
         s.fast.gmres.tol = 1e-12;
-        let (fast, n2, st, _) = s.resistance_stats(&parts, mu).unwrap();
+        let r = s.resistance_stats(&parts, mu).unwrap();
+        let (fast, n2, st) = (r.matrix, r.unknowns, r.fast);
         assert_eq!(n, n2);
         let st = st.expect("the fast solve ran");
         let err = (&fast - &dense).norm() / dense.norm();
@@ -378,9 +380,10 @@ mod tests {
         let (mu, mut s) = base_case_scene();
         let parts = [Role::Body, Role::Tail];
         s.solver = Solver::Dense;
-        let (dense, _, _, _) = s.resistance_stats(&parts, mu).unwrap();
+        let dense = s.resistance_stats(&parts, mu).unwrap().matrix;
         s.solver = Solver::Hmatrix;
-        let (fast, _, st, _) = s.resistance_stats(&parts, mu).unwrap();
+        let r = s.resistance_stats(&parts, mu).unwrap();
+        let (fast, st) = (r.matrix, r.fast);
         let st = st.unwrap();
         let err = (&fast - &dense).norm() / dense.norm();
         assert!(err < 1e-4, "relative difference {err:e} ({st:?})");

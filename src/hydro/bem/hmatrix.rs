@@ -46,9 +46,10 @@ pub struct HOptions {
     /// rounding, 6e-8 relative, is far below a `tol` of 1e-4 or more).
     pub single: bool,
     /// Recompress each cross approximation to its minimal rank at `tol`
-    /// (Gram-matrix orthogonalisation and an SVD of the core). E. coli
-    /// minicell at tol 1e-4: the H-matrix 178 → 112 MB, its build 0.8 →
-    /// 1.0 s, and its products faster (GMRES 1.8 → 1.5 s) on 2 cores.
+    /// (Gram-matrix orthogonalisation and an SVD of the core): a smaller
+    /// H-matrix (E. coli minicell at tol 1e-4: 178 → 112 MB) and faster
+    /// products for a slightly longer build (the timings:
+    /// `docs/numerics/performance-notes.md`).
     pub recompress: bool,
 }
 

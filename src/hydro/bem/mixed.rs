@@ -2,9 +2,7 @@
 //! double.
 //!
 //! A dense LU in `f32` costs about half the `f64` one (twice the SIMD lanes;
-//! measured on this project's 2-core machine with faer 0.24 at n = 2,316:
-//! 66 ms against 130–170 ms, and a 2,316 × 600 × 2,316 product 36 ms
-//! against 71 ms). Used as the preconditioner of flexible GMRES on the `f64`
+//! the timings: `docs/numerics/performance-notes.md`). Used as the preconditioner of flexible GMRES on the `f64`
 //! operator ([`super::gmres`]), the residual that is driven down is the
 //! `f64` one, so the solution is the double-precision solution to the GMRES
 //! tolerance, not a single-precision one: GMRES-based iterative refinement
@@ -183,8 +181,7 @@ impl<T: faer::traits::ComplexField + Copy + Into<f64>> Lu<T> {
         let n = self.lu.nrows();
         // Sequential: the triangular solves of a dozen right-hand sides are
         // bound by reading the factors, and faer's parallel split of them
-        // costs more than it gains (n = 2316, 12 columns, f32: 2.4 ms
-        // sequential, 4.3 ms on both cores of the 2-core Xeon).
+        // costs more than it gains (measured: docs/numerics/performance-notes.md).
         let par = faer::Par::Seq;
         let mut mem = MemBuffer::new(solve::solve_in_place_scratch::<usize, T>(n, x.ncols(), par));
         let p = faer::perm::PermRef::new_checked(&self.perm, &self.perm_inv, n);
@@ -221,9 +218,8 @@ impl Lu<f32> {
 /// `x ← U⁻¹ L⁻¹ x` with the unit-lower `L` and upper `U` stored together in
 /// `lu` (column-major), column by column: each column of a factor is one
 /// contiguous `axpy`, so one pass reads each factor once. Hand-written
-/// because faer's triangular solve of a single right-hand side is slower on
-/// this machine (n = 2316, f32, factors not in cache: 2.1–2.4 ms against
-/// 1.6–1.9 ms, 2-core AMD EPYC); the runs of several right-hand sides stay
+/// because faer's triangular solve of a single right-hand side was slower
+/// (measured: `docs/numerics/performance-notes.md`); the runs of several right-hand sides stay
 /// with faer, whose blocked solve reads the factors once for all of them.
 /// AVX2 + FMA when the CPU has them (detected at run time), plain `f32`
 /// arithmetic otherwise.

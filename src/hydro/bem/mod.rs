@@ -156,7 +156,8 @@ impl<K: Kernel> Scene<K> {
     /// Resistance of the surfaces of roles `moving` (the others held fixed),
     /// about the origin: `6m × 6m`, fluid wrench = `−R · motions`, and the unknown count.
     pub fn resistance(&self, moving: &[Role], mu: f64) -> Result<(nalgebra::DMatrix<f64>, usize)> {
-        self.resistance_stats(moving, mu).map(|r| (r.0, r.1))
+        self.resistance_stats(moving, mu)
+            .map(|r| (r.matrix, r.unknowns))
     }
 
     /// [`Scene::resistance`] with what the fast solver did, if it was used,
@@ -384,29 +385,54 @@ pub fn resistance_with<K: Kernel>(
         fast::Solver::Dense,
         &fast::FastOptions::default(),
     )
-    .map(|r| (r.0, r.1))
+    .map(|r| (r.matrix, r.unknowns))
 }
 
-/// A resistance with its unknown count, what the fast solve did (if it was
-/// used) and the name of the solve that answered ([`Solved`]).
-pub type SolvedResistance = (
-    nalgebra::DMatrix<f64>,
-    usize,
-    Option<fast::FastStats>,
-    &'static str,
-);
+/// A resistance as solved: the matrix, its unknown count, what the fast
+/// solve did (if it was used) and the solve that answered.
+#[derive(Debug, Clone)]
+pub struct SolvedResistance {
+    /// `6m × 6m` about the origin, fluid wrench = `−R · motions`.
+    pub matrix: nalgebra::DMatrix<f64>,
+    /// Unknowns of the solve (three per panel).
+    pub unknowns: usize,
+    /// What the fast solve did, when it was used.
+    pub fast: Option<fast::FastStats>,
+    /// The solve that answered.
+    pub solver: Solved,
+}
 
-/// The names of the solves, as reported (`solver` in `heliswim bem --json`).
-pub struct Solved;
-
-impl Solved {
+/// The solve that answered, as reported (`solver` in `heliswim bem --json`,
+/// spelled as [`Solved::name`]).
+#[derive(Debug, Clone, Copy, PartialEq, Eq, serde::Serialize)]
+pub enum Solved {
     /// The fast solve ([`fast::Solver::Hmatrix`]).
-    pub const HMATRIX: &'static str = "H-matrix + GMRES";
+    #[serde(rename = "H-matrix + GMRES")]
+    Hmatrix,
     /// The double-precision dense LU ([`fast::Solver::Dense`], or the
     /// mixed solve's fallback).
-    pub const DENSE: &'static str = "dense LU";
+    #[serde(rename = "dense LU")]
+    Dense,
     /// The mixed-precision dense solve ([`mixed::solve_dense`]).
-    pub const MIXED: &'static str = "single-precision LU + GMRES (mixed)";
+    #[serde(rename = "single-precision LU + GMRES (mixed)")]
+    Mixed,
+}
+
+impl Solved {
+    /// The name as reported.
+    pub fn name(self) -> &'static str {
+        match self {
+            Solved::Hmatrix => "H-matrix + GMRES",
+            Solved::Dense => "dense LU",
+            Solved::Mixed => "single-precision LU + GMRES (mixed)",
+        }
+    }
+}
+
+impl std::fmt::Display for Solved {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        f.write_str(self.name())
+    }
 }
 
 /// [`resistance_with`] by the given solver; also returns what the fast
@@ -447,21 +473,21 @@ pub fn resistance_solved<K: Kernel>(
     let (sol, stats, method) = if is_fast {
         let panels: Vec<&Panel> = surfaces.iter().flat_map(|s| s.panels.iter()).collect();
         let (x, st) = fast::solve(kernel, &panels, rhs.as_ref(), options, plan::limit().0)?;
-        (x, Some(st), Solved::HMATRIX)
+        (x, Some(st), Solved::Hmatrix)
     } else if solver.is_mixed() {
         let (a, a32) = assemble_with_single(kernel, surfaces);
         let steps = mixed::solve_dense_with(a, a32, &mut rhs)?;
         let method = if steps.is_some() {
-            Solved::MIXED
+            Solved::Mixed
         } else {
-            Solved::DENSE
+            Solved::Dense
         };
         (rhs, None, method)
     } else {
         let mut a = assemble(kernel, surfaces);
         solve_in_place(&mut a, &mut rhs)?;
         drop(a);
-        (rhs, None, Solved::DENSE)
+        (rhs, None, Solved::Dense)
     };
     let mut r = nalgebra::DMatrix::zeros(6 * m, 6 * m);
     for (pi, &p) in moving.iter().enumerate() {
@@ -490,7 +516,12 @@ pub fn resistance_solved<K: Kernel>(
         .map(|&p| !surfaces[p].panels.is_empty())
         .collect();
     check_positive(&|i| r[(i, i)], &meshed)?;
-    Ok((r, n3, stats, method))
+    Ok(SolvedResistance {
+        matrix: r,
+        unknowns: n3,
+        fast: stats,
+        solver: method,
+    })
 }
 
 /// Refuse a resistance with a diagonal entry that is not positive on a

@@ -77,8 +77,8 @@ pub struct BemModel {
     pub memory_bytes: u64,
     /// What the fast solve did, when it was used ([`super::fast`]).
     pub fast: Option<super::fast::FastStats>,
-    /// The solve that answered ([`super::Solved`]).
-    pub solver: &'static str,
+    /// The solve that answered.
+    pub solver: super::Solved,
 }
 
 /// The swimmer's scene: body, tail (at phase `psi`) and, with a channel, its
@@ -663,7 +663,12 @@ impl BemModel {
                 "the one-solve-per-period model needs a scene symmetric about the swimmer's axis (free space or a coaxial channel)",
             ));
         }
-        let (r, unknowns, fast, solver) = s.resistance_stats(&[Role::Body, Role::Tail], mu)?;
+        let super::SolvedResistance {
+            matrix: r,
+            unknowns,
+            fast,
+            solver,
+        } = s.resistance_stats(&[Role::Body, Role::Tail], mu)?;
         let mut r0 = Matrix12::zeros();
         for i in 0..12 {
             for j in 0..12 {

@@ -134,15 +134,10 @@ impl Default for MixedOptions {
 /// (base case, free space), so GMRES takes more steps the farther it is.
 /// With the one-right-hand-side motion solve (`stepping/motion.rs`) a step is a
 /// matrix–vector product, cheap next to a single-precision factorisation
-/// (≈ 6 ms against ≈ 160 ms), and a wide window pays: base case in its
-/// channel, one period (one CLI run each, 2-core AMD EPYC): 0.08 rad 33
-/// built, 122 GMRES steps, 8.6–9.2 s; 0.25 rad 16 built, 281 steps,
-/// 7.2–7.7 s; 0.4 rad 9 built, 365 steps, 7.2–8.1 s; 0.8 rad 7 built,
-/// 481 steps, 8.0 s. With the motion solved to [`MOTION_TOL`] and the
-/// step's last stage started from the one before (two CLI runs each, same
-/// machine): 0.25 rad 16 built, 183 steps, 5.7–5.8 s; 0.4 rad 9 built, 246
-/// steps, 5.0–5.2 s; 0.6 rad the same 9; 0.8 rad 7 built, 334 steps,
-/// 5.5–5.6 s.
+/// (a few per cent of one), and a wide window pays: fewer preconditioners
+/// built (33 at 0.08 rad, 9 at 0.4 rad, 7 at 0.8 rad for the base case's
+/// period in its channel) for more GMRES steps, the least time near
+/// 0.4 rad (the runs: `docs/numerics/performance-notes.md`).
 pub const REUSE_PHASE: f64 = 0.4;
 
 /// GMRES steps allowed with a kept preconditioner before a new one is

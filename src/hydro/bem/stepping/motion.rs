@@ -25,16 +25,16 @@
 //! gives `H S⁻¹ G q = L − ω H S⁻¹ g`, which is `Pᵀ R M q = L − ω Pᵀ R e` of
 //! [`crate::swim::solve_loaded`]: the same answer from one right-hand side instead
 //! of twelve, each GMRES step a matrix–vector product (one pass over the
-//! matrix, ≈ 2.3 ms at n = 2316 on two cores) instead of a product with
-//! twelve columns (≈ 6.7 ms), and one triangular solve pair instead of
-//! twelve.
+//! matrix) instead of a product with twelve columns (about three times the
+//! cost), and one triangular solve pair instead of twelve (the timings:
+//! `docs/numerics/performance-notes.md`).
 //!
 //! The block preconditioner needs `M⁻¹ G` and `M⁻¹ g`: with a kept
 //! factorisation turned to the placement, `M⁻¹ = R S_k⁻¹ Rᵀ`, and the parts
 //! moved rigidly, these are `R (S_k⁻¹ B_k) T C` — the twelve unit motions of
 //! the factorisation's own placement solved once when it is first used for a
 //! motion, then a 12-column product per solve instead of seven triangular
-//! solves (≈ 6 ms at n = 2316).
+//! solves.
 //!
 //! Scaling: the columns of `G` are normalised (`q̂_j = ‖G_j‖ q_j`) and the
 //! rows of `H` scaled to `s = ‖g‖ / ‖M⁻¹ g‖`, the size of `S` on the

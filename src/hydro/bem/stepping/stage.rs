@@ -368,9 +368,9 @@ const WALL_RANKS: [usize; 2] = [64, 160];
 /// its error here is a far smaller part of the preconditioner's than the
 /// single-precision LU's own. Base case in its channel, one period (9
 /// preconditioners built): the same 193 GMRES steps at 1e-6 (rank 160),
-/// 1e-4 (rank 64) and 1e-3 (rank 48); factorisations 1.26 → 1.00 s from
-/// 1e-6 to 1e-4 (one CLI run each, 2-core AMD EPYC), every CSV column moved
-/// by ≤ 1.6e-11 of its largest value (the solves' tolerance).
+/// 1e-4 (rank 64) and 1e-3 (rank 48), the factorisations a fifth cheaper
+/// from 1e-6 to 1e-4 (`docs/numerics/performance-notes.md`), every CSV
+/// column moved by ≤ 1.6e-11 of its largest value (the solves' tolerance).
 const WALL_RANK_TOL: f64 = 1e-4;
 
 /// Preconditioners kept, the oldest dropped first: the integrator's stages
