@@ -276,17 +276,42 @@ fn leaving_the_table_stops_the_trajectory_with_its_samples() {
     );
 }
 
+/// The smallest grid the builder takes (5 heights, 5 pitches, 3 rolls):
+/// what shards, merges and resumes do to the bytes
+/// does not depend on the grid's size, and this test builds it three times.
+fn small_settings() -> TableSettings {
+    TableSettings {
+        heights: 5,
+        pitches: 5,
+        rolls: 3,
+        held_out: 2,
+        ..settings()
+    }
+}
+
 #[test]
 fn shards_merge_byte_identically_and_a_missing_part_is_named() {
-    let (l, out) = shared();
-    let one = std::fs::read(out).unwrap();
+    let l = &coarse();
     let d = dir("shards");
+    let out = d.join("one.npz");
+    build(
+        l,
+        &BuildRequest {
+            settings: small_settings(),
+            out: out.clone(),
+            shard: None,
+            dry_run: false,
+        },
+        &Silent,
+    )
+    .unwrap();
+    let one = std::fs::read(&out).unwrap();
     let parts: Vec<PathBuf> = (0..2).map(|k| d.join(format!("part-{k}.json"))).collect();
     for (k, part) in parts.iter().enumerate() {
         build(
             l,
             &BuildRequest {
-                settings: settings(),
+                settings: small_settings(),
                 out: part.clone(),
                 shard: Some(heliswim::analysis::sweep::Shard::new(k, 2).unwrap()),
                 dry_run: false,
@@ -314,7 +339,7 @@ fn shards_merge_byte_identically_and_a_missing_part_is_named() {
     let again = d.join("again.npz");
     let journal = d.join("again.npz.journal");
     let p = heliswim::app::problem(&l.config).unwrap();
-    let pl = plan(&l.config, &p, &settings()).unwrap();
+    let pl = plan(&l.config, &p, &small_settings()).unwrap();
     heliswim::analysis::wall_table::run(
         &p,
         &pl,
@@ -326,7 +351,7 @@ fn shards_merge_byte_identically_and_a_missing_part_is_named() {
     let r = build(
         l,
         &BuildRequest {
-            settings: settings(),
+            settings: small_settings(),
             out: again.clone(),
             shard: None,
             dry_run: false,
