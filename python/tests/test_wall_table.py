@@ -14,6 +14,9 @@ from conftest import cli
 # A coarse swimmer and grid: a few seconds per build (the physics of the
 # default table is in the README's validation, by `heliswim wall-table validate`).
 SMALL = dict(heights=7, top=2.5, pitch_max=0.12, pitches=5, rolls=6, held_out=4)
+# The builder's smallest grid, for the tests of bytes (CLI, dask): what they
+# check does not depend on the grid's size.
+TINY = dict(SMALL, heights=5, rolls=3, held_out=2)
 
 
 def coarse():
@@ -27,6 +30,13 @@ def table(tmp_path_factory):
     out = tmp_path_factory.mktemp("wt") / "t.npz"
     r = hs.wall_table(coarse(), out=str(out), **SMALL)
     return out, r
+
+
+@pytest.fixture(scope="module")
+def tiny(tmp_path_factory):
+    out = tmp_path_factory.mktemp("wt-tiny") / "t.npz"
+    hs.wall_table(coarse(), out=str(out), **TINY)
+    return out
 
 
 def test_the_file_opens_in_numpy_and_matches_the_report(table):
@@ -48,13 +58,13 @@ def test_the_file_opens_in_numpy_and_matches_the_report(table):
     assert r["error_estimate"]["velocity"] == t["held_out_errors"][:, 0].max()
 
 
-def test_cli_writes_the_same_bytes(table, tmp_path):
-    out, _ = table
+def test_cli_writes_the_same_bytes(tiny, tmp_path):
+    out = tiny
     cfg_path = tmp_path / "c.toml"
     cfg_path.write_text(hs.dumps(coarse()))
     other = tmp_path / "cli.npz"
     flags = []
-    for k, v in SMALL.items():
+    for k, v in TINY.items():
         flags += [f"--{k.replace('_', '-')}", str(v)]
     cli("wall-table", "build", "--config", str(cfg_path), "--out", str(other), *flags, "--json")
     assert other.read_bytes() == out.read_bytes()
@@ -97,14 +107,14 @@ def test_brownian_next_to_the_wall_gives_numpy_samples_and_fates(table):
         hs.brownian(cfg, model="rft", trajectories=8, duration=20.0)
 
 
-def test_a_dask_build_equals_the_local_one(table, tmp_path):
+def test_a_dask_build_equals_the_local_one(tiny, tmp_path):
     from dask.distributed import Client, LocalCluster
 
-    out, _ = table
+    out = tiny
     other = tmp_path / "dask.npz"
     with LocalCluster(n_workers=2, threads_per_worker=1, processes=True, dashboard_address=None) as cluster:
         with Client(cluster) as c:
-            r = hs.wall_table(coarse(), out=str(other), client=c, **SMALL)
+            r = hs.wall_table(coarse(), out=str(other), client=c, **TINY)
     assert r["kind"] == "table (merged)"
     assert other.read_bytes() == out.read_bytes()
 
