@@ -380,9 +380,11 @@ fn a_uniform_helix_alone_runs_and_a_motor_driven_one_is_refused() {
     std::fs::write(&path, toml::to_string(&c).unwrap()).unwrap();
     let cfg = path.to_str().unwrap();
     // Alone in the fluid: runs. Its resistance against slender-body theory
-    // for the same helix (r_t/λ = 0.01, two turns): the check of
-    // tests/bem.rs measured drag +0.8 %, thrust coupling +1.7 %, axial
-    // torque −1.1 %, lateral +0.2 % for four turns; 3 % bar as there.
+    // for the same helix (r_t/λ = 0.01, two turns), SBT − BEM measured:
+    // drag +0.9 %, thrust coupling +2.6 %, axial torque −1.2 % (SBT omits
+    // the filament's spin torque), lateral +0.4 % and +0.3 %; four turns
+    // (tests/bem.rs) gave +0.8, +1.7, −1.1, +0.2 %: the ends weigh more on
+    // two. The 3 % bar is the one of tests/bem.rs (deterministic numbers).
     let o = heliswim(&[
         "resistance",
         "--config",
