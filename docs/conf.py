@@ -41,3 +41,25 @@ autodoc_member_order = "bysource"
 napoleon_numpy_docstring = True
 # Keep `--flag` and "quotes" as typed (CLI flags in docstrings and tables).
 smartquotes = False
+
+
+def _print_notebook_times(app, exception):
+    """Each executed page's runtime, slowest first: where the build's time goes."""
+    if exception is not None:
+        return
+    from myst_nb.sphinx_ import NbMetadataCollector
+
+    times = []
+    for docname in app.env.found_docs:
+        data = NbMetadataCollector.get_exec_data(app.env, docname)
+        if data and data.get("runtime") is not None:
+            times.append((data["runtime"], docname))
+    times.sort(reverse=True)
+    total = sum(t for t, _ in times)
+    print(f"notebooks executed: {len(times)} in {total:.0f} s")
+    for runtime, docname in times:
+        print(f"  {runtime:6.1f} s  {docname}")
+
+
+def setup(app):
+    app.connect("build-finished", _print_notebook_times)

@@ -1,4 +1,4 @@
-"""Shared helpers: the CLI binary (built by `cargo build --release`) to compare against."""
+"""Shared helpers: the CLI binary (built by `cargo test --release`, see scripts/check-features) to compare against."""
 
 import json
 import os
@@ -14,7 +14,7 @@ ROOT = pathlib.Path(__file__).resolve().parents[2]
 def cli_path():
     exe = os.environ.get("HELISWIM_BIN", str(ROOT / "target" / "release" / "heliswim"))
     if not pathlib.Path(exe).exists():
-        message = f"CLI binary {exe} not built (cargo build --release)"
+        message = f"CLI binary {exe} not built (cargo test --release --no-run)"
         # In CI (scripts/test-all builds it first) a missing binary is a
         # failure, never a silently skipped half of the suite.
         if os.environ.get("CI"):
