@@ -6,7 +6,7 @@
 //!   1,000 steps of 0.05 — the Gibbs–Boltzmann test's walker.
 //! * `swimmer/64x1000`: the E. coli minicell on its wall table (6 DOF,
 //!   the motor running, kT at 293.15 K), 64 walkers × 1,000 steps of
-//!   1/16 of the tail's relative period, from 3 µm above the glass. The
+//!   1/16 of the tail's relative period, from 4 µm above the glass. The
 //!   table is `HELISWIM_WALL_TABLE_ECOLI` (built by `heliswim wall-table
 //!   build --preset e-coli-near-wall --out T.npz`, ~20–40 min); without
 //!   it this case is skipped.
@@ -92,10 +92,11 @@ fn benches(c: &mut Criterion) {
             seed: 1,
             tumble_rate: 0.0,
             drift: true,
-            // 3 µm above the glass (the table of the guide resolves down
-            // to 1.15 µm at zero pitch).
+            // 4 µm above the glass: served by the guide's table (down to
+            // 1.15 µm at zero pitch) and by a coarse 5 × 5 × 12 one (down
+            // to 3.07 µm), so that either measures the same walk.
             start: Configuration {
-                position: Vector3::new(0.0, 0.0, 3e-6 - t.wall.height(&Vector3::zeros())),
+                position: Vector3::new(0.0, 0.0, 4e-6 - t.wall.height(&Vector3::zeros())),
                 ..Configuration::at_phase(0.0)
             },
         };

@@ -35,6 +35,8 @@
 //!   ~1e-12, no table evaluation).
 //!
 //! One interpolation per step gives the mobility, the noise and the drift
+//! (it reads only the swimmer's columns `R Q` and the symmetric part of the
+//! rigid data: [`crate::hydro::wall_table::resistance_on_swimmer_motions`])
 //! (no random finite differences: their variance would need millions of
 //! samples to prove the drift to 1e-3; the analytic derivative is checked
 //! against central differences of `M` itself in the tests). The tail phase
@@ -71,7 +73,9 @@ use crate::error::{Error, Result, all_finite};
 use crate::external::ExternalLoads;
 use crate::hydro::bem::PlaneWall;
 use crate::hydro::bem::swimmer::rotate12;
-use crate::hydro::wall_table::{Cell, WallPose, WallTable};
+use crate::hydro::wall_table::{
+    Cell, Derivatives, WallPose, WallTable, resistance_on_swimmer_motions,
+};
 use crate::hydro::{Configuration, GrandResistance, Matrix6, Matrix12, rot_x};
 use crate::kinematics::brownian::{mobility, noise_factor, rigid_resistance, tumble};
 use crate::swim::{Actuation, DofMask, solve_loaded};
@@ -201,10 +205,11 @@ impl WallBrownian {
     pub fn evaluate(&self, cell: &mut Cell, t: f64, c: &Configuration) -> Result<Evaluation> {
         let pose = WallPose::of(c, &self.wall);
         let chi = pose.body_roll + c.tail_phase;
-        let d = self
-            .table
-            .interpolate_with_derivatives(cell, pose.height, pose.pitch, chi)?;
-        let rt = rigid(&d.value, self.mu);
+        let swimmer = matches!(self.motion, Motion::Swimmer(_));
+        let d =
+            self.table
+                .interpolate_with_derivatives(cell, pose.height, pose.pitch, chi, swimmer)?;
+        let rt = d.rigid * self.mu;
         let w = big6(&pose.frame);
         let rl = w * rt * w.transpose();
         let rl = 0.5 * (rl + rl.transpose());
@@ -213,39 +218,15 @@ impl WallBrownian {
         let (ms, ls) = mobility_and_factor(&(q6.transpose() * rl * q6), &self.dofs)?;
         let m = q6 * ms * q6.transpose();
         let noise = q6 * ls;
-        // ∂_j R along the six lab coordinates.
-        let rh = w * d.height * w.transpose() * self.mu;
-        let (rp, rc) = (d.pitch * self.mu, d.roll * self.mu);
-        let n = self.wall.normal;
-        let mut div = Vector6::zeros();
-        // With the rotations frozen their columns of M vanish: skip them.
-        let coordinates = if self.dofs.0[3] { 6 } else { 3 };
-        for j in 0..coordinates {
-            let dr = if j < 3 {
-                rh * n[j]
-            } else {
-                let (p, m_) = (
-                    WallPose::of(&turned(c, j - 3, TURN), &self.wall),
-                    WallPose::of(&turned(c, j - 3, -TURN), &self.wall),
-                );
-                let dw = (big6(&p.frame) - big6(&m_.frame)) / (2.0 * TURN);
-                let dtheta = (p.pitch - m_.pitch) / (2.0 * TURN);
-                let dbeta = wrap(p.body_roll - m_.body_roll) / (2.0 * TURN);
-                dw * rt * w.transpose()
-                    + w * rt * dw.transpose()
-                    + w * (rp * dtheta + rc * dbeta) * w.transpose()
-            };
-            let dr = 0.5 * (dr + dr.transpose());
-            let dm = -(m * dr * m);
-            for i in 0..6 {
-                div[i] += dm[(i, j)];
-            }
-        }
+        let div = self.drift_divergence(c, &pose, &d, &rt, &m);
         // The deterministic motion (swimmer frame, then lab).
         let loads = self.loads.at(t, c);
         let (qs, rate) = match self.motion {
             Motion::Swimmer(act) => {
-                let r12 = rotate12(&(d.value * self.mu), &rot_x(-pose.body_roll));
+                // The table's columns on the swimmer's motions: the same
+                // balance as the full R (resistance_on_swimmer_motions).
+                let r = resistance_on_swimmer_motions(&d.columns) * self.mu;
+                let r12 = rotate12(&r, &rot_x(-pose.body_roll));
                 let s = solve_loaded(&GrandResistance(r12), &act, &self.dofs, &loads)?;
                 let (u, o) = (s.velocity, s.angular_velocity);
                 (Vector6::new(u.x, u.y, u.z, o.x, o.y, o.z), s.motor_rate)
@@ -263,6 +244,50 @@ impl WallBrownian {
         all_finite("near-wall drift", ev.divergence.as_slice())?;
         all_finite("near-wall velocity", ev.velocity.as_slice())?;
         Ok(ev)
+    }
+
+    /// `(∇·M)_i = Σ_j ∂_j M_ij` from the table's derivatives (module docs):
+    /// with `∂_j M = −M (∂_j R) M`, `∇·M = −M Σ_j (∂_j R) m_j`, `m_j` the
+    /// `j`-th column of `M`, so only products of matrices with vectors are
+    /// formed (the symmetric part of `∂_j R`, as `M` is symmetric). Along
+    /// translations `∂_j R = n_j 𝒲 ∂_h R̃ 𝒲ᵀ`; along rotations, with `S` the
+    /// symmetric part of `R̃`,
+    /// `sym ∂_j R = 𝒲' S 𝒲ᵀ + 𝒲 S 𝒲'ᵀ + 𝒲 sym(θ' ∂_θ R̃ + β' ∂_χ R̃) 𝒲ᵀ`.
+    fn drift_divergence(
+        &self,
+        c: &Configuration,
+        pose: &WallPose,
+        d: &Derivatives,
+        rt: &Matrix6,
+        m: &Matrix6,
+    ) -> Vector6<f64> {
+        let sym = |a: &Matrix6| 0.5 * (a + a.transpose());
+        let w = big6(&pose.frame);
+        let wt = w.transpose();
+        let n = self.wall.normal;
+        // Translations: Σ_j n_j sym(𝒲 ∂_h R̃ 𝒲ᵀ) m_j = 𝒲 sym(∂_h R̃) 𝒲ᵀ (M[:, 0..3] n).
+        let mn: Vector6<f64> = m.fixed_columns::<3>(0) * n;
+        let mut sum = w * (sym(&d.height) * (wt * mn)) * self.mu;
+        // With the rotations frozen their columns of M vanish: skip them.
+        if self.dofs.0[3] {
+            let s = sym(rt);
+            let (rp, rc) = (sym(&d.pitch) * self.mu, sym(&d.roll) * self.mu);
+            for j in 3..6 {
+                let (p, m_) = (
+                    WallPose::of(&turned(c, j - 3, TURN), &self.wall),
+                    WallPose::of(&turned(c, j - 3, -TURN), &self.wall),
+                );
+                let dw = (big6(&p.frame) - big6(&m_.frame)) / (2.0 * TURN);
+                let dtheta = (p.pitch - m_.pitch) / (2.0 * TURN);
+                let dbeta = wrap(p.body_roll - m_.body_roll) / (2.0 * TURN);
+                let v = m.column(j).into_owned();
+                let wv = wt * v;
+                sum += dw * (s * wv)
+                    + w * (s * (dw.transpose() * v))
+                    + w * ((rp * dtheta + rc * dbeta) * wv);
+            }
+        }
+        -(m * sum)
     }
 
     /// `∇·M` by central differences of [`WallBrownian::lab_mobility`] along

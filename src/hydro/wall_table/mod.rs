@@ -277,7 +277,11 @@ struct CellEntry {
     key: [usize; 4],
     /// `D_{pqm}`, `[(p 4 + q) n_χ + m][144]`.
     d: Vec<f64>,
-    /// The rigid sums `Pᵀ D P` of `d`, `[(p 4 + q) n_χ + m][36]`.
+    /// The swimmer's columns `D Q` of `d` (12×7 row-major, [`SPIN_BASIS`]),
+    /// `[(p 4 + q) n_χ + m][84]`.
+    cols: Vec<f64>,
+    /// The symmetric parts of the rigid sums `Pᵀ D P` of `d` (upper
+    /// triangles, [`SYM`] entries), `[(p 4 + q) n_χ + m][21]`.
     rigid: Vec<f64>,
     /// Query count at the last use (least recently used goes first).
     used: u64,
@@ -297,20 +301,108 @@ struct Local {
     per_pitch: f64,
 }
 
-/// The interpolated `R_W/μ` and the partial derivatives of its rigid
-/// block sum `R̃ = Pᵀ R_W P/μ` (`P = [I; I]`: body and tail moving
-/// together; wall frame; per unit height, per radian of pitch, per radian
-/// of roll): what Brownian motion near a wall needs
-/// ([`crate::kinematics::brownian_wall`]).
+/// Columns of `R` a swimmer's motions need: `Q = [P | e₉]` (12×7), `P =
+/// [I; I]` the rigid motions of body and tail together and `e₉` the tail's
+/// spin about its axis `x` relative to the body. Every motion of the force
+/// balance ([`crate::swim::force_free_problem`]: rigid, either actuation
+/// frame, any mask, the motor's rate) lies in their span, so `R Q` (84 of
+/// the 144 entries' worth) determines the swimmer's velocities and wrenches.
+pub const SPIN_BASIS: usize = 7;
+
+/// Entries of `R Q` (12 × [`SPIN_BASIS`]).
+const COLS: usize = 12 * SPIN_BASIS;
+
+/// Entries of a symmetric 6×6's upper triangle, row by row.
+const SYM: usize = 21;
+
+/// `(row, column)` of each upper-triangle entry, row by row.
+const SYM_INDEX: [(usize, usize); SYM] = {
+    let mut out = [(0, 0); SYM];
+    let (mut r, mut k) = (0, 0);
+    while r < 6 {
+        let mut c = r;
+        while c < 6 {
+            out[k] = (r, c);
+            k += 1;
+            c += 1;
+        }
+        r += 1;
+    }
+    out
+};
+
+/// The upper triangle of the symmetric part of `Pᵀ C_{:,0..6}` for the
+/// swimmer's columns `C = R Q` (12×7 row-major): `Pᵀ R P`'s entry `(r, c)`
+/// is `C[r][c] + C[r + 6][c]`.
+fn rigid_upper(c: &[f64; COLS]) -> [f64; SYM] {
+    let at = |r: usize, k: usize| c[SPIN_BASIS * r + k] + c[SPIN_BASIS * (r + 6) + k];
+    let mut u = [0.0; SYM];
+    for (k, &(r, col)) in SYM_INDEX.iter().enumerate() {
+        u[k] = 0.5 * (at(r, col) + at(col, r));
+    }
+    u
+}
+
+/// The symmetric 6×6 whose upper triangle is `u` ([`SYM_INDEX`]).
+fn from_upper(u: &[f64; SYM]) -> Matrix6 {
+    let mut m = Matrix6::zeros();
+    for (k, &(r, c)) in SYM_INDEX.iter().enumerate() {
+        m[(r, c)] = u[k];
+        m[(c, r)] = u[k];
+    }
+    m
+}
+
+/// `Q` of [`SPIN_BASIS`] (12×7).
+fn spin_basis() -> nalgebra::SMatrix<f64, 12, SPIN_BASIS> {
+    let mut q = nalgebra::SMatrix::<f64, 12, SPIN_BASIS>::zeros();
+    for j in 0..6 {
+        q[(j, j)] = 1.0;
+        q[(j + 6, j)] = 1.0;
+    }
+    q[(9, 6)] = 1.0;
+    q
+}
+
+/// A grand resistance acting as `R` on the swimmer's motions, from its
+/// columns `C = R Q` ([`SPIN_BASIS`]): `R̂ = C Q⁺`, `Q⁺ = (QᵀQ)⁻¹Qᵀ`. For a
+/// motion `m = Q a` (every motion of the force balance), `R̂ m = C a = R m`
+/// exactly, so the balance's velocities, rates and wrenches from `R̂` are
+/// those from `R`; `R̂` differs from `R` only on motions no swimmer makes.
+/// Rotations about the tail's axis `x` (body and tail alike) keep the span,
+/// so `R̂` may be turned as `R` is ([`rotate12`]).
+pub fn resistance_on_swimmer_motions(c: &nalgebra::SMatrix<f64, 12, SPIN_BASIS>) -> Matrix12 {
+    static PINV: std::sync::LazyLock<nalgebra::SMatrix<f64, SPIN_BASIS, 12>> =
+        std::sync::LazyLock::new(|| {
+            let q = spin_basis();
+            // QᵀQ = [[2I₆ + e₃e₃ᵀ-terms, e₃], [e₃ᵀ, 1]]: positive definite.
+            let g = (q.transpose() * q)
+                .try_inverse()
+                .expect("QᵀQ is positive definite");
+            g * q.transpose()
+        });
+    c * *PINV
+}
+
+/// The symmetric part of the interpolated rigid block sum `R̃ = Pᵀ R_W P/μ`
+/// (`P = [I; I]`: body and tail moving together; wall frame) and of its
+/// partial derivatives (per unit height, per radian of pitch, per radian of
+/// roll) and, when asked, the swimmer's columns `R_W Q/μ` ([`SPIN_BASIS`]):
+/// what Brownian motion near a wall needs
+/// ([`crate::kinematics::brownian_wall`]: its mobility is the inverse of
+/// the symmetric part, so the antisymmetric part, the solver's error, is
+/// never used).
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct Derivatives {
-    /// `R_W/μ` (12×12).
-    pub value: Matrix12,
-    /// `∂R̃/∂h` (6×6).
+    /// `sym R̃` (6×6).
+    pub rigid: Matrix6,
+    /// `R_W Q/μ` (12×7; with `columns` asked for, else zero).
+    pub columns: nalgebra::SMatrix<f64, 12, SPIN_BASIS>,
+    /// `sym ∂R̃/∂h` (6×6).
     pub height: Matrix6,
-    /// `∂R̃/∂θ`.
+    /// `sym ∂R̃/∂θ`.
     pub pitch: Matrix6,
-    /// `∂R̃/∂χ`.
+    /// `sym ∂R̃/∂χ`.
     pub roll: Matrix6,
 }
 
@@ -409,15 +501,18 @@ impl WallTable {
         Ok(Self::combine(&cell.entry().d, l.tu, l.tt, &basis[..nr]))
     }
 
-    /// The interpolant and its exact partial derivatives in `h`, `θ` and
-    /// `χ` (the derivatives of the piecewise polynomial and trigonometric
-    /// interpolant itself, continuous in `h` and `θ`: it is `C¹`).
+    /// The interpolant's rigid block sum and its exact partial derivatives
+    /// in `h`, `θ` and `χ` (the derivatives of the piecewise polynomial and
+    /// trigonometric interpolant itself, continuous in `h` and `θ`: it is
+    /// `C¹`), with the swimmer's columns `R_W Q/μ` if `columns` (the same
+    /// interpolant as [`WallTable::interpolate_in`], restricted to them).
     pub fn interpolate_with_derivatives(
         &self,
         cell: &mut Cell,
         h: f64,
         theta: f64,
         chi: f64,
+        columns: bool,
     ) -> Result<Derivatives> {
         let l = self.locate(cell, h, theta, chi)?;
         let nr = self.grid.rolls;
@@ -425,10 +520,14 @@ impl WallTable {
         interp::fourier_basis(chi, nr, &mut basis[..nr]);
         interp::fourier_slope(chi, nr, &mut slope[..nr]);
         let e = cell.entry();
-        Ok(Derivatives {
-            value: Self::combine(&e.d, l.tu, l.tt, &basis[..nr]),
-            ..Self::combine_derivatives(&e.rigid, &l, &basis[..nr], &slope[..nr])
-        })
+        let cols = columns.then_some(e.cols.as_slice());
+        Ok(Self::combine_derivatives(
+            cols,
+            &e.rigid,
+            &l,
+            &basis[..nr],
+            &slope[..nr],
+        ))
     }
 
     /// Check the query, find its cell and fill `cell` with the cell's
@@ -549,21 +648,28 @@ impl WallTable {
                     }
                 }
             }
-            let rigid = d
+            // R Q: columns j < 6 are R (e_j + e_{j+6}), the seventh R e₉.
+            let cols: Vec<f64> = d
                 .chunks_exact(ENTRIES)
                 .flat_map(|m| {
-                    (0..36).map(move |e| {
-                        let (r, c) = (e / 6, e % 6);
-                        m[12 * r + c]
-                            + m[12 * r + c + 6]
-                            + m[12 * (r + 6) + c]
-                            + m[12 * (r + 6) + c + 6]
+                    (0..COLS).map(move |e| {
+                        let (r, c) = (e / SPIN_BASIS, e % SPIN_BASIS);
+                        if c < 6 {
+                            m[12 * r + c] + m[12 * r + c + 6]
+                        } else {
+                            m[12 * r + 9]
+                        }
                     })
                 })
+                .collect();
+            let rigid = cols
+                .chunks_exact(COLS)
+                .flat_map(|m| rigid_upper(m.try_into().expect("COLS entries")))
                 .collect();
             let entry = CellEntry {
                 key,
                 d,
+                cols,
                 rigid,
                 used: tick,
             };
@@ -589,15 +695,20 @@ impl WallTable {
 
     /// `Σ_{p,q,m} t_u^p t_θ^q b_m D_{pqm}` as a 12×12 matrix (row-major entries).
     fn combine(d: &[f64], tu: f64, tt: f64, basis: &[f64]) -> Matrix12 {
+        Matrix12::from_row_slice(&Self::combine_n::<ENTRIES>(d, tu, tt, basis))
+    }
+
+    /// `Σ_{p,q,m} t_u^p t_θ^q b_m D_{pqm}` of `N` entries per `(p, q, m)`.
+    fn combine_n<const N: usize>(d: &[f64], tu: f64, tt: f64, basis: &[f64]) -> [f64; N] {
         let nr = basis.len();
-        let mut acc = [0.0; ENTRIES];
+        let mut acc = [0.0; N];
         let (mut pu, mut k) = (1.0, 0);
         for _ in 0..4 {
             let mut pt = 1.0;
             for _ in 0..4 {
                 for b in basis {
                     let w = pu * pt * b;
-                    let c = &d[k * ENTRIES..(k + 1) * ENTRIES];
+                    let c = &d[k * N..(k + 1) * N];
                     if w != 0.0 {
                         for (a, v) in acc.iter_mut().zip(c) {
                             *a += w * v;
@@ -610,51 +721,79 @@ impl WallTable {
             pu *= tu;
         }
         debug_assert_eq!(k, 16 * nr);
-        // Row-major storage: entry (r, c) at 12 r + c.
-        Matrix12::from_row_slice(&acc)
+        // Row-major storage: entry (r, c) at (columns) r + c.
+        acc
     }
 
-    /// The three partial derivatives of the rigid block sums from the
-    /// cell's data (`value` left zero: the caller fills it): first
-    /// contracted over the rolls with `b_m(χ)` and `b_m'(χ)` (`E_pq`,
-    /// `E'_pq`, one pass), then over the powers (`∂_u t_u^p = p t_u^{p−1}`,
-    /// the same in `t_θ`).
-    fn combine_derivatives(rigid: &[f64], l: &Local, basis: &[f64], slope: &[f64]) -> Derivatives {
-        const R: usize = 36;
+    /// The symmetric rigid block sum, its three partial derivatives and
+    /// (with `cols`) the swimmer's columns from the cell's data. Per power
+    /// pair `(p, q)` the rolls are contracted first: the columns with
+    /// `b_m(χ)` (`E_pq`, whose rigid part gives the value's and the `h`, `θ`
+    /// derivatives' data) and the symmetric rigid data with `b_m'(χ)` (the
+    /// roll derivative's); then the powers (`∂_u t_u^p = p t_u^{p−1}`, the
+    /// same in `t_θ`). Without `cols` the rigid data serve both contractions.
+    fn combine_derivatives(
+        cols: Option<&[f64]>,
+        rigid: &[f64],
+        l: &Local,
+        basis: &[f64],
+        slope: &[f64],
+    ) -> Derivatives {
         let nr = basis.len();
-        let mut e = [0.0; 2 * 16 * R];
-        let (ev, ed) = e.split_at_mut(16 * R);
-        for pq in 0..16 {
-            let (ev, ed) = (&mut ev[pq * R..(pq + 1) * R], &mut ed[pq * R..(pq + 1) * R]);
-            for m in 0..nr {
-                let c = &rigid[(pq * nr + m) * R..(pq * nr + m + 1) * R];
-                let (b, s) = (basis[m], slope[m]);
-                for ((x, y), v) in ev.iter_mut().zip(ed.iter_mut()).zip(c) {
-                    *x += b * v;
-                    *y += s * v;
-                }
-            }
-        }
         let pow = |t: f64| [1.0, t, t * t, t * t * t];
         let dpow = |t: f64| [0.0, 1.0, 2.0 * t, 3.0 * t * t];
         let (pu, pt, du, dt) = (pow(l.tu), pow(l.tt), dpow(l.tu), dpow(l.tt));
-        let mut acc = [[0.0; R]; 3];
-        for p in 0..4 {
-            for q in 0..4 {
-                let k = p * 4 + q;
-                let w = [du[p] * pt[q], pu[p] * dt[q], pu[p] * pt[q]];
-                for i in 0..R {
-                    acc[0][i] += w[0] * ev[k * R + i];
-                    acc[1][i] += w[1] * ev[k * R + i];
-                    acc[2][i] += w[2] * ed[k * R + i];
+        // acc: value, ∂_u, ∂_θ, ∂_χ of the symmetric rigid part.
+        let mut acc = [[0.0; SYM]; 4];
+        let mut value = [0.0; COLS];
+        for pq in 0..16 {
+            let (p, q) = (pq / 4, pq % 4);
+            let mut ev = [0.0; SYM];
+            let mut ed = [0.0; SYM];
+            match cols {
+                Some(cols) => {
+                    let mut e = [0.0; COLS];
+                    for (m, &b) in basis.iter().enumerate() {
+                        let c = &cols[(pq * nr + m) * COLS..(pq * nr + m + 1) * COLS];
+                        for (x, v) in e.iter_mut().zip(c) {
+                            *x += b * v;
+                        }
+                    }
+                    ev = rigid_upper(&e);
+                    let w = pu[p] * pt[q];
+                    for (x, v) in value.iter_mut().zip(&e) {
+                        *x += w * v;
+                    }
                 }
+                None => {
+                    for (m, &b) in basis.iter().enumerate() {
+                        let c = &rigid[(pq * nr + m) * SYM..(pq * nr + m + 1) * SYM];
+                        for (x, v) in ev.iter_mut().zip(c) {
+                            *x += b * v;
+                        }
+                    }
+                }
+            }
+            for (m, &s) in slope.iter().enumerate() {
+                let c = &rigid[(pq * nr + m) * SYM..(pq * nr + m + 1) * SYM];
+                for (x, v) in ed.iter_mut().zip(c) {
+                    *x += s * v;
+                }
+            }
+            let w = [pu[p] * pt[q], du[p] * pt[q], pu[p] * dt[q]];
+            for i in 0..SYM {
+                acc[0][i] += w[0] * ev[i];
+                acc[1][i] += w[1] * ev[i];
+                acc[2][i] += w[2] * ev[i];
+                acc[3][i] += w[0] * ed[i];
             }
         }
         Derivatives {
-            value: Matrix12::zeros(),
-            height: Matrix6::from_row_slice(&acc[0]) * l.per_height,
-            pitch: Matrix6::from_row_slice(&acc[1]) * l.per_pitch,
-            roll: Matrix6::from_row_slice(&acc[2]),
+            rigid: from_upper(&acc[0]),
+            columns: nalgebra::SMatrix::<f64, 12, SPIN_BASIS>::from_row_slice(&value),
+            height: from_upper(&acc[1]) * l.per_height,
+            pitch: from_upper(&acc[2]) * l.per_pitch,
+            roll: from_upper(&acc[3]),
         }
     }
 
@@ -724,5 +863,93 @@ impl Hydrodynamics for WallTableModel {
 
     fn name(&self) -> String {
         "wall-table".into()
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::config::ActuationFrame;
+    use crate::swim::{Actuation, DofMask, Loads, MotorLaw, SwimState, solve_loaded};
+    use nalgebra::Vector6;
+
+    fn flat(s: &SwimState) -> Vec<f64> {
+        [
+            s.velocity,
+            s.angular_velocity,
+            s.tail_angular_velocity,
+            s.body_force,
+            s.body_torque,
+            s.tail_force,
+            s.tail_torque,
+            s.constraint_force,
+            s.constraint_torque,
+        ]
+        .iter()
+        .flat_map(|v| v.iter().copied())
+        .chain([s.motor_rate, s.motor_torque, s.motor_power])
+        .collect()
+    }
+
+    /// The balance from the swimmer's columns `R Q` alone equals the full
+    /// `R`'s, state for state (velocities, rates, every wrench), for every
+    /// motor law, both frames, a masked set of freedoms and external loads,
+    /// before and after a turn about the axis — the identity
+    /// `R̂ Q a = R Q a` the near-wall Brownian step relies on. `R`: the base
+    /// case's RFT resistance with a non-symmetric perturbation (no symmetry
+    /// the reduction could lean on). Bar 1e-9 of each quantity's scale: two
+    /// 7×7 solves of a system whose condition number is ~1e4, in double
+    /// precision.
+    #[test]
+    fn the_swimmer_columns_give_the_full_resistances_balance() {
+        let cfg = crate::config::presets::get("base-case").unwrap().config;
+        let p = crate::problem::Problem::from_config(&cfg, None).unwrap();
+        let r0 = p
+            .rft_model()
+            .unwrap()
+            .resistance(&Configuration::at_phase(0.7))
+            .unwrap()
+            .0;
+        let scale = r0.abs().max();
+        let r = r0 + Matrix12::from_fn(|i, j| 1e-3 * scale * (((7 * i + 3 * j) % 11) as f64 - 5.0));
+        let cols = r * spin_basis();
+        let laws = [
+            MotorLaw::Rate,
+            MotorLaw::Torque(0.3 * scale),
+            MotorLaw::Rigid,
+        ];
+        let loads = Loads {
+            body: Vector6::new(0.1, -0.2, 0.05, 0.01, 0.02, -0.03) * scale,
+            tail: Vector6::new(-0.04, 0.03, 0.02, 0.015, -0.01, 0.02) * scale,
+        };
+        let mut cases = 0;
+        for law in laws {
+            for frame in [ActuationFrame::Lab, ActuationFrame::Body] {
+                for dofs in [DofMask::ALL, DofMask([true, true, true, true, false, true])] {
+                    for turn in [0.0, 1.1] {
+                        let act = Actuation {
+                            omega: 2.0,
+                            frame,
+                            law,
+                        };
+                        let rot = rot_x(turn);
+                        let full = GrandResistance(rotate12(&r, &rot));
+                        let reduced =
+                            GrandResistance(rotate12(&resistance_on_swimmer_motions(&cols), &rot));
+                        let a = flat(&solve_loaded(&full, &act, &dofs, &loads).unwrap());
+                        let b = flat(&solve_loaded(&reduced, &act, &dofs, &loads).unwrap());
+                        let size = a.iter().fold(0.0f64, |m, v| m.max(v.abs()));
+                        for (x, y) in a.iter().zip(&b) {
+                            assert!(
+                                (x - y).abs() <= 1e-9 * size,
+                                "{law:?} {frame:?}: {x} vs {y}"
+                            );
+                        }
+                        cases += 1;
+                    }
+                }
+            }
+        }
+        assert_eq!(cases, 24);
     }
 }
