@@ -6,16 +6,20 @@
 //! The sphere's table is built from the exact sphere–wall series
 //! (`hydro::wall_table::sphere`), in units `μ = a = kT = 1`.
 
+use heliswim::config::ActuationFrame;
 use heliswim::external::{ExternalLoads, Gravity, PartMass};
 use heliswim::hydro::Configuration;
 use heliswim::hydro::bem::PlaneWall;
+use heliswim::hydro::bem::swimmer::rotate12;
 use heliswim::hydro::wall_table::sphere::exact_sphere_table;
 use heliswim::hydro::wall_table::{Cell, WallTable};
+use heliswim::hydro::wall_table::{resistance_on_swimmer_motions, spin_basis};
+use heliswim::hydro::{GrandResistance, Hydrodynamics, Matrix12, rot_x};
 use heliswim::kinematics::brownian_wall::{
     Fate, Floor, Motion, WallBrownian, WallEnsembleOptions, run,
 };
-use heliswim::swim::DofMask;
-use nalgebra::{UnitQuaternion, Vector3};
+use heliswim::swim::{Actuation, DofMask, Loads, MotorLaw, SwimState, solve_loaded};
+use nalgebra::{UnitQuaternion, Vector3, Vector6};
 use std::sync::Arc;
 
 fn wall() -> PlaneWall {
@@ -235,4 +239,84 @@ fn far_from_the_wall_the_free_space_diffusion_is_recovered() {
     assert!(se_t < 0.03 * exact_t && se_r < 0.03 * exact_r);
     assert!((d_t - exact_t).abs() < 3.0 * se_t, "D_t {d_t}");
     assert!((d_r - exact_r).abs() < 3.0 * se_r, "D_r {d_r}");
+}
+
+fn flat(s: &SwimState) -> Vec<f64> {
+    [
+        s.velocity,
+        s.angular_velocity,
+        s.tail_angular_velocity,
+        s.body_force,
+        s.body_torque,
+        s.tail_force,
+        s.tail_torque,
+        s.constraint_force,
+        s.constraint_torque,
+    ]
+    .iter()
+    .flat_map(|v| v.iter().copied())
+    .chain([s.motor_rate, s.motor_torque, s.motor_power])
+    .collect()
+}
+
+/// The balance from the swimmer's columns `R Q` alone equals the full
+/// `R`'s, state for state (velocities, rates, every wrench), for every
+/// motor law, both frames, a masked set of freedoms and external loads,
+/// before and after a turn about the axis — the identity
+/// `R̂ Q a = R Q a` the near-wall Brownian step relies on. `R`: the base
+/// case's RFT resistance with a non-symmetric perturbation (no symmetry
+/// the reduction could lean on). Bar 1e-9 of each quantity's scale: two
+/// 7×7 solves of a system whose condition number is ~1e4, in double
+/// precision.
+#[test]
+fn the_swimmer_columns_give_the_full_resistances_balance() {
+    let cfg = heliswim::config::presets::get("base-case").unwrap().config;
+    let p = heliswim::problem::Problem::from_config(&cfg, None).unwrap();
+    let r0 = p
+        .rft_model()
+        .unwrap()
+        .resistance(&Configuration::at_phase(0.7))
+        .unwrap()
+        .0;
+    let scale = r0.abs().max();
+    let r = r0 + Matrix12::from_fn(|i, j| 1e-3 * scale * (((7 * i + 3 * j) % 11) as f64 - 5.0));
+    let cols = r * spin_basis();
+    let laws = [
+        MotorLaw::Rate,
+        MotorLaw::Torque(0.3 * scale),
+        MotorLaw::Rigid,
+    ];
+    let loads = Loads {
+        body: Vector6::new(0.1, -0.2, 0.05, 0.01, 0.02, -0.03) * scale,
+        tail: Vector6::new(-0.04, 0.03, 0.02, 0.015, -0.01, 0.02) * scale,
+    };
+    let mut cases = 0;
+    for law in laws {
+        for frame in [ActuationFrame::Lab, ActuationFrame::Body] {
+            for dofs in [DofMask::ALL, DofMask([true, true, true, true, false, true])] {
+                for turn in [0.0, 1.1] {
+                    let act = Actuation {
+                        omega: 2.0,
+                        frame,
+                        law,
+                    };
+                    let rot = rot_x(turn);
+                    let full = GrandResistance(rotate12(&r, &rot));
+                    let reduced =
+                        GrandResistance(rotate12(&resistance_on_swimmer_motions(&cols), &rot));
+                    let a = flat(&solve_loaded(&full, &act, &dofs, &loads).unwrap());
+                    let b = flat(&solve_loaded(&reduced, &act, &dofs, &loads).unwrap());
+                    let size = a.iter().fold(0.0f64, |m, v| m.max(v.abs()));
+                    for (x, y) in a.iter().zip(&b) {
+                        assert!(
+                            (x - y).abs() <= 1e-9 * size,
+                            "{law:?} {frame:?}: {x} vs {y}"
+                        );
+                    }
+                    cases += 1;
+                }
+            }
+        }
+    }
+    assert_eq!(cases, 24);
 }

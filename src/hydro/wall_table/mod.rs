@@ -43,6 +43,7 @@
 //!
 //! The table holds `R/μ`, so one table serves any viscosity.
 
+pub mod columns;
 pub mod file;
 pub mod interp;
 pub mod sphere;
@@ -51,6 +52,8 @@ use crate::error::{Error, Result};
 use crate::hydro::bem::PlaneWall;
 use crate::hydro::bem::swimmer::rotate12;
 use crate::hydro::{Configuration, GrandResistance, Hydrodynamics, Matrix6, Matrix12, rot_x};
+use columns::{COLS, SYM, from_upper, rigid_upper};
+pub use columns::{SPIN_BASIS, resistance_on_swimmer_motions, spin_basis};
 use nalgebra::{Matrix3, UnitQuaternion, Vector3};
 use std::sync::Arc;
 
@@ -299,89 +302,6 @@ struct Local {
     tt: f64,
     per_height: f64,
     per_pitch: f64,
-}
-
-/// Columns of `R` a swimmer's motions need: `Q = [P | e₉]` (12×7), `P =
-/// [I; I]` the rigid motions of body and tail together and `e₉` the tail's
-/// spin about its axis `x` relative to the body. Every motion of the force
-/// balance ([`crate::swim::force_free_problem`]: rigid, either actuation
-/// frame, any mask, the motor's rate) lies in their span, so `R Q` (84 of
-/// the 144 entries' worth) determines the swimmer's velocities and wrenches.
-pub const SPIN_BASIS: usize = 7;
-
-/// Entries of `R Q` (12 × [`SPIN_BASIS`]).
-const COLS: usize = 12 * SPIN_BASIS;
-
-/// Entries of a symmetric 6×6's upper triangle, row by row.
-const SYM: usize = 21;
-
-/// `(row, column)` of each upper-triangle entry, row by row.
-const SYM_INDEX: [(usize, usize); SYM] = {
-    let mut out = [(0, 0); SYM];
-    let (mut r, mut k) = (0, 0);
-    while r < 6 {
-        let mut c = r;
-        while c < 6 {
-            out[k] = (r, c);
-            k += 1;
-            c += 1;
-        }
-        r += 1;
-    }
-    out
-};
-
-/// The upper triangle of the symmetric part of `Pᵀ C_{:,0..6}` for the
-/// swimmer's columns `C = R Q` (12×7 row-major): `Pᵀ R P`'s entry `(r, c)`
-/// is `C[r][c] + C[r + 6][c]`.
-fn rigid_upper(c: &[f64; COLS]) -> [f64; SYM] {
-    let at = |r: usize, k: usize| c[SPIN_BASIS * r + k] + c[SPIN_BASIS * (r + 6) + k];
-    let mut u = [0.0; SYM];
-    for (k, &(r, col)) in SYM_INDEX.iter().enumerate() {
-        u[k] = 0.5 * (at(r, col) + at(col, r));
-    }
-    u
-}
-
-/// The symmetric 6×6 whose upper triangle is `u` ([`SYM_INDEX`]).
-fn from_upper(u: &[f64; SYM]) -> Matrix6 {
-    let mut m = Matrix6::zeros();
-    for (k, &(r, c)) in SYM_INDEX.iter().enumerate() {
-        m[(r, c)] = u[k];
-        m[(c, r)] = u[k];
-    }
-    m
-}
-
-/// `Q` of [`SPIN_BASIS`] (12×7).
-fn spin_basis() -> nalgebra::SMatrix<f64, 12, SPIN_BASIS> {
-    let mut q = nalgebra::SMatrix::<f64, 12, SPIN_BASIS>::zeros();
-    for j in 0..6 {
-        q[(j, j)] = 1.0;
-        q[(j + 6, j)] = 1.0;
-    }
-    q[(9, 6)] = 1.0;
-    q
-}
-
-/// A grand resistance acting as `R` on the swimmer's motions, from its
-/// columns `C = R Q` ([`SPIN_BASIS`]): `R̂ = C Q⁺`, `Q⁺ = (QᵀQ)⁻¹Qᵀ`. For a
-/// motion `m = Q a` (every motion of the force balance), `R̂ m = C a = R m`
-/// exactly, so the balance's velocities, rates and wrenches from `R̂` are
-/// those from `R`; `R̂` differs from `R` only on motions no swimmer makes.
-/// Rotations about the tail's axis `x` (body and tail alike) keep the span,
-/// so `R̂` may be turned as `R` is ([`rotate12`]).
-pub fn resistance_on_swimmer_motions(c: &nalgebra::SMatrix<f64, 12, SPIN_BASIS>) -> Matrix12 {
-    static PINV: std::sync::LazyLock<nalgebra::SMatrix<f64, SPIN_BASIS, 12>> =
-        std::sync::LazyLock::new(|| {
-            let q = spin_basis();
-            // QᵀQ = [[2I₆ + e₃e₃ᵀ-terms, e₃], [e₃ᵀ, 1]]: positive definite.
-            let g = (q.transpose() * q)
-                .try_inverse()
-                .expect("QᵀQ is positive definite");
-            g * q.transpose()
-        });
-    c * *PINV
 }
 
 /// The symmetric part of the interpolated rigid block sum `R̃ = Pᵀ R_W P/μ`
@@ -863,93 +783,5 @@ impl Hydrodynamics for WallTableModel {
 
     fn name(&self) -> String {
         "wall-table".into()
-    }
-}
-
-#[cfg(test)]
-mod tests {
-    use super::*;
-    use crate::config::ActuationFrame;
-    use crate::swim::{Actuation, DofMask, Loads, MotorLaw, SwimState, solve_loaded};
-    use nalgebra::Vector6;
-
-    fn flat(s: &SwimState) -> Vec<f64> {
-        [
-            s.velocity,
-            s.angular_velocity,
-            s.tail_angular_velocity,
-            s.body_force,
-            s.body_torque,
-            s.tail_force,
-            s.tail_torque,
-            s.constraint_force,
-            s.constraint_torque,
-        ]
-        .iter()
-        .flat_map(|v| v.iter().copied())
-        .chain([s.motor_rate, s.motor_torque, s.motor_power])
-        .collect()
-    }
-
-    /// The balance from the swimmer's columns `R Q` alone equals the full
-    /// `R`'s, state for state (velocities, rates, every wrench), for every
-    /// motor law, both frames, a masked set of freedoms and external loads,
-    /// before and after a turn about the axis — the identity
-    /// `R̂ Q a = R Q a` the near-wall Brownian step relies on. `R`: the base
-    /// case's RFT resistance with a non-symmetric perturbation (no symmetry
-    /// the reduction could lean on). Bar 1e-9 of each quantity's scale: two
-    /// 7×7 solves of a system whose condition number is ~1e4, in double
-    /// precision.
-    #[test]
-    fn the_swimmer_columns_give_the_full_resistances_balance() {
-        let cfg = crate::config::presets::get("base-case").unwrap().config;
-        let p = crate::problem::Problem::from_config(&cfg, None).unwrap();
-        let r0 = p
-            .rft_model()
-            .unwrap()
-            .resistance(&Configuration::at_phase(0.7))
-            .unwrap()
-            .0;
-        let scale = r0.abs().max();
-        let r = r0 + Matrix12::from_fn(|i, j| 1e-3 * scale * (((7 * i + 3 * j) % 11) as f64 - 5.0));
-        let cols = r * spin_basis();
-        let laws = [
-            MotorLaw::Rate,
-            MotorLaw::Torque(0.3 * scale),
-            MotorLaw::Rigid,
-        ];
-        let loads = Loads {
-            body: Vector6::new(0.1, -0.2, 0.05, 0.01, 0.02, -0.03) * scale,
-            tail: Vector6::new(-0.04, 0.03, 0.02, 0.015, -0.01, 0.02) * scale,
-        };
-        let mut cases = 0;
-        for law in laws {
-            for frame in [ActuationFrame::Lab, ActuationFrame::Body] {
-                for dofs in [DofMask::ALL, DofMask([true, true, true, true, false, true])] {
-                    for turn in [0.0, 1.1] {
-                        let act = Actuation {
-                            omega: 2.0,
-                            frame,
-                            law,
-                        };
-                        let rot = rot_x(turn);
-                        let full = GrandResistance(rotate12(&r, &rot));
-                        let reduced =
-                            GrandResistance(rotate12(&resistance_on_swimmer_motions(&cols), &rot));
-                        let a = flat(&solve_loaded(&full, &act, &dofs, &loads).unwrap());
-                        let b = flat(&solve_loaded(&reduced, &act, &dofs, &loads).unwrap());
-                        let size = a.iter().fold(0.0f64, |m, v| m.max(v.abs()));
-                        for (x, y) in a.iter().zip(&b) {
-                            assert!(
-                                (x - y).abs() <= 1e-9 * size,
-                                "{law:?} {frame:?}: {x} vs {y}"
-                            );
-                        }
-                        cases += 1;
-                    }
-                }
-            }
-        }
-        assert_eq!(cases, 24);
     }
 }
