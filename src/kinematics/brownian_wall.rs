@@ -35,11 +35,11 @@
 //!   ~1e-12, no table evaluation).
 //!
 //! One interpolation per step gives the mobility, the noise and the drift
-//! (it reads only the swimmer's columns `R Q` and the symmetric part of the
-//! rigid data: [`crate::hydro::wall_table::resistance_on_swimmer_motions`])
 //! (no random finite differences: their variance would need millions of
 //! samples to prove the drift to 1e-3; the analytic derivative is checked
-//! against central differences of `M` itself in the tests). The tail phase
+//! against central differences of `M` itself in the tests). It reads only
+//! the swimmer's columns `R Q` and the symmetric part of the rigid data
+//! ([`crate::hydro::wall_table::resistance_on_swimmer_motions`]). The tail phase
 //! `ψ` is held fixed in the derivatives: it advances deterministically.
 //!
 //! # The step
@@ -218,7 +218,7 @@ impl WallBrownian {
         let (ms, ls) = mobility_and_factor(&(q6.transpose() * rl * q6), &self.dofs)?;
         let m = q6 * ms * q6.transpose();
         let noise = q6 * ls;
-        let div = self.drift_divergence(c, &pose, &d, &rt, &m);
+        let div = self.drift_divergence(c, &w, &d, &rt, &m);
         // The deterministic motion (swimmer frame, then lab).
         let loads = self.loads.at(t, c);
         let (qs, rate) = match self.motion {
@@ -249,29 +249,28 @@ impl WallBrownian {
     /// `(∇·M)_i = Σ_j ∂_j M_ij` from the table's derivatives (module docs):
     /// with `∂_j M = −M (∂_j R) M`, `∇·M = −M Σ_j (∂_j R) m_j`, `m_j` the
     /// `j`-th column of `M`, so only products of matrices with vectors are
-    /// formed (the symmetric part of `∂_j R`, as `M` is symmetric). Along
-    /// translations `∂_j R = n_j 𝒲 ∂_h R̃ 𝒲ᵀ`; along rotations, with `S` the
-    /// symmetric part of `R̃`,
+    /// formed, from the symmetric parts the table returns (`M` is
+    /// symmetric, so only `sym ∂_j R` counts). `w` is `𝒲` at `c`, `rt` the
+    /// rigid `μ sym R̃`. Along translations `∂_j R = n_j 𝒲 ∂_h R̃ 𝒲ᵀ`; along
+    /// rotations, with `S = sym R̃`,
     /// `sym ∂_j R = 𝒲' S 𝒲ᵀ + 𝒲 S 𝒲'ᵀ + 𝒲 sym(θ' ∂_θ R̃ + β' ∂_χ R̃) 𝒲ᵀ`.
     fn drift_divergence(
         &self,
         c: &Configuration,
-        pose: &WallPose,
+        w: &Matrix6,
         d: &Derivatives,
         rt: &Matrix6,
         m: &Matrix6,
     ) -> Vector6<f64> {
-        let sym = |a: &Matrix6| 0.5 * (a + a.transpose());
-        let w = big6(&pose.frame);
         let wt = w.transpose();
         let n = self.wall.normal;
-        // Translations: Σ_j n_j sym(𝒲 ∂_h R̃ 𝒲ᵀ) m_j = 𝒲 sym(∂_h R̃) 𝒲ᵀ (M[:, 0..3] n).
+        // Translations: Σ_j n_j (𝒲 ∂_h R̃ 𝒲ᵀ) m_j = 𝒲 ∂_h R̃ 𝒲ᵀ (M[:, 0..3] n).
         let mn: Vector6<f64> = m.fixed_columns::<3>(0) * n;
-        let mut sum = w * (sym(&d.height) * (wt * mn)) * self.mu;
+        let mut sum = w * (d.height * (wt * mn)) * self.mu;
         // With the rotations frozen their columns of M vanish: skip them.
         if self.dofs.0[3] {
-            let s = sym(rt);
-            let (rp, rc) = (sym(&d.pitch) * self.mu, sym(&d.roll) * self.mu);
+            let s = rt;
+            let (rp, rc) = (d.pitch * self.mu, d.roll * self.mu);
             for j in 3..6 {
                 let (p, m_) = (
                     WallPose::of(&turned(c, j - 3, TURN), &self.wall),
