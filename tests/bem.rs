@@ -166,6 +166,21 @@ fn e_coli_minicell_matches_paper_cfd() {
 }
 
 #[test]
+#[ignore = "slow tier (scripts/test-all runs it): three solves up to 29,304 unknowns, ~40 s"]
+fn the_first_robot_in_its_sealed_tube_has_an_error_bar_within_two_percent() {
+    // Issue #44: `bem --preset robot-tail-1 --estimate-error` in the
+    // robot's sealed tube at the preset's mesh (1.5× the default panels):
+    // the period-average speed's bar ≤ 2 % (measured 1.43 %; 19 % at the
+    // default mesh, 5.0 % in the open tube), the body rotation's ≤ 0.1 %
+    // (0.037 %). The bar is Richardson's from three meshes at ratio 1.25
+    // (analysis::refinement), guarded where the sequence is not monotone.
+    use heliswim::app::robots::{Ends, row};
+    let r = row("robot-tail-1", Ends::Sealed, &heliswim::app::Silent).unwrap();
+    assert!(r.velocity.relative() <= 0.02, "{r:?}");
+    assert!(r.rotation.relative() <= 1e-3, "{r:?}");
+}
+
+#[test]
 #[ignore = "slow tier (scripts/test-all runs it): dense reference of 12,636 unknowns, ~25 s, 1.3 GB"]
 fn fast_solve_of_the_minicell_in_its_channel_matches_the_dense_lu() {
     // Issue #11 target 2: the E. coli minicell of Table IV in its channel
@@ -595,8 +610,12 @@ fn resource_plan_counts_the_mesh_exactly_before_meshing() {
         "e-coli-minicell",
         "c-crescentus",
         "robot-tail-2",
+        "robot-tail-2 open",
     ] {
-        let p = common::preset_problem(name);
+        let mut p = common::preset_problem(name.trim_end_matches(" open"));
+        if name.ends_with(" open") {
+            p.channel.as_mut().unwrap().capped = false;
+        }
         for refine in [0.8, 1.0, 1.3] {
             let mesh = MeshOptions { refine, ..p.mesh };
             let planned = plan(&p.swimmer, &mesh, p.channel.as_ref()).unwrap();
@@ -610,11 +629,12 @@ fn resource_plan_counts_the_mesh_exactly_before_meshing() {
             assert_eq!(planned.unknowns, 3 * counts.iter().sum::<usize>());
             // The solver `mesh.solver = "auto"` picks, as documented: the
             // fast one above 6,000 unknowns for the bacteria in free space
-            // (7,263 to 27,117 unknowns here), the mixed-precision dense
+            // (7,263 to 27,117 unknowns here) and for the robot in its sealed
+            // tube (a sealed wall does not count), the mixed-precision dense
             // solve for the base case (1,887 to 4,974) and for the robot in
-            // its tight channel, whose wall holds 37–40 % of the panels
-            // (above the 25 % share) although it has 9,369 to 25,245.
-            let fast = matches!(name, "e-coli-minicell" | "c-crescentus");
+            // its open tube, whose wall holds 37–40 % of the panels (above
+            // the 25 % share) although it has 9,369 to 25,245.
+            let fast = matches!(name, "e-coli-minicell" | "c-crescentus" | "robot-tail-2");
             assert_eq!(
                 planned.solver,
                 if fast {

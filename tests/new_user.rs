@@ -448,3 +448,21 @@ fn a_changed_key_is_the_key_the_message_names() {
     let err = refused(&o, "channel.length");
     assert!(err.contains("tail.length"), "{err}");
 }
+
+#[test]
+fn validate_refuses_a_mesh_its_tables_would_ignore() {
+    // `validate --mesh` scales the validation cases' meshes; the other
+    // tables choose their own meshes, so a `--mesh` there was silently
+    // ignored. Now it is refused by name (exit 2), as is `--quick` on the
+    // validation cases.
+    for table in [
+        "--refinement",
+        "--error-bars",
+        "--close-approach",
+        "--robots",
+    ] {
+        let err = refused(&heliswim(&["validate", table, "--mesh", "2"]), "--mesh");
+        assert!(err.contains(table), "{err}");
+    }
+    refused(&heliswim(&["validate", "--quick"]), "--quick");
+}

@@ -47,8 +47,9 @@ pub const CASES: [(&str, bool); 9] = [
     ("robot-tail-4", true),
 ];
 
-/// Run the validation cases at mesh refinement `refine`; `progress(i, n, name)`
-/// is called before each case.
+/// Run the validation cases with each preset's mesh refined by `refine`
+/// (1: the preset's own mesh; the robots' presets ask 1.5× the default
+/// panels); `progress(i, n, name)` is called before each case.
 pub fn run(
     refine: f64,
     progress: &mut dyn FnMut(usize, usize, &str),
@@ -67,15 +68,16 @@ pub fn run_cases(
         progress(i, cases.len(), name);
         let preset = presets::get(name)?;
         let mut problem = Problem::from_config(&preset.config, None)?;
-        problem.mesh.refine = refine;
+        problem.mesh.refine *= refine;
         if !in_channel {
             problem.channel = None;
         }
         let domain = match &problem.channel {
             Some(c) => format!(
-                "channel {} × {} (open ends)",
+                "channel {} × {} ({} ends)",
                 tidy(c.diameter),
-                tidy(c.length)
+                tidy(c.length),
+                if c.capped { "sealed" } else { "open" }
             ),
             None => "unbounded".to_string(),
         };

@@ -42,6 +42,7 @@ pub mod paper;
 pub mod presets;
 pub mod report;
 pub mod rft;
+pub mod robots;
 pub mod steer;
 pub mod step_out;
 pub mod sweep;

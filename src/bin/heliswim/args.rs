@@ -388,8 +388,8 @@ pub(crate) enum Command {
     },
     /// The paper's validation cases (sections III.B–D) with the boundary-integral solver.
     Validate {
-        /// Mesh refinement factor.
-        #[arg(long, default_value_t = app::validate::ValidateRequest::default().mesh, allow_negative_numbers = true)]
+        /// Mesh refinement factor, times each preset's own (the validation cases only).
+        #[arg(long, default_value_t = app::validate::ValidateRequest::default().mesh, allow_negative_numbers = true, conflicts_with_all = ["refinement", "error_bars", "close_approach", "robots"])]
         mesh: f64,
         /// Instead: the refinement study on isolated bodies with exact resistances.
         #[arg(long)]
@@ -400,7 +400,10 @@ pub(crate) enum Command {
         /// Instead: surfaces close together (a sphere near a wall, in a sealed tube) against exact and independent answers.
         #[arg(long, conflicts_with_all = ["refinement", "error_bars"])]
         close_approach: bool,
-        /// With --error-bars: the resistance cases only (skip the base case's HI coefficients and their mesh ×3 reference); with --close-approach: the default calls only (no --tol runs).
+        /// Instead: the four cm-scale robots in their sealed tube and in the open one, with error bars.
+        #[arg(long, conflicts_with_all = ["refinement", "error_bars", "close_approach"])]
+        robots: bool,
+        /// With --error-bars: the resistance cases only (skip the base case's HI coefficients and their mesh ×3 reference); with --close-approach: the default calls only (no --tol runs); with --robots: the sealed tube only.
         #[arg(long)]
         quick: bool,
         /// Print JSON instead of a table.

@@ -571,6 +571,15 @@ fn run_validation(cmd: &Command) -> Result<()> {
             emit(&r, *json, |r| r.human())
         }
         Command::Validate {
+            robots: true,
+            quick,
+            json,
+            ..
+        } => {
+            let r = app::robots::robots(*quick, &bar)?;
+            emit(&r, *json, |r| r.human())
+        }
+        Command::Validate {
             error_bars: true,
             quick,
             json,
@@ -594,7 +603,7 @@ fn run_validation(cmd: &Command) -> Result<()> {
             if *quick {
                 return Err(heliswim::error::Error::input(
                     "--quick",
-                    "applies to --error-bars and --close-approach only",
+                    "applies to --error-bars, --close-approach and --robots only",
                 ));
             }
             let r = app::validate::validate(&app::validate::ValidateRequest { mesh: *mesh }, &bar)?;
