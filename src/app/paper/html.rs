@@ -229,7 +229,7 @@ fn fig3(p: &mut Page, r: &PaperReport) {
         if r.quick {
             "in free space: --quick"
         } else {
-            "in their 35 mm glass channel"
+            "in their sealed 35 mm glass tube"
         }
     ));
     let rows: Vec<Vec<String>> = r

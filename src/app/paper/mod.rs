@@ -124,7 +124,7 @@ pub struct PaperReport {
     pub table4: Vec<ValidationRow>,
     /// Table VI with the joint table (not in quick).
     pub table6: HiReport,
-    /// Fig. 3: the robot tails (in their channel; free space in quick).
+    /// Fig. 3: the robot tails (in their sealed tube; free space in quick).
     pub fig3: Vec<ValidationRow>,
     /// Fig. 3 plot.
     pub fig3_plot: String,
