@@ -24,7 +24,7 @@ use super::bem::BemRequest;
 use super::error_bars::{self, ErrorControl};
 use super::report::AverageReport;
 use super::{Loaded, Overrides, Progress, Source, check_cancel, load};
-use crate::analysis::refinement::Refined;
+use crate::analysis::refinement::{Refined, quantities};
 use crate::error::{Error, Result};
 use serde::Serialize;
 use std::fmt::Write as _;
@@ -45,6 +45,16 @@ pub enum Ends {
     Sealed,
     /// Open, zero normal stress (the paper's CFD).
     Open,
+}
+
+impl Ends {
+    /// The name in tables and JSON.
+    pub fn name(self) -> &'static str {
+        match self {
+            Ends::Sealed => "sealed",
+            Ends::Open => "open",
+        }
+    }
 }
 
 /// A reported value with its estimated absolute error.
@@ -109,15 +119,15 @@ fn robot(name: &str, ends: Ends) -> Result<Loaded> {
     Ok(l)
 }
 
-/// The absolute error of entry `i` of `key` in the estimate.
-fn estimate(r: &Refined<AverageReport>, key: &str, i: Option<usize>) -> Result<f64> {
-    let v = &r.error_estimate[key];
-    let e = match i {
-        Some(i) => v[i].as_f64(),
-        None => v.as_f64(),
-    };
-    e.filter(|e| e.is_finite())
-        .ok_or_else(|| Error::Output(format!("no finite error estimate of {key}")))
+/// The absolute error of entry `i` of `key` in the estimate (a scalar is
+/// entry 0), read as the refinement driver reports it.
+fn estimate(r: &Refined<AverageReport>, key: &str, i: usize) -> Result<f64> {
+    let e = quantities(&r.error_estimate, &[key])?[0].values[i];
+    if e.is_finite() {
+        Ok(e)
+    } else {
+        Err(Error::Output(format!("no finite error estimate of {key}")))
+    }
 }
 
 /// Solve one robot in one tube with its error estimate.
@@ -133,11 +143,11 @@ pub fn row(name: &str, ends: Ends, progress: &dyn Progress) -> Result<RobotRow> 
     let wavelength = problem.swimmer.tail()?.wavelength;
     let v = Barred {
         value: r.answer.mean_velocity[0],
-        error: estimate(&r, "mean_velocity", Some(0))?,
+        error: estimate(&r, "mean_velocity", 0)?,
     };
     let rot = Barred {
         value: r.answer.mean_body_rotation_hz,
-        error: estimate(&r, "mean_body_rotation_hz", None)?,
+        error: estimate(&r, "mean_body_rotation_hz", 0)?,
     };
     let scale = |b: Barred, s: f64| Barred {
         value: b.value.abs() / s,
@@ -183,10 +193,7 @@ impl RobotsReport {
                 s,
                 "| {} | {} | {:.4} | {:.2} % | {:.4} | {:.3} % | {:.4} ± {:.4} | {} | {} | {:.1} |",
                 r.robot,
-                match r.ends {
-                    Ends::Sealed => "sealed",
-                    Ends::Open => "open",
-                },
+                r.ends.name(),
                 r.velocity.value,
                 100.0 * r.velocity.relative(),
                 r.rotation.value,
