@@ -6,7 +6,10 @@
 //! cargo run --release --example fast_solve_profile -- [preset] [h_tol] [gmres_tol] [--dense]
 //! ```
 //! `--dense` also solves densely (the reference; 18 s and 1.3 GB for the
-//! minicell) and prints the relative differences.
+//! minicell) and prints the relative differences. Settings from the
+//! environment: `ETA`, `LEAF`, `SCHWARZ`, `OVERLAP`, `COARSE` (most
+//! aggregates of the coarse level, 0 for none), `MESH` (refinement),
+//! `DOUBLE`, `NO_RECOMPRESS`, `PARTS`, `REPS`.
 use heliswim::analysis::period_average;
 use heliswim::config::presets;
 use heliswim::hydro::Matrix12;
@@ -81,6 +84,26 @@ fn main() -> heliswim::Result<()> {
     }
     if let Some(v) = env("OVERLAP") {
         s.fast.overlap = v;
+    }
+    // COARSE=0: the Schwarz blocks alone (no coarse level); COARSE=n: at
+    // most n aggregates.
+    if let Some(v) = env("COARSE") {
+        s.fast.coarse.max_aggregates = v as usize;
+    }
+    if let Some(v) = env("MESH") {
+        s = swimmer::scene(
+            &p.swimmer,
+            &heliswim::hydro::bem::swimmer::MeshOptions {
+                refine: v,
+                ..p.mesh
+            },
+            p.channel.as_ref(),
+            0.0,
+        )
+        .map(|mut t| {
+            t.fast = s.fast;
+            t
+        })?;
     }
     s.solver = Solver::Hmatrix;
     if std::env::var("PARTS").is_ok() {

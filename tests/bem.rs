@@ -211,6 +211,39 @@ fn fast_solve_of_the_minicell_in_its_channel_matches_the_dense_lu() {
 }
 
 #[test]
+#[ignore = "slow tier (scripts/test-all runs it): fast solves of 12,213 and 49,086 unknowns, ~35 s"]
+fn the_coarse_level_keeps_gmres_iterations_from_growing_with_the_mesh() {
+    // Issue #43's first line: the E. coli minicell in free space at mesh 1
+    // and mesh 2 (12,213 and 49,086 unknowns, 12 unit motions, GMRES to
+    // 1e-5): iterations within 1.5× of each other with the two-level
+    // preconditioner (measured 7 and 10), where the Schwarz blocks alone
+    // take more than twice as many at the finer mesh (measured 14 and 32).
+    use heliswim::hydro::bem::fast::Solver;
+    let p = common::preset_problem("e-coli-minicell");
+    let iterations = |refine: f64, coarse: bool| {
+        let mut mesh = p.mesh;
+        mesh.refine = refine;
+        let mut s = heliswim::hydro::bem::swimmer::scene(&p.swimmer, &mesh, None, 0.0).unwrap();
+        s.solver = Solver::Hmatrix;
+        if !coarse {
+            s.fast.coarse.max_aggregates = 0;
+        }
+        let st = s
+            .resistance_stats(&[Role::Body, Role::Tail], p.viscosity)
+            .unwrap()
+            .fast
+            .expect("the fast solve ran");
+        assert_eq!(st.aggregates > 0, coarse, "{st:?}");
+        st.gmres.iterations as f64
+    };
+    let (a, b) = (iterations(1.0, true), iterations(2.0, true));
+    assert!(b <= 1.5 * a, "two-level: {a} and {b} iterations");
+    let (c, d) = (iterations(1.0, false), iterations(2.0, false));
+    assert!(d > 2.0 * c, "blocks alone: {c} and {d} iterations");
+    assert!(a < c && b < d, "{a} < {c}, {b} < {d}");
+}
+
+#[test]
 fn bad_meshes_and_channels_are_clear_errors() {
     let p = common::preset_problem("base-case");
     let coarse = MeshOptions {

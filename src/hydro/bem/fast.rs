@@ -1,15 +1,26 @@
 //! The fast solve of a large boundary-integral system: the single-layer
 //! matrix as an H-matrix ([`super::hmatrix`]), GMRES ([`super::gmres`]) and a
-//! restricted additive Schwarz preconditioner (Cai & Sarkis, *SIAM J. Sci.
-//! Comput.* 21, 792, 1999) whose blocks are clusters of panels grown by an
-//! overlap of a few panel sizes.
+//! two-level preconditioner ([`TwoLevel`]): restricted additive Schwarz
+//! (Cai & Sarkis, *SIAM J. Sci. Comput.* 21, 792, 1999) on clusters of
+//! panels grown by an overlap of a few panel sizes, then a coarse
+//! correction on aggregates of a few panels ([`Coarse`]).
 //!
 //! Why overlap: a first-kind single-layer system couples each panel most
 //! strongly to its neighbours, and a cluster's edge panels feel the panels
 //! across the edge as much as their own cluster. Measured on the E. coli
 //! minicell in its channel (12,636 unknowns, GMRES to 1e-5): block-Jacobi on
-//! disjoint clusters needs 97 iterations, a two-level (coarse constant
-//! densities) variant barely fewer; overlapping by 4 panel sizes, 20–23.
+//! disjoint clusters needs 97 iterations; overlapping by 4 panel sizes, 20–23.
+//!
+//! Why a coarse level: the blocks alone leave the densities that vary on
+//! scales larger than a block to the Krylov method, and their share grows
+//! with the mesh. The E. coli minicell in free space (GMRES to 1e-5) took
+//! 14, 32 and 60 iterations at 12,213, 49,086 and 110,073 unknowns with the
+//! blocks alone, 7, 10 and 11 with the coarse level (its aggregated
+//! operator taken from the H-matrix's own blocks, [`HMatrix::coarse`]).
+//! The coarse level is capped ([`super::plan::COARSE_MAX_AGGREGATES`]):
+//! past ~50,000 unknowns its aggregates grow and the iterations with them
+//! (25 at 196,377, 60 at 248,256 unknowns): a multilevel coarse space is
+//! what would bound them there (`docs/numerics/performance-notes.md`).
 //!
 //! Memory grows like the near field (a fixed number of neighbours per
 //! panel) plus the compressed far field (`N log N`), instead of `N²`; time
@@ -79,6 +90,18 @@ pub struct FastOptions {
     /// Overlap: a panel joins a cluster's block if it lies within this
     /// many panel sizes (of the cluster's panel) of one of its panels.
     pub overlap: f64,
+    /// The coarse level of the two-level preconditioner ([`TwoLevel`]).
+    pub coarse: CoarseOptions,
+}
+
+/// The coarse level: aggregates of panels, one constant force density each.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct CoarseOptions {
+    /// Most aggregates (the coarse matrix has `3 ×` as many rows); 0: no
+    /// coarse level (the Schwarz blocks alone).
+    pub max_aggregates: usize,
+    /// Fewest panels per aggregate.
+    pub min_panels: usize,
 }
 
 impl Default for FastOptions {
@@ -99,6 +122,10 @@ impl Default for FastOptions {
             },
             schwarz_leaf: 256,
             overlap: 4.0,
+            coarse: CoarseOptions {
+                max_aggregates: super::plan::COARSE_MAX_AGGREGATES,
+                min_panels: super::plan::COARSE_MIN_PANELS,
+            },
         }
     }
 }
@@ -114,6 +141,10 @@ pub struct FastStats {
     pub schwarz_blocks: usize,
     /// Bytes of their LU factors (single precision).
     pub schwarz_bytes: u64,
+    /// Aggregates of the coarse level (0 without one).
+    pub aggregates: usize,
+    /// Bytes of its LU factors (single precision).
+    pub coarse_bytes: u64,
     /// Seconds building the H-matrix.
     pub seconds_hmatrix: f64,
     /// Seconds assembling and factoring the Schwarz blocks.
@@ -170,6 +201,7 @@ impl Schwarz {
         use faer::linalg::lu::partial_pivoting::factor;
         let points: Vec<_> = panels.iter().map(|p| p.point).collect();
         let tree = ClusterTree::new(&points, leaf);
+        let largest = panels.iter().map(|p| p.size).fold(0.0, f64::max);
         let blocks = tree
             .leaves()
             .par_iter()
@@ -177,7 +209,7 @@ impl Schwarz {
                 crate::zeroupper();
                 let c = &tree.nodes[l];
                 let own = &tree.perm[c.start..c.end];
-                let reach = overlap * own.iter().map(|&i| panels[i].size).fold(0.0, f64::max);
+                let reach = overlap * largest;
                 let mut set: Vec<usize> = own.to_vec();
                 let mine: std::collections::HashSet<usize> = own.iter().copied().collect();
                 for (j, q) in points.iter().enumerate() {
@@ -186,10 +218,9 @@ impl Schwarz {
                     {
                         continue;
                     }
-                    if own
-                        .iter()
-                        .any(|&i| (points[i] - q).norm() <= overlap * panels[i].size)
-                    {
+                    if own.iter().any(|&i| {
+                        (points[i] - q).norm() <= overlap * panels[i].size.max(panels[j].size)
+                    }) {
                         set.push(j);
                     }
                 }
@@ -278,12 +309,152 @@ impl Preconditioner for Schwarz {
     }
 }
 
+/// The coarse level of [`TwoLevel`]: the aggregates, the area weights and
+/// the LU of the aggregated operator `A_c = R A P` ([`HMatrix::coarse`]).
+pub struct Coarse {
+    agg: Vec<usize>,
+    weight: Vec<f64>,
+    n_agg: usize,
+    lu: super::mixed::Lu32,
+}
+
+impl Coarse {
+    /// Aggregates of `panels` (`group[i]`: the surface of panel `i`; an
+    /// aggregate never spans two surfaces): the leaves of a cluster tree
+    /// of at least `min_panels` panels and at most about `max_aggregates`
+    /// leaves, split by surface; their operator from `h`, LU-factored in
+    /// double precision.
+    pub fn new(
+        h: &HMatrix,
+        panels: &[&Panel],
+        group: &[usize],
+        opts: &CoarseOptions,
+    ) -> Result<Self> {
+        let n = panels.len();
+        let leaf = super::plan::coarse_leaf(n, opts.max_aggregates, opts.min_panels);
+        let points: Vec<_> = panels.iter().map(|p| p.point).collect();
+        let tree = ClusterTree::new(&points, leaf);
+        // Numbered along the tree (the H-matrix's cluster order: the same
+        // bisection), so that an H-matrix block meets a contiguous range of
+        // them ([`HMatrix::coarse`]).
+        let mut agg = vec![0usize; n];
+        let mut n_agg = 0;
+        for l in tree.leaves() {
+            let c = &tree.nodes[l];
+            let mut ids: Vec<(usize, usize)> = Vec::new();
+            for &i in &tree.perm[c.start..c.end] {
+                agg[i] = match ids.iter().find(|x| x.0 == group[i]) {
+                    Some(x) => x.1,
+                    None => {
+                        ids.push((group[i], n_agg));
+                        n_agg += 1;
+                        n_agg - 1
+                    }
+                };
+            }
+        }
+        let mut area = vec![0.0; n_agg];
+        for (i, p) in panels.iter().enumerate() {
+            area[agg[i]] += p.area;
+        }
+        let weight: Vec<f64> = panels
+            .iter()
+            .enumerate()
+            .map(|(i, p)| p.area / area[agg[i]])
+            .collect();
+        let lu = super::mixed::Lu32::factor(h.coarse(&agg, &weight, n_agg))
+            .map_err(|e| Error::Singular(format!("the coarse level of the fast solve: {e}")))?;
+        Ok(Coarse {
+            agg,
+            weight,
+            n_agg,
+            lu,
+        })
+    }
+
+    /// Aggregates.
+    pub fn aggregates(&self) -> usize {
+        self.n_agg
+    }
+
+    /// `x += P A_c⁻¹ R r`.
+    fn correct(&self, r: MatRef<'_, f64>, mut x: MatMut<'_, f64>) {
+        let k = r.ncols();
+        let mut rc = Mat::<f64>::zeros(3 * self.n_agg, k);
+        for c in 0..k {
+            for (i, (&a, &w)) in self.agg.iter().zip(&self.weight).enumerate() {
+                for d in 0..3 {
+                    rc[(3 * a + d, c)] += w * r[(3 * i + d, c)];
+                }
+            }
+        }
+        let mut rc = super::mixed::to_f32(rc.as_ref());
+        self.lu.solve_in_place(rc.as_mut());
+        for c in 0..k {
+            for (i, &a) in self.agg.iter().enumerate() {
+                for d in 0..3 {
+                    x[(3 * i + d, c)] += rc[(3 * a + d, c)] as f64;
+                }
+            }
+        }
+    }
+}
+
+/// The two-level preconditioner: the Schwarz blocks ([`Schwarz`]) for what
+/// varies on the scale of a few panels, and a coarse level of aggregated
+/// panels ([`Coarse`]) for what varies on the scale of the bodies. The
+/// Schwarz blocks alone mis-scale smooth densities by the ratio of the
+/// body to a block (a first-kind operator's local inverse is not its global
+/// one), so their iterations grow with the mesh; the coarse correction
+/// removes that part (two-level Schwarz for first-kind integral
+/// equations: Hiptmair & Stephan; Tran & Stephan, *Appl. Anal.* 1996).
+pub struct TwoLevel<'a> {
+    op: &'a HMatrix,
+    local: Schwarz,
+    coarse: Option<Coarse>,
+}
+
+impl<'a> TwoLevel<'a> {
+    /// The preconditioner of `op` from its parts (`coarse`: `None` for
+    /// the Schwarz blocks alone).
+    pub fn new(op: &'a HMatrix, local: Schwarz, coarse: Option<Coarse>) -> Self {
+        TwoLevel { op, local, coarse }
+    }
+}
+
+impl Preconditioner for TwoLevel<'_> {
+    /// The local solves, then the coarse correction of the residual they
+    /// leave: `x₁ = S r`, `x = x₁ + P A_c⁻¹ R (r − A x₁)` — one more
+    /// product with `A` per application. Measured on the E. coli minicell
+    /// in free space at 49,086 unknowns (GMRES to 1e-5): 14 iterations, against 16
+    /// with the coarse correction first and 22 with the two added
+    /// (`S + P A_c⁻¹ R`, no extra product), 33 with the blocks alone.
+    fn solve(&self, mut x: MatMut<'_, f64>) {
+        use super::gmres::Operator;
+        let Some(coarse) = self.coarse.as_ref() else {
+            return self.local.solve(x);
+        };
+        let r = x.to_owned();
+        self.local.solve(x.as_mut());
+        let mut left = Mat::<f64>::zeros(x.nrows(), x.ncols());
+        self.op.apply(x.as_ref(), left.as_mut());
+        crate::zeroupper();
+        for c in 0..left.ncols() {
+            for i in 0..left.nrows() {
+                left[(i, c)] = r[(i, c)] - left[(i, c)];
+            }
+        }
+        coarse.correct(left.as_ref(), x);
+    }
+}
+
 /// Solve `A X = B` for the single-layer matrix `A` of `panels` (unit
 /// viscosity, the dense assembly's entries) the fast way, within `budget`
 /// bytes for the H-matrix and the preconditioner.
 pub fn solve<K: Kernel>(
     kernel: &K,
     panels: &[&Panel],
+    group: &[usize],
     b: MatRef<'_, f64>,
     opts: &FastOptions,
     budget: u64,
@@ -294,15 +465,22 @@ pub fn solve<K: Kernel>(
     let h = HMatrix::with_budget(kernel, panels, &opts.h, budget)?;
     let seconds_hmatrix = t.elapsed().as_secs_f64();
     let t = std::time::Instant::now();
-    let pre = Schwarz::new(&h, panels, opts.schwarz_leaf, opts.overlap);
-    let (schwarz_blocks, schwarz_bytes) = pre.size();
+    let local = Schwarz::new(&h, panels, opts.schwarz_leaf, opts.overlap);
+    let (schwarz_blocks, schwarz_bytes) = local.size();
+    let coarse = match opts.coarse.max_aggregates {
+        0 => None,
+        _ => Some(Coarse::new(&h, panels, group, &opts.coarse)?),
+    };
+    let aggregates = coarse.as_ref().map_or(0, Coarse::aggregates);
+    let pre = TwoLevel::new(&h, local, coarse);
     let hb = h.stats().bytes;
-    if hb.saturating_add(schwarz_bytes) > budget {
+    let pre_bytes = schwarz_bytes + 4 * (3 * aggregates as u64).pow(2);
+    if hb.saturating_add(pre_bytes) > budget {
         return Err(Error::TooLarge(format!(
             "the fast boundary-integral solve needs {} (H-matrix {}, preconditioner {}), above the limit of {}",
-            human_bytes(hb + schwarz_bytes),
+            human_bytes(hb + pre_bytes),
             human_bytes(hb),
-            human_bytes(schwarz_bytes),
+            human_bytes(pre_bytes),
             human_bytes(budget)
         )));
     }
@@ -325,6 +503,8 @@ pub fn solve<K: Kernel>(
             gmres: st,
             schwarz_blocks,
             schwarz_bytes,
+            aggregates,
+            coarse_bytes: 4 * (3 * aggregates as u64).pow(2),
             seconds_hmatrix,
             seconds_preconditioner,
             seconds_gmres: t.elapsed().as_secs_f64(),

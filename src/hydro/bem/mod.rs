@@ -93,6 +93,16 @@ impl Surface {
         }
     }
 
+    /// All panels of `surfaces` in the assembly's order, and the index of
+    /// the surface of each.
+    pub fn flatten<'a>(surfaces: &[&'a Surface]) -> (Vec<&'a Panel>, Vec<usize>) {
+        surfaces
+            .iter()
+            .enumerate()
+            .flat_map(|(k, s)| s.panels.iter().map(move |p| (p, k)))
+            .unzip()
+    }
+
     /// Panels on open channel walls among `surfaces` (see [`Surface::sealed`]).
     pub fn open_wall(surfaces: &[&Surface]) -> usize {
         surfaces
@@ -471,8 +481,15 @@ pub fn resistance_solved<K: Kernel>(
         }
     }
     let (sol, stats, method) = if is_fast {
-        let panels: Vec<&Panel> = surfaces.iter().flat_map(|s| s.panels.iter()).collect();
-        let (x, st) = fast::solve(kernel, &panels, rhs.as_ref(), options, plan::limit().0)?;
+        let (panels, group) = Surface::flatten(surfaces);
+        let (x, st) = fast::solve(
+            kernel,
+            &panels,
+            &group,
+            rhs.as_ref(),
+            options,
+            plan::limit().0,
+        )?;
         (x, Some(st), Solved::Hmatrix)
     } else if solver.is_mixed() {
         let (a, a32) = assemble_with_single(kernel, surfaces);
@@ -629,8 +646,16 @@ pub fn densities_solved<K: Kernel>(
     let n3 = 3 * n;
     let mut rhs = motion_rhs(surfaces, motions, n3);
     let sol = if solver.is_fast(n, wall) {
-        let panels: Vec<&Panel> = surfaces.iter().flat_map(|s| s.panels.iter()).collect();
-        fast::solve(kernel, &panels, rhs.as_ref(), options, plan::limit().0)?.0
+        let (panels, group) = Surface::flatten(surfaces);
+        fast::solve(
+            kernel,
+            &panels,
+            &group,
+            rhs.as_ref(),
+            options,
+            plan::limit().0,
+        )?
+        .0
     } else {
         let (a, a32) = assemble_with_single(kernel, surfaces);
         mixed::solve_dense_with(a, a32, &mut rhs)?;

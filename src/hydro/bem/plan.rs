@@ -120,6 +120,64 @@ pub struct ResourcePlan {
 /// C. crescentus, 5,547 panels: 5.6, 12.4, 11.3 kB).
 pub const FAST_BYTES_PER_PANEL: [u64; 3] = [14_000, 34_000, 32_000];
 
+/// Most aggregates of the fast solve's coarse level
+/// ([`super::fast::Coarse`]): its single-precision LU holds
+/// `4 (3 × 4096)²` bytes = 604 MB at most and takes 5–6 s to factor on the
+/// two cores of the AMD EPYC VM. Fewer aggregates take more GMRES
+/// iterations: the E. coli minicell in free space at 49,086 unknowns
+/// needs 10, 14, 18 and 20 with 4,109, 2,064, 1,042 and 528 aggregates
+/// (`docs/numerics/performance-notes.md`).
+pub const COARSE_MAX_AGGREGATES: usize = 4096;
+
+/// Fewest panels per aggregate of the coarse level: four, a 2 × 2 patch
+/// of a structured mesh (measured as above: 7 and 10 iterations at 12,213
+/// and 49,086 unknowns with four, 8 and 14 with eight).
+pub const COARSE_MIN_PANELS: usize = 4;
+
+/// Panels per leaf of the cluster tree whose leaves are the coarse
+/// level's aggregates for `panels` panels: at least `min_panels`, and
+/// enough that the median bisection stops at no more than `max_aggregates`
+/// leaves (the largest power of two not above it; a leaf split by surface
+/// adds one aggregate per extra surface it meets).
+pub fn coarse_leaf(panels: usize, max_aggregates: usize, min_panels: usize) -> usize {
+    let levels = max_aggregates.max(1).ilog2();
+    panels.div_ceil(1usize << levels).max(min_panels).max(1)
+}
+
+/// Bytes of the coarse level of the fast solve of `panels` panels with the
+/// default [`COARSE_MAX_AGGREGATES`] and [`COARSE_MIN_PANELS`]: its
+/// single-precision matrix (factored in place) and, while it is summed,
+/// the blocks' pieces (at most as much again): `8 (3 a)²` for `a`
+/// aggregates.
+pub fn coarse_bytes(panels: usize) -> u64 {
+    let leaf = coarse_leaf(panels, COARSE_MAX_AGGREGATES, COARSE_MIN_PANELS);
+    // A median bisection to leaves of at most `leaf` panels makes at most
+    // the next power of two of `panels / leaf` leaves.
+    let a = panels.div_ceil(leaf).next_power_of_two() as u64;
+    8u64.saturating_mul(3 * a).saturating_mul(3 * a)
+}
+
+#[cfg(test)]
+mod coarse_tests {
+    use super::*;
+
+    /// The leaf size keeps the aggregates at or below the cap and at or
+    /// above the floor: 4,071 panels (the minicell at mesh 1) in leaves of
+    /// 4 (1,024 leaves), 16,362 (mesh 2) of 4 (4,096), 82,752 (mesh 4.5)
+    /// of 21 (4,096 leaves of 20–21).
+    #[test]
+    fn aggregates_stay_between_their_floor_and_cap() {
+        assert_eq!(coarse_leaf(4071, 4096, 4), 4);
+        assert_eq!(coarse_leaf(16362, 4096, 4), 4);
+        assert_eq!(coarse_leaf(82752, 4096, 4), 21);
+        assert_eq!(coarse_leaf(82752, 5000, 4), 21);
+        assert_eq!(coarse_leaf(10, 0, 0), 10);
+        // The plan counts 4,096 aggregates at most: 8 (3 × 4096)² bytes.
+        assert_eq!(coarse_bytes(82752), 8 * 12288 * 12288);
+        assert_eq!(coarse_bytes(4071), 8 * 3072 * 3072);
+    }
+}
+
 /// Krylov vectors the fast solve's GMRES keeps per right-hand side and
 /// unknown at most (basis, preconditioned basis and work vectors at its
 /// restart length).
@@ -186,7 +244,8 @@ impl ResourcePlan {
         let [near, far, schwarz] = FAST_BYTES_PER_PANEL;
         let growth = ((n.max(64) as f64 / 32.0).log2() / (4212.0f64 / 32.0).log2()).max(1.0);
         let per = near as f64 + far as f64 * growth + schwarz as f64;
-        let matrix_bytes = (n as f64 * per).min(u64::MAX as f64) as u64;
+        let matrix_bytes =
+            ((n as f64 * per).min(u64::MAX as f64) as u64).saturating_add(coarse_bytes(n as usize));
         let rhs_bytes = unknowns
             .saturating_mul(rhs as u64)
             .saturating_mul(FAST_KRYLOV_VECTORS)
@@ -300,12 +359,17 @@ mod tests {
         assert_eq!(huge.memory_bytes, u64::MAX);
         let huge = ResourcePlan::hierarchical([usize::MAX, usize::MAX, 1], 12);
         assert_eq!(huge.memory_bytes, u64::MAX);
-        // The fast plan grows like N (log N), the dense one like N².
+        // The fast plan's H-matrix and blocks grow like N (log N), the
+        // dense one like N²; its coarse level like N² up to its cap (4 ×
+        // 4,096 panels), then not at all.
         let (a, b) = (
             ResourcePlan::hierarchical([1000, 3000, 200], 12),
             ResourcePlan::hierarchical([2000, 6000, 400], 12),
         );
-        let ratio = b.matrix_bytes as f64 / a.matrix_bytes as f64;
+        assert_eq!(coarse_bytes(8400), 4 * coarse_bytes(4200));
+        assert_eq!(coarse_bytes(40_000), coarse_bytes(80_000));
+        let ratio = (b.matrix_bytes - coarse_bytes(8400)) as f64
+            / (a.matrix_bytes - coarse_bytes(4200)) as f64;
         assert!(ratio > 2.0 && ratio < 2.3, "{ratio}");
     }
 }

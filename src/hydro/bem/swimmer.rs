@@ -691,7 +691,7 @@ impl BemModel {
             seconds: t.elapsed().as_secs_f64(),
             channel: channel.copied(),
             memory_bytes: match &fast {
-                Some(f) => f.hmatrix.bytes + f.schwarz_bytes,
+                Some(f) => f.hmatrix.bytes + f.schwarz_bytes + f.coarse_bytes,
                 None => plan(swimmer, mesh, channel)?.memory_bytes,
             },
             fast,
