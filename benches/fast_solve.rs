@@ -61,7 +61,7 @@ fn benches(c: &mut Criterion) {
         g.bench_function(format!("hmatrix/{refine}"), |b| {
             b.iter(|| black_box(HMatrix::new(&Oseen, &panels, &opts.h)))
         });
-        let blocks = || Schwarz::new(&h, &panels, opts.schwarz_leaf, opts.overlap);
+        let blocks = || Schwarz::new(&h, &panels, opts.schwarz_leaf, opts.overlap).unwrap();
         g.bench_function(format!("setup_blocks/{refine}"), |b| {
             b.iter(|| black_box(blocks()))
         });

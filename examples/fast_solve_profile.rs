@@ -115,7 +115,7 @@ fn main() -> heliswim::Result<()> {
             &panels,
             s.fast.schwarz_leaf,
             s.fast.overlap,
-        );
+        )?;
         let n = 3 * panels.len();
         let x = faer::Mat::from_fn(n, 12, |i, c| ((i + 7 * c) as f64).sin());
         let mut y = faer::Mat::<f64>::zeros(n, 12);

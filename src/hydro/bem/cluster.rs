@@ -85,6 +85,26 @@ impl ClusterTree {
     }
 }
 
+impl ClusterTree {
+    /// Call `visit` with every point (original index) of the leaves whose
+    /// bounding box meets the box `[lo, hi]`: the candidates near a region,
+    /// found in `O(log N + k)` instead of a scan of all the points (the
+    /// caller applies its exact test to them).
+    pub fn visit_box(&self, lo: &Vector3<f64>, hi: &Vector3<f64>, mut visit: impl FnMut(usize)) {
+        let mut stack = vec![0usize];
+        while let Some(i) = stack.pop() {
+            let c = &self.nodes[i];
+            if (0..3).any(|k| c.hi[k] < lo[k] || c.lo[k] > hi[k]) {
+                continue;
+            }
+            match c.children {
+                Some([a, b]) => stack.extend([a, b]),
+                None => self.perm[c.start..c.end].iter().for_each(|&j| visit(j)),
+            }
+        }
+    }
+}
+
 fn bbox(points: &[Vector3<f64>], idx: &[usize]) -> (Vector3<f64>, Vector3<f64>) {
     let mut lo = Vector3::repeat(f64::INFINITY);
     let mut hi = Vector3::repeat(f64::NEG_INFINITY);
@@ -130,6 +150,27 @@ fn build(
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    /// The candidates of a box query hold every point inside the box (the
+    /// brute-force answer) and come from its neighbourhood only.
+    #[test]
+    fn a_box_query_finds_every_point_inside() {
+        let points: Vec<Vector3<f64>> = (0..2000)
+            .map(|i| {
+                let t = i as f64;
+                Vector3::new((t * 0.37).sin(), (t * 0.71).cos(), (t * 0.13).sin() * 2.0)
+            })
+            .collect();
+        let tree = ClusterTree::new(&points, 16);
+        let (lo, hi) = (Vector3::new(-0.2, -0.1, -0.5), Vector3::new(0.3, 0.4, 0.1));
+        let inside = |p: &Vector3<f64>| (0..3).all(|k| p[k] >= lo[k] && p[k] <= hi[k]);
+        let mut found = Vec::new();
+        tree.visit_box(&lo, &hi, |j| found.push(j));
+        let exact: Vec<usize> = (0..points.len()).filter(|&j| inside(&points[j])).collect();
+        assert!(!exact.is_empty());
+        assert!(exact.iter().all(|j| found.contains(j)));
+        assert!(found.len() < points.len() / 2, "{} candidates", found.len());
+    }
 
     #[test]
     fn tree_partitions_points_into_leaves_of_bounded_size() {

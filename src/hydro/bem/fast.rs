@@ -186,19 +186,15 @@ struct LocalBlock {
     idx: Vec<usize>,
     /// How many of them are owned.
     own: usize,
-    /// LU factors (in place) and the row permutation.
-    lu: Mat<f32>,
-    perm: Vec<usize>,
-    perm_inv: Vec<usize>,
+    /// LU factors.
+    lu: super::mixed::Lu32,
 }
 
 impl Schwarz {
     /// Blocks of `panels`: clusters of at most `leaf` panels, each grown by
     /// the panels within `overlap` panel sizes of one of its panels, with
     /// their entries from `h`.
-    pub fn new(h: &HMatrix, panels: &[&Panel], leaf: usize, overlap: f64) -> Self {
-        use faer::dyn_stack::{MemBuffer, MemStack};
-        use faer::linalg::lu::partial_pivoting::factor;
+    pub fn new(h: &HMatrix, panels: &[&Panel], leaf: usize, overlap: f64) -> Result<Self> {
         let points: Vec<_> = panels.iter().map(|p| p.point).collect();
         let tree = ClusterTree::new(&points, leaf);
         let largest = panels.iter().map(|p| p.size).fold(0.0, f64::max);
@@ -212,10 +208,15 @@ impl Schwarz {
                 let reach = overlap * largest;
                 let mut set: Vec<usize> = own.to_vec();
                 let mine: std::collections::HashSet<usize> = own.iter().copied().collect();
-                for (j, q) in points.iter().enumerate() {
-                    if mine.contains(&j)
-                        || (0..3).any(|k| q[k] < c.lo[k] - reach || q[k] > c.hi[k] + reach)
-                    {
+                // The candidates from the tree (a scan of every point for
+                // every block was `N²/256`), in index order as before.
+                let r = nalgebra::Vector3::repeat(reach);
+                let mut near = Vec::new();
+                tree.visit_box(&(c.lo - r), &(c.hi + r), |j| near.push(j));
+                near.sort_unstable();
+                for j in near {
+                    let q = &points[j];
+                    if mine.contains(&j) {
                         continue;
                     }
                     if own.iter().any(|&i| {
@@ -224,36 +225,23 @@ impl Schwarz {
                         set.push(j);
                     }
                 }
-                let mut lu = h.submatrix(&set);
-                let n = lu.nrows();
-                let (mut perm, mut perm_inv) = (vec![0usize; n], vec![0usize; n]);
-                let mut mem = MemBuffer::new(factor::lu_in_place_scratch::<usize, f32>(
-                    n,
-                    n,
-                    faer::Par::Seq,
-                    Default::default(),
-                ));
-                factor::lu_in_place(
-                    lu.as_mut(),
-                    &mut perm,
-                    &mut perm_inv,
-                    faer::Par::Seq,
-                    MemStack::new(&mut mem),
-                    Default::default(),
-                );
-                LocalBlock {
+                // Only an exactly singular block (a zero pivot: coincident
+                // panels, which `check_overlap` refuses before) is refused;
+                // a preconditioner's block needs no more. Sequential
+                // inside: the blocks are factored in parallel.
+                let a = h.submatrix(&set);
+                let lu = crate::parallel::sequential(|| super::mixed::Lu32::factor_with(a, 0.0))?;
+                Ok(LocalBlock {
                     idx: set
                         .iter()
                         .flat_map(|&i| [3 * i, 3 * i + 1, 3 * i + 2])
                         .collect(),
                     own: 3 * own.len(),
                     lu,
-                    perm,
-                    perm_inv,
-                }
+                })
             })
-            .collect();
-        Schwarz { blocks }
+            .collect::<Result<_>>()?;
+        Ok(Schwarz { blocks })
     }
 
     /// Blocks and the bytes of their factors.
@@ -269,8 +257,6 @@ impl Schwarz {
 
 impl Preconditioner for Schwarz {
     fn solve(&self, mut x: MatMut<'_, f64>) {
-        use faer::dyn_stack::{MemBuffer, MemStack};
-        use faer::linalg::lu::partial_pivoting::solve;
         let k = x.ncols();
         let xr = x.as_ref();
         let parts: Vec<Mat<f32>> = self
@@ -279,22 +265,7 @@ impl Preconditioner for Schwarz {
             .map(|b| {
                 let n = b.idx.len();
                 let mut r = Mat::from_fn(n, k, |i, c| xr[(b.idx[i], c)] as f32);
-                let mut mem = MemBuffer::new(solve::solve_in_place_scratch::<usize, f32>(
-                    n,
-                    k,
-                    faer::Par::Seq,
-                ));
-                let p = faer::perm::PermRef::new_checked(&b.perm, &b.perm_inv, n);
-                solve::solve_in_place_with_conj(
-                    b.lu.as_ref(),
-                    b.lu.as_ref(),
-                    p,
-                    faer::Conj::No,
-                    r.as_mut(),
-                    faer::Par::Seq,
-                    MemStack::new(&mut mem),
-                );
-                crate::zeroupper();
+                b.lu.solve_in_place(r.as_mut());
                 r
             })
             .collect();
@@ -323,7 +294,10 @@ impl Coarse {
     /// aggregate never spans two surfaces): the leaves of a cluster tree
     /// of at least `min_panels` panels and at most about `max_aggregates`
     /// leaves, split by surface; their operator from `h`, LU-factored in
-    /// double precision.
+    /// single precision. Only an exactly singular coarse matrix is refused
+    /// (a zero pivot): on a graded mesh the aggregates' sizes, and with them
+    /// the pivots, span orders of magnitude, and GMRES corrects what a
+    /// rough preconditioner leaves.
     pub fn new(
         h: &HMatrix,
         panels: &[&Panel],
@@ -362,7 +336,7 @@ impl Coarse {
             .enumerate()
             .map(|(i, p)| p.area / area[agg[i]])
             .collect();
-        let lu = super::mixed::Lu32::factor(h.coarse(&agg, &weight, n_agg))
+        let lu = super::mixed::Lu32::factor_with(h.coarse(&agg, &weight, n_agg), 0.0)
             .map_err(|e| Error::Singular(format!("the coarse level of the fast solve: {e}")))?;
         Ok(Coarse {
             agg,
@@ -465,7 +439,7 @@ pub fn solve<K: Kernel>(
     let h = HMatrix::with_budget(kernel, panels, &opts.h, budget)?;
     let seconds_hmatrix = t.elapsed().as_secs_f64();
     let t = std::time::Instant::now();
-    let local = Schwarz::new(&h, panels, opts.schwarz_leaf, opts.overlap);
+    let local = Schwarz::new(&h, panels, opts.schwarz_leaf, opts.overlap)?;
     let (schwarz_blocks, schwarz_bytes) = local.size();
     let coarse = match opts.coarse.max_aggregates {
         0 => None,

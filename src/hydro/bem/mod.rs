@@ -293,42 +293,18 @@ pub fn assemble_block_into<K: Kernel>(
 }
 
 /// Solve `A X = B` in place: `A` is overwritten by its LU factors (no copy:
-/// the matrix is the largest object in memory), `B` by the solution.
+/// the matrix is the largest object in memory), `B` by the solution; by the
+/// one LU wrapper ([`mixed::Lu`], double precision), refusing a pivot ratio
+/// of 1e-13 or below (a singular system: coincident panels).
 pub fn solve_in_place(a: &mut Mat<f64>, b: &mut Mat<f64>) -> Result<()> {
-    use faer::dyn_stack::{MemBuffer, MemStack};
-    use faer::linalg::lu::partial_pivoting::{factor, solve};
-    let n = a.nrows();
-    let par = crate::parallel::dense();
-    let mut perm = vec![0usize; n];
-    let mut perm_inv = vec![0usize; n];
-    let mut mem = MemBuffer::new(
-        factor::lu_in_place_scratch::<usize, f64>(n, n, par, Default::default()).or(
-            solve::solve_in_place_scratch::<usize, f64>(n, b.ncols(), par),
-        ),
-    );
-    let stack = MemStack::new(&mut mem);
-    let (_, p) = factor::lu_in_place(
-        a.as_mut(),
-        &mut perm,
-        &mut perm_inv,
-        par,
-        stack,
-        Default::default(),
-    );
-    // A zero pivot means a singular system (e.g. coincident panels).
-    let dmin = (0..n)
-        .map(|i| a[(i, i)].abs())
-        .fold(f64::INFINITY, f64::min);
-    let dmax = (0..n).map(|i| a[(i, i)].abs()).fold(0.0, f64::max);
-    if dmin.partial_cmp(&(1e-13 * dmax)) != Some(std::cmp::Ordering::Greater) {
-        return Err(Error::Singular(format!(
-            "boundary-integral matrix is singular (pivot ratio {:.2e}): overlapping or duplicated surfaces?",
-            dmin / dmax
-        )));
-    }
-    let lu = a.as_ref();
-    solve::solve_in_place_with_conj(lu, lu, p, faer::Conj::No, b.as_mut(), par, stack);
-    crate::zeroupper();
+    let lu =
+        mixed::Lu::<f64>::factor_with(std::mem::replace(a, Mat::new()), 1e-13).map_err(|e| {
+            Error::Singular(format!(
+                "boundary-integral matrix is singular ({e}): overlapping or duplicated surfaces?"
+            ))
+        })?;
+    lu.solve_in_place(b.as_mut());
+    *a = lu.into_matrix();
     Ok(())
 }
 
@@ -342,15 +318,25 @@ pub fn check_overlap(surfaces: &[&Surface]) -> Result<()> {
         .enumerate()
         .flat_map(|(k, s)| s.panels.iter().map(move |p| (k, p)))
         .collect();
+    // Candidates from a cluster tree: the pairs closer than a tenth of the
+    // smaller panel lie within a tenth of each one's own size (a scan of
+    // all pairs was `N²/2`: seconds at 100k panels).
+    let points: Vec<Vector3<f64>> = all.iter().map(|(_, p)| p.point).collect();
+    let tree = cluster::ClusterTree::new(&points, 32);
     let bad = all.par_iter().enumerate().find_map_any(|(i, (ki, pi))| {
-        all.iter()
-            .enumerate()
-            .skip(i + 1)
-            .find_map(|(_, (kj, pj))| {
-                let d = (pi.point - pj.point).norm();
-                (d < if ki == kj { 1e-6 } else { 0.1 } * pi.size.min(pj.size))
-                    .then(|| (surfaces[*ki].role.name(), surfaces[*kj].role.name(), d))
-            })
+        let r = Vector3::repeat(0.1 * pi.size);
+        let mut hit = None;
+        tree.visit_box(&(pi.point - r), &(pi.point + r), |j| {
+            let (kj, pj) = &all[j];
+            let d = (pi.point - pj.point).norm();
+            if j > i
+                && hit.is_none()
+                && d < if ki == kj { 1e-6 } else { 0.1 } * pi.size.min(pj.size)
+            {
+                hit = Some((surfaces[*ki].role.name(), surfaces[*kj].role.name(), d));
+            }
+        });
+        hit
     });
     match bad {
         Some((a, b, d)) => Err(Error::Singular(format!(
@@ -445,6 +431,54 @@ impl std::fmt::Display for Solved {
     }
 }
 
+/// The one driver from surfaces to densities: solve `A X = rhs` for the
+/// single-layer matrix `A` of `surfaces` (unit viscosity) by the linear
+/// solver `solver` picks for them ([`fast::Solver::is_fast`]): the fast
+/// H-matrix + GMRES solve above its threshold (its plan checked as it is
+/// built), the mixed-precision or the double-precision dense LU below (the
+/// plan checked first); overlapping surfaces refused first. Returns the
+/// solution, what the fast solve did, and which solve answered.
+pub fn solve_system<K: Kernel>(
+    kernel: &K,
+    surfaces: &[&Surface],
+    mut rhs: Mat<f64>,
+    solver: fast::Solver,
+    options: &fast::FastOptions,
+) -> Result<(Mat<f64>, Option<fast::FastStats>, Solved)> {
+    let n: usize = surfaces.iter().map(|s| s.panels.len()).sum();
+    let wall = Surface::open_wall(surfaces);
+    let is_fast = solver.is_fast(n, wall);
+    if !is_fast {
+        plan::ResourcePlan::for_solver(solver, [n - wall, 0, wall], rhs.ncols()).check()?;
+    }
+    check_overlap(surfaces)?;
+    if is_fast {
+        let (panels, group) = Surface::flatten(surfaces);
+        let (x, st) = fast::solve(
+            kernel,
+            &panels,
+            &group,
+            rhs.as_ref(),
+            options,
+            plan::limit().0,
+        )?;
+        Ok((x, Some(st), Solved::Hmatrix))
+    } else if solver.is_mixed() {
+        let (a, a32) = assemble_with_single(kernel, surfaces);
+        let steps = mixed::solve_dense_with(a, a32, &mut rhs)?;
+        let method = if steps.is_some() {
+            Solved::Mixed
+        } else {
+            Solved::Dense
+        };
+        Ok((rhs, None, method))
+    } else {
+        let mut a = assemble(kernel, surfaces);
+        solve_in_place(&mut a, &mut rhs)?;
+        Ok((rhs, None, Solved::Dense))
+    }
+}
+
 /// [`resistance_with`] by the given solver; also returns what the fast
 /// solve did, when it was used, and the name of the solve that answered
 /// ([`Solved`]).
@@ -458,12 +492,6 @@ pub fn resistance_solved<K: Kernel>(
 ) -> Result<SolvedResistance> {
     let n: usize = surfaces.iter().map(|s| s.panels.len()).sum();
     let n3 = 3 * n;
-    let wall = Surface::open_wall(surfaces);
-    let is_fast = solver.is_fast(n, wall);
-    if !is_fast {
-        plan::ResourcePlan::for_solver(solver, [n - wall, 0, wall], 6 * moving.len()).check()?;
-    }
-    check_overlap(surfaces)?;
     let m = moving.len();
     let mut offsets = vec![0];
     for s in surfaces {
@@ -480,32 +508,7 @@ pub fn resistance_solved<K: Kernel>(
             }
         }
     }
-    let (sol, stats, method) = if is_fast {
-        let (panels, group) = Surface::flatten(surfaces);
-        let (x, st) = fast::solve(
-            kernel,
-            &panels,
-            &group,
-            rhs.as_ref(),
-            options,
-            plan::limit().0,
-        )?;
-        (x, Some(st), Solved::Hmatrix)
-    } else if solver.is_mixed() {
-        let (a, a32) = assemble_with_single(kernel, surfaces);
-        let steps = mixed::solve_dense_with(a, a32, &mut rhs)?;
-        let method = if steps.is_some() {
-            Solved::Mixed
-        } else {
-            Solved::Dense
-        };
-        (rhs, None, method)
-    } else {
-        let mut a = assemble(kernel, surfaces);
-        solve_in_place(&mut a, &mut rhs)?;
-        drop(a);
-        (rhs, None, Solved::Dense)
-    };
+    let (sol, stats, method) = solve_system(kernel, surfaces, rhs, solver, options)?;
     let mut r = nalgebra::DMatrix::zeros(6 * m, 6 * m);
     for (pi, &p) in moving.iter().enumerate() {
         for col in 0..6 * m {
@@ -576,27 +579,16 @@ pub fn densities(
     densities_with(&Oseen, surfaces, motions, mu)
 }
 
-/// [`densities`] with any kernel.
+/// [`densities`] with any kernel, by the double-precision dense LU (the
+/// reference).
 pub fn densities_with<K: Kernel>(
     kernel: &K,
     surfaces: &[&Surface],
     motions: &[Option<(Vector3<f64>, Vector3<f64>)>],
     mu: f64,
 ) -> Result<Vec<Vector3<f64>>> {
-    let n: usize = surfaces.iter().map(|s| s.panels.len()).sum();
-    plan::ResourcePlan::dense([n, 0, 0], 1).check()?;
-    check_overlap(surfaces)?;
-    let mut a = assemble(kernel, surfaces);
-    let n3 = a.nrows();
-    let mut rhs = motion_rhs(surfaces, motions, n3);
-    solve_in_place(&mut a, &mut rhs)?;
-    let f: Vec<Vector3<f64>> = (0..n3 / 3)
-        .map(|j| Vector3::new(rhs[(3 * j, 0)], rhs[(3 * j + 1, 0)], rhs[(3 * j + 2, 0)]) * mu)
-        .collect();
-    if f.iter().any(|v| !v.iter().all(|x| x.is_finite())) {
-        return Err(Error::NonFinite("boundary-integral densities".into()));
-    }
-    Ok(f)
+    let options = fast::FastOptions::default();
+    densities_solved(kernel, surfaces, motions, mu, fast::Solver::Dense, &options)
 }
 
 /// The right-hand side of a rigid-motion solve: each panel's collocation
@@ -635,32 +627,8 @@ pub fn densities_solved<K: Kernel>(
     options: &fast::FastOptions,
 ) -> Result<Vec<Vector3<f64>>> {
     let n: usize = surfaces.iter().map(|s| s.panels.len()).sum();
-    let wall = Surface::open_wall(surfaces);
-    if !solver.is_fast(n, wall) && !solver.is_mixed() {
-        return densities_with(kernel, surfaces, motions, mu);
-    }
-    if !solver.is_fast(n, wall) {
-        plan::ResourcePlan::for_solver(solver, [n - wall, 0, wall], 1).check()?;
-    }
-    check_overlap(surfaces)?;
-    let n3 = 3 * n;
-    let mut rhs = motion_rhs(surfaces, motions, n3);
-    let sol = if solver.is_fast(n, wall) {
-        let (panels, group) = Surface::flatten(surfaces);
-        fast::solve(
-            kernel,
-            &panels,
-            &group,
-            rhs.as_ref(),
-            options,
-            plan::limit().0,
-        )?
-        .0
-    } else {
-        let (a, a32) = assemble_with_single(kernel, surfaces);
-        mixed::solve_dense_with(a, a32, &mut rhs)?;
-        rhs
-    };
+    let rhs = motion_rhs(surfaces, motions, 3 * n);
+    let (sol, _, _) = solve_system(kernel, surfaces, rhs, solver, options)?;
     let f: Vec<Vector3<f64>> = (0..n)
         .map(|j| Vector3::new(sol[(3 * j, 0)], sol[(3 * j + 1, 0)], sol[(3 * j + 2, 0)]) * mu)
         .collect();
