@@ -710,6 +710,14 @@ mod tests {
     use crate::hydro::bem::gmres::Operator;
     use crate::hydro::bem::{Oseen, assemble, swimmer};
 
+    /// The E. coli minicell (a long tail: a well-compressible scene) in
+    /// free space on a coarse mesh (6,786 unknowns) at tail phase 0.3.
+    fn minicell_scene() -> crate::hydro::bem::Scene {
+        let (sw, _, mut mesh, _) = swimmer::preset_swimmer("e-coli-minicell-cfd");
+        mesh.refine = 0.75;
+        swimmer::scene(&sw, &mesh, None, 0.3).unwrap()
+    }
+
     /// The aggregated operator `R A P` from the H-matrix's blocks equals
     /// the sums of the dense matrix's entries, for aggregates that are not
     /// the H-matrix's clusters (every fifth panel in turn, so each
@@ -721,12 +729,9 @@ mod tests {
     /// in single precision (the blocks' own error).
     #[test]
     fn aggregates_its_blocks_into_the_coarse_operator() {
-        let (sw, _, mut mesh, _) = swimmer::preset_swimmer("e-coli-minicell-cfd");
-        mesh.refine = 0.75;
-        let s = swimmer::scene(&sw, &mesh, None, 0.3).unwrap();
-        let refs: Vec<_> = s.surfaces.iter().collect();
+        let s = minicell_scene();
         let panels: Vec<&Panel> = s.surfaces.iter().flat_map(|x| x.panels.iter()).collect();
-        let a = assemble(&Oseen, &refs);
+        let a = assemble(&Oseen, &s.surfaces.iter().collect::<Vec<_>>());
         let (n, n_agg) = (panels.len(), 5);
         let agg: Vec<usize> = (0..n).map(|i| i % n_agg).collect();
         let mut area = vec![0.0; n_agg];
@@ -763,14 +768,9 @@ mod tests {
     /// dense entries at 1e-4 for this 6,786-unknown swimmer).
     #[test]
     fn reproduces_the_dense_operator_to_its_tolerance() {
-        // The E. coli minicell (a long tail: a well-compressible scene) in
-        // free space on a coarse mesh.
-        let (sw, _, mut mesh, _) = swimmer::preset_swimmer("e-coli-minicell-cfd");
-        mesh.refine = 0.75;
-        let s = swimmer::scene(&sw, &mesh, None, 0.3).unwrap();
-        let refs: Vec<_> = s.surfaces.iter().collect();
+        let s = minicell_scene();
         let panels: Vec<&Panel> = s.surfaces.iter().flat_map(|x| x.panels.iter()).collect();
-        let a = assemble(&Oseen, &refs);
+        let a = assemble(&Oseen, &s.surfaces.iter().collect::<Vec<_>>());
         let n = a.nrows();
         let x = Mat::from_fn(n, 3, |i, c| ((i * 7 + c * 13) as f64 * 0.61).sin());
         let yd = &a * &x;
