@@ -22,15 +22,14 @@
 //!
 //! Hand-written: no Rust crate provides H-matrices for a user kernel.
 
+use super::Kernel;
 use super::cluster::ClusterTree;
 use super::plan::human_bytes;
-use super::{Kernel, panel_integral};
 use crate::error::{Error, Result};
 use crate::geometry::mesh::Panel;
 use faer::{Mat, MatMut, MatRef};
 use nalgebra::{Matrix3, Vector3};
 use rayon::prelude::*;
-use std::f64::consts::PI;
 use std::sync::atomic::{AtomicU64, Ordering};
 
 /// How the H-matrix is built.
@@ -258,11 +257,10 @@ pub struct HStats {
     pub compression: f64,
 }
 
-const SCALE: f64 = 1.0 / (8.0 * PI);
-
-/// One 3×3 entry block: velocity at target panel `ti` due to source panel `sj`.
+/// One 3×3 entry block: velocity at target panel `ti` due to source panel
+/// `sj` (the single-layer matrix's [`super::entry`]).
 pub(super) fn entry<K: Kernel>(k: &K, panels: &[&Panel], ti: usize, sj: usize) -> Matrix3<f64> {
-    panel_integral(k, &panels[ti].point, panels[sj], ti == sj) * SCALE
+    super::entry(k, panels[ti], panels[sj], ti == sj)
 }
 
 fn dense_block<K: Kernel>(

@@ -40,7 +40,7 @@ use crate::error::{Error, Result};
 use crate::geometry::mesh::Panel;
 use faer::Mat;
 pub use kernel::{Kernel, Oseen, PlaneWall};
-use nalgebra::Vector3;
+use nalgebra::{Matrix3, Vector3};
 use rayon::prelude::*;
 use std::f64::consts::PI;
 
@@ -227,23 +227,14 @@ pub fn assemble_with_single<K: Kernel>(kernel: &K, surfaces: &[&Surface]) -> (Ma
     let n = 3 * panels.len();
     let mut a = Mat::<f64>::zeros(n, n);
     let mut a32 = Mat::<f32>::zeros(n, n);
-    let scale = 1.0 / (8.0 * PI);
-    a.par_col_chunks_mut(3)
-        .zip(a32.par_col_chunks_mut(3))
-        .enumerate()
-        .for_each(|(j, (mut cols, mut cols32))| {
-            crate::zeroupper();
-            let p = panels[j];
-            for (i, t) in panels.iter().enumerate() {
-                let k = panel_integral(kernel, &t.point, p, i == j) * scale;
-                for r in 0..3 {
-                    for c in 0..3 {
-                        cols[(3 * i + r, c)] = k[(r, c)];
-                        cols32[(3 * i + r, c)] = k[(r, c)] as f32;
-                    }
-                }
-            }
-        });
+    fill(
+        kernel,
+        &panels,
+        &panels,
+        true,
+        a.as_mut(),
+        Some(a32.as_mut()),
+    );
     (a, a32)
 }
 
@@ -271,25 +262,68 @@ pub fn assemble_block_into<K: Kernel>(
     same: bool,
     dst: faer::MatMut<'_, f64>,
 ) {
-    assert_eq!(
-        (dst.nrows(), dst.ncols()),
-        (3 * targets.len(), 3 * sources.len())
-    );
-    let scale = 1.0 / (8.0 * PI);
-    dst.par_col_chunks_mut(3)
-        .enumerate()
-        .for_each(|(j, mut cols)| {
+    fill(kernel, targets, sources, same, dst, None);
+}
+
+/// One 3×3 entry of the single-layer matrix (unit viscosity): the velocity
+/// at the collocation point of `target` due to a unit force density on
+/// `source`, `(1/8π) ∫_source G(x_target − y) dS_y` with the kernel's
+/// Green's function `G` ([`Kernel`]: Oseen tensor `I/r + r rᵀ/r³` in free
+/// space, Blake's image system above a wall), by the singular rule when
+/// `singular` (the target is the source's own collocation point). Every
+/// dense matrix, block and H-matrix entry is this.
+pub fn entry<K: Kernel>(
+    kernel: &K,
+    target: &Panel,
+    source: &Panel,
+    singular: bool,
+) -> Matrix3<f64> {
+    panel_integral(kernel, &target.point, source, singular) * (1.0 / (8.0 * PI))
+}
+
+/// The one assembly loop: `dst` (and `single`, its single-precision copy,
+/// when given) filled with the [`entry`]s of `targets × sources`, in
+/// parallel three columns (one source panel) at a time; every entry is
+/// overwritten.
+fn fill<K: Kernel>(
+    kernel: &K,
+    targets: &[&Panel],
+    sources: &[&Panel],
+    same: bool,
+    dst: faer::MatMut<'_, f64>,
+    single: Option<faer::MatMut<'_, f32>>,
+) {
+    let shape = (3 * targets.len(), 3 * sources.len());
+    assert_eq!((dst.nrows(), dst.ncols()), shape);
+    let column =
+        |j: usize, mut cols: faer::MatMut<'_, f64>, mut c32: Option<faer::MatMut<'_, f32>>| {
             crate::zeroupper();
             let p = sources[j];
             for (i, t) in targets.iter().enumerate() {
-                let k = panel_integral(kernel, &t.point, p, same && i == j) * scale;
+                let k = entry(kernel, t, p, same && i == j);
                 for r in 0..3 {
                     for c in 0..3 {
                         cols[(3 * i + r, c)] = k[(r, c)];
+                        if let Some(s) = c32.as_mut() {
+                            s[(3 * i + r, c)] = k[(r, c)] as f32;
+                        }
                     }
                 }
             }
-        });
+        };
+    match single {
+        Some(s) => {
+            assert_eq!((s.nrows(), s.ncols()), shape);
+            dst.par_col_chunks_mut(3)
+                .zip(s.par_col_chunks_mut(3))
+                .enumerate()
+                .for_each(|(j, (cols, c32))| column(j, cols, Some(c32)));
+        }
+        None => dst
+            .par_col_chunks_mut(3)
+            .enumerate()
+            .for_each(|(j, cols)| column(j, cols, None)),
+    }
 }
 
 /// Solve `A X = B` in place: `A` is overwritten by its LU factors (no copy:
