@@ -749,13 +749,20 @@ pub fn wall_resistance(
     scene.resistance(moving, mu)
 }
 
-/// `Q M Qᵀ` for a 12×12 matrix with `Q = diag(q, q, q, q)`.
+/// `Q M Qᵀ` for a 12×12 matrix with `Q = diag(q, q, q, q)`, block by
+/// block (`q M_ab qᵀ` for each 3×3 block: a quarter of the products of
+/// the full 12×12 ones, on every step of the table and boundary-integral
+/// models).
 pub fn rotate12(m: &Matrix12, q: &Matrix3<f64>) -> Matrix12 {
-    let mut big = Matrix12::zeros();
-    for k in 0..4 {
-        big.fixed_view_mut::<3, 3>(3 * k, 3 * k).copy_from(q);
+    let qt = q.transpose();
+    let mut out = Matrix12::zeros();
+    for a in 0..4 {
+        for b in 0..4 {
+            let block = q * m.fixed_view::<3, 3>(3 * a, 3 * b) * qt;
+            out.fixed_view_mut::<3, 3>(3 * a, 3 * b).copy_from(&block);
+        }
     }
-    big * m * big.transpose()
+    out
 }
 
 impl Hydrodynamics for BemModel {

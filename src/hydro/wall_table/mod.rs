@@ -47,6 +47,7 @@ pub mod columns;
 pub mod file;
 pub mod interp;
 pub mod sphere;
+mod weighted;
 
 use crate::error::{Error, Result};
 use crate::hydro::bem::PlaneWall;
@@ -56,6 +57,7 @@ use columns::{COLS, SYM, from_upper, rigid_upper};
 pub use columns::{SPIN_BASIS, resistance_on_swimmer_motions, spin_basis};
 use nalgebra::{Matrix3, UnitQuaternion, Vector3};
 use std::sync::Arc;
+use weighted::{COLS_BLOCK, D_BLOCK, SYM_BLOCK, blocked, weighted};
 
 /// Entries of one grand resistance.
 pub const ENTRIES: usize = 144;
@@ -254,7 +256,23 @@ pub struct WallTable {
     /// The last cell's combined data (`[height cell, first and last pitch
     /// line of the run, pitch cell]` and `D_{pqm}`), for the next query.
     cell: CellCache,
+    /// Every caller's built cells, shared ([`Built`]).
+    built: Built,
 }
+
+/// The cells built so far, shared by every caller of one table (the
+/// walkers of an ensemble start together and cross the same cells: each
+/// is combined once, not once per walker: for 64 walkers × 1,000 steps
+/// of the E. coli minicell the walkers' own builds were ~10 % of a
+/// profile, `docs/guide/brownian.md`), the
+/// oldest dropped first beyond [`BUILT_BYTES`] (a caller holding one keeps
+/// it alive).
+#[derive(Debug, Default)]
+struct Built(std::sync::RwLock<Vec<Arc<CellEntry>>>);
+
+/// Bytes of built cells a table keeps for its callers: 64 MB, 170 cells
+/// of a 12-roll table.
+const BUILT_BYTES: usize = 64 << 20;
 
 /// See [`WallTable::interpolate`].
 type CellCache = std::sync::Mutex<Cell>;
@@ -263,11 +281,14 @@ type CellCache = std::sync::Mutex<Cell>;
 /// combined per power of the local coordinates (`D_{pqm}`, and its rigid
 /// block sums for the derivatives), kept while the swimmer stays nearby
 /// (the last [`CELLS`] cells, so that a walker going back and forth over a
-/// cell boundary does not rebuild at each crossing). Each Brownian walker
-/// or simulator owns one, so parallel callers do not evict each other's.
+/// cell boundary does not look again at each crossing). Each Brownian
+/// walker or simulator owns one, so parallel callers do not evict each
+/// other's; the cells themselves are built once per table ([`Built`]).
 #[derive(Debug, Clone, Default)]
 pub struct Cell {
-    entries: Vec<CellEntry>,
+    /// The cells and the query count at their last use (least recently
+    /// used goes first).
+    entries: Vec<(Arc<CellEntry>, u64)>,
     /// Index of the entry the last query used.
     current: usize,
 }
@@ -278,21 +299,65 @@ pub const CELLS: usize = 8;
 #[derive(Debug, Clone)]
 struct CellEntry {
     key: [usize; 4],
-    /// `D_{pqm}`, `[(p 4 + q) n_χ + m][144]`.
+    /// `D_{pqm}`, rows `(p 4 + q) n_χ + m` of 144 entries, in blocks of
+    /// [`D_BLOCK`] ([`blocked`]).
     d: Vec<f64>,
     /// The swimmer's columns `D Q` of `d` (12×7 row-major, [`SPIN_BASIS`]),
-    /// `[(p 4 + q) n_χ + m][84]`.
+    /// rows of 84 in blocks of [`COLS_BLOCK`].
     cols: Vec<f64>,
     /// The symmetric parts of the rigid sums `Pᵀ D P` of `d` (upper
-    /// triangles, [`SYM`] entries), `[(p 4 + q) n_χ + m][21]`.
+    /// triangles, [`SYM`] entries), rows of 21 in blocks of [`SYM_BLOCK`].
     rigid: Vec<f64>,
-    /// Query count at the last use (least recently used goes first).
-    used: u64,
+}
+
+impl CellEntry {
+    fn bytes(&self) -> usize {
+        8 * (self.d.len() + self.cols.len() + self.rigid.len())
+    }
 }
 
 impl Cell {
     fn entry(&self) -> &CellEntry {
-        &self.entries[self.current]
+        &self.entries[self.current].0
+    }
+
+    /// Make `entry` the current one, in place of the least recently used
+    /// when full.
+    fn hold(&mut self, entry: Arc<CellEntry>, tick: u64) {
+        if self.entries.len() < CELLS {
+            self.entries.push((entry, tick));
+            self.current = self.entries.len() - 1;
+        } else {
+            let k = (0..CELLS)
+                .min_by_key(|&k| self.entries[k].1)
+                .expect("CELLS > 0");
+            self.entries[k] = (entry, tick);
+            self.current = k;
+        }
+    }
+}
+
+impl Built {
+    fn find(&self, key: &[usize; 4]) -> Option<Arc<CellEntry>> {
+        let list = self.0.read().ok()?;
+        list.iter().find(|e| &e.key == key).cloned()
+    }
+
+    /// Keep `entry` (or the same cell another caller kept meanwhile).
+    fn keep(&self, entry: CellEntry) -> Arc<CellEntry> {
+        let Ok(mut list) = self.0.write() else {
+            return Arc::new(entry);
+        };
+        if let Some(e) = list.iter().find(|e| e.key == entry.key) {
+            return e.clone();
+        }
+        let entry = Arc::new(entry);
+        list.push(entry.clone());
+        let mut bytes: usize = list.iter().map(|e| e.bytes()).sum();
+        while bytes > BUILT_BYTES && list.len() > 1 {
+            bytes -= list.remove(0).bytes();
+        }
+        entry
     }
 }
 
@@ -391,6 +456,7 @@ impl WallTable {
             coefficients,
             lowest,
             cell: std::sync::Mutex::new(Cell::default()),
+            built: Built::default(),
         })
     }
 
@@ -530,10 +596,12 @@ impl WallTable {
         let ct = interp::hermite_cell(st - ja as f64, jb - ja + 1).ok_or_else(too_close)?;
         let iu = (su.floor() as usize).min(nh - 2);
         let key = [iu, ja, jb, ct.cell];
-        let tick = cell.entries.iter().map(|e| e.used).max().unwrap_or(0) + 1;
-        if let Some(k) = cell.entries.iter().position(|e| e.key == key) {
+        let tick = cell.entries.iter().map(|e| e.1).max().unwrap_or(0) + 1;
+        if let Some(k) = cell.entries.iter().position(|e| e.0.key == key) {
             cell.current = k;
-            cell.entries[k].used = tick;
+            cell.entries[k].1 = tick;
+        } else if let Some(e) = self.built.find(&key) {
+            cell.hold(e, tick);
         } else {
             // Separably: per pitch line G_p = Σ_i a_{p,i} C_i over its
             // height stencil, then D_pq = Σ_j a_{q,j} G_{p,j} (2.4× fewer
@@ -582,27 +650,17 @@ impl WallTable {
                     })
                 })
                 .collect();
-            let rigid = cols
+            let rigid: Vec<f64> = cols
                 .chunks_exact(COLS)
                 .flat_map(|m| rigid_upper(m.try_into().expect("COLS entries")))
                 .collect();
-            let entry = CellEntry {
+            let entry = self.built.keep(CellEntry {
                 key,
-                d,
-                cols,
-                rigid,
-                used: tick,
-            };
-            if cell.entries.len() < CELLS {
-                cell.entries.push(entry);
-                cell.current = cell.entries.len() - 1;
-            } else {
-                let k = (0..CELLS)
-                    .min_by_key(|&k| cell.entries[k].used)
-                    .expect("CELLS > 0");
-                cell.entries[k] = entry;
-                cell.current = k;
-            }
+                d: blocked::<ENTRIES, D_BLOCK>(&d),
+                cols: blocked::<COLS, COLS_BLOCK>(&cols),
+                rigid: blocked::<SYM, SYM_BLOCK>(&rigid),
+            });
+            cell.hold(entry, tick);
         }
         Ok(Local {
             tu: su - iu as f64,
@@ -615,43 +673,20 @@ impl WallTable {
 
     /// `Σ_{p,q,m} t_u^p t_θ^q b_m D_{pqm}` as a 12×12 matrix (row-major entries).
     fn combine(d: &[f64], tu: f64, tt: f64, basis: &[f64]) -> Matrix12 {
-        Matrix12::from_row_slice(&Self::combine_n::<ENTRIES>(d, tu, tt, basis))
-    }
-
-    /// `Σ_{p,q,m} t_u^p t_θ^q b_m D_{pqm}` of `N` entries per `(p, q, m)`.
-    fn combine_n<const N: usize>(d: &[f64], tu: f64, tt: f64, basis: &[f64]) -> [f64; N] {
-        let nr = basis.len();
-        let mut acc = [0.0; N];
-        let (mut pu, mut k) = (1.0, 0);
-        for _ in 0..4 {
-            let mut pt = 1.0;
-            for _ in 0..4 {
-                for b in basis {
-                    let w = pu * pt * b;
-                    let c = &d[k * N..(k + 1) * N];
-                    if w != 0.0 {
-                        for (a, v) in acc.iter_mut().zip(c) {
-                            *a += w * v;
-                        }
-                    }
-                    k += 1;
-                }
-                pt *= tt;
-            }
-            pu *= tu;
-        }
-        debug_assert_eq!(k, 16 * nr);
-        // Row-major storage: entry (r, c) at (columns) r + c.
-        acc
+        let (pu, pt) = (powers(tu), powers(tt));
+        let outer: [[f64; 1]; 16] = std::array::from_fn(|pq| [pu[pq / 4] * pt[pq % 4]]);
+        let inner: Vec<[f64; 1]> = basis.iter().map(|&b| [b]).collect();
+        let acc = weighted::<ENTRIES, 1, D_BLOCK>(d, &outer, &inner);
+        Matrix12::from_row_slice(&acc.map(|a| a[0]))
     }
 
     /// The symmetric rigid block sum, its three partial derivatives and
-    /// (with `cols`) the swimmer's columns from the cell's data. Per power
-    /// pair `(p, q)` the rolls are contracted first: the columns with
-    /// `b_m(χ)` (`E_pq`, whose rigid part gives the value's and the `h`, `θ`
-    /// derivatives' data) and the symmetric rigid data with `b_m'(χ)` (the
-    /// roll derivative's); then the powers (`∂_u t_u^p = p t_u^{p−1}`, the
-    /// same in `t_θ`). Without `cols` the rigid data serve both contractions.
+    /// (with `cols`) the swimmer's columns from the cell's data, each a sum
+    /// over the power pairs `(p, q)` and the rolls `m` ([`weighted`]): the
+    /// value's weights `t_u^p t_θ^q b_m(χ)`, the height's `p t_u^{p−1} t_θ^q
+    /// b_m` (`∂_u t_u^p = p t_u^{p−1}`), the pitch's `t_u^p q t_θ^{q−1} b_m`
+    /// and the roll's `t_u^p t_θ^q b_m'(χ)`; the chain-rule factors to `h`
+    /// and `θ` applied at the end ([`Local`]).
     fn combine_derivatives(
         cols: Option<&[f64]>,
         rigid: &[f64],
@@ -659,61 +694,35 @@ impl WallTable {
         basis: &[f64],
         slope: &[f64],
     ) -> Derivatives {
-        let nr = basis.len();
-        let pow = |t: f64| [1.0, t, t * t, t * t * t];
+        let (pu, pt) = (powers(l.tu), powers(l.tt));
         let dpow = |t: f64| [0.0, 1.0, 2.0 * t, 3.0 * t * t];
-        let (pu, pt, du, dt) = (pow(l.tu), pow(l.tt), dpow(l.tu), dpow(l.tt));
-        // acc: value, ∂_u, ∂_θ, ∂_χ of the symmetric rigid part.
-        let mut acc = [[0.0; SYM]; 4];
-        let mut value = [0.0; COLS];
-        for pq in 0..16 {
+        let (du, dt) = (dpow(l.tu), dpow(l.tt));
+        let outer: [[f64; 4]; 16] = std::array::from_fn(|pq| {
             let (p, q) = (pq / 4, pq % 4);
-            let mut ev = [0.0; SYM];
-            let mut ed = [0.0; SYM];
-            match cols {
-                Some(cols) => {
-                    let mut e = [0.0; COLS];
-                    for (m, &b) in basis.iter().enumerate() {
-                        let c = &cols[(pq * nr + m) * COLS..(pq * nr + m + 1) * COLS];
-                        for (x, v) in e.iter_mut().zip(c) {
-                            *x += b * v;
-                        }
-                    }
-                    ev = rigid_upper(&e);
-                    let w = pu[p] * pt[q];
-                    for (x, v) in value.iter_mut().zip(&e) {
-                        *x += w * v;
-                    }
-                }
-                None => {
-                    for (m, &b) in basis.iter().enumerate() {
-                        let c = &rigid[(pq * nr + m) * SYM..(pq * nr + m + 1) * SYM];
-                        for (x, v) in ev.iter_mut().zip(c) {
-                            *x += b * v;
-                        }
-                    }
-                }
-            }
-            for (m, &s) in slope.iter().enumerate() {
-                let c = &rigid[(pq * nr + m) * SYM..(pq * nr + m + 1) * SYM];
-                for (x, v) in ed.iter_mut().zip(c) {
-                    *x += s * v;
-                }
-            }
-            let w = [pu[p] * pt[q], du[p] * pt[q], pu[p] * dt[q]];
-            for i in 0..SYM {
-                acc[0][i] += w[0] * ev[i];
-                acc[1][i] += w[1] * ev[i];
-                acc[2][i] += w[2] * ev[i];
-                acc[3][i] += w[0] * ed[i];
-            }
+            let v = pu[p] * pt[q];
+            [v, du[p] * pt[q], pu[p] * dt[q], v]
+        });
+        let inner: Vec<[f64; 4]> = basis
+            .iter()
+            .zip(slope)
+            .map(|(&b, &s)| [b, b, b, s])
+            .collect();
+        // Sets: value, ∂_u, ∂_θ, ∂_χ of the symmetric rigid part.
+        let acc = weighted::<SYM, 4, SYM_BLOCK>(rigid, &outer, &inner);
+        let set = |s: usize| from_upper(&acc.map(|a| a[s]));
+        let mut columns = nalgebra::SMatrix::<f64, 12, SPIN_BASIS>::zeros();
+        if let Some(cols) = cols {
+            let outer: [[f64; 1]; 16] = std::array::from_fn(|pq| [outer[pq][0]]);
+            let inner: Vec<[f64; 1]> = basis.iter().map(|&b| [b]).collect();
+            let value = weighted::<COLS, 1, COLS_BLOCK>(cols, &outer, &inner);
+            columns = nalgebra::SMatrix::from_row_slice(&value.map(|a| a[0]));
         }
         Derivatives {
-            rigid: from_upper(&acc[0]),
-            columns: nalgebra::SMatrix::<f64, 12, SPIN_BASIS>::from_row_slice(&value),
-            height: from_upper(&acc[1]) * l.per_height,
-            pitch: from_upper(&acc[2]) * l.per_pitch,
-            roll: from_upper(&acc[3]),
+            rigid: set(0),
+            columns,
+            height: set(1) * l.per_height,
+            pitch: set(2) * l.per_pitch,
+            roll: set(3),
         }
     }
 
@@ -784,4 +793,9 @@ impl Hydrodynamics for WallTableModel {
     fn name(&self) -> String {
         "wall-table".into()
     }
+}
+
+/// `[1, t, t², t³]`: the powers of a local coordinate in a cell.
+fn powers(t: f64) -> [f64; 4] {
+    [1.0, t, t * t, t * t * t]
 }
