@@ -607,9 +607,31 @@ fn brownian_near_the_wall_runs_through_the_table_and_refuses_what_it_cannot_do()
     );
     bad(
         BrownianRequest {
-            plot: Some("x.svg".into()),
+            plot: Some("x.txt".into()),
             ..req.clone()
         },
-        "plot",
+        "--plot",
     );
+    // The radii the figure draws are those the statistics count: sorted,
+    // as many as the turning walkers of the whole ensemble.
+    assert!(w.radii.windows(2).all(|r| r[0] <= r[1]), "{:?}", w.radii);
+    let turning = w.radius_convergence.last().map_or(0, |row| row.turning);
+    assert_eq!(w.radii.len(), turning);
+    // The near-wall figure: height and pitch histograms, the radii.
+    let svg = dir("near-wall-brownian").join("near.svg");
+    let plotted = brownian(
+        &input,
+        &BrownianRequest {
+            plot: Some(svg.clone()),
+            ..req.clone()
+        },
+        &Silent,
+    )
+    .unwrap();
+    assert_eq!(plotted.written[1].as_deref(), Some(svg.as_path()));
+    let text = std::fs::read_to_string(&svg).unwrap();
+    for label in ["height of the body centre", "pitch", "escaped"] {
+        assert!(text.contains(label), "{label} missing from the figure");
+    }
+    assert!(text.contains("circle radii") || text.contains("no circle radii"));
 }

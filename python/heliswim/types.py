@@ -236,7 +236,8 @@ class BrownianReport(BrownianStatistics):
     ``pitch_range`` counts, ``escape_probability``, ``wall_probability``,
     ``residence_time``, ``time_to_wall`` (``{value, error}``), ``height``
     and ``pitch`` histograms (``{edges, fraction}``), ``radius_quantiles``,
-    ``radius_convergence``, ``fates``, ``end_times``."""
+    ``radius_convergence``, ``radii`` (the turning walkers' radii, sorted),
+    ``fates``, ``end_times``."""
     t: Vec
     position: Vec
     quaternion: Vec

@@ -395,12 +395,6 @@ pub fn brownian(
         crate::output::check_writable(p, "--out")?;
     }
     if input.config.wall.is_some() || req.model == "wall-table" {
-        if req.plot.is_some() {
-            return Err(Error::input(
-                "plot",
-                "near a wall the ensemble's walkers may leave the table, so there is no MSD plot; use --out (CSV) or the Python arrays",
-            ));
-        }
         if input.config.wall.is_none() {
             return Err(Error::input(
                 "model",
@@ -624,20 +618,43 @@ pub fn write_csv(e: &Ensemble, path: &std::path::Path) -> Result<()> {
         .map_err(|err| Error::Output(format!("{}: {err}", path.display())))
 }
 
+/// The ensemble's figure: near a wall its height, pitch and circle-radius
+/// distributions (the walkers may leave the table, so there may be no MSD);
+/// in free space the MSD and orientation correlation.
 fn plot(r: &BrownianReport, path: &std::path::Path) -> Result<()> {
+    let title = format!(
+        "heliswim brownian — {} ({}, {})",
+        r.source,
+        r.model,
+        crate::output::units::count(r.trajectories, "trajectory", "trajectories")
+    );
+    let system = crate::output::units::System::from_label(&r.units);
+    if let Some(w) = &r.near_wall {
+        let title = format!(
+            "{title}: {} in the table, {} escaped, {} reached the wall, {} left the pitch range",
+            w.running, w.escaped, w.reached_wall, w.pitch_range
+        );
+        return crate::output::plot::plot_near_wall(
+            path,
+            &title,
+            system,
+            &crate::output::plot::NearWallSeries {
+                height_edges: &w.height.edges,
+                height_fraction: &w.height.fraction,
+                pitch_edges: &w.pitch.edges,
+                pitch_fraction: &w.pitch.fraction,
+                radii: &w.radii,
+            },
+        );
+    }
     let s = r
         .statistics
         .as_ref()
         .ok_or_else(|| Error::input("plot", "no MSD statistics to plot"))?;
     crate::output::plot::plot_diffusion(
         path,
-        &format!(
-            "heliswim brownian — {} ({}, {})",
-            r.source,
-            r.model,
-            crate::output::units::count(r.trajectories, "trajectory", "trajectories")
-        ),
-        crate::output::units::System::from_label(&r.units),
+        &title,
+        system,
         &crate::output::plot::DiffusionSeries {
             lag: &s.lag,
             msd: &s.msd,

@@ -80,6 +80,9 @@ pub struct NearWall {
     /// The radii over the first N/4, N/2 and N walkers (convergence in
     /// the ensemble size).
     pub radius_convergence: Vec<RadiusRow>,
+    /// The radii of the walkers that turned (as in `radius_quantiles`),
+    /// sorted ascending.
+    pub radii: Vec<f64>,
     /// Each walker's fate.
     pub fates: Vec<Fate>,
     /// When each walker stopped (the run's end for the running ones).
@@ -452,6 +455,7 @@ fn near_wall(e: &WallEnsemble, wall: &PlaneWall, model: &WallBrownian) -> Result
             .into_iter()
             .filter_map(row)
             .collect(),
+        radii: all,
         fates: e.fates.clone(),
         end_times: e.end_times.clone(),
     };

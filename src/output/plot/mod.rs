@@ -12,8 +12,10 @@
 pub mod diffusion;
 pub mod flow;
 pub mod map;
+pub mod near_wall;
 
 pub use diffusion::{DiffusionSeries, plot_diffusion};
+pub use near_wall::{NearWallSeries, plot_near_wall};
 
 use crate::error::{Error, Result};
 use crate::kinematics::Trajectory;
