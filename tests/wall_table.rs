@@ -635,3 +635,68 @@ fn brownian_near_the_wall_runs_through_the_table_and_refuses_what_it_cannot_do()
     }
     assert!(text.contains("circle radii") || text.contains("no circle radii"));
 }
+
+#[test]
+fn the_simulators_noise_next_to_the_wall_is_the_brownian_commands() {
+    // `control::Simulator` with the wall table and [thermal]: a noisy step
+    // is the near-wall `brownian` command's step (`WallBrownian::step`:
+    // the table's mobility, noise and drift kT ∇·M) on the same random
+    // stream (swimmer i ↔ walker i of the seed), so the simulators'
+    // positions are the ensemble's to rounding (they renormalise their
+    // quaternions at other times: bound 1e-9 of the body length, far
+    // above rounding and far below the noise's spread, asserted too).
+    use heliswim::app::brownian::{BrownianRequest, brownian};
+    use heliswim::control::{Command, Options};
+    let (l, out) = shared();
+    let mut cfg = table_config(l, out);
+    cfg.thermal = Some(heliswim::config::ThermalConfig {
+        kt: Some(1e-3),
+        ..Default::default()
+    });
+    let input = Loaded {
+        config: cfg,
+        ..l.clone()
+    };
+    let req = BrownianRequest {
+        model: "wall-table".into(),
+        trajectories: 4,
+        duration: Some(6.0),
+        samples: 12,
+        seed: Some(5),
+        ..BrownianRequest::default()
+    };
+    let r = brownian(&input, &req, &Silent).unwrap();
+    let e = &r.ensemble;
+    let w = r.near_wall.as_ref().unwrap();
+    assert!(w.running == 4, "every walker stays in the table: {w:?}");
+    let interval = e.time[1] - e.time[0];
+    let o = Options {
+        noise_substep: Some(r.dt),
+        ..Options::default()
+    };
+    let mut sims =
+        heliswim::app::control::simulators(&input, Some("wall-table"), o, 4, Some(5)).unwrap();
+    let length = input.config.body.length.unwrap_or(1.0);
+    let (mut worst, mut spread): (f64, f64) = (0.0, 0.0);
+    for k in 1..e.time.len() {
+        let ended = sims.step(interval, &[Command::default()]).unwrap();
+        assert!(ended.iter().all(Option::is_none), "{ended:?}");
+        for (i, st) in sims.states().enumerate() {
+            let at = (i * e.time.len() + k) * 3;
+            let want = Vector3::new(e.position[at], e.position[at + 1], e.position[at + 2]);
+            worst = worst.max((st.position - want).norm() / length);
+            spread = spread.max(want.y.abs() / length);
+        }
+    }
+    eprintln!("simulator against the walk: {worst:.1e} of the length (spread {spread:.1e})");
+    assert!(worst < 1e-9, "{worst:e}");
+    assert!(spread > 1e-3, "the noise moved them sideways: {spread:e}");
+    // Another seed, another walk.
+    let mut other =
+        heliswim::app::control::simulators(&input, Some("wall-table"), o, 4, Some(6)).unwrap();
+    other.step(interval, &[Command::default()]).unwrap();
+    let first = other.states().next().unwrap().position;
+    let at = 3;
+    let same = Vector3::new(e.position[at], e.position[at + 1], e.position[at + 2]);
+    assert!((first - same).norm() > 1e-6 * length);
+}

@@ -463,7 +463,7 @@ class Simulator:
     seed (None: the config's thermal.seed). Steps are integrated to
     ``rtol``/``atol`` (the trajectory's: a run of steps under the config's
     own command is ``trajectory(cfg)``); with a ``[thermal]`` table and
-    ``noise`` the steps carry its thermal noise (free space only), in
+    ``noise`` the steps carry its thermal noise (in free space, or above a plane wall with ``model="wall-table"``), in
     sub-steps of at most ``noise_substep`` (None: the rule of the guide).
 
     A command part left None is the config's own for that step. A contact

@@ -42,12 +42,14 @@
 //! [`crate::kinematics`] with the trajectory's Dormand–Prince 5(4) to the
 //! simulator's tolerances, landing exactly on `t + dt` (the step-size
 //! proposal carries over between steps). With thermal noise (`[thermal]`
-//! in the config, free space only) the step is `n` sub-steps of the
+//! in the config) in free space the step is `n` sub-steps of the
 //! stochastic scheme of [`crate::kinematics::brownian`] (its noise, its
 //! tumbles), with the deterministic part at the sub-step's midpoint (the
 //! explicit midpoint rule, second order without noise) so that external
-//! loads and commanded fields are followed within the sub-step; the
-//! sub-step is at most [`Simulator::noise_substep`].
+//! loads and commanded fields are followed within the sub-step; above a
+//! plane wall with the wall table, sub-steps of the near-wall walk
+//! ([`crate::kinematics::brownian_wall::WallBrownian::step`], with its
+//! drift `kT ∇·M`); the sub-step is at most [`Simulator::noise_substep`].
 //!
 //! A contact (a wall, or a wall table's range left) ends the episode: the
 //! step returns the reason and keeps the last state reached; the next step

@@ -5,8 +5,10 @@ use super::response::{Drive, Response, Velocities};
 use super::{Command, FieldFrame, MotorCommand};
 use crate::error::{Error, Result, all_finite, num};
 use crate::external::{ExternalLoads, Field};
+use crate::hydro::wall_table::Cell;
 use crate::hydro::{Configuration, Hydrodynamics};
 use crate::kinematics::brownian::tumble;
+use crate::kinematics::brownian_wall::{Floor, Motion, Noise, WallBrownian};
 use crate::kinematics::{DormandPrince, Tolerances};
 use crate::problem::{ModelSpec, Problem};
 use crate::swim::{Actuation, MotorLaw, solve_loaded_at};
@@ -140,6 +142,16 @@ pub(super) struct Shared {
     options: Options,
     /// `kT` and the tumble rate when the noise is on.
     noise: Option<(f64, f64)>,
+    /// Next to a wall with the wall table, the noise's table (its steps are
+    /// the `brownian` command's, [`WallBrownian::step`]).
+    wall: Option<WallNoise>,
+}
+
+/// The wall table a noisy near-wall step reads (the problem's).
+struct WallNoise {
+    table: Arc<crate::hydro::wall_table::WallTable>,
+    wall: crate::hydro::bem::PlaneWall,
+    mu: f64,
 }
 
 /// One step's resolved command.
@@ -169,6 +181,14 @@ pub struct Simulator {
     stream: u64,
     next_tumble: f64,
     ended: Option<String>,
+    /// The table cells this swimmer last queried (near a wall).
+    cell: Cell,
+    /// Next to a wall, under the command of the last noisy step: the
+    /// motor rate of its last sub-step (the next one's mid-phase
+    /// predictor) and the sub-step length, chosen when the command began
+    /// (not at each step from the state reached: the walk keeps one step
+    /// length, as the `brownian` command does).
+    wall_rate: Option<(Command, f64, f64)>,
 }
 
 fn unpack(y: &Y) -> (Vector3<f64>, UnitQuaternion<f64>, f64) {
@@ -217,21 +237,35 @@ impl Shared {
             Error::input(
                 "thermal",
                 format!(
-                    "thermal noise is stepped in free space with an axisymmetric model only ({name}: near a wall or in a channel the mobility depends on the position and the Itô drift kT ∇·M is not modelled yet); remove [thermal] or turn the noise off"
+                    "thermal noise is stepped in free space with an axisymmetric model, or above a plane wall with the wall table ({name}: in a channel, or with the boundary integral next to a wall, the mobility depends on the position and its drift kT ∇·M is not modelled); remove [thermal] or turn the noise off"
                 ),
             )
         };
+        let table_noise = problem.kind == crate::config::ModelKind::WallTable
+            && spec == ModelSpec::Rft
+            && problem.channel.is_none();
         // Refused before the model is built (a boundary-integral build is
         // the expensive part).
-        if wanted.is_some() && !free_space(&problem, spec) {
+        if wanted.is_some() && !free_space(&problem, spec) && !table_noise {
             return Err(refused(match spec {
                 ModelSpec::Bem => "the boundary integral",
-                ModelSpec::Rft => "the wall table",
+                ModelSpec::Rft => "the wall table in a channel",
             }));
         }
         let model = problem.model(spec)?;
         let response = Response::new(model.as_ref(), &problem.actuation, &problem.dofs)?;
-        if wanted.is_some() && response.is_none() {
+        let wall = match (wanted, table_noise) {
+            (Some(_), true) => {
+                let t = problem.wall_table_model()?;
+                Some(WallNoise {
+                    table: t.table.clone(),
+                    wall: t.wall,
+                    mu: t.mu,
+                })
+            }
+            _ => None,
+        };
+        if wanted.is_some() && response.is_none() && wall.is_none() {
             return Err(refused(&model.name()));
         }
         let noise = wanted;
@@ -241,6 +275,7 @@ impl Shared {
             response,
             options,
             noise,
+            wall,
         })
     }
 
@@ -376,10 +411,24 @@ impl Shared {
     /// The longest noisy sub-step under `s` (see
     /// [`Simulator::noise_substep`]).
     fn substep(&self, s: &Setup) -> f64 {
+        let Some(resp) = &self.response else {
+            return self.options.noise_substep.unwrap_or(f64::INFINITY);
+        };
+        let m = &resp.mobility;
+        let rate = resp
+            .at(0.0, &crate::swim::Loads::NONE, s.drive)
+            .map_or(0.0, |v| v.motor_rate);
+        let rot = m[(3, 3)] + m[(4, 4)] + m[(5, 5)];
+        self.substep_with(s, rate, rot, m[(3, 3)].max(m[(4, 4)]).max(m[(5, 5)]))
+    }
+
+    /// [`Self::substep`] from the motor rate `rate`, the trace `rot` of
+    /// the rotational mobility and its largest diagonal entry `rot_max`.
+    fn substep_with(&self, s: &Setup, rate: f64, rot: f64, rot_max: f64) -> f64 {
         if let Some(h) = self.options.noise_substep {
             return h;
         }
-        let (Some((kt, tumble_rate)), Some(resp)) = (self.noise, &self.response) else {
+        let Some((kt, tumble_rate)) = self.noise else {
             return f64::INFINITY;
         };
         let mut h = f64::INFINITY;
@@ -388,19 +437,43 @@ impl Shared {
                 h = h.min(fraction / rate);
             }
         };
-        if let Some(v) = resp.at(0.0, &crate::swim::Loads::NONE, s.drive) {
-            bound(v.motor_rate.abs() / TAU, 1.0 / 16.0);
-        }
+        bound(rate.abs() / TAU, 1.0 / 16.0);
         bound(s.field_omega.abs() / TAU, 1.0 / 16.0);
-        let m = &resp.mobility;
-        bound(kt * (m[(3, 3)] + m[(4, 4)] + m[(5, 5)]), 0.01);
+        bound(kt * rot, 0.01);
         bound(tumble_rate, 0.01);
         // Magnetic relaxation: |m| |B| times the largest rotational mobility.
         if let (Some(mag), Some(f)) = (&s.loads.magnet, &s.loads.field) {
-            let mr = m[(3, 3)].max(m[(4, 4)]).max(m[(5, 5)]);
-            bound(mag.moment.norm() * f.max_strength() * mr, 0.1);
+            bound(mag.moment.norm() * f.max_strength() * rot_max, 0.1);
         }
         h
+    }
+
+    /// Next to a wall: the noisy walk's model under `s`, and the longest
+    /// sub-step from the table's mobility at `c` (its rotational trace
+    /// bounds the largest entry too: the lab frame's diagonal is not the
+    /// swimmer frame's) with the motor rate there.
+    fn wall_walk(
+        &self,
+        s: &Setup,
+        cell: &mut Cell,
+        t: f64,
+        c: &Configuration,
+    ) -> Result<(WallBrownian, f64, f64)> {
+        let w = self.wall.as_ref().expect("a wall walk has a wall");
+        let model = WallBrownian {
+            table: w.table.clone(),
+            wall: w.wall,
+            mu: w.mu,
+            motion: Motion::Swimmer(s.actuation),
+            dofs: self.problem.dofs,
+            loads: s.loads.clone(),
+            floor: Floor::Stop,
+        };
+        let ev = model.evaluate(cell, t, c)?;
+        let m = &ev.mobility;
+        let rot = m[(3, 3)] + m[(4, 4)] + m[(5, 5)];
+        let h = self.substep_with(s, ev.motor_rate, rot, rot);
+        Ok((model, h, ev.motor_rate))
     }
 }
 
@@ -443,6 +516,8 @@ impl Simulator {
             stream,
             next_tumble: f64::INFINITY,
             ended: None,
+            cell: Cell::default(),
+            wall_rate: None,
         };
         s.reset(&Start::default(), Some(seed))?;
         Ok(s)
@@ -492,6 +567,7 @@ impl Simulator {
         self.dp.forget();
         self.last = None;
         self.ended = None;
+        self.wall_rate = None;
         self.state.time = start.time;
         self.state.field = FieldFrame::of_axis(Vector3::x());
         self.state.field = self.shared.config_frame(start.time, &self.state.field).0;
@@ -522,6 +598,18 @@ impl Simulator {
             return Ok(None);
         }
         let s = self.shared.setup(command, &self.state)?;
+        if self.shared.wall.is_some() {
+            let (r, q, psi) = unpack(&self.y());
+            let c = Configuration {
+                tail_phase: psi,
+                position: r,
+                orientation: q,
+            };
+            let (_, h, _) = self
+                .shared
+                .wall_walk(&s, &mut Cell::default(), self.state.time, &c)?;
+            return Ok(Some(h));
+        }
         Ok(Some(self.shared.substep(&s)))
     }
 
@@ -574,7 +662,9 @@ impl Simulator {
     /// before anything moves.
     pub fn step(&mut self, dt: f64, command: &Command) -> Result<Option<String>> {
         let s = self.checked(dt, command)?;
-        let out = if self.shared.noise.is_some() {
+        let out = if self.shared.wall.is_some() {
+            self.wall_step(&s, dt, command)
+        } else if self.shared.noise.is_some() {
             self.noisy_step(&s, dt)
         } else {
             self.smooth_step(&s, dt, command)
@@ -696,6 +786,78 @@ impl Simulator {
             y = Y::from_column_slice(&[r.x, r.y, r.z, c.w, c.i, c.j, c.k, psi + vm.motor_rate * h]);
             normalise(&mut y);
         }
+        self.state.time = t0 + dt;
+        self.state.field = s.frame.advanced(s.field_omega * dt);
+        self.land(s, &y)
+    }
+
+    /// The noisy step next to a wall: sub-steps of the `brownian`
+    /// command's scheme ([`WallBrownian::step`]: the wall table's mobility,
+    /// its noise and the drift `kT ∇·M`), tumbles as in free space.
+    fn wall_step(&mut self, s: &Setup, dt: f64, command: &Command) -> Result<()> {
+        let shared = self.shared.clone();
+        if s.force != Vector3::zeros() || s.torque != Vector3::zeros() {
+            return Err(Error::input(
+                "force",
+                "a commanded force or torque is not modelled with thermal noise next to a wall (the wall table's walk takes the config's loads and the commanded field and motor); turn the noise off or leave them out",
+            ));
+        }
+        let (kt, tumble_rate) = shared.noise.unwrap_or((0.0, 0.0));
+        let (r, q, psi) = unpack(&self.y());
+        let mut c = Configuration {
+            tail_phase: psi,
+            position: r,
+            orientation: q,
+        };
+        let t0 = self.state.time;
+        let (model, first, here) = shared.wall_walk(s, &mut self.cell, t0, &c)?;
+        let (mut rate, longest) = match self.wall_rate {
+            Some((last, rate, h)) if last == *command => (rate, h),
+            _ => (here, first),
+        };
+        let n = ((dt / longest) * (1.0 - 1e-12)).ceil().max(1.0);
+        if n > MAX_SUBSTEPS {
+            return Err(Error::input(
+                "dt",
+                format!(
+                    "{dt:e} needs {n:e} noisy sub-steps (more than {MAX_SUBSTEPS:e}): step more often"
+                ),
+            ));
+        }
+        let h = dt / n;
+        let noise = Noise { kt, drift_kt: kt };
+        for k in 0..n as u64 {
+            let t = t0 + h * k as f64;
+            let stepped = model.step(
+                &mut self.cell,
+                &mut self.rng,
+                &mut c,
+                &mut rate,
+                t,
+                h,
+                noise,
+            );
+            if let Err(e) = stepped {
+                let q = c.orientation.quaternion();
+                let p = c.position;
+                let y = Y::from_column_slice(&[p.x, p.y, p.z, q.w, q.i, q.j, q.k, c.tail_phase]);
+                self.wall_rate = None;
+                return self.stop_at(s, t, t0, &y, e);
+            }
+            if tumble_rate > 0.0 {
+                let clock = Exp::new(tumble_rate)
+                    .map_err(|e| Error::input("thermal.tumble_rate", e.to_string()))?;
+                while self.next_tumble <= t + h {
+                    c.orientation *= tumble(&mut self.rng);
+                    self.next_tumble += clock.sample(&mut self.rng);
+                }
+            }
+        }
+        self.wall_rate = Some((*command, rate, longest));
+        let q = c.orientation.quaternion();
+        let p = c.position;
+        let mut y = Y::from_column_slice(&[p.x, p.y, p.z, q.w, q.i, q.j, q.k, c.tail_phase]);
+        normalise(&mut y);
         self.state.time = t0 + dt;
         self.state.field = s.frame.advanced(s.field_omega * dt);
         self.land(s, &y)

@@ -321,6 +321,53 @@ impl WallBrownian {
     }
 
     /// Why the table cannot serve `c`: its fate.
+    /// One Euler–Maruyama step of `dt` from `c` at time `t` (the scheme of
+    /// the module docs): the dynamics evaluated with the tail phase at
+    /// mid-step (`ψ + ω_m Δt/2`, `rate` the motor rate of the last step),
+    /// the displacement `v Δt + √(2kTΔt) L ξ + kT ∇·M Δt` (`ξ` six standard
+    /// normals from `rng`; the drift with `noise.drift_kt`), the rotation
+    /// applied as a rotation vector on the left; the floor's rule
+    /// ([`Floor`]) after. On an error (a contact: the table cannot serve
+    /// the mid-step configuration) `c` and `rate` are left as they were.
+    /// The one step of [`run`]'s walkers and of the near-wall noisy
+    /// [`crate::control::Simulator`].
+    #[allow(clippy::too_many_arguments)]
+    pub fn step(
+        &self,
+        cell: &mut Cell,
+        rng: &mut ChaCha8Rng,
+        c: &mut Configuration,
+        rate: &mut f64,
+        t: f64,
+        dt: f64,
+        noise: Noise,
+    ) -> Result<()> {
+        let mid = Configuration {
+            tail_phase: c.tail_phase + 0.5 * *rate * dt,
+            ..*c
+        };
+        let ev = self.evaluate(cell, t + 0.5 * dt, &mid)?;
+        let xi: Vector6<f64> = Vector6::from_fn(|_, _| StandardNormal.sample(rng));
+        let sigma = (2.0 * noise.kt * dt).sqrt();
+        let mut dx = ev.velocity * dt + ev.noise * xi * sigma;
+        if noise.drift_kt != 0.0 {
+            dx += ev.divergence * (noise.drift_kt * dt);
+        }
+        c.position += Vector3::new(dx[0], dx[1], dx[2]);
+        c.orientation =
+            UnitQuaternion::from_scaled_axis(Vector3::new(dx[3], dx[4], dx[5])) * c.orientation;
+        c.tail_phase += ev.motor_rate * dt;
+        *rate = ev.motor_rate;
+        if self.floor == Floor::Reflect {
+            let floor = self.table.grid.heights[0];
+            let h = self.wall.height(&c.position);
+            if h < floor {
+                c.position += self.wall.normal * (2.0 * (floor - h));
+            }
+        }
+        Ok(())
+    }
+
     fn fate_at(&self, c: &Configuration) -> Fate {
         let pose = WallPose::of(c, &self.wall);
         let g = &self.table.grid;
@@ -443,6 +490,17 @@ pub struct WallEnsemble {
     pub tumbles: u64,
 }
 
+/// The thermal energy of a step ([`WallBrownian::step`]): `kT` of the
+/// noise, and `kT` of the drift `kT ∇·M` (the same, or 0 to leave the
+/// drift out: the test that shows it is needed).
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Noise {
+    /// `kT` of the noise `√(2kTΔt) L ξ` (energy).
+    pub kt: f64,
+    /// `kT` of the drift term.
+    pub drift_kt: f64,
+}
+
 /// Run a near-wall ensemble in parallel (rayon; one cell cache per walker).
 /// `go` is called after each walker and stops the run when it returns
 /// `false` ([`Error::Cancelled`]).
@@ -524,7 +582,6 @@ fn walk(
 ) -> Result<(Fate, f64, u64, u64)> {
     let mut rng = ChaCha8Rng::seed_from_u64(o.seed);
     rng.set_stream(index);
-    let sigma = (2.0 * o.kt * o.dt).sqrt();
     let clock = if o.tumble_rate > 0.0 {
         Some(
             Exp::new(o.tumble_rate)
@@ -537,41 +594,31 @@ fn walk(
     let mut cell = Cell::default();
     let mut c = o.start;
     let mut rate = model.evaluate(&mut cell, 0.0, &c)?.motor_rate;
+    let kt = if o.drift { o.kt } else { 0.0 };
     let store = |k: usize, c: &Configuration, pos: &mut [f64], quat: &mut [f64]| {
         pos[3 * k..3 * k + 3].copy_from_slice(c.position.as_slice());
         let v = c.orientation.as_ref().coords; // (i, j, k, w)
         quat[4 * k..4 * k + 4].copy_from_slice(&[v[3], v[0], v[1], v[2]]);
     };
     store(0, &c, pos, quat);
-    let floor = model.table.grid.heights[0];
     let (mut steps, mut tumbles) = (0u64, 0u64);
     for k in 1..=o.samples {
         for _ in 0..o.steps_per_sample {
             let t = steps as f64 * o.dt;
-            let mid = Configuration {
-                tail_phase: c.tail_phase + 0.5 * rate * o.dt,
-                ..c
+            let noise = Noise {
+                kt: o.kt,
+                drift_kt: kt,
             };
-            let ev = match model.evaluate(&mut cell, t + 0.5 * o.dt, &mid) {
-                Ok(ev) => ev,
-                Err(Error::Contact(_)) => return Ok((model.fate_at(&mid), t, steps, tumbles)),
-                Err(e) => return Err(e),
-            };
-            let xi: Vector6<f64> = Vector6::from_fn(|_, _| StandardNormal.sample(&mut rng));
-            let mut dx = ev.velocity * o.dt + ev.noise * xi * sigma;
-            if o.drift {
-                dx += ev.divergence * (o.kt * o.dt);
-            }
-            c.position += Vector3::new(dx[0], dx[1], dx[2]);
-            c.orientation =
-                UnitQuaternion::from_scaled_axis(Vector3::new(dx[3], dx[4], dx[5])) * c.orientation;
-            c.tail_phase += ev.motor_rate * o.dt;
-            rate = ev.motor_rate;
-            if model.floor == Floor::Reflect {
-                let h = model.wall.height(&c.position);
-                if h < floor {
-                    c.position += model.wall.normal * (2.0 * (floor - h));
+            match model.step(&mut cell, &mut rng, &mut c, &mut rate, t, o.dt, noise) {
+                Ok(()) => {}
+                Err(Error::Contact(_)) => {
+                    let mid = Configuration {
+                        tail_phase: c.tail_phase + 0.5 * rate * o.dt,
+                        ..c
+                    };
+                    return Ok((model.fate_at(&mid), t, steps, tumbles));
                 }
+                Err(e) => return Err(e),
             }
             steps += 1;
             if let Some(clk) = &clock {
