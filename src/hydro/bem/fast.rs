@@ -104,6 +104,19 @@ pub struct CoarseOptions {
     pub min_panels: usize,
 }
 
+/// The H-matrix's compression tolerance in a scene with a channel wall
+/// (tighter than the default 1e-4, [`FastOptions::default`]). In a
+/// channel, and most in a sealed one, a swimmer's speed is a small
+/// difference of large thrust and drag, and the compression error of the
+/// wall's blocks comes back amplified: the robot of tail 2 in its sealed
+/// tube (32,826 unknowns) swims at V_x = −8.15e-4 m/s with 1e-4 and
+/// −8.04e-4 with 1e-6, 1.35 % apart, where the dense LU agrees with the
+/// second (`scripts/solver-agreement`, docs/numerics/performance-notes.md);
+/// 1e-6 cost 41 s against 31 s and 2.13 GB against 1.79 GB resident there.
+/// In free space the presets' answers agree with the dense LU's to
+/// 2e-6–1e-4 at the default.
+pub const CHANNEL_H_TOL: f64 = 1e-6;
+
 impl Default for FastOptions {
     fn default() -> Self {
         FastOptions {

@@ -488,12 +488,16 @@ pub fn solve_system<K: Kernel>(
     check_overlap(surfaces)?;
     if is_fast {
         let (panels, group) = Surface::flatten(surfaces);
+        let mut options = *options;
+        if surfaces.iter().any(|s| s.role == Role::ChannelWall) {
+            options.h.tol = options.h.tol.min(fast::CHANNEL_H_TOL);
+        }
         let (x, st) = fast::solve(
             kernel,
             &panels,
             &group,
             rhs.as_ref(),
-            options,
+            &options,
             plan::limit().0,
         )?;
         Ok((x, Some(st), Solved::Hmatrix))
