@@ -170,9 +170,9 @@ fn e_coli_minicell_matches_paper_cfd() {
 fn the_first_robot_in_its_sealed_tube_has_an_error_bar_within_two_percent() {
     // Issue #44: `bem --preset robot-tail-1 --estimate-error` in the
     // robot's sealed tube at the preset's mesh (1.5× the default panels):
-    // the period-average speed's bar ≤ 2 % (measured 1.43 %; 19 % at the
-    // default mesh, 5.0 % in the open tube), the body rotation's ≤ 0.1 %
-    // (0.037 %). The bar is Richardson's from three meshes at ratio 1.25
+    // the period-average speed's bar ≤ 2 % (measured 0.45 %, 1.43 % when the
+    // fast solve compressed the tube to 1e-4 only; 19 % at the default
+    // mesh, 5.0 % in the open tube), the body rotation's ≤ 0.1 % (0.042 %). The bar is Richardson's from three meshes at ratio 1.25
     // (analysis::refinement), guarded where the sequence is not monotone.
     use heliswim::app::robots::{Ends, row};
     let r = row("robot-tail-1", Ends::Sealed, &heliswim::app::Silent).unwrap();

@@ -643,8 +643,9 @@ fn the_simulators_noise_next_to_the_wall_is_the_brownian_commands() {
     // the table's mobility, noise and drift kT ∇·M) on the same random
     // stream (swimmer i ↔ walker i of the seed), so the simulators'
     // positions are the ensemble's to rounding (they renormalise their
-    // quaternions at other times: bound 1e-9 of the body length, far
-    // above rounding and far below the noise's spread, asserted too).
+    // quaternions at other times; measured 6.6e-17 of the body length:
+    // bound 1e-9, far above rounding and far below the noise's spread,
+    // asserted too).
     use heliswim::app::brownian::{BrownianRequest, brownian};
     use heliswim::control::{Command, Options};
     let (l, out) = shared();

@@ -721,18 +721,7 @@ impl Simulator {
     /// The noisy step: sub-steps of the stochastic midpoint scheme.
     fn noisy_step(&mut self, s: &Setup, dt: f64) -> Result<()> {
         let (kt, tumble_rate) = self.shared.noise.unwrap_or((0.0, 0.0));
-        // A `dt` that is k sub-steps to rounding takes k, not k + 1.
-        let n = ((dt / self.shared.substep(s)) * (1.0 - 1e-12))
-            .ceil()
-            .max(1.0);
-        if n > MAX_SUBSTEPS {
-            return Err(Error::input(
-                "dt",
-                format!(
-                    "{dt:e} needs {n:e} noisy sub-steps (more than {MAX_SUBSTEPS:e}): step more often"
-                ),
-            ));
-        }
+        let n = substeps(dt, self.shared.substep(s))?;
         let h = dt / n;
         let sigma = (2.0 * kt * h).sqrt();
         let t0 = self.state.time;
@@ -815,15 +804,7 @@ impl Simulator {
             Some((last, rate, h)) if last == *command => (rate, h),
             _ => (here, first),
         };
-        let n = ((dt / longest) * (1.0 - 1e-12)).ceil().max(1.0);
-        if n > MAX_SUBSTEPS {
-            return Err(Error::input(
-                "dt",
-                format!(
-                    "{dt:e} needs {n:e} noisy sub-steps (more than {MAX_SUBSTEPS:e}): step more often"
-                ),
-            ));
-        }
+        let n = substeps(dt, longest)?;
         let h = dt / n;
         let noise = Noise { kt, drift_kt: kt };
         for k in 0..n as u64 {
@@ -873,6 +854,22 @@ impl Simulator {
         }
         Err(e)
     }
+}
+
+/// How many sub-steps of at most `longest` a noisy step of `dt` takes (a
+/// `dt` that is k sub-steps to rounding takes k, not k + 1), refused
+/// beyond [`MAX_SUBSTEPS`].
+fn substeps(dt: f64, longest: f64) -> Result<f64> {
+    let n = ((dt / longest) * (1.0 - 1e-12)).ceil().max(1.0);
+    if n > MAX_SUBSTEPS {
+        return Err(Error::input(
+            "dt",
+            format!(
+                "{dt:e} needs {n:e} noisy sub-steps (more than {MAX_SUBSTEPS:e}): step more often"
+            ),
+        ));
+    }
+    Ok(n)
 }
 
 /// `y` moved deterministically by `h` at velocities `v` (the rotation
