@@ -283,7 +283,7 @@ type CellCache = std::sync::Mutex<Cell>;
 /// (the last [`CELLS`] cells, so that a walker going back and forth over a
 /// cell boundary does not look again at each crossing). Each Brownian
 /// walker or simulator owns one, so parallel callers do not evict each
-/// other's; the cells themselves are built once per table ([`Built`]).
+/// other's; the cells themselves are built once per table and shared.
 #[derive(Debug, Clone, Default)]
 pub struct Cell {
     /// The cells and the query count at their last use (least recently
