@@ -149,6 +149,21 @@ fn nodes_are_reproduced_and_the_frames_agree_with_direct_solves() {
     }
 }
 
+/// The coarse table's config with thermal noise: kT 1e-3 (μ D³ f), D_r ~
+/// 1e-3 rad² per turn.
+fn noisy_input() -> Loaded {
+    let (l, out) = shared();
+    let mut cfg = table_config(l, out);
+    cfg.thermal = Some(heliswim::config::ThermalConfig {
+        kt: Some(1e-3),
+        ..Default::default()
+    });
+    Loaded {
+        config: cfg,
+        ..l.clone()
+    }
+}
+
 fn table_config(l: &Loaded, out: &std::path::Path) -> heliswim::config::Config {
     let mut c = l.config.clone();
     c.model.kind = heliswim::config::ModelKind::WallTable;
@@ -542,17 +557,7 @@ fn brownian_near_the_wall_runs_through_the_table_and_refuses_what_it_cannot_do()
     // near-wall path cannot use are refused by name.
     use heliswim::app::brownian::{BrownianPart, BrownianRequest, brownian};
     use heliswim::kinematics::brownian_wall::Fate;
-    let (l, out) = shared();
-    let mut cfg = table_config(l, out);
-    // kT 1e-3 (μ D³ f): D_r ~ 1e-3 rad² per turn; 40 turns.
-    cfg.thermal = Some(heliswim::config::ThermalConfig {
-        kt: Some(1e-3),
-        ..Default::default()
-    });
-    let input = Loaded {
-        config: cfg,
-        ..l.clone()
-    };
+    let input = noisy_input();
     let req = BrownianRequest {
         model: "wall-table".into(),
         trajectories: 24,
@@ -648,16 +653,7 @@ fn the_simulators_noise_next_to_the_wall_is_the_brownian_commands() {
     // asserted too).
     use heliswim::app::brownian::{BrownianRequest, brownian};
     use heliswim::control::{Command, Options};
-    let (l, out) = shared();
-    let mut cfg = table_config(l, out);
-    cfg.thermal = Some(heliswim::config::ThermalConfig {
-        kt: Some(1e-3),
-        ..Default::default()
-    });
-    let input = Loaded {
-        config: cfg,
-        ..l.clone()
-    };
+    let input = noisy_input();
     let req = BrownianRequest {
         model: "wall-table".into(),
         trajectories: 4,

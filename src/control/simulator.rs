@@ -197,6 +197,22 @@ fn unpack(y: &Y) -> (Vector3<f64>, UnitQuaternion<f64>, f64) {
     (r, q, y[7])
 }
 
+/// The configuration of the integration state `y`.
+fn configuration(y: &Y) -> Configuration {
+    let (r, q, psi) = unpack(y);
+    Configuration {
+        tail_phase: psi,
+        position: r,
+        orientation: q,
+    }
+}
+
+/// The integration state of the configuration `c`.
+fn state_of(c: &Configuration) -> Y {
+    let (p, q) = (c.position, c.orientation.quaternion());
+    Y::from_column_slice(&[p.x, p.y, p.z, q.w, q.i, q.j, q.k, c.tail_phase])
+}
+
 fn normalise(y: &mut Y) {
     let n = (y[3] * y[3] + y[4] * y[4] + y[5] * y[5] + y[6] * y[6]).sqrt();
     for i in 3..7 {
@@ -448,19 +464,10 @@ impl Shared {
         h
     }
 
-    /// Next to a wall: the noisy walk's model under `s`, and the longest
-    /// sub-step from the table's mobility at `c` (its rotational trace
-    /// bounds the largest entry too: the lab frame's diagonal is not the
-    /// swimmer frame's) with the motor rate there.
-    fn wall_walk(
-        &self,
-        s: &Setup,
-        cell: &mut Cell,
-        t: f64,
-        c: &Configuration,
-    ) -> Result<(WallBrownian, f64, f64)> {
+    /// Next to a wall: the noisy walk's model under `s`.
+    fn wall_walk(&self, s: &Setup) -> WallBrownian {
         let w = self.wall.as_ref().expect("a wall walk has a wall");
-        let model = WallBrownian {
+        WallBrownian {
             table: w.table.clone(),
             wall: w.wall,
             mu: w.mu,
@@ -468,12 +475,25 @@ impl Shared {
             dofs: self.problem.dofs,
             loads: s.loads.clone(),
             floor: Floor::Stop,
-        };
+        }
+    }
+
+    /// The longest sub-step of the walk `model` under `s` from the table's
+    /// mobility at `c` (its rotational trace bounds the largest entry too:
+    /// the lab frame's diagonal is not the swimmer frame's), with the
+    /// motor rate there.
+    fn wall_substep(
+        &self,
+        model: &WallBrownian,
+        s: &Setup,
+        cell: &mut Cell,
+        t: f64,
+        c: &Configuration,
+    ) -> Result<(f64, f64)> {
         let ev = model.evaluate(cell, t, c)?;
         let m = &ev.mobility;
         let rot = m[(3, 3)] + m[(4, 4)] + m[(5, 5)];
-        let h = self.substep_with(s, ev.motor_rate, rot, rot);
-        Ok((model, h, ev.motor_rate))
+        Ok((self.substep_with(s, ev.motor_rate, rot, rot), ev.motor_rate))
     }
 }
 
@@ -599,15 +619,11 @@ impl Simulator {
         }
         let s = self.shared.setup(command, &self.state)?;
         if self.shared.wall.is_some() {
-            let (r, q, psi) = unpack(&self.y());
-            let c = Configuration {
-                tail_phase: psi,
-                position: r,
-                orientation: q,
-            };
-            let (_, h, _) = self
-                .shared
-                .wall_walk(&s, &mut Cell::default(), self.state.time, &c)?;
+            let model = self.shared.wall_walk(&s);
+            let c = configuration(&self.y());
+            let (h, _) =
+                self.shared
+                    .wall_substep(&model, &s, &mut Cell::default(), self.state.time, &c)?;
             return Ok(Some(h));
         }
         Ok(Some(self.shared.substep(&s)))
@@ -792,17 +808,16 @@ impl Simulator {
             ));
         }
         let (kt, tumble_rate) = shared.noise.unwrap_or((0.0, 0.0));
-        let (r, q, psi) = unpack(&self.y());
-        let mut c = Configuration {
-            tail_phase: psi,
-            position: r,
-            orientation: q,
-        };
+        let mut c = configuration(&self.y());
         let t0 = self.state.time;
-        let (model, first, here) = shared.wall_walk(s, &mut self.cell, t0, &c)?;
+        let model = shared.wall_walk(s);
+        // The table is read for the sub-step only where a command begins.
         let (mut rate, longest) = match self.wall_rate {
             Some((last, rate, h)) if last == *command => (rate, h),
-            _ => (here, first),
+            _ => {
+                let (h, rate) = shared.wall_substep(&model, s, &mut self.cell, t0, &c)?;
+                (rate, h)
+            }
         };
         let n = substeps(dt, longest)?;
         let h = dt / n;
@@ -819,11 +834,8 @@ impl Simulator {
                 noise,
             );
             if let Err(e) = stepped {
-                let q = c.orientation.quaternion();
-                let p = c.position;
-                let y = Y::from_column_slice(&[p.x, p.y, p.z, q.w, q.i, q.j, q.k, c.tail_phase]);
                 self.wall_rate = None;
-                return self.stop_at(s, t, t0, &y, e);
+                return self.stop_at(s, t, t0, &state_of(&c), e);
             }
             if tumble_rate > 0.0 {
                 let clock = Exp::new(tumble_rate)
@@ -835,9 +847,7 @@ impl Simulator {
             }
         }
         self.wall_rate = Some((*command, rate, longest));
-        let q = c.orientation.quaternion();
-        let p = c.position;
-        let mut y = Y::from_column_slice(&[p.x, p.y, p.z, q.w, q.i, q.j, q.k, c.tail_phase]);
+        let mut y = state_of(&c);
         normalise(&mut y);
         self.state.time = t0 + dt;
         self.state.field = s.frame.advanced(s.field_omega * dt);
