@@ -199,24 +199,69 @@ impl Body {
         }
     }
 
-    /// Distance from a point outside the body to the body surface: minimum over
-    /// the meridian profile (dense sampling, then golden-section refinement).
+    /// Distance from a point outside the body to the body surface (see
+    /// [`SurfaceDistance`]; for many points, build that once with
+    /// [`Body::distance_field`]).
     pub fn surface_distance(&self, p: &Vector3<f64>) -> f64 {
-        let rho = (p.y * p.y + p.z * p.z).sqrt();
-        let d = |th: f64| {
-            let (x, r) = self.profile(th);
-            ((p.x - x).powi(2) + (rho - r).powi(2)).sqrt()
-        };
-        let n = 720;
+        self.distance_field().distance(p)
+    }
+
+    /// The distance to this body's surface for many points: the meridian
+    /// sampled once (the samples are the same for every point).
+    pub fn distance_field(&self) -> SurfaceDistance<'_> {
         let pi = std::f64::consts::PI;
+        let samples = match self {
+            // Exact: |p| − D/2 (no samples).
+            Body::Sphere { .. } => Vec::new(),
+            _ => (0..=DISTANCE_SAMPLES)
+                .map(|i| self.profile(pi * i as f64 / DISTANCE_SAMPLES as f64))
+                .collect(),
+        };
+        SurfaceDistance {
+            body: self,
+            samples,
+        }
+    }
+}
+
+/// Meridian samples of [`SurfaceDistance`]'s search: the nearest one
+/// brackets the nearest profile point within `π/720` of `θ`.
+const DISTANCE_SAMPLES: usize = 720;
+
+/// Distances from points outside a body to its surface, `min_θ |(x, ρ) −
+/// (x(θ), r(θ))|` in the meridian plane of the point (`ρ = √(y² + z²)`,
+/// swimmer frame, the body's length unit): the nearest of 721 profile
+/// samples, then golden-section refinement on the two intervals beside
+/// it (60 steps, to rounding). A sphere's is exact, `|p| − D/2`.
+#[derive(Debug, Clone)]
+pub struct SurfaceDistance<'a> {
+    body: &'a Body,
+    /// `(x(θ_i), r(θ_i))`, `θ_i = π i / 720` (empty for a sphere).
+    samples: Vec<(f64, f64)>,
+}
+
+impl SurfaceDistance<'_> {
+    /// The distance from `p` (swimmer frame) to the surface.
+    pub fn distance(&self, p: &Vector3<f64>) -> f64 {
+        let rho = (p.y * p.y + p.z * p.z).sqrt();
+        if let Body::Sphere { diameter } = self.body {
+            return p.x.hypot(rho) - 0.5 * diameter;
+        }
+        // The nearest sample by its squared distance (the same minimiser:
+        // the square root is monotone and correctly rounded).
         let (mut best, mut ib) = (f64::INFINITY, 0usize);
-        for i in 0..=n {
-            let v = d(pi * i as f64 / n as f64);
+        for (i, &(x, r)) in self.samples.iter().enumerate() {
+            let v = (p.x - x).powi(2) + (rho - r).powi(2);
             if v < best {
                 best = v;
                 ib = i;
             }
         }
+        let d = |th: f64| {
+            let (x, r) = self.body.profile(th);
+            ((p.x - x).powi(2) + (rho - r).powi(2)).sqrt()
+        };
+        let (n, pi) = (DISTANCE_SAMPLES, std::f64::consts::PI);
         let (mut lo, mut hi) = (
             pi * (ib.saturating_sub(1)) as f64 / n as f64,
             pi * ((ib + 1).min(n)) as f64 / n as f64,
@@ -231,7 +276,7 @@ impl Body {
                 lo = m1;
             }
         }
-        best.min(d(0.5 * (lo + hi)))
+        best.sqrt().min(d(0.5 * (lo + hi)))
     }
 }
 

@@ -234,46 +234,24 @@ impl Helix {
         self.nearest(x, psi).1
     }
 
-    /// The centreline's point nearest `x` at tail phase `psi`: `(s, |x −
-    /// P(s)|)` minimising over `s ∈ [0, L]` (32 samples per wavelength and
-    /// at least 64, then golden-section search about the nearest sample).
+    /// The centreline's point nearest `x` at tail phase `psi` (see
+    /// [`CenterlineDistance::nearest`]; for many points, build that once
+    /// with [`Helix::distance_field`]).
     pub fn nearest(&self, x: &Vector3<f64>, psi: f64) -> (f64, f64) {
+        self.distance_field(psi).nearest(x)
+    }
+
+    /// Distances to this tail's centreline and surface at tail phase `psi`
+    /// for many points: the centreline sampled once (32 samples per
+    /// wavelength and at least 64; the same for every point).
+    pub fn distance_field(&self, psi: f64) -> CenterlineDistance<'_> {
         let n = ((32.0 * self.waves()).ceil() as usize).clamp(64, 1 << 16);
-        let d = |s: f64| (x - self.position(s, psi)).norm();
         let ds = self.length / n as f64;
-        let (mut best, mut ib) = (f64::INFINITY, 0usize);
-        for i in 0..=n {
-            let v = d(ds * i as f64);
-            if v < best {
-                (best, ib) = (v, i);
-            }
-        }
-        let (mut lo, mut hi) = (
-            ds * ib.saturating_sub(1) as f64,
-            ds * (ib + 1).min(n) as f64,
-        );
-        let g = 0.5 * (5f64.sqrt() - 1.0);
-        for _ in 0..50 {
-            let (m1, m2) = (hi - g * (hi - lo), lo + g * (hi - lo));
-            if d(m1) < d(m2) {
-                hi = m2;
-            } else {
-                lo = m1;
-            }
-        }
-        // The search's bracket shrinks to 7e-11 of a sample spacing: a
-        // minimum at an end lands within that of it and is snapped there.
-        let snap = 1e-9 * self.length;
-        let s = match 0.5 * (lo + hi) {
-            s if s < snap => 0.0,
-            s if s > self.length - snap => self.length,
-            s => s,
-        };
-        let v = d(s);
-        if v <= best {
-            (s, v)
-        } else {
-            (ds * ib as f64, best)
+        CenterlineDistance {
+            helix: self,
+            psi,
+            ds,
+            samples: (0..=n).map(|i| self.position(ds * i as f64, psi)).collect(),
         }
     }
 
@@ -287,26 +265,9 @@ impl Helix {
     }
 
     /// Distance from `x` (outside the tube) to the tube's surface at tail
-    /// phase `psi`: the centreline distance less `r_t` where the nearest
-    /// centreline point is inside `(0, L)` or the ends are round; beyond a
-    /// flat end, the distance to its disk, `√(max(ρ − r_t, 0)² + a²)` with
-    /// `a` the distance past the end's plane along its tangent and `ρ` the
-    /// distance from its axis (exact for the straight tube the end closes).
+    /// phase `psi` (see [`CenterlineDistance::surface_distance`]).
     pub fn surface_distance(&self, x: &Vector3<f64>, psi: f64) -> f64 {
-        let (s, d) = self.nearest(x, psi);
-        let at_end = s >= self.length;
-        if self.end == TubeEnd::Round || (s > 0.0 && !at_end) {
-            return d - self.radius;
-        }
-        let t = self.tangent_on(s, psi, self.cap_on_ramp(at_end));
-        let w = x - self.position(s, psi);
-        let along = w.dot(&t);
-        let past = if at_end { along } else { -along };
-        if past <= 0.0 {
-            return d - self.radius;
-        }
-        let rho = (w - t * along).norm();
-        (rho - self.radius).max(0.0).hypot(past)
+        self.distance_field(psi).surface_distance(x)
     }
 
     /// Unit tangent at `s` of the piece `[0, s_r]` (`ramp`) or `[s_r, L]`,
@@ -515,6 +476,90 @@ impl Helix {
             handedness: self.handedness.mirrored(),
             ..self.clone()
         }
+    }
+}
+
+/// Distances from points to a tail's centreline and tube surface at one
+/// tail phase (swimmer frame, the config's length unit): the nearest of
+/// the centreline's samples `P(s_i)`, `s_i = i L / n`, then golden-section
+/// search on the two intervals beside it (50 steps).
+#[derive(Debug, Clone)]
+pub struct CenterlineDistance<'a> {
+    helix: &'a Helix,
+    psi: f64,
+    /// The sample spacing `L / n`.
+    ds: f64,
+    /// `P(s_i)`, `i = 0..=n`.
+    samples: Vec<Vector3<f64>>,
+}
+
+impl CenterlineDistance<'_> {
+    /// The centreline's point nearest `x`: `(s, |x − P(s)|)` minimising
+    /// over `s ∈ [0, L]`.
+    pub fn nearest(&self, x: &Vector3<f64>) -> (f64, f64) {
+        let (h, psi, ds) = (self.helix, self.psi, self.ds);
+        let n = self.samples.len() - 1;
+        let d = |s: f64| (x - h.position(s, psi)).norm();
+        // The nearest sample by its squared distance (the same minimiser
+        // and value: `norm` is the square root of `norm_squared`).
+        let (mut best, mut ib) = (f64::INFINITY, 0usize);
+        for (i, p) in self.samples.iter().enumerate() {
+            let v = (x - p).norm_squared();
+            if v < best {
+                (best, ib) = (v, i);
+            }
+        }
+        let best = best.sqrt();
+        let (mut lo, mut hi) = (
+            ds * ib.saturating_sub(1) as f64,
+            ds * (ib + 1).min(n) as f64,
+        );
+        let g = 0.5 * (5f64.sqrt() - 1.0);
+        for _ in 0..50 {
+            let (m1, m2) = (hi - g * (hi - lo), lo + g * (hi - lo));
+            if d(m1) < d(m2) {
+                hi = m2;
+            } else {
+                lo = m1;
+            }
+        }
+        // The search's bracket shrinks to 7e-11 of a sample spacing: a
+        // minimum at an end lands within that of it and is snapped there.
+        let snap = 1e-9 * h.length;
+        let s = match 0.5 * (lo + hi) {
+            s if s < snap => 0.0,
+            s if s > h.length - snap => h.length,
+            s => s,
+        };
+        let v = d(s);
+        if v <= best {
+            (s, v)
+        } else {
+            (ds * ib as f64, best)
+        }
+    }
+
+    /// Distance from `x` (outside the tube) to the tube's surface: the centreline distance less `r_t` where the nearest
+    /// centreline point is inside `(0, L)` or the ends are round; beyond a
+    /// flat end, the distance to its disk, `√(max(ρ − r_t, 0)² + a²)` with
+    /// `a` the distance past the end's plane along its tangent and `ρ` the
+    /// distance from its axis (exact for the straight tube the end closes).
+    pub fn surface_distance(&self, x: &Vector3<f64>) -> f64 {
+        let (s, d) = self.nearest(x);
+        let (h, psi) = (self.helix, self.psi);
+        let at_end = s >= h.length;
+        if h.end == TubeEnd::Round || (s > 0.0 && !at_end) {
+            return d - h.radius;
+        }
+        let t = h.tangent_on(s, psi, h.cap_on_ramp(at_end));
+        let w = x - h.position(s, psi);
+        let along = w.dot(&t);
+        let past = if at_end { along } else { -along };
+        if past <= 0.0 {
+            return d - h.radius;
+        }
+        let rho = (w - t * along).norm();
+        (rho - h.radius).max(0.0).hypot(past)
     }
 }
 

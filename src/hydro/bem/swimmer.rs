@@ -502,7 +502,7 @@ type DistanceFn<'a> = Box<dyn Fn(&Vector3<f64>) -> f64 + Sync + 'a>;
 
 impl<'a> Shapes<'a> {
     fn new(swimmer: &'a Swimmer, l: &'a Layout, psi: f64) -> Self {
-        let tail = swimmer.tail.as_ref();
+        let tail = swimmer.tail.as_ref().map(|t| t.distance_field(psi));
         let wall = l.wall.as_ref().map(|(cyl, _, disks)| {
             let (a, b) = disks
                 .iter()
@@ -511,9 +511,13 @@ impl<'a> Shapes<'a> {
                 });
             (cyl.radius, cyl.offset, (a <= b).then_some((a, b)))
         });
+        let body = swimmer.body.distance_field();
         Shapes {
-            body: Box::new(|x| swimmer.body.surface_distance(x)),
-            tail: Box::new(move |x| tail.map_or(f64::INFINITY, |t| t.surface_distance(x, psi))),
+            body: Box::new(move |x| body.distance(x)),
+            tail: Box::new(move |x| {
+                tail.as_ref()
+                    .map_or(f64::INFINITY, |t| t.surface_distance(x))
+            }),
             channel: Box::new(move |x| {
                 wall.map_or(f64::INFINITY, |(r, axis, ends)| {
                     clearance::channel_distance(x, r, axis, ends)

@@ -505,12 +505,13 @@ impl Stepper {
                 let shape = &self.shape;
                 let to_body = |x: &Vector3<f64>| placed.q.transpose() * (x - placed.r);
                 let to_tail = |x: &Vector3<f64>| placed.tail_rot.transpose() * (x - placed.r);
+                let body_distance = shape.body.distance_field();
+                let tail_distance = shape.tail.as_ref().map(|t| t.distance_field(0.0));
                 let swimmer_distance = |x: &Vector3<f64>| {
-                    let body = shape.body.surface_distance(&to_body(x));
-                    shape
-                        .tail
+                    let body = body_distance.distance(&to_body(x));
+                    tail_distance
                         .as_ref()
-                        .map_or(body, |t| body.min(t.surface_distance(&to_tail(x), 0.0)))
+                        .map_or(body, |t| body.min(t.surface_distance(&to_tail(x))))
                 };
                 let sealed = c.capped.then_some((a, b));
                 let channel_distance = |x: &Vector3<f64>| {
