@@ -1,7 +1,7 @@
 //! Boundary-integral solver: exact solutions, wall corrections, refinement,
 //! the paper's CFD validation, and bad input.
 
-mod common;
+use crate::common;
 
 use heliswim::analysis::period_average;
 use heliswim::app::{self, Overrides, Silent, Source};

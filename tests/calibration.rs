@@ -1,6 +1,6 @@
 //! Calibration of Υ_T,x and Υ_R,x against Table III observations.
 
-mod common;
+use crate::common;
 
 use heliswim::analysis::{Observation, calibrate, period_average};
 use heliswim::config::presets;

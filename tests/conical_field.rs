@@ -19,7 +19,7 @@
 //! `sin φ = κ`. The simulated sphere, started with its moment along lab `x`,
 //! settles onto this state.
 
-mod common;
+use crate::common;
 
 use common::loads::run_from_rest;
 use heliswim::config::Config;

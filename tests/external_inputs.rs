@@ -1,7 +1,7 @@
 //! Bad inputs of the external-load keys and commands: one line naming the
 //! field, exit 2; the example configs validate.
 
-mod common;
+use crate::common;
 
 use common::loads::*;
 use heliswim::config::Config;

@@ -10,7 +10,7 @@
 //! CI runs a bounded slice (`HELISWIM_FUZZ_CASES`, default 400 cases of the
 //! cheap targets and proportionally fewer of the costly ones, seconds); the
 //! long run is on demand:
-//! `HELISWIM_FUZZ_CASES=20000 cargo test --release --test fuzz -- --nocapture`
+//! `HELISWIM_FUZZ_CASES=20000 cargo test --release --test suite fuzz:: -- --nocapture`
 //! (seed `HELISWIM_FUZZ_SEED`, default 20261214).
 
 use heliswim::app::{self, Overrides, Silent, Source};

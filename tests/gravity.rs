@@ -2,7 +2,7 @@
 //! Stokes's velocity in every model, a bottom-heavy sphere righting itself
 //! as the restoring-torque law predicts.
 
-mod common;
+use crate::common;
 
 use common::loads::*;
 use heliswim::hydro::Configuration;

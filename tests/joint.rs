@@ -2,7 +2,7 @@
 //! centreline starts at the clearance, round ends swept spheres; the
 //! joint-sensitivity table of `heliswim hi`.
 
-mod common;
+use crate::common;
 
 use heliswim::app::{self, Overrides, Silent, Source};
 use heliswim::geometry::TubeEnd;

@@ -3,7 +3,7 @@
 //! alignment with a static field, a tail magnet, a magnetic sphere spun
 //! beside a wall (Jeffery's resistance).
 
-mod common;
+use crate::common;
 
 use common::loads::*;
 use heliswim::hydro::Configuration;

@@ -1,7 +1,7 @@
 //! The motor laws against the fixed-rate solve: a fixed torque, and the
 //! operating point on a torque–speed curve.
 
-mod common;
+use crate::common;
 
 use heliswim::hydro::{Configuration, Hydrodynamics};
 use heliswim::swim::{Actuation, ActuationFrame, MotorLaw, TorqueSpeed, solve};

@@ -4,7 +4,7 @@
 use std::path::PathBuf;
 use std::process::{Command, Output};
 
-mod common;
+use crate::common;
 use common::cli::heliswim;
 
 fn tmp(name: &str) -> PathBuf {

@@ -2,7 +2,7 @@
 //! exact spheroid (resistance for RFT, the swimmer in the BEM), configs
 //! parse and bad profiles are refused naming the field.
 
-mod common;
+use crate::common;
 
 use heliswim::geometry::Body;
 use heliswim::geometry::body::Profile;

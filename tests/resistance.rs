@@ -1,6 +1,6 @@
 //! Body and tail resistance: exact formulas, symmetry, positivity, convergence.
 
-mod common;
+use crate::common;
 
 use heliswim::geometry::{Body, Helix};
 use heliswim::hydro::body::body_resistance;

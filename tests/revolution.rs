@@ -1,6 +1,6 @@
 //! The axisymmetric boundary-integral solver against exact resistances.
 
-mod common;
+use crate::common;
 
 use heliswim::geometry::Body;
 use heliswim::hydro::revolution::meridian::{Capsule, Ellipse, Meridian, of_body};

@@ -2,7 +2,7 @@
 //! its target, a path through waypoints, a refusal beyond step-out, the
 //! U-turn against the alignment law.
 
-mod common;
+use crate::common;
 
 use common::loads::*;
 use nalgebra::Vector3;

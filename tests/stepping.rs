@@ -4,7 +4,7 @@
 //! placements in a channel, in free space and above a plane wall, and the
 //! same trajectory over a period.
 
-mod common;
+use crate::common;
 
 use heliswim::hydro::bem::stepping::{StepSolve, Stepper};
 use heliswim::hydro::{Configuration, Hydrodynamics};

@@ -1,6 +1,6 @@
 //! Force-free swimming: symmetries, scaling, conventions, power balance.
 
-mod common;
+use crate::common;
 
 use heliswim::analysis::period_average;
 use heliswim::hydro::rft::{RftModel, RftOptions};

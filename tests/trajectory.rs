@@ -1,7 +1,7 @@
 //! Trajectory integration against the exact screw motion of an axisymmetric
 //! swimmer, and time-series averages against phase averages.
 
-mod common;
+use crate::common;
 
 use heliswim::analysis::{net_motion, period_average};
 use heliswim::hydro::{Configuration, Hydrodynamics, rot_x, skew};
