@@ -2,6 +2,7 @@
 //! the zoo against exact and independent answers, and the command line's
 //! keys, plan and refusals.
 
+use heliswim::app::error_zoo::ZooRows;
 use heliswim::app::{self, Silent};
 use std::process::{Command, Output};
 
@@ -40,7 +41,7 @@ fn check_rows(z: &app::error_zoo::ZooReport) {
 /// gaps 0.1, 0.03 and 0.01 of its radius from a wall). ~15 s.
 #[test]
 fn the_zoo_estimates_are_honest_and_the_tolerances_are_met() {
-    let z = app::error_zoo::error_zoo(true, &Silent).unwrap();
+    let z = app::error_zoo::error_zoo(ZooRows::Quick, &Silent).unwrap();
     assert_eq!(z.rows.len(), 15);
     check_rows(&z);
     // The 1e-4 runs had to refine (errors 2e-5 … 3e-4 at the requested mesh).
@@ -52,14 +53,15 @@ fn the_zoo_estimates_are_honest_and_the_tolerances_are_met() {
     );
 }
 
-/// The whole zoo: the close gaps' `--tol 1e-3` runs (both wall normals),
-/// the sphere in a sealed tube against the axisymmetric solver, and the
-/// base case's flow and HI coefficients against mesh ×3 solves.
+/// The rest of the zoo (its quick rows are the test above's): the closest
+/// gap's `--tol 1e-3` runs (both wall normals), the sphere in a sealed
+/// tube against the axisymmetric solver, and the base case's flow and HI
+/// coefficients against mesh ×3 solves.
 #[test]
-#[ignore = "slow tier (scripts/test-all runs it): close-gap --tol runs and two mesh x3 reference solves, ~3 min"]
+#[ignore = "slow tier (scripts/test-all runs it): close-gap --tol runs and two mesh x3 reference solves, ~2 min"]
 fn the_whole_zoo_with_its_fine_references() {
-    let z = app::error_zoo::error_zoo(false, &Silent).unwrap();
-    assert_eq!(z.rows.len(), 23);
+    let z = app::error_zoo::error_zoo(ZooRows::Fine, &Silent).unwrap();
+    assert_eq!(z.rows.len(), 8);
     check_rows(&z);
 }
 

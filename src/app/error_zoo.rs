@@ -337,10 +337,25 @@ fn flow_row(o: &BemOverrides, estimate: &ErrorControl, progress: &dyn Progress) 
     )
 }
 
-/// Run the zoo (`quick`: the resistance cases only, ~10 s; otherwise also
-/// the base case's HI coefficients against a mesh ×3 solve, ~1 min on two
-/// cores).
-pub fn error_zoo(quick: bool, progress: &dyn Progress) -> Result<ZooReport> {
+/// Which of the zoo's rows to run.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum ZooRows {
+    /// The resistance cases at the requested meshes (15 rows, ~10 s): the
+    /// sphere, the spheroids, the sphere beside a wall, the close gaps'
+    /// estimates (`validate --error-bars --quick`).
+    Quick,
+    /// The rows only the whole zoo has (8): the closest gap's `--tol`
+    /// runs and its other wall normal, the sphere in a sealed tube, the
+    /// base case's flow and HI coefficients against mesh ×3 solves.
+    Fine,
+    /// Both (23 rows, `validate --error-bars`).
+    All,
+}
+
+/// Run the zoo's `which` rows, in the whole zoo's order.
+pub fn error_zoo(which: ZooRows, progress: &dyn Progress) -> Result<ZooReport> {
+    let (quick_rows, fine_rows) = (which != ZooRows::Fine, which != ZooRows::Quick);
+    let quick = !fine_rows;
     let mut rows = Vec::new();
     let tol = |t| ErrorControl {
         tol: Some(t),
@@ -354,11 +369,15 @@ pub fn error_zoo(quick: bool, progress: &dyn Progress) -> Result<ZooReport> {
     // requested mesh are 2e-5 … 3e-4).
     let goals = [estimate, tol(ZOO_TOL), tol(ZOO_TIGHT_TOL)];
     let o = BemOverrides::default();
-    for (name, aspect) in [
-        ("sphere", 1.0),
-        ("prolate spheroid 2:1", 2.0),
-        ("prolate spheroid 5:1", 5.0),
-    ] {
+    for (name, aspect) in quick_rows
+        .then_some([
+            ("sphere", 1.0),
+            ("prolate spheroid 2:1", 2.0),
+            ("prolate spheroid 5:1", 5.0),
+        ])
+        .into_iter()
+        .flatten()
+    {
         let l = body_case(aspect)?;
         let p = super::problem(&l.config)?;
         let exact = crate::hydro::body::body_resistance(&p.swimmer.body, p.viscosity)?;
@@ -373,7 +392,7 @@ pub fn error_zoo(quick: bool, progress: &dyn Progress) -> Result<ZooReport> {
             )?);
         }
     }
-    {
+    if quick_rows {
         let l = super::load(
             &super::Source::Preset("base-case-near-wall".into()),
             &Default::default(),
@@ -411,12 +430,21 @@ pub fn error_zoo(quick: bool, progress: &dyn Progress) -> Result<ZooReport> {
     // the wall against Brenner's series; the error estimate at the
     // requested mesh for each, `--tol 1e-3` at the closest (slow tier).
     for (gap, normal) in [(0.1, Z), (0.03, Z), (0.01, Z), (0.01, X)] {
+        // The whole zoo's rows of this gap; the quick ones are the
+        // estimates normal to the wall.
         let goals: &[ErrorControl] = if quick || gap > 0.01 {
             &[estimate]
         } else {
             &[estimate, tol(ZOO_TOL)]
         };
-        if quick && normal == X {
+        let goals: Vec<&ErrorControl> = goals
+            .iter()
+            .filter(|g| {
+                let in_quick = normal == Z && g.tol.is_none();
+                if in_quick { quick_rows } else { fine_rows }
+            })
+            .collect();
+        if goals.is_empty() {
             continue;
         }
         let (l, checks) = sphere_at_wall(gap, normal)?;
@@ -430,7 +458,7 @@ pub fn error_zoo(quick: bool, progress: &dyn Progress) -> Result<ZooReport> {
             )?);
         }
     }
-    if !quick {
+    if fine_rows {
         // A sphere on the axis of a sealed tube, a/R = 0.5 (the paper's
         // robots fill half of theirs), 20 sphere diameters long: against
         // the axisymmetric solver's converged drag (an independent

@@ -292,6 +292,35 @@ mod tests {
         assert!((b.surface_distance(&p) - exact).abs() < 1e-12);
     }
 
+    /// A 2:1 spheroid's distances against the nearest of 400,001 meridian
+    /// points (no refinement: its error is below `(π/400000)² a` ≈ 6e-11
+    /// of the length scale, the tolerance's 2e-9 well above it).
+    #[test]
+    fn spheroid_distance_matches_a_dense_meridian() {
+        let b = Body::spheroid(2.0, 1.0).unwrap();
+        let field = b.distance_field();
+        let n = 400_000;
+        let dense: Vec<(f64, f64)> = (0..=n)
+            .map(|i| b.profile(std::f64::consts::PI * i as f64 / n as f64))
+            .collect();
+        for p in [
+            Vector3::<f64>::new(1.3, 0.2, 0.1),
+            Vector3::new(0.0, 0.0, 0.9),
+            Vector3::new(-0.7, 0.6, -0.8),
+            Vector3::new(2.5, 0.0, 0.0),
+            Vector3::new(0.4, 0.55, 0.0),
+        ] {
+            let rho = p.y.hypot(p.z);
+            let want = dense
+                .iter()
+                .map(|&(x, r)| (p.x - x).hypot(rho - r))
+                .fold(f64::INFINITY, f64::min);
+            let got = field.distance(&p);
+            assert!((got - want).abs() < 2e-9, "{p:?}: {got} vs {want}");
+            assert_eq!(got, b.surface_distance(&p));
+        }
+    }
+
     #[test]
     fn capsule_profile_and_distance() {
         let b = Body::capsule(5.0, 1.8).unwrap();

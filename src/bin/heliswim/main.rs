@@ -585,7 +585,12 @@ fn run_validation(cmd: &Command) -> Result<()> {
             json,
             ..
         } => {
-            let r = app::error_zoo::error_zoo(*quick, &bar)?;
+            let rows = if *quick {
+                app::error_zoo::ZooRows::Quick
+            } else {
+                app::error_zoo::ZooRows::All
+            };
+            let r = app::error_zoo::error_zoo(rows, &bar)?;
             emit(&r, *json, |r| r.human())
         }
         Command::Validate {
