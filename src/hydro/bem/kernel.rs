@@ -151,43 +151,24 @@ impl Kernel for PlaneWall {
     /// speed: with `d = x − y`, `R = d + 2h n` and the constant `M`, its
     /// sum is `−Σ w S(R) + (Σ 2hw J) M`, and `J` accumulated in its parts
     /// (`R Rᵀ`, `n Rᵀ − R nᵀ`, `I`): 22 running sums per rule, one 3×3
-    /// product per panel instead of one per point. With the free
+    /// product per panel instead of one per point ([`ImageSums`]), four
+    /// points at a time with AVX2 and FMA where the processor has them
+    /// (chosen at run time, as [`oseen_rule_sum`]). With the free
     /// Stokeslet's sum it equals the summed [`Kernel::green`] to rounding.
     fn image_rule_sum(&self, x: &Vector3<f64>, rule: &[(Vector3<f64>, f64)]) -> Matrix3<f64> {
         let n = &self.normal;
-        let (mut image, mut rr) = ([0.0; 6], [0.0; 6]);
-        let (mut b, mut g) = (Vector3::zeros(), 0.0);
         let hx = (x - self.origin).dot(n);
-        for (y, w) in rule {
-            let d = x - y;
-            // h = (y − p₀)·n; R = x − y* = d + 2h n.
-            let h = hx - d.dot(n);
-            let big_r = d + n * (2.0 * h);
-            let r2 = big_r.norm_squared();
-            let ri = 1.0 / r2.sqrt();
-            let ri3 = ri * ri * ri;
-            let ri5 = ri3 * ri * ri;
-            let rn = big_r.dot(n);
-            // The image Stokeslet S(R) = I/R + R Rᵀ/R³, weighted.
-            let (c, a) = (w * ri3, w * ri);
-            let (hw2, (px, py, pz)) = (2.0 * h * w, (big_r.x, big_r.y, big_r.z));
-            let alpha = 3.0 * ri5 * (rn - h) * hw2;
-            for (k, v) in [px * px, px * py, px * pz, py * py, py * pz, pz * pz]
-                .into_iter()
-                .enumerate()
+        #[cfg(target_arch = "x86_64")]
+        {
+            if rule.len() >= 4
+                && std::arch::is_x86_feature_detected!("avx2")
+                && std::arch::is_x86_feature_detected!("fma")
             {
-                image[k] += v * c;
-                rr[k] += v * alpha;
+                // SAFETY: the features the function is compiled for were detected.
+                return unsafe { avx2::image_sums(x, n, hx, rule) }.matrix(n);
             }
-            image[0] += a;
-            image[3] += a;
-            image[5] += a;
-            b += big_r * (hw2 * ri3);
-            g += hw2 * (h - rn) * ri3;
         }
-        let j = symmetric(rr) + n * b.transpose() - b * n.transpose() + Matrix3::identity() * g;
-        let m = Matrix3::identity() - n * n.transpose() * 2.0;
-        j * m - symmetric(image)
+        image_sums_scalar(x, n, hx, rule).matrix(n)
     }
 
     /// The mirror image of the target: the image part `G − S` is singular
@@ -269,9 +250,77 @@ fn add_point(s: &mut [f64; 6], x: &Vector3<f64>, y: &Vector3<f64>, w: f64) {
     s[5] += dz * dz * c + a;
 }
 
+/// The running sums of [`PlaneWall::image_rule_sum`] over a rule: the
+/// weighted image Stokeslets `Σ w S(R)` (`image`, six entries), and the
+/// parts of `Σ 2hw J`: `Σ 3 (R·n − h) 2hw R Rᵀ/R⁵` (`rr`), `Σ 2hw R/R³`
+/// (`b`, the `n Rᵀ − R nᵀ` part) and `Σ 2hw (h − R·n)/R³` (`g`, the
+/// identity's).
+#[derive(Debug, Clone, Copy, Default)]
+struct ImageSums {
+    image: [f64; 6],
+    rr: [f64; 6],
+    b: Vector3<f64>,
+    g: f64,
+}
+
+impl ImageSums {
+    /// One source point `y` of weight `w` (target `x` at height `hx`
+    /// above the wall of normal `n`).
+    #[inline(always)]
+    fn add(&mut self, x: &Vector3<f64>, n: &Vector3<f64>, hx: f64, y: &Vector3<f64>, w: f64) {
+        let d = x - y;
+        // h = (y − p₀)·n; R = x − y* = d + 2h n.
+        let h = hx - d.dot(n);
+        let big_r = d + n * (2.0 * h);
+        let r2 = big_r.norm_squared();
+        let ri = 1.0 / r2.sqrt();
+        let ri3 = ri * ri * ri;
+        let ri5 = ri3 * ri * ri;
+        let rn = big_r.dot(n);
+        // The image Stokeslet S(R) = I/R + R Rᵀ/R³, weighted.
+        let (c, a) = (w * ri3, w * ri);
+        let (hw2, (px, py, pz)) = (2.0 * h * w, (big_r.x, big_r.y, big_r.z));
+        let alpha = 3.0 * ri5 * (rn - h) * hw2;
+        for (k, v) in [px * px, px * py, px * pz, py * py, py * pz, pz * pz]
+            .into_iter()
+            .enumerate()
+        {
+            self.image[k] += v * c;
+            self.rr[k] += v * alpha;
+        }
+        self.image[0] += a;
+        self.image[3] += a;
+        self.image[5] += a;
+        self.b += big_r * (hw2 * ri3);
+        self.g += hw2 * (h - rn) * ri3;
+    }
+
+    /// The image part `J M − Σ w S(R)` (`M = I − 2 n nᵀ`).
+    fn matrix(self, n: &Vector3<f64>) -> Matrix3<f64> {
+        let j = symmetric(self.rr) + n * self.b.transpose() - self.b * n.transpose()
+            + Matrix3::identity() * self.g;
+        let m = Matrix3::identity() - n * n.transpose() * 2.0;
+        j * m - symmetric(self.image)
+    }
+}
+
+/// [`ImageSums`] of a rule in scalar code (any processor; the reference).
+fn image_sums_scalar(
+    x: &Vector3<f64>,
+    n: &Vector3<f64>,
+    hx: f64,
+    rule: &[(Vector3<f64>, f64)],
+) -> ImageSums {
+    let mut s = ImageSums::default();
+    for (y, w) in rule {
+        s.add(x, n, hx, y, *w);
+    }
+    s
+}
+
 #[cfg(target_arch = "x86_64")]
 mod avx2 {
-    use super::{Matrix3, Vector3, add_point, symmetric};
+    use super::{ImageSums, Matrix3, Vector3, add_point, symmetric};
     use std::arch::x86_64::*;
 
     /// Horizontal sum of the four lanes.
@@ -325,6 +374,89 @@ mod avx2 {
             add_point(&mut s, x, y, *w);
         }
         symmetric(s)
+    }
+
+    /// [`super::image_sums_scalar`], four points per iteration.
+    #[target_feature(enable = "avx2,fma")]
+    pub(super) fn image_sums(
+        x: &Vector3<f64>,
+        n: &Vector3<f64>,
+        hx: f64,
+        rule: &[(Vector3<f64>, f64)],
+    ) -> ImageSums {
+        let set = _mm256_set1_pd;
+        let (px, py, pz) = (set(x.x), set(x.y), set(x.z));
+        let (nx, ny, nz) = (set(n.x), set(n.y), set(n.z));
+        let (hxv, one, two, three) = (set(hx), set(1.0), set(2.0), set(3.0));
+        let dot =
+            |ax, ay, az| _mm256_fmadd_pd(az, nz, _mm256_fmadd_pd(ay, ny, _mm256_mul_pd(ax, nx)));
+        let (mut image, mut rr) = ([_mm256_setzero_pd(); 6], [_mm256_setzero_pd(); 6]);
+        let (mut b, mut g) = ([_mm256_setzero_pd(); 3], _mm256_setzero_pd());
+        let chunks = rule.chunks_exact(4);
+        let rest = chunks.remainder();
+        for q in chunks {
+            let lane = |f: fn(&(Vector3<f64>, f64)) -> f64| {
+                _mm256_set_pd(f(&q[3]), f(&q[2]), f(&q[1]), f(&q[0]))
+            };
+            let dx = _mm256_sub_pd(px, lane(|p| p.0.x));
+            let dy = _mm256_sub_pd(py, lane(|p| p.0.y));
+            let dz = _mm256_sub_pd(pz, lane(|p| p.0.z));
+            let w = lane(|p| p.1);
+            // h = hx − d·n; R = d + 2h n.
+            let h = _mm256_sub_pd(hxv, dot(dx, dy, dz));
+            let h2 = _mm256_mul_pd(two, h);
+            let r = [
+                _mm256_fmadd_pd(h2, nx, dx),
+                _mm256_fmadd_pd(h2, ny, dy),
+                _mm256_fmadd_pd(h2, nz, dz),
+            ];
+            let r2 = _mm256_fmadd_pd(
+                r[2],
+                r[2],
+                _mm256_fmadd_pd(r[1], r[1], _mm256_mul_pd(r[0], r[0])),
+            );
+            let ri = _mm256_div_pd(one, _mm256_sqrt_pd(r2));
+            let ri2 = _mm256_mul_pd(ri, ri);
+            let ri3 = _mm256_mul_pd(ri2, ri);
+            let ri5 = _mm256_mul_pd(ri3, ri2);
+            let rn = dot(r[0], r[1], r[2]);
+            let (c, a) = (_mm256_mul_pd(w, ri3), _mm256_mul_pd(w, ri));
+            let hw2 = _mm256_mul_pd(h2, w);
+            let alpha = _mm256_mul_pd(
+                _mm256_mul_pd(three, ri5),
+                _mm256_mul_pd(_mm256_sub_pd(rn, h), hw2),
+            );
+            let v = [
+                _mm256_mul_pd(r[0], r[0]),
+                _mm256_mul_pd(r[0], r[1]),
+                _mm256_mul_pd(r[0], r[2]),
+                _mm256_mul_pd(r[1], r[1]),
+                _mm256_mul_pd(r[1], r[2]),
+                _mm256_mul_pd(r[2], r[2]),
+            ];
+            for k in 0..6 {
+                image[k] = _mm256_fmadd_pd(v[k], c, image[k]);
+                rr[k] = _mm256_fmadd_pd(v[k], alpha, rr[k]);
+            }
+            for k in [0, 3, 5] {
+                image[k] = _mm256_add_pd(image[k], a);
+            }
+            let t = _mm256_mul_pd(hw2, ri3);
+            for k in 0..3 {
+                b[k] = _mm256_fmadd_pd(r[k], t, b[k]);
+            }
+            g = _mm256_fmadd_pd(_mm256_mul_pd(hw2, _mm256_sub_pd(h, rn)), ri3, g);
+        }
+        let mut s = ImageSums {
+            image: image.map(|v| hsum(v)),
+            rr: rr.map(|v| hsum(v)),
+            b: Vector3::new(hsum(b[0]), hsum(b[1]), hsum(b[2])),
+            g: hsum(g),
+        };
+        for (y, w) in rest {
+            s.add(x, n, hx, y, *w);
+        }
+        s
     }
 }
 
@@ -407,7 +539,8 @@ mod tests {
         // panels, close to the wall where the image nearly cancels.
         let mut next = uniform(11);
         for w in walls() {
-            for n in [1, 4, 16, 64] {
+            // 67: the four-lane loop and its scalar remainder.
+            for n in [1, 4, 16, 64, 67] {
                 let x = above(&w, next() - 0.5, next() - 0.5, 0.1 + 1.9 * next());
                 let rule: Vec<(Vector3<f64>, f64)> = (0..n)
                     .map(|_| {
@@ -420,9 +553,15 @@ mod tests {
                     direct += w.green(&x, y) * *wq;
                     scale += stokeslet(&(x - y)).norm() * *wq;
                 }
-                // Rounding of sums of terms up to the free Stokeslet's size.
-                let err = (w.rule_sum(&x, &rule) - direct).norm() / scale;
-                assert!(err < 1e-13, "n = {n}: {err:e}");
+                // Rounding of sums of terms up to the free Stokeslet's size,
+                // by the dispatched sums (four lanes on this processor) and
+                // the scalar ones.
+                let scalar = oseen_rule_sum_scalar(&x, &rule)
+                    + image_sums_scalar(&x, &w.normal, w.height(&x), &rule).matrix(&w.normal);
+                for sum in [w.rule_sum(&x, &rule), scalar] {
+                    let err = (sum - direct).norm() / scale;
+                    assert!(err < 1e-13, "n = {n}: {err:e}");
+                }
             }
         }
     }
