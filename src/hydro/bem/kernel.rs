@@ -151,7 +151,7 @@ impl Kernel for PlaneWall {
     /// speed: with `d = x − y`, `R = d + 2h n` and the constant `M`, its
     /// sum is `−Σ w S(R) + (Σ 2hw J) M`, and `J` accumulated in its parts
     /// (`R Rᵀ`, `n Rᵀ − R nᵀ`, `I`): 22 running sums per rule, one 3×3
-    /// product per panel instead of one per point ([`ImageSums`]), four
+    /// product per panel instead of one per point (`ImageSums`), four
     /// points at a time with AVX2 and FMA where the processor has them
     /// (chosen at run time, as [`oseen_rule_sum`]). With the free
     /// Stokeslet's sum it equals the summed [`Kernel::green`] to rounding.
