@@ -292,29 +292,42 @@ fn grid_points(g: &PlaneGrid, extent: [f64; 4]) -> Result<(Vec<[f64; 3]>, usize,
     Ok((pts, na, nb))
 }
 
-/// Whether `x` lies inside the tail's tube at phase `psi`: its distance to
-/// the centreline, sampled at 4,000 points per axial length plus the
-/// segments between them, is below the tube radius (round ends: the swept
-/// sphere; flat ends: beyond the centreline's ends is outside).
-fn inside_tail(h: &crate::geometry::Helix, psi: f64, x: &Vector3<f64>) -> bool {
-    let n = 4000;
-    let mut prev = h.position(0.0, psi);
-    for i in 1..=n {
-        let next = h.position(h.length * i as f64 / n as f64, psi);
-        let d = next - prev;
-        let t = (x - prev).dot(&d) / d.norm_squared().max(1e-300);
-        let flat = h.end == crate::geometry::TubeEnd::Flat;
-        if flat && ((i == 1 && t < 0.0) || (i == n && t > 1.0)) {
-            prev = next;
-            continue;
+/// The tail's centreline at one phase as 4,000 straight segments per
+/// axial length, built once for all the points a flow tests.
+struct TailPolyline {
+    /// `P(i L / 4000)`, `i = 0..=4000`.
+    points: Vec<Vector3<f64>>,
+    radius: f64,
+    flat: bool,
+}
+
+impl TailPolyline {
+    fn new(h: &crate::geometry::Helix, psi: f64) -> Self {
+        let n = 4000;
+        TailPolyline {
+            points: (0..=n)
+                .map(|i| h.position(h.length * i as f64 / n as f64, psi))
+                .collect(),
+            radius: h.radius,
+            flat: h.end == crate::geometry::TubeEnd::Flat,
         }
-        let t = t.clamp(0.0, 1.0);
-        if (x - (prev + d * t)).norm() < h.radius {
-            return true;
-        }
-        prev = next;
     }
-    false
+
+    /// Whether `x` lies inside the tail's tube: its distance to the
+    /// segments is below the tube radius (round ends: the swept sphere;
+    /// flat ends: beyond the centreline's ends is outside).
+    fn contains(&self, x: &Vector3<f64>) -> bool {
+        let n = self.points.len() - 1;
+        self.points.windows(2).enumerate().any(|(k, seg)| {
+            let (prev, i) = (seg[0], k + 1);
+            let d = seg[1] - prev;
+            let t = (x - prev).dot(&d) / d.norm_squared().max(1e-300);
+            if self.flat && ((i == 1 && t < 0.0) || (i == n && t > 1.0)) {
+                return false;
+            }
+            (x - (prev + d * t.clamp(0.0, 1.0))).norm() < self.radius
+        })
+    }
 }
 
 /// A checked flow request: the problem, the evaluation points and the
@@ -460,6 +473,11 @@ fn flow_at(
         .as_ref()
         .map(|w| crate::hydro::bem::swimmer::check_wall(&p.swimmer, w))
         .transpose()?;
+    let tube = p
+        .swimmer
+        .tail
+        .as_ref()
+        .map(|t| TailPolyline::new(t, req.phase));
     let inside: Vec<Option<&'static str>> = pts
         .iter()
         .map(|x| {
@@ -467,12 +485,7 @@ fn flow_at(
                 Some("wall")
             } else if p.swimmer.body.contains(x) {
                 Some("body")
-            } else if p
-                .swimmer
-                .tail
-                .as_ref()
-                .is_some_and(|t| inside_tail(t, req.phase, x))
-            {
+            } else if tube.as_ref().is_some_and(|t| t.contains(x)) {
                 Some("tail")
             } else {
                 None
