@@ -292,44 +292,6 @@ fn grid_points(g: &PlaneGrid, extent: [f64; 4]) -> Result<(Vec<[f64; 3]>, usize,
     Ok((pts, na, nb))
 }
 
-/// The tail's centreline at one phase as 4,000 straight segments per
-/// axial length, built once for all the points a flow tests.
-struct TailPolyline {
-    /// `P(i L / 4000)`, `i = 0..=4000`.
-    points: Vec<Vector3<f64>>,
-    radius: f64,
-    flat: bool,
-}
-
-impl TailPolyline {
-    fn new(h: &crate::geometry::Helix, psi: f64) -> Self {
-        let n = 4000;
-        TailPolyline {
-            points: (0..=n)
-                .map(|i| h.position(h.length * i as f64 / n as f64, psi))
-                .collect(),
-            radius: h.radius,
-            flat: h.end == crate::geometry::TubeEnd::Flat,
-        }
-    }
-
-    /// Whether `x` lies inside the tail's tube: its distance to the
-    /// segments is below the tube radius (round ends: the swept sphere;
-    /// flat ends: beyond the centreline's ends is outside).
-    fn contains(&self, x: &Vector3<f64>) -> bool {
-        let n = self.points.len() - 1;
-        self.points.windows(2).enumerate().any(|(k, seg)| {
-            let (prev, i) = (seg[0], k + 1);
-            let d = seg[1] - prev;
-            let t = (x - prev).dot(&d) / d.norm_squared().max(1e-300);
-            if self.flat && ((i == 1 && t < 0.0) || (i == n && t > 1.0)) {
-                return false;
-            }
-            (x - (prev + d * t.clamp(0.0, 1.0))).norm() < self.radius
-        })
-    }
-}
-
 /// A checked flow request: the problem, the evaluation points and the
 /// plane grid they form (if any).
 type Prepared = (crate::problem::Problem, Vec<[f64; 3]>, Option<GridReport>);
@@ -473,11 +435,7 @@ fn flow_at(
         .as_ref()
         .map(|w| crate::hydro::bem::swimmer::check_wall(&p.swimmer, w))
         .transpose()?;
-    let tube = p
-        .swimmer
-        .tail
-        .as_ref()
-        .map(|t| TailPolyline::new(t, req.phase));
+    let tube = p.swimmer.tail.as_ref().map(|t| t.polyline(req.phase));
     let inside: Vec<Option<&'static str>> = pts
         .iter()
         .map(|x| {

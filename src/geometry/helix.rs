@@ -563,6 +563,50 @@ impl CenterlineDistance<'_> {
     }
 }
 
+/// A tail's centreline at one phase as 4,000 straight segments, built once
+/// for the many points tested against its tube ([`Helix::polyline`];
+/// swimmer frame, the config's length unit).
+#[derive(Debug, Clone)]
+pub struct TubePolyline {
+    /// `P(i L / 4000)`, `i = 0..=4000`.
+    points: Vec<Vector3<f64>>,
+    radius: f64,
+    flat: bool,
+}
+
+impl Helix {
+    /// The centreline at tail phase `psi` as 4,000 segments
+    /// ([`TubePolyline`]).
+    pub fn polyline(&self, psi: f64) -> TubePolyline {
+        let n = 4000;
+        TubePolyline {
+            points: (0..=n)
+                .map(|i| self.position(self.length * i as f64 / n as f64, psi))
+                .collect(),
+            radius: self.radius,
+            flat: self.end == TubeEnd::Flat,
+        }
+    }
+}
+
+impl TubePolyline {
+    /// Whether `x` lies inside the tube: its distance to the segments is
+    /// below the tube radius (round ends: the swept sphere; flat ends:
+    /// beyond the centreline's ends is outside).
+    pub fn contains(&self, x: &Vector3<f64>) -> bool {
+        let n = self.points.len() - 1;
+        self.points.windows(2).enumerate().any(|(k, seg)| {
+            let (prev, i) = (seg[0], k + 1);
+            let d = seg[1] - prev;
+            let t = (x - prev).dot(&d) / d.norm_squared().max(1e-300);
+            if self.flat && ((i == 1 && t < 0.0) || (i == n && t > 1.0)) {
+                return false;
+            }
+            (x - (prev + d * t.clamp(0.0, 1.0))).norm() < self.radius
+        })
+    }
+}
+
 #[cfg(test)]
 mod tests {
 
