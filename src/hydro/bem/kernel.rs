@@ -332,6 +332,24 @@ mod avx2 {
         _mm_cvtsd_f64(_mm_add_sd(s, _mm_unpackhi_pd(s, s)))
     }
 
+    /// `x − y_q` (by component) and `w_q` of four rule points `q`, one per
+    /// lane (`x` broadcast in `p`).
+    #[inline]
+    #[target_feature(enable = "avx2,fma")]
+    fn differences(p: [__m256d; 3], q: &[(Vector3<f64>, f64)]) -> ([__m256d; 3], __m256d) {
+        let lane = |f: fn(&(Vector3<f64>, f64)) -> f64| {
+            _mm256_set_pd(f(&q[3]), f(&q[2]), f(&q[1]), f(&q[0]))
+        };
+        (
+            [
+                _mm256_sub_pd(p[0], lane(|y| y.0.x)),
+                _mm256_sub_pd(p[1], lane(|y| y.0.y)),
+                _mm256_sub_pd(p[2], lane(|y| y.0.z)),
+            ],
+            lane(|y| y.1),
+        )
+    }
+
     /// [`super::oseen_rule_sum`], four points per iteration.
     #[target_feature(enable = "avx2,fma")]
     pub(super) fn oseen_rule_sum(x: &Vector3<f64>, rule: &[(Vector3<f64>, f64)]) -> Matrix3<f64> {
@@ -344,13 +362,7 @@ mod avx2 {
         let chunks = rule.chunks_exact(4);
         let rest = chunks.remainder();
         for q in chunks {
-            let lane = |f: fn(&(Vector3<f64>, f64)) -> f64| {
-                _mm256_set_pd(f(&q[3]), f(&q[2]), f(&q[1]), f(&q[0]))
-            };
-            let dx = _mm256_sub_pd(px, lane(|p| p.0.x));
-            let dy = _mm256_sub_pd(py, lane(|p| p.0.y));
-            let dz = _mm256_sub_pd(pz, lane(|p| p.0.z));
-            let w = lane(|p| p.1);
+            let ([dx, dy, dz], w) = differences([px, py, pz], q);
             let r2 = _mm256_fmadd_pd(dz, dz, _mm256_fmadd_pd(dy, dy, _mm256_mul_pd(dx, dx)));
             let c = _mm256_div_pd(w, _mm256_mul_pd(r2, _mm256_sqrt_pd(r2)));
             let a = _mm256_mul_pd(r2, c);
@@ -395,13 +407,7 @@ mod avx2 {
         let chunks = rule.chunks_exact(4);
         let rest = chunks.remainder();
         for q in chunks {
-            let lane = |f: fn(&(Vector3<f64>, f64)) -> f64| {
-                _mm256_set_pd(f(&q[3]), f(&q[2]), f(&q[1]), f(&q[0]))
-            };
-            let dx = _mm256_sub_pd(px, lane(|p| p.0.x));
-            let dy = _mm256_sub_pd(py, lane(|p| p.0.y));
-            let dz = _mm256_sub_pd(pz, lane(|p| p.0.z));
-            let w = lane(|p| p.1);
+            let ([dx, dy, dz], w) = differences([px, py, pz], q);
             // h = hx − d·n; R = d + 2h n.
             let h = _mm256_sub_pd(hxv, dot(dx, dy, dz));
             let h2 = _mm256_mul_pd(two, h);
