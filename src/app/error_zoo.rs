@@ -355,7 +355,6 @@ pub enum ZooRows {
 /// Run the zoo's `which` rows, in the whole zoo's order.
 pub fn error_zoo(which: ZooRows, progress: &dyn Progress) -> Result<ZooReport> {
     let (quick_rows, fine_rows) = (which != ZooRows::Fine, which != ZooRows::Quick);
-    let quick = !fine_rows;
     let mut rows = Vec::new();
     let tol = |t| ErrorControl {
         tol: Some(t),
@@ -430,25 +429,21 @@ pub fn error_zoo(which: ZooRows, progress: &dyn Progress) -> Result<ZooReport> {
     // the wall against Brenner's series; the error estimate at the
     // requested mesh for each, `--tol 1e-3` at the closest (slow tier).
     for (gap, normal) in [(0.1, Z), (0.03, Z), (0.01, Z), (0.01, X)] {
-        // The whole zoo's rows of this gap; the quick ones are the
-        // estimates normal to the wall.
-        let goals: &[ErrorControl] = if quick || gap > 0.01 {
-            &[estimate]
-        } else {
-            &[estimate, tol(ZOO_TOL)]
-        };
-        let goals: Vec<&ErrorControl> = goals
-            .iter()
-            .filter(|g| {
-                let in_quick = normal == Z && g.tol.is_none();
-                if in_quick { quick_rows } else { fine_rows }
-            })
-            .collect();
+        // The estimate normal to the wall is a quick row, the other
+        // normal's and the closest gap's `--tol` run are fine rows.
+        let estimate_row = if normal == Z { quick_rows } else { fine_rows };
+        let goals: Vec<ErrorControl> = [
+            (estimate_row, estimate),
+            (fine_rows && gap <= 0.01, tol(ZOO_TOL)),
+        ]
+        .into_iter()
+        .filter_map(|(run, g)| run.then_some(g))
+        .collect();
         if goals.is_empty() {
             continue;
         }
         let (l, checks) = sphere_at_wall(gap, normal)?;
-        for g in goals {
+        for g in &goals {
             let r = error_bars::resistance(&l, &o, Part::Body, 0.0, g, progress)?;
             rows.push(row(
                 &format!("sphere {gap} a from a wall, normal {}", axis_name(normal)),
