@@ -454,7 +454,7 @@ fn validate_refuses_a_mesh_its_tables_would_ignore() {
     // `validate --mesh` scales the validation cases' meshes; the other
     // tables choose their own meshes, so a `--mesh` there was silently
     // ignored. Now it is refused by name (exit 2), as is `--quick` on the
-    // validation cases.
+    // refinement study (it has no quick form).
     for table in [
         "--refinement",
         "--error-bars",
@@ -464,5 +464,8 @@ fn validate_refuses_a_mesh_its_tables_would_ignore() {
         let err = refused(&heliswim(&["validate", table, "--mesh", "2"]), "--mesh");
         assert!(err.contains(table), "{err}");
     }
-    refused(&heliswim(&["validate", "--quick"]), "--quick");
+    refused(
+        &heliswim(&["validate", "--refinement", "--quick"]),
+        "--quick",
+    );
 }

@@ -20,11 +20,17 @@ pub struct ValidationReport {
 pub struct ValidateRequest {
     /// Mesh refinement factor.
     pub mesh: f64,
+    /// Only the cases that take seconds: not the robots in their sealed
+    /// tube ([`validation::quick_cases`]).
+    pub quick: bool,
 }
 
 impl Default for ValidateRequest {
     fn default() -> Self {
-        ValidateRequest { mesh: 1.0 }
+        ValidateRequest {
+            mesh: 1.0,
+            quick: false,
+        }
     }
 }
 
@@ -32,9 +38,14 @@ impl Default for ValidateRequest {
 pub fn validate(req: &ValidateRequest, progress: &dyn Progress) -> Result<ValidationReport> {
     let refine = req.mesh;
     positive("--mesh", refine)?;
-    progress.begin(9, "validation cases");
+    let n = if req.quick {
+        validation::quick_cases().len()
+    } else {
+        validation::CASES.len()
+    };
+    progress.begin(n as u64, "validation cases");
     let mut cancelled = Ok(());
-    let rows = validation::run(refine, &mut |i, _, _name| {
+    let rows = validation::run(refine, req.quick, &mut |i, _, _name| {
         progress.set(i as u64);
         if cancelled.is_ok() {
             cancelled = check_cancel(progress);

@@ -403,7 +403,7 @@ pub(crate) enum Command {
         /// Instead: the four cm-scale robots in their sealed tube and in the open one, with error bars.
         #[arg(long, conflicts_with_all = ["refinement", "error_bars", "close_approach"])]
         robots: bool,
-        /// With --error-bars: the resistance cases only (skip the base case's HI coefficients and their mesh ×3 reference); with --close-approach: the default calls only (no --tol runs); with --robots: the sealed tube only.
+        /// Alone: the cases that take seconds (not the robots in their sealed tube: --robots has them, with error bars); with --error-bars: the resistance cases only (skip the base case's HI coefficients and their mesh ×3 reference); with --close-approach: the default calls only (no --tol runs); with --robots: the sealed tube only.
         #[arg(long)]
         quick: bool,
         /// Print JSON instead of a table.

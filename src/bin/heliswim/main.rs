@@ -595,7 +595,14 @@ fn run_validation(cmd: &Command) -> Result<()> {
         }
         Command::Validate {
             refinement: true,
-            quick: false,
+            quick: true,
+            ..
+        } => Err(heliswim::error::Error::input(
+            "--quick",
+            "does not apply to --refinement (three meshes of three bodies, seconds)",
+        )),
+        Command::Validate {
+            refinement: true,
             json,
             ..
         } => {
@@ -605,13 +612,11 @@ fn run_validation(cmd: &Command) -> Result<()> {
         Command::Validate {
             mesh, json, quick, ..
         } => {
-            if *quick {
-                return Err(heliswim::error::Error::input(
-                    "--quick",
-                    "applies to --error-bars, --close-approach and --robots only",
-                ));
-            }
-            let r = app::validate::validate(&app::validate::ValidateRequest { mesh: *mesh }, &bar)?;
+            let req = app::validate::ValidateRequest {
+                mesh: *mesh,
+                quick: *quick,
+            };
+            let r = app::validate::validate(&req, &bar)?;
             emit(&r, *json, |r| r.human())
         }
         Command::Table3 {
