@@ -544,6 +544,75 @@ fn run_studies(cmd: &Command) -> Result<()> {
     }
 }
 
+/// `validate` and its tables (`--refinement`, `--error-bars`,
+/// `--close-approach`, `--robots`).
+fn run_validate(cmd: &Command, bar: &Bar) -> Result<()> {
+    match cmd {
+        Command::Validate {
+            close_approach: true,
+            quick,
+            json,
+            ..
+        } => {
+            let r = app::close_approach::close_approach(*quick, bar)?;
+            emit(&r, *json, |r| r.human())
+        }
+        Command::Validate {
+            robots: true,
+            quick,
+            json,
+            ..
+        } => {
+            let r = app::robots::robots(*quick, bar)?;
+            emit(&r, *json, |r| r.human())
+        }
+        Command::Validate {
+            error_bars: true,
+            quick,
+            json,
+            ..
+        } => {
+            let rows = if *quick {
+                app::error_zoo::ZooRows::Quick
+            } else {
+                app::error_zoo::ZooRows::All
+            };
+            let r = app::error_zoo::error_zoo(rows, bar)?;
+            emit(&r, *json, |r| r.human())
+        }
+        Command::Validate {
+            refinement: true,
+            quick: true,
+            ..
+        } => Err(heliswim::error::Error::input(
+            "--quick",
+            "does not apply to --refinement (three meshes of three bodies, seconds)",
+        )),
+        Command::Validate {
+            refinement: true,
+            json,
+            ..
+        } => {
+            let r = app::validate::refinement(bar)?;
+            emit(&r, *json, |r| r.human())
+        }
+        Command::Validate {
+            mesh, json, quick, ..
+        } => {
+            let req = app::validate::ValidateRequest {
+                mesh: *mesh,
+                quick: *quick,
+            };
+            let r = app::validate::validate(&req, bar)?;
+            emit(&r, *json, |r| r.human())
+        }
+        _ => Err(heliswim::error::Error::input(
+            "command",
+            "not a validate command (a bug: please report it)",
+        )),
+    }
+}
+
 /// Comparisons, validation, Table III, wall orbits and steering: `compare` to `steer`.
 fn run_validation(cmd: &Command) -> Result<()> {
     let bar = Bar::new();
@@ -561,64 +630,7 @@ fn run_validation(cmd: &Command) -> Result<()> {
             let r = app::compare::compare(&input.load()?, &req, &bar)?;
             emit(&r, *json, |r| r.human())
         }
-        Command::Validate {
-            close_approach: true,
-            quick,
-            json,
-            ..
-        } => {
-            let r = app::close_approach::close_approach(*quick, &bar)?;
-            emit(&r, *json, |r| r.human())
-        }
-        Command::Validate {
-            robots: true,
-            quick,
-            json,
-            ..
-        } => {
-            let r = app::robots::robots(*quick, &bar)?;
-            emit(&r, *json, |r| r.human())
-        }
-        Command::Validate {
-            error_bars: true,
-            quick,
-            json,
-            ..
-        } => {
-            let rows = if *quick {
-                app::error_zoo::ZooRows::Quick
-            } else {
-                app::error_zoo::ZooRows::All
-            };
-            let r = app::error_zoo::error_zoo(rows, &bar)?;
-            emit(&r, *json, |r| r.human())
-        }
-        Command::Validate {
-            refinement: true,
-            quick: true,
-            ..
-        } => Err(heliswim::error::Error::input(
-            "--quick",
-            "does not apply to --refinement (three meshes of three bodies, seconds)",
-        )),
-        Command::Validate {
-            refinement: true,
-            json,
-            ..
-        } => {
-            let r = app::validate::refinement(&bar)?;
-            emit(&r, *json, |r| r.human())
-        }
-        Command::Validate {
-            mesh, json, quick, ..
-        } => {
-            let req = app::validate::ValidateRequest {
-                mesh: *mesh,
-                quick: *quick,
-            };
-            let r = app::validate::validate(&req, &bar)?;
-            emit(&r, *json, |r| r.human())
-        }
+        Command::Validate { .. } => run_validate(cmd, &bar),
         Command::Table3 {
             species,
             quick,
