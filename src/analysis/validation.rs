@@ -47,34 +47,22 @@ pub const CASES: [(&str, bool); 9] = [
     ("robot-tail-4", true),
 ];
 
-/// The cases of [`CASES`] that take seconds: all but the robots in their
-/// sealed tube (~30,000 unknowns, 15–20 s each on 2 cores), whose speeds
-/// `heliswim validate --robots` gives with error bars.
-pub fn quick_cases() -> Vec<(&'static str, bool)> {
+/// The validation cases to run: every one of [`CASES`], or with `quick`
+/// those that take seconds — all but the robots in their sealed tube
+/// (~30,000 unknowns, 15–20 s each on 2 cores), whose speeds `heliswim
+/// validate --robots` gives with error bars.
+pub fn cases(quick: bool) -> Vec<(&'static str, bool)> {
     CASES
         .iter()
         .copied()
-        .filter(|&(name, in_channel)| !(in_channel && name.starts_with("robot")))
+        .filter(|&(name, in_channel)| !(quick && in_channel && name.starts_with("robot")))
         .collect()
 }
 
-/// Run the validation cases ([`CASES`], or with `quick` [`quick_cases`])
-/// with each preset's mesh refined by `refine` (1: the preset's own mesh;
-/// the robots' presets ask 1.5× the default panels); `progress(i, n,
-/// name)` is called before each case.
-pub fn run(
-    refine: f64,
-    quick: bool,
-    progress: &mut dyn FnMut(usize, usize, &str),
-) -> Result<Vec<ValidationRow>> {
-    if quick {
-        run_cases(&quick_cases(), refine, progress)
-    } else {
-        run_cases(&CASES, refine, progress)
-    }
-}
-
-/// Run the given `(preset, in its channel)` cases (see [`run`]).
+/// Run the given `(preset, in its channel)` cases ([`cases`]) with each
+/// preset's mesh refined by `refine` (1: the preset's own mesh; the robots'
+/// presets ask 1.5× the default panels); `progress(i, n, name)` is called
+/// before each case.
 pub fn run_cases(
     cases: &[(&str, bool)],
     refine: f64,

@@ -21,7 +21,7 @@ pub struct ValidateRequest {
     /// Mesh refinement factor.
     pub mesh: f64,
     /// Only the cases that take seconds: not the robots in their sealed
-    /// tube ([`validation::quick_cases`]).
+    /// tube ([`validation::cases`]).
     pub quick: bool,
 }
 
@@ -38,14 +38,10 @@ impl Default for ValidateRequest {
 pub fn validate(req: &ValidateRequest, progress: &dyn Progress) -> Result<ValidationReport> {
     let refine = req.mesh;
     positive("--mesh", refine)?;
-    let n = if req.quick {
-        validation::quick_cases().len()
-    } else {
-        validation::CASES.len()
-    };
-    progress.begin(n as u64, "validation cases");
+    let cases = validation::cases(req.quick);
+    progress.begin(cases.len() as u64, "validation cases");
     let mut cancelled = Ok(());
-    let rows = validation::run(refine, req.quick, &mut |i, _, _name| {
+    let rows = validation::run_cases(&cases, refine, &mut |i, _, _name| {
         progress.set(i as u64);
         if cancelled.is_ok() {
             cancelled = check_cancel(progress);
