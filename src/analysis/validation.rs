@@ -146,7 +146,11 @@ pub struct RefinementRow {
 
 /// The refinement study: sphere and prolate spheroids (2:1, 5:1) of unit
 /// diameter at spacings 0.2, 0.1 (the default) and 0.05; `progress(i, n)`
-/// before each case.
+/// before each case. Solved by the mixed-precision dense solve
+/// ([`crate::hydro::bem::mixed::solve_dense`]: residual 1e-12, else the
+/// double-precision LU): the double-precision LU's errors to every printed
+/// digit (compared on all nine rows), 10.6 s against 18.5 s for the 5:1
+/// spheroid's 12,738 unknowns.
 pub fn refinement(progress: &mut dyn FnMut(usize, usize)) -> Result<Vec<RefinementRow>> {
     use crate::geometry::Body;
     let bodies = [
@@ -164,7 +168,15 @@ pub fn refinement(progress: &mut dyn FnMut(usize, usize)) -> Result<Vec<Refineme
                 crate::hydro::bem::Role::Body,
                 crate::geometry::mesh::body_surface(body, h),
             );
-            let (r, unknowns) = crate::hydro::bem::resistance(&[&s], &[0], 1.0)?;
+            let solved = crate::hydro::bem::resistance_solved(
+                &crate::hydro::bem::Oseen,
+                &[&s],
+                &[0],
+                1.0,
+                crate::hydro::bem::fast::Solver::Mixed,
+                &Default::default(),
+            )?;
+            let (r, unknowns) = (solved.matrix, solved.unknowns);
             let ex = crate::hydro::body::body_resistance(body, 1.0)?;
             let e = |i: usize, exact: f64| (r[(i, i)] - exact).abs() / exact;
             rows.push(RefinementRow {

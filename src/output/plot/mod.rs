@@ -91,10 +91,28 @@ fn render(path: &Path, size: (u32, u32), fig: &impl Figure) -> Result<()> {
         .and_then(|e| e.to_str())
         .is_some_and(|e| e.eq_ignore_ascii_case("svg"));
     if svg {
-        fig.draw(SVGBackend::new(path, size).into_drawing_area())
-    } else {
-        fig.draw(BitMapBackend::new(path, size).into_drawing_area())
+        return fig.draw(SVGBackend::new(path, size).into_drawing_area());
     }
+    // Drawn into an RGB buffer and encoded by the `png` crate: plotters'
+    // own file output goes through `image` (with JPEG and BMP codecs, ~20 s
+    // of the build for one format).
+    let (w, h) = size;
+    let mut rgb = vec![0u8; 3 * w as usize * h as usize];
+    fig.draw(BitMapBackend::with_buffer(&mut rgb, size).into_drawing_area())?;
+    write_png(path, size, &rgb)
+}
+
+#[cfg(feature = "plot")]
+/// Write an 8-bit RGB image of `size` (width, height) to `path` as PNG.
+fn write_png(path: &Path, size: (u32, u32), rgb: &[u8]) -> Result<()> {
+    let file = std::fs::File::create(path)
+        .map_err(|e| Error::Output(format!("plot: cannot create {}: {e}", path.display())))?;
+    let mut png = png::Encoder::new(std::io::BufWriter::new(file), size.0, size.1);
+    png.set_color(png::ColorType::Rgb);
+    png.set_depth(png::BitDepth::Eight);
+    let mut writer = png.write_header().map_err(oerr)?;
+    writer.write_image_data(rgb).map_err(oerr)?;
+    writer.finish().map_err(oerr)
 }
 
 #[cfg(feature = "plot")]
