@@ -294,20 +294,122 @@ impl Preconditioner for Schwarz {
 }
 
 /// The coarse level of [`TwoLevel`]: the aggregates, the area weights and
-/// the LU of the aggregated operator `A_c = R A P` ([`HMatrix::coarse`]).
+/// the factors of the aggregated operator `A_c = R A P`
+/// ([`HMatrix::coarse`], [`CoarseFactor`]).
 pub struct Coarse {
     agg: Vec<usize>,
     weight: Vec<f64>,
     n_agg: usize,
-    lu: super::mixed::Lu32,
+    factor: CoarseFactor,
+}
+
+/// How the coarse level applies `A_c⁻¹`, in single precision.
+///
+/// `R` averages over an aggregate (weights `a_i / a_I`), so `D A_c` with
+/// `D = diag(a_I)` (the aggregate's area on its three rows) is
+/// `Σ_{i∈I} Σ_{j∈J} a_i ∫_j G(x_i, y) dS_y`: a collocation approximation of
+/// the Galerkin matrix `∫_I ∫_J G`, which is symmetric (the Stokeslet is,
+/// `G_rc(x, y) = G_cr(y, x)`) and positive semi-definite (the single-layer
+/// operator dissipates `∫ f · S[f] ≥ 0`; its null space, the normal
+/// density of a closed surface, is not a piecewise-constant aggregate
+/// field; Pozrikidis 1992, §4.4). The Cholesky factor of its symmetric
+/// part (`(D A_c + (D A_c)ᵀ)/2`) then stands in for the LU of `A_c`, at
+/// half the flops and with the same GMRES iterations on the presets
+/// measured (`docs/numerics/performance-notes.md`, "The coarse factor").
+/// Where Cholesky meets a pivot that is not positive (a discretisation
+/// far from the Galerkin one: strongly graded aggregates), the LU of `A_c`
+/// itself is used, as before.
+enum CoarseFactor {
+    /// The Cholesky factor (lower triangle) of `sym(D A_c)` and `D`'s
+    /// diagonal: `A_c⁻¹ r ≈ (L Lᵀ)⁻¹ D r`.
+    Cholesky { l: Mat<f32>, area: Vec<f32> },
+    /// The LU of `A_c`.
+    Lu(super::mixed::Lu32),
+}
+
+impl CoarseFactor {
+    /// Factor the coarse operator `a` (`3 n_agg` rows) with the aggregates'
+    /// areas `area`, by Cholesky of its symmetric part when it is positive
+    /// definite; otherwise the LU of `rebuild()` (the same `a`, assembled
+    /// again: the symmetrisation overwrote its lower triangle).
+    fn new(mut a: Mat<f32>, area: &[f64], rebuild: impl FnOnce() -> Mat<f32>) -> Result<Self> {
+        let d: Vec<f32> = (0..a.nrows()).map(|i| area[i / 3] as f32).collect();
+        symmetrise_lower(a.as_mut(), &d);
+        let par = crate::parallel::dense();
+        use faer::dyn_stack::{MemBuffer, MemStack};
+        use faer::linalg::cholesky::llt::factor;
+        let mut mem = MemBuffer::new(factor::cholesky_in_place_scratch::<f32>(
+            a.nrows(),
+            par,
+            Default::default(),
+        ));
+        let ok = factor::cholesky_in_place(
+            a.as_mut(),
+            Default::default(),
+            par,
+            MemStack::new(&mut mem),
+            Default::default(),
+        )
+        .is_ok();
+        crate::zeroupper();
+        if ok {
+            return Ok(CoarseFactor::Cholesky { l: a, area: d });
+        }
+        drop(a);
+        super::mixed::Lu32::factor_with(rebuild(), 0.0)
+            .map(CoarseFactor::Lu)
+            .map_err(|e| Error::Singular(format!("the coarse level of the fast solve: {e}")))
+    }
+
+    /// `r ← A_c⁻¹ r`.
+    fn solve_in_place(&self, mut r: MatMut<'_, f32>) {
+        match self {
+            CoarseFactor::Lu(lu) => lu.solve_in_place(r),
+            CoarseFactor::Cholesky { l, area } => {
+                for c in 0..r.ncols() {
+                    for (i, &a) in area.iter().enumerate() {
+                        r[(i, c)] *= a;
+                    }
+                }
+                use faer::dyn_stack::{MemBuffer, MemStack, StackReq};
+                // Sequential, as the LU's triangular solves (bound by
+                // reading the factor).
+                faer::linalg::cholesky::llt::solve::solve_in_place_with_conj(
+                    l.as_ref(),
+                    faer::Conj::No,
+                    r,
+                    faer::Par::Seq,
+                    MemStack::new(&mut MemBuffer::new(StackReq::EMPTY)),
+                );
+                crate::zeroupper();
+            }
+        }
+    }
+}
+
+/// Overwrite the lower triangle of the square `a` with that of
+/// `(D a + (D a)ᵀ) / 2`, `D = diag(d)`; the upper triangle is left as it
+/// was. By tiles, so that the transposed reads stay in cache.
+fn symmetrise_lower(mut a: MatMut<'_, f32>, d: &[f32]) {
+    const TILE: usize = 64;
+    let n = a.nrows();
+    for j0 in (0..n).step_by(TILE) {
+        for i0 in (j0..n).step_by(TILE) {
+            for j in j0..(j0 + TILE).min(n) {
+                for i in i0.max(j)..(i0 + TILE).min(n) {
+                    a[(i, j)] = 0.5 * (d[i] * a[(i, j)] + d[j] * a[(j, i)]);
+                }
+            }
+        }
+    }
 }
 
 impl Coarse {
     /// Aggregates of `panels` (`group[i]`: the surface of panel `i`; an
     /// aggregate never spans two surfaces): the leaves of a cluster tree
     /// of at least `min_panels` panels and at most about `max_aggregates`
-    /// leaves, split by surface; their operator from `h`, LU-factored in
-    /// single precision. Only an exactly singular coarse matrix is refused
+    /// leaves, split by surface; their operator from `h`, factored in
+    /// single precision ([`CoarseFactor`]). Only an exactly singular coarse matrix is refused
     /// (a zero pivot): on a graded mesh the aggregates' sizes, and with them
     /// the pivots, span orders of magnitude, and GMRES corrects what a
     /// rough preconditioner leaves.
@@ -349,13 +451,14 @@ impl Coarse {
             .enumerate()
             .map(|(i, p)| p.area / area[agg[i]])
             .collect();
-        let lu = super::mixed::Lu32::factor_with(h.coarse(&agg, &weight, n_agg), 0.0)
-            .map_err(|e| Error::Singular(format!("the coarse level of the fast solve: {e}")))?;
+        let factor = CoarseFactor::new(h.coarse(&agg, &weight, n_agg), &area, || {
+            h.coarse(&agg, &weight, n_agg)
+        })?;
         Ok(Coarse {
             agg,
             weight,
             n_agg,
-            lu,
+            factor,
         })
     }
 
@@ -376,7 +479,7 @@ impl Coarse {
             }
         }
         let mut rc = super::mixed::to_f32(rc.as_ref());
-        self.lu.solve_in_place(rc.as_mut());
+        self.factor.solve_in_place(rc.as_mut());
         for c in 0..k {
             for (i, &a) in self.agg.iter().enumerate() {
                 for d in 0..3 {
@@ -564,5 +667,38 @@ mod tests {
         assert!(Solver::Auto.is_fast(n + 1, 0));
         assert!(Solver::Auto.is_fast(4 * n, n) && !Solver::Auto.is_fast(4 * n, n + 1));
         assert!(Solver::Hmatrix.is_fast(30, 30) && !Solver::Dense.is_fast(1 << 30, 0));
+    }
+
+    /// The coarse factor solves `A_c x = r`: exactly (to single precision)
+    /// by Cholesky when `D A_c` is symmetric positive definite, and by the
+    /// LU when it is not (Cholesky's fallback). `A = D⁻¹ S` with `S` built
+    /// from a random `B` with entries in ±1/2 (`B Bᵀ` has eigenvalues in
+    /// about [0, n/3]): `S = B Bᵀ + n I` is positive definite, `B Bᵀ − 2n I`
+    /// negative definite. Bar 1e-4 relative: single-precision factors
+    /// (ε = 6e-8) of matrices whose condition numbers are ≲ 20.
+    #[test]
+    fn the_coarse_factor_is_cholesky_when_it_can_be_and_lu_otherwise() {
+        use rand::{RngExt, SeedableRng};
+        let n = 3 * 40;
+        let mut rng = rand_chacha::ChaCha8Rng::seed_from_u64(7);
+        let b = Mat::<f64>::from_fn(n, n, |_, _| rng.random::<f64>() - 0.5);
+        let area: Vec<f64> = (0..n / 3).map(|i| 0.5 + (i % 7) as f64).collect();
+        for (shift, cholesky) in [(1.0, true), (-2.0, false)] {
+            let s = Mat::<f64>::from_fn(n, n, |i, j| {
+                let bb: f64 = (0..n).map(|k| b[(i, k)] * b[(j, k)]).sum();
+                bb + if i == j { shift * n as f64 } else { 0.0 }
+            });
+            let a = Mat::<f64>::from_fn(n, n, |i, j| s[(i, j)] / area[i / 3]);
+            let a32 = Mat::<f32>::from_fn(n, n, |i, j| a[(i, j)] as f32);
+            let f = CoarseFactor::new(a32.clone(), &area, || a32.clone()).unwrap();
+            assert_eq!(matches!(f, CoarseFactor::Cholesky { .. }), cholesky);
+            let x = Mat::<f64>::from_fn(n, 2, |i, c| ((i + 3 * c) % 5) as f64 - 2.0);
+            let r = &a * &x;
+            let mut y = Mat::<f32>::from_fn(n, 2, |i, c| r[(i, c)] as f32);
+            f.solve_in_place(y.as_mut());
+            let y = Mat::<f64>::from_fn(n, 2, |i, c| y[(i, c)] as f64);
+            let err = (&y - &x).norm_l2() / x.norm_l2();
+            assert!(err < 1e-4, "shift {shift}: relative error {err:e}");
+        }
     }
 }

@@ -121,9 +121,9 @@ pub struct ResourcePlan {
 pub const FAST_BYTES_PER_PANEL: [u64; 3] = [14_000, 34_000, 32_000];
 
 /// Most aggregates of the fast solve's coarse level
-/// ([`super::fast::Coarse`]): its single-precision LU holds
-/// `4 (3 × 4096)²` bytes = 604 MB at most and takes 5–6 s to factor on the
-/// two cores of the AMD EPYC VM. Fewer aggregates take more GMRES
+/// ([`super::fast::Coarse`]): its single-precision factor holds
+/// `4 (3 × 4096)²` bytes = 604 MB at most (its time:
+/// `docs/numerics/performance-notes.md`). Fewer aggregates take more GMRES
 /// iterations: the E. coli minicell in free space at 49,086 unknowns
 /// needs 10, 14, 18 and 20 with 4,109, 2,064, 1,042 and 528 aggregates
 /// (`docs/numerics/performance-notes.md`).
