@@ -295,7 +295,7 @@ impl Preconditioner for Schwarz {
 
 /// The coarse level of [`TwoLevel`]: the aggregates, the area weights and
 /// the factors of the aggregated operator `A_c = R A P`
-/// ([`HMatrix::coarse`], [`CoarseFactor`]).
+/// ([`HMatrix::coarse`]; the factors: the private `CoarseFactor`).
 pub struct Coarse {
     agg: Vec<usize>,
     weight: Vec<f64>,
@@ -409,7 +409,7 @@ impl Coarse {
     /// aggregate never spans two surfaces): the leaves of a cluster tree
     /// of at least `min_panels` panels and at most about `max_aggregates`
     /// leaves, split by surface; their operator from `h`, factored in
-    /// single precision ([`CoarseFactor`]). Only an exactly singular coarse matrix is refused
+    /// single precision (Cholesky or LU, the private `CoarseFactor`). Only an exactly singular coarse matrix is refused
     /// (a zero pivot): on a graded mesh the aggregates' sizes, and with them
     /// the pivots, span orders of magnitude, and GMRES corrects what a
     /// rough preconditioner leaves.
