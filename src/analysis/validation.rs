@@ -149,8 +149,8 @@ pub struct RefinementRow {
 /// before each case. Solved by the mixed-precision dense solve
 /// ([`crate::hydro::bem::mixed::solve_dense`]: residual 1e-12, else the
 /// double-precision LU): the double-precision LU's errors to every printed
-/// digit (compared on all nine rows), 10.6 s against 18.5 s for the 5:1
-/// spheroid's 12,738 unknowns.
+/// digit (compared on all nine rows), in less time
+/// (`docs/validation/paper.md`).
 pub fn refinement(progress: &mut dyn FnMut(usize, usize)) -> Result<Vec<RefinementRow>> {
     use crate::geometry::Body;
     let bodies = [

@@ -543,9 +543,8 @@ impl HMatrix {
     /// cluster order (as [`super::fast::Coarse`] numbers them): a block then
     /// meets a contiguous range of aggregates, and its part is one dense
     /// piece added in place (a low-rank block's as the product of its
-    /// aggregated factors, never formed apart: at 49,086 unknowns this
-    /// took the assembly from 0.9–2.9 s to 0.6–0.7 s, most of the
-    /// difference the kernel zeroing the pages of the pieces).
+    /// aggregated factors, never formed apart: the pieces' pages were most
+    /// of the assembly's time, `docs/numerics/performance-notes.md`).
     pub fn coarse(&self, agg: &[usize], weight: &[f64], n_agg: usize) -> Mat<f32> {
         let m = 3 * n_agg;
         let mut out = Mat::<f32>::zeros(m, m);
