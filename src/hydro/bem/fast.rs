@@ -312,8 +312,9 @@ pub struct Coarse {
 /// `G_rc(x, y) = G_cr(y, x)`) and positive semi-definite (the single-layer
 /// operator dissipates `∫ f · S[f] ≥ 0`; its null space, the normal
 /// density of a closed surface, is not a piecewise-constant aggregate
-/// field; Pozrikidis 1992, §4.4). The Cholesky factor of its symmetric
-/// part (`(D A_c + (D A_c)ᵀ)/2`) then stands in for the LU of `A_c`, at
+/// field; Pozrikidis 1992, *Boundary Integral and Singularity Methods for
+/// Linearized Viscous Flow*). The Cholesky factor of its symmetric part
+/// (`(D A_c + (D A_c)ᵀ)/2`) then stands in for the LU of `A_c`, at
 /// half the flops and with the same GMRES iterations on the presets
 /// measured (`docs/numerics/performance-notes.md`, "The coarse factor").
 /// Where Cholesky meets a pivot that is not positive (a discretisation
