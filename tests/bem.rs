@@ -181,32 +181,38 @@ fn the_first_robot_in_its_sealed_tube_has_an_error_bar_within_two_percent() {
 }
 
 #[test]
-#[ignore = "slow tier (scripts/test-all runs it): dense reference of 12,636 unknowns, ~25 s, 1.3 GB"]
+#[ignore = "slow tier (scripts/test-all runs it): dense reference of 12,636 unknowns, ~12 s, 1.9 GB"]
 fn fast_solve_of_the_minicell_in_its_channel_matches_the_dense_lu() {
     // Issue #11 target 2: the E. coli minicell of Table IV in its channel
     // (12,636 unknowns) by the H-matrix + GMRES solve that `mesh.solver =
-    // "auto"` picks, against the dense LU: V_x and Ω_x within 0.3 %
+    // "auto"` picks, against the dense solve: V_x and Ω_x within 0.3 %
     // (measured 1.8e-4 and 8e-6 relative), the stored matrices under a
-    // third of the dense matrix (measured 24 %).
+    // third of the dense double-precision matrix (measured 24 %). The
+    // dense reference is the mixed-precision one (single-precision LU,
+    // GMRES on the double-precision matrix to a residual of 1e-12): the
+    // double-precision LU's answer to 1e-10
+    // (`the_mixed_dense_solve_gives_the_double_precision_resistance`), in
+    // about half its time.
     use heliswim::hydro::bem::fast::Solver;
     let mut p = common::preset_problem("e-coli-minicell-cfd");
     let fast = p.bem_model().unwrap();
     let st = fast
         .fast
         .expect("auto picks the fast solve above 6,000 unknowns");
-    p.mesh.solver = Solver::Dense;
+    p.mesh.solver = Solver::Mixed;
     let dense = p.bem_model().unwrap();
     assert!(dense.fast.is_none());
+    assert_eq!(dense.unknowns, fast.unknowns);
     let avg = |m: &BemModel| period_average(m, &p.actuation, &p.dofs, 32).unwrap();
     let (a, b) = (avg(&fast), avg(&dense));
     let dv = (a.velocity.x / b.velocity.x - 1.0).abs();
     let dw = (a.angular_velocity.x / b.angular_velocity.x - 1.0).abs();
     assert!(dv < 3e-3 && dw < 3e-3, "V_x {dv:e}, Ω_x {dw:e} ({st:?})");
+    let dense_bytes = 8.0 * (dense.unknowns as f64).powi(2);
     assert!(
-        (fast.memory_bytes as f64) < (dense.memory_bytes as f64) / 3.0,
-        "{} vs {}",
-        fast.memory_bytes,
-        dense.memory_bytes
+        (fast.memory_bytes as f64) < dense_bytes / 3.0,
+        "{} vs {dense_bytes}",
+        fast.memory_bytes
     );
 }
 
