@@ -55,13 +55,26 @@ __all__ = ["ReachTarget", "ReachTargetTube"]
 _STEP_OUT: "dict[str, float]" = {}
 
 
-def _step_out(cfg):
-    """The step-out frequency of a config, computed once per process and
-    config (a bisection of a few seconds; keyed by the config's TOML)."""
-    key = _hs.dumps(cfg)
+def _step_out(cfg, model):
+    """The step-out frequency of a config under ``model`` (``"rft"``,
+    ``"improved-rft"`` or ``"bem"``), computed once per process, config and
+    model (a bisection of a few seconds; keyed by the config's TOML). Of the
+    noise-free swimmer: ``heliswim.step_out`` does not use a
+    ``[thermal]``, so one is left out of the key (and the call)."""
+    cfg = {k: v for k, v in cfg.items() if k != "thermal"}
+    key = (_hs.dumps(cfg), model)
     if key not in _STEP_OUT:
-        _STEP_OUT[key] = _hs.step_out(cfg, points=4)["step_out_frequency"]
+        _STEP_OUT[key] = _hs.step_out(cfg, model=model, points=4)["step_out_frequency"]
     return _STEP_OUT[key]
+
+
+def _step_out_model(cfg, model):
+    """The model whose step-out frequency bounds the action: the
+    environment's own (``model``, or the config's ``model.kind``); RFT's
+    for a wall table (``heliswim.step_out`` has no wall: give
+    ``frequency_max`` there)."""
+    kind = model if model is not None else (cfg.get("model") or {}).get("kind", "rft")
+    return kind if kind in ("rft", "improved-rft", "bem") else "rft"
 
 
 def _length(cfg):
@@ -80,9 +93,9 @@ class ReachTarget(gymnasium.Env):
     rotating ``[field]``; ``kT``: thermal energy in the config's units (a
     ``[thermal]`` added; 0: none; None: the config's own); ``distance``:
     the target's distance from the start (× ``scale``), in a uniformly
-    random direction; ``frequency_max``: default 0.9 × the config's step-out
-    frequency (``heliswim.step_out``) so that a full action stays
-    synchronous."""
+    random direction; ``frequency_max``: default 0.9 × the swimmer's step-out
+    frequency under the environment's model (``heliswim.step_out``; RFT's
+    for a wall table) so that a full action stays synchronous."""
 
     metadata = {"render_modes": []}
 
@@ -118,7 +131,7 @@ class ReachTarget(gymnasium.Env):
         self.tolerance = float(tolerance)
         self.time_penalty = float(time_penalty)
         if frequency_max is None:
-            frequency_max = 0.9 * _step_out(cfg)
+            frequency_max = 0.9 * _step_out(cfg, _step_out_model(cfg, model))
         self.frequency_max = float(frequency_max)
         self.strength = float(cfg["field"]["strength"])
         self._sim = _hs.Simulator(cfg, model=model, rtol=rtol, atol=rtol * 1e-3)

@@ -23,6 +23,22 @@ def test_check_env(env_id):
     check_env(env.unwrapped, skip_render_check=True)
 
 
+def test_the_frequency_bound_is_the_models_own_step_out():
+    """With ``model="bem"`` the default ``frequency_max`` is 0.9 × the
+    boundary integral's step-out frequency, not RFT's. Checked against
+    ``hs.steer``'s step-out estimate of each model (a different search of
+    the same balance): for the preset the two models' are 1.4 % apart
+    (0.3161 and 0.3205 f) and each model's two estimates within 0.1 %
+    (0.3158 and 0.3161 f for the boundary integral), so 0.4 % tells them
+    apart."""
+    cfg = hs.preset("magnetic-helix")
+    env = heliswim.gym.ReachTarget(model="bem")
+    bound = env.frequency_max / 0.9
+    bem = hs.steer(cfg, target=[0.0, 0.0, 0.02], model="bem")["step_out_frequency"]
+    rft = hs.steer(cfg, target=[0.0, 0.0, 0.02], model="rft")["step_out_frequency"]
+    assert abs(bound / bem - 1) < 4e-3 < abs(bound / rft - 1), (bound, bem, rft)
+
+
 def _rollout(env, seed, actions):
     obs, _ = env.reset(seed=seed)
     out = [obs]
