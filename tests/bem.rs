@@ -538,9 +538,13 @@ fn channel_time_stepping_reuses_the_wall_and_matches_the_rotation_model() {
 #[test]
 #[ignore = "slow tier (scripts/test-all runs it): heavy boundary-integral work"]
 fn hi_coefficients_of_the_base_case() {
-    use heliswim::analysis::hi::{extract, hi_of_problem, series};
+    use heliswim::analysis::hi::{extract, series};
     let p = common::preset_problem("base-case");
-    let (h, _, _) = hi_of_problem(&p, 64).unwrap();
+    // The full report (refined, free space, ramps, joint table), shared
+    // with the joint table's test; its main run is the preset's mesh at 64
+    // samples per period.
+    let report = common::base_case_hi();
+    let h = report.main.hi;
     // Table VI: Υ_T,x = 2.24, Υ_R,x = 1.09 (paper, CFD). Measured 2.09 and 1.073.
     assert!((h.upsilon_t_x / 2.24 - 1.0).abs() < 0.1, "{h:?}");
     assert!((h.upsilon_r_x / 1.09 - 1.0).abs() < 0.03, "{h:?}");
@@ -555,16 +559,6 @@ fn hi_coefficients_of_the_base_case() {
     assert!(r.phase_angle.min(2.0 * PI - r.phase_angle) < 1e-12);
     // Table VI in the channel and in free space, each coefficient converged
     // under one refinement (bar 2 %; measured ≤ 0.73 %).
-    let input = app::load(&Source::Preset("base-case".into()), &Overrides::default()).unwrap();
-    let report = app::hi::hi(
-        &input,
-        &app::hi::HiRequest {
-            quick: false,
-            ..Default::default()
-        },
-        &Silent,
-    )
-    .unwrap();
     let free = report
         .free_space
         .expect("free-space comparison of a channel case");

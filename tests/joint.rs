@@ -4,7 +4,6 @@
 
 use crate::common;
 
-use heliswim::app::{self, Overrides, Silent, Source};
 use heliswim::geometry::TubeEnd;
 use heliswim::geometry::mesh::{tail_surface, total_area};
 use heliswim::problem::Problem;
@@ -83,18 +82,9 @@ fn flat_ends_swim_and_bad_ends_are_refused() {
 }
 
 #[test]
-#[ignore = "slow tier (scripts/test-all runs it): 24 HI extractions, ~20 s"]
+#[ignore = "slow tier (scripts/test-all runs it): 24 HI extractions, ~17 s (shared with bem::hi_coefficients_of_the_base_case)"]
 fn the_joint_table_is_in_hi_with_its_mesh_changes() {
-    let l = app::load(&Source::Preset("base-case".into()), &Overrides::default()).unwrap();
-    let r = app::hi::hi(
-        &l,
-        &app::hi::HiRequest {
-            quick: false,
-            ..Default::default()
-        },
-        &Silent,
-    )
-    .unwrap();
+    let r = common::base_case_hi();
     let j = r.joint.as_ref().unwrap();
     assert_eq!(j.rows.len(), 6);
     // The r_t / round row is the main run's geometry: the same numbers.

@@ -9,6 +9,23 @@ pub fn preset_problem(name: &str) -> Problem {
     Problem::from_config(&presets::get(name).unwrap().config, None).unwrap()
 }
 
+/// `heliswim hi --preset base-case` (not quick: refined, free space, ramps
+/// and the joint table; ~17 s on 2 cores), computed once per test process
+/// for the slow tests that check parts of it (`bem::hi_coefficients_…`,
+/// `joint::the_joint_table_…`).
+pub fn base_case_hi() -> &'static heliswim::app::hi::HiReport {
+    static R: std::sync::OnceLock<heliswim::app::hi::HiReport> = std::sync::OnceLock::new();
+    R.get_or_init(|| {
+        use heliswim::app::{self, Overrides, Silent, Source};
+        let l = app::load(&Source::Preset("base-case".into()), &Overrides::default()).unwrap();
+        let req = app::hi::HiRequest {
+            quick: false,
+            ..Default::default()
+        };
+        app::hi::hi(&l, &req, &Silent).unwrap()
+    })
+}
+
 /// Relative difference `|a − b| / max(|b|, floor)`.
 pub fn rel(a: f64, b: f64, floor: f64) -> f64 {
     (a - b).abs() / b.abs().max(floor)
