@@ -213,14 +213,15 @@ fn passive_helix_diffuses_like_its_centre_of_mobility_at_long_times() {
     // The body centre is far from the tail's centre of mobility: its
     // short-time D (kT tr M_UU/3 there) is larger than the long-time one,
     // which every tracking point shares (the centre-of-mobility value).
-    // 8,000 trajectories over 20 reorientation times; spread of the fitted
-    // slope ~0.9 % (from the sphere's 1.1 % at 4,000), tolerance 3 %.
+    // 4,000 trajectories over 20 reorientation times; spread of the fitted
+    // slope ~1.3 % (the sphere's 1.1 % at 4,000, ~0.9 % at 8,000 here),
+    // tolerance 4 % (3 spreads; the two predictions differ by > 10 %).
     let l = loaded("shape = \"sphere\"\ndiameter = 1.0", 1.0, "");
     let r = run(
         &l,
         BrownianRequest {
             part: BrownianPart::Tail,
-            trajectories: 8000,
+            trajectories: 4000,
             seed: Some(5),
             ..Default::default()
         },
@@ -238,7 +239,7 @@ fn passive_helix_diffuses_like_its_centre_of_mobility_at_long_times() {
         100.0 * rel(d, p.long_time_translational_diffusion),
         p.translational_diffusion
     );
-    assert!(rel(d, p.long_time_translational_diffusion) < 0.03);
+    assert!(rel(d, p.long_time_translational_diffusion) < 0.04);
     // The two predictions differ by more than the tolerance, so the test
     // tells them apart.
     assert!(

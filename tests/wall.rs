@@ -270,15 +270,16 @@ fn swimmer_circles_clockwise_near_a_wall_and_not_in_free_space() {
     assert!((rc / rate - 1.0).abs() < 0.02, "{rc} vs {rate}");
 }
 
-/// A wall across the swimming direction, 0.25 D ahead of the body, with a
+/// A wall across the swimming direction, 0.2 D ahead of the body, with a
 /// coarse mesh (its front panels resolve gaps down to ~0.17 D): the run
 /// stops where the gap closes below that, with a clear message, and keeps
-/// the samples computed until then.
+/// the samples computed until then. (From 0.25 D the approach took three
+/// times as long for the same checks.)
 #[test]
-#[ignore = "slow: time-stepped approach to a wall (~30 s)"]
+#[ignore = "slow: time-stepped approach to a wall (~8 s)"]
 fn swimming_into_a_wall_stops_cleanly() {
     use heliswim::app::bem::bem_time_stepping;
-    let mut l = with_wall(preset("base-case-near-wall"), [1.0, 0.0, 0.0], 0.75);
+    let mut l = with_wall(preset("base-case-near-wall"), [1.0, 0.0, 0.0], 0.7);
     l.config.mesh = Some(heliswim::hydro::bem::swimmer::MeshOptions {
         refine: 0.75,
         ..Default::default()
