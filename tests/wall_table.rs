@@ -697,3 +697,103 @@ fn the_simulators_noise_next_to_the_wall_is_the_brownian_commands() {
     let same = Vector3::new(e.position[at], e.position[at + 1], e.position[at + 2]);
     assert!((first - same).norm() > 1e-6 * length);
 }
+
+/// A magnetically turned helix (rigid: no motor; a magnet in the rotating
+/// field, heavier than the fluid) gets a wall table: the loads do not enter
+/// the table (they enter the force balance where it is used), and the
+/// held-out error is its mobility's (`mobility_errors`: the motion under
+/// any load, relative to the size of its block). The table model steps it
+/// under the config's field for 50 time units (five field turns):
+/// - at 40 D above the wall (the grid reaches 50 D; the wall's effect
+///   there is ~1e-3) it goes where the free-space boundary integral takes
+///   it, within twice the table's error estimate (measured 1.1 % of the
+///   distance covered, estimate 1.5 %: this grid has three rolls);
+/// - at 3 D it sinks more slowly than in free space (measured 0.79 of the
+///   free-space fall; the bar is one less twice the estimate): the wall
+///   hinders motion toward it (for a sphere, Brenner 1961).
+///
+/// Mesh 0.75, the smallest grid the builder takes: 62 solves, ~10 s.
+#[test]
+fn a_magnetic_helix_has_a_wall_table_and_swims_by_it() {
+    use heliswim::config::{ModelKind, WallSpec};
+    use heliswim::control::{Command, Options};
+    let mut l = load(
+        &Source::Preset("magnetic-helix".into()),
+        &Overrides::default(),
+    )
+    .unwrap();
+    let mut m = l.config.mesh.unwrap_or_default();
+    m.refine = 0.75;
+    l.config.mesh = Some(m);
+    let at = |h: Option<f64>| {
+        let mut c = l.clone();
+        c.config.wall = h.map(|distance| WallSpec {
+            normal: [0.0, 0.0, 1.0],
+            distance,
+        });
+        c
+    };
+    let out = dir("magnetic").join("m.npz");
+    let settings = TableSettings {
+        heights: 5,
+        pitches: 5,
+        pitch_max: 0.2,
+        rolls: 3,
+        held_out: 2,
+        ..TableSettings::default()
+    };
+    let req = BuildRequest {
+        settings,
+        out: out.clone(),
+        shard: None,
+        dry_run: false,
+    };
+    let r = build(&at(Some(40.0)), &req, &Silent).unwrap();
+    let e = r.error_estimate.unwrap();
+    let err = e["velocity"]
+        .as_f64()
+        .unwrap()
+        .max(e["angular_velocity"].as_f64().unwrap());
+    assert!(err > 0.0 && err < 0.05, "{e}");
+    let end = |c: &Loaded, model: &str| {
+        let mut s =
+            heliswim::app::control::simulator(c, Some(model), Options::default(), None).unwrap();
+        for _ in 0..5 {
+            assert!(s.step(10.0, &Command::default()).unwrap().is_none());
+        }
+        s.state().position
+    };
+    let table = |h: f64| {
+        let mut c = at(Some(h));
+        c.config.model.kind = ModelKind::WallTable;
+        c.config.model.table = Some(out.to_string_lossy().into_owned());
+        end(&c, "wall-table")
+    };
+    let free = end(&at(None), "bem");
+    let top = table(40.0);
+    let d = (top - free).norm() / free.norm();
+    eprintln!("40 D up: {top:?} against free space {free:?} ({d:.2e}; estimate {err:.2e})");
+    assert!(d < 2.0 * err, "{d} vs {err}");
+    let low = table(3.0);
+    eprintln!(
+        "3 D up: fell {:.4} against {:.4} in free space",
+        low.z, free.z
+    );
+    assert!(low.z < 0.0 && low.z.abs() < (1.0 - 2.0 * err) * free.z.abs());
+    // `validate` steps force-free swimming directly: it names the load
+    // section it cannot take, before any work.
+    let v = heliswim::app::wall_table::validate(
+        &at(Some(3.0)),
+        &heliswim::app::wall_table::ValidateRequest {
+            table: out,
+            ..Default::default()
+        },
+        &Silent,
+    )
+    .unwrap_err()
+    .to_string();
+    assert!(
+        v.contains("`magnet`") && v.contains("held-out error"),
+        "{v}"
+    );
+}

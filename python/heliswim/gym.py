@@ -68,13 +68,18 @@ def _step_out(cfg, model):
     return _STEP_OUT[key]
 
 
-def _step_out_model(cfg, model):
-    """The model whose step-out frequency bounds the action: the
-    environment's own (``model``, or the config's ``model.kind``); RFT's
-    for a wall table (``heliswim.step_out`` has no wall: give
-    ``frequency_max`` there)."""
+def _step_out_of(cfg, model):
+    """The config and model whose step-out frequency bounds the action: the
+    environment's own model (``model``, or the config's ``model.kind``); for
+    a wall table, RFT's in free space (``heliswim.step_out`` integrates 60
+    field periods, which a heavy swimmer would spend sinking onto the wall:
+    give ``frequency_max`` for a bound at the wall)."""
+    table = (cfg.get("model") or {}).get("kind") == "wall-table"
     kind = model if model is not None else (cfg.get("model") or {}).get("kind", "rft")
-    return kind if kind in ("rft", "improved-rft", "bem") else "rft"
+    if table or kind == "wall-table":
+        cfg = {k: v for k, v in cfg.items() if k != "wall"}
+        cfg["model"] = {k: v for k, v in (cfg.get("model") or {}).items() if k not in ("kind", "table")}
+    return cfg, kind if kind in ("rft", "improved-rft", "bem") else "rft"
 
 
 def _length(cfg):
@@ -131,7 +136,7 @@ class ReachTarget(gymnasium.Env):
         self.tolerance = float(tolerance)
         self.time_penalty = float(time_penalty)
         if frequency_max is None:
-            frequency_max = 0.9 * _step_out(cfg, _step_out_model(cfg, model))
+            frequency_max = 0.9 * _step_out(*_step_out_of(cfg, model))
         self.frequency_max = float(frequency_max)
         self.strength = float(cfg["field"]["strength"])
         self._sim = _hs.Simulator(cfg, model=model, rtol=rtol, atol=rtol * 1e-3)

@@ -39,6 +39,24 @@ def test_the_frequency_bound_is_the_models_own_step_out():
     assert abs(bound / bem - 1) < 4e-3 < abs(bound / rft - 1), (bound, bem, rft)
 
 
+def test_a_wall_tables_frequency_bound_is_computed_in_free_space():
+    """With a wall table the step-out frequency that bounds the action is
+    RFT's in free space: the wall and the table are left out of the config
+    it is computed from (60 field periods at the wall would sink a heavy
+    swimmer onto it), the environment's other models keep theirs."""
+    cfg = hs.preset("magnetic-helix")
+    cfg["wall"] = {"normal": [0.0, 0.0, 1.0], "distance": 3.0}
+    cfg["model"] = {"kind": "wall-table", "table": "t.npz", "dofs": "6"}
+    for model in (None, "wall-table"):
+        free, m = heliswim.gym._step_out_of(cfg, model)
+        assert m == "rft" and "wall" not in free and free["model"] == {"dofs": "6"}
+    free, m = heliswim.gym._step_out_of(cfg, "bem")
+    assert m == "bem" and "wall" not in free
+    plain = hs.preset("magnetic-helix")
+    assert heliswim.gym._step_out_of(plain, None) == (plain, "rft")
+    assert "wall" in cfg and cfg["model"]["kind"] == "wall-table"  # not modified
+
+
 def _rollout(env, seed, actions):
     obs, _ = env.reset(seed=seed)
     out = [obs]

@@ -381,9 +381,17 @@ pub fn run(
     )
 }
 
-/// Relative errors `[|ΔU|/|U|, |ΔΩ|/|Ω|]` of the force-free velocities
-/// (the problem's actuation and DOFs) from `approx` against `exact`.
+/// Relative errors `[velocity, angular velocity]` of the motion `approx`
+/// gives against `exact` (grand resistances, swimmer frame):
+/// - a swimmer with a motor: of its force-free `U` and `Ω` (the problem's
+///   actuation and DOFs), `|ΔU|/|U|` and `|ΔΩ|/|Ω|`;
+/// - a rigid one ([`crate::swim::MotorLaw::Rigid`]: a magnetically turned
+///   or passive swimmer, which swims only under loads): of its mobility,
+///   [`mobility_errors`].
 pub fn velocity_errors(p: &Problem, exact: &Matrix12, approx: &Matrix12) -> Result<[f64; 2]> {
+    if p.actuation.law == crate::swim::MotorLaw::Rigid {
+        return mobility_errors(p, exact, approx);
+    }
     let e = crate::swim::solve(&GrandResistance(*exact), &p.actuation, &p.dofs)?;
     let a = crate::swim::solve(&GrandResistance(*approx), &p.actuation, &p.dofs)?;
     let rel = |x: nalgebra::Vector3<f64>, y: nalgebra::Vector3<f64>| {
@@ -393,6 +401,53 @@ pub fn velocity_errors(p: &Problem, exact: &Matrix12, approx: &Matrix12) -> Resu
         rel(e.velocity, a.velocity),
         rel(e.angular_velocity, a.angular_velocity),
     ])
+}
+
+/// What [`velocity_errors`] measures for `p`'s swimmer, in words (the
+/// table's `error_estimate.basis`).
+pub fn error_basis(p: &Problem) -> &'static str {
+    if p.actuation.law == crate::swim::MotorLaw::Rigid {
+        "mobility: the motion under unit forces and torques, block by block"
+    } else {
+        "force-free velocities"
+    }
+}
+
+/// Relative errors `[velocity, angular velocity]` of a rigid swimmer's
+/// mobility: the motions `(U, Ω)` under a unit force along each axis and a
+/// unit torque about each axis (on the body, about its centre; the
+/// problem's DOFs, [`crate::swim::solve_loaded`]) form the four 3×3 blocks
+/// `M_UF, M_UT, M_ΩF, M_ΩT`; the velocity error is the larger of
+/// `‖ΔM_UF‖/‖M_UF‖` and `‖ΔM_UT‖/‖M_UT‖` (Frobenius norms; each block in
+/// one unit, whatever the config's), the angular one likewise with the `Ω`
+/// blocks. A magnet's torque and a weight are such loads, so these bound
+/// the error of the motion under any of them relative to its block's size.
+pub fn mobility_errors(p: &Problem, exact: &Matrix12, approx: &Matrix12) -> Result<[f64; 2]> {
+    // blocks[i][k]: rows of U (i = 0) or Ω (i = 1) under the unit loads
+    // of kind k (0: forces, 1: torques), of the exact and approximate
+    // resistance.
+    let responses = |r: &Matrix12| -> Result<[[nalgebra::Matrix3<f64>; 2]; 2]> {
+        let mut b = [[nalgebra::Matrix3::zeros(); 2]; 2];
+        for j in 0..6 {
+            let mut loads = crate::swim::Loads::NONE;
+            loads.body[j] = 1.0;
+            let s = crate::swim::solve_loaded(&GrandResistance(*r), &p.actuation, &p.dofs, &loads)?;
+            b[0][j / 3].set_column(j % 3, &s.velocity);
+            b[1][j / 3].set_column(j % 3, &s.angular_velocity);
+        }
+        Ok(b)
+    };
+    let (e, a) = (responses(exact)?, responses(approx)?);
+    let mut out = [0.0f64; 2];
+    for (i, o) in out.iter_mut().enumerate() {
+        for k in 0..2 {
+            let n = e[i][k].norm();
+            if n > 0.0 {
+                *o = o.max((e[i][k] - a[i][k]).norm() / n);
+            }
+        }
+    }
+    Ok(out)
 }
 
 /// The table from a complete set of task results: the nodes' matrices, the
@@ -486,6 +541,7 @@ pub fn assemble(
             "velocity": worst_u,
             "angular_velocity": worst_w,
             "points": held_out.len(),
+            "basis": error_basis(p),
             "actuation": format!("{:?}", p.actuation),
             "dofs": format!("{:?}", p.dofs),
         },

@@ -100,7 +100,9 @@ pub struct BuildReport {
     /// Wall-clock seconds: the estimate (dry run) or the run.
     pub seconds: f64,
     /// The table's error estimate: the largest relative error of the
-    /// interpolated force-free `U` and `Ω` at the held-out points.
+    /// interpolated force-free `U` and `Ω` at the held-out points (of the
+    /// mobility for a rigid swimmer: its `basis` says which;
+    /// [`crate::analysis::wall_table::velocity_errors`]).
     pub error_estimate: Option<serde_json::Value>,
     /// The swimmer fingerprint.
     pub fingerprint: String,
@@ -182,8 +184,9 @@ impl BuildReport {
         }
         if let Some(e) = &self.error_estimate {
             s.push_str(&format!(
-                "  error estimate ({} held-out points): U {:.2e}, Ω {:.2e} (largest relative error of the interpolated force-free velocities)\n",
-                e["points"], e["velocity"].as_f64().unwrap_or(f64::NAN), e["angular_velocity"].as_f64().unwrap_or(f64::NAN)
+                "  error estimate ({} held-out points): U {:.2e}, Ω {:.2e} (largest relative error of the interpolated {})\n",
+                e["points"], e["velocity"].as_f64().unwrap_or(f64::NAN), e["angular_velocity"].as_f64().unwrap_or(f64::NAN),
+                e["basis"].as_str().unwrap_or("force-free velocities")
             ));
         }
         if let Some(o) = &self.out {
@@ -207,7 +210,11 @@ fn build_config(config: &Config) -> Config {
 
 fn problem_and_plan(config: &Config, s: &TableSettings) -> Result<(Config, Problem, TablePlan)> {
     let c = build_config(config);
-    let p = super::problem(&c)?;
+    // The swimmer with its loads' sections: a magnetically turned swimmer
+    // (`[magnet]`, `[field]`, `[gravity]`) is a rigid one whose table is the
+    // same geometry's; the loads enter where the table is used (the force
+    // balance of `trajectory`, the simulator), not the table itself.
+    let p = super::problem_with_loads(&c)?;
     let pl = plan(&c, &p, s)?;
     Ok((c, p, pl))
 }
@@ -564,6 +571,20 @@ pub fn validate(
     super::count("--periods", req.periods, 1, 1000, "at most 1000 periods")?;
     crate::error::positive("--rtol", req.rtol)?;
     let base = build_config(&input.config);
+    // Direct time stepping here is force-free; a swimmer under loads has its
+    // table checked by the build's held-out error (its mobility's).
+    for (key, given) in [
+        ("magnet", base.magnet.is_some()),
+        ("field", base.field.is_some()),
+        ("gravity", base.gravity.is_some()),
+    ] {
+        if given {
+            return Err(Error::input(
+                key,
+                "`wall-table validate` compares force-free swimming with direct time stepping, which takes no external loads; a table of a swimmer under loads (a magnet, gravity) is checked by its build's held-out error estimate (the mobility's), and `trajectory` steps it",
+            ));
+        }
+    }
     let w0 = base.wall.ok_or_else(|| {
         Error::input(
             "wall",

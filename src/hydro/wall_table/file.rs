@@ -9,7 +9,8 @@
 //! - `admissible` `(n_h, n_θ)` `uint8` — 1 where the swimmer clears the wall
 //!   at every roll;
 //! - `held_out_points` `(k, 3)` (`h, θ, χ`) and `held_out_errors` `(k, 2)`
-//!   (relative errors of the interpolated force-free `U` and `Ω`);
+//!   (relative errors of the interpolated force-free `U` and `Ω`, or of a
+//!   rigid swimmer's mobility: `error_estimate.basis` in the metadata);
 //! - `metadata` `uint8` — UTF-8 JSON (`json.loads(bytes(t["metadata"]))`):
 //!   format, heliswim version, fingerprint, swimmer and mesh, height
 //!   reference, solver settings, the error estimate, build statistics.
@@ -24,7 +25,9 @@ use npyz::WriterBuilder;
 use std::io::{Cursor, Read, Seek};
 
 /// Held-out points: `(h, θ, χ)` and the relative errors of the
-/// interpolated force-free `U` and `Ω` there.
+/// interpolated force-free `U` and `Ω` there (of the mobility's velocity
+/// and angular-velocity blocks for a rigid swimmer: the metadata's
+/// `error_estimate.basis`).
 pub type HeldOut = Vec<([f64; 3], [f64; 2])>;
 
 /// The `metadata.format` value.
