@@ -41,7 +41,7 @@ fn check_rows(z: &app::error_zoo::ZooReport) {
 /// gaps 0.1, 0.03 and 0.01 of its radius from a wall). ~15 s.
 #[test]
 fn the_zoo_estimates_are_honest_and_the_tolerances_are_met() {
-    let z = app::error_zoo::error_zoo(ZooRows::Quick, &Silent).unwrap();
+    let z = crate::common::quick_zoo();
     assert_eq!(z.rows.len(), 15);
     check_rows(&z);
     // The 1e-4 runs had to refine (errors 2e-5 … 3e-4 at the requested mesh).

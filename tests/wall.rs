@@ -306,7 +306,10 @@ fn swimming_into_a_wall_stops_cleanly() {
 /// equator faces the wall) and along it (a pole does) — against Brenner's
 /// series. The bar: within 1 % or an honest error bar (actual ≤
 /// 2 × estimate); measured 0.26–0.70 % with actual/estimate 0.21–0.87.
-/// Every diagonal entry positive. ~15 s.
+/// Every diagonal entry positive. The wall normal `z` (across the mesh
+/// axis) is the error zoo's quick rows (computed once for both tests:
+/// `common::quick_zoo`; a non-positive diagonal is refused by the solve
+/// itself, `hydro::bem::check_positive`), the other normal here. ~6 s.
 #[test]
 fn a_sphere_close_to_a_wall_is_right_or_carries_its_error() {
     use heliswim::app::error_bars::{ErrorControl, resistance as with_bars};
@@ -315,28 +318,39 @@ fn a_sphere_close_to_a_wall_is_right_or_carries_its_error() {
         tol: None,
         estimate_error: true,
     };
-    for normal in [[0.0, 0.0, 1.0], [1.0, 0.0, 0.0]] {
-        for gap in [0.1, 0.03, 0.01] {
-            let (l, checks) = sphere_at_wall(gap, normal).unwrap();
-            let r =
-                with_bars(&l, &BemOverrides::default(), Part::Body, 0.0, &ctl, &Silent).unwrap();
-            let k = checks[0].entries[0];
-            let m = &r.answer.matrix;
-            let got = m[k / 6][k % 6];
-            let err = (got / checks[0].reference[0] - 1.0).abs();
-            let est = r.error_estimate["matrix"][k / 6][k % 6].as_f64().unwrap() / got;
-            eprintln!("normal {normal:?} gap {gap}: error {err:.2e}, estimate {est:.2e}");
-            assert!(
-                err < 0.01 || err <= 2.0 * est,
-                "gap {gap}: {err:e} vs estimate {est:e}"
-            );
-            assert!(
-                err <= 2.0 * est.max(1e-4),
-                "overconfident at gap {gap}: {err:e} vs {est:e}"
-            );
-            for (i, row) in m.iter().enumerate().take(6) {
-                assert!(row[i] > 0.0, "diagonal {i} at gap {gap}: {}", row[i]);
-            }
+    let honest = |gap: f64, err: f64, est: f64| {
+        assert!(
+            err < 0.01 || err <= 2.0 * est,
+            "gap {gap}: {err:e} vs estimate {est:e}"
+        );
+        assert!(
+            err <= 2.0 * est.max(1e-4),
+            "overconfident at gap {gap}: {err:e} vs {est:e}"
+        );
+    };
+    for gap in [0.1, 0.03, 0.01] {
+        let case = format!("sphere {gap} a from a wall, normal z");
+        let r = crate::common::quick_zoo()
+            .rows
+            .iter()
+            .find(|r| r.case == case && r.goal == "estimate")
+            .unwrap_or_else(|| panic!("the zoo has no row {case}"));
+        eprintln!("normal z gap {gap}: error {:.2e}, estimate {:.2e}", r.actual, r.estimate);
+        honest(gap, r.actual, r.estimate);
+    }
+    let normal = [1.0, 0.0, 0.0];
+    for gap in [0.1, 0.03, 0.01] {
+        let (l, checks) = sphere_at_wall(gap, normal).unwrap();
+        let r = with_bars(&l, &BemOverrides::default(), Part::Body, 0.0, &ctl, &Silent).unwrap();
+        let k = checks[0].entries[0];
+        let m = &r.answer.matrix;
+        let got = m[k / 6][k % 6];
+        let err = (got / checks[0].reference[0] - 1.0).abs();
+        let est = r.error_estimate["matrix"][k / 6][k % 6].as_f64().unwrap() / got;
+        eprintln!("normal x gap {gap}: error {err:.2e}, estimate {est:.2e}");
+        honest(gap, err, est);
+        for (i, row) in m.iter().enumerate().take(6) {
+            assert!(row[i] > 0.0, "diagonal {i} at gap {gap}: {}", row[i]);
         }
     }
 }

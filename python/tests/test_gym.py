@@ -23,20 +23,23 @@ def test_check_env(env_id):
     check_env(env.unwrapped, skip_render_check=True)
 
 
-def test_the_frequency_bound_is_the_models_own_step_out():
-    """With ``model="bem"`` the default ``frequency_max`` is 0.9 × the
-    boundary integral's step-out frequency, not RFT's. Checked against
-    ``hs.steer``'s step-out estimate of each model (a different search of
-    the same balance): for the preset the two models' are 1.4 % apart
-    (0.3161 and 0.3205 f) and each model's two estimates within 0.1 %
-    (0.3158 and 0.3161 f for the boundary integral), so 0.4 % tells them
-    apart."""
-    cfg = hs.preset("magnetic-helix")
-    env = heliswim.gym.ReachTarget(model="bem")
-    bound = env.frequency_max / 0.9
-    bem = hs.steer(cfg, target=[0.0, 0.0, 0.02], model="bem")["step_out_frequency"]
-    rft = hs.steer(cfg, target=[0.0, 0.0, 0.02], model="rft")["step_out_frequency"]
-    assert abs(bound / bem - 1) < 4e-3 < abs(bound / rft - 1), (bound, bem, rft)
+def test_the_frequency_bound_is_the_models_own_step_out(monkeypatch):
+    """The default ``frequency_max`` is 0.9 × the step-out frequency of the
+    environment's own model: under ``model="bem"`` the boundary integral's
+    (0.316 f for the preset, RFT's 0.320 f; each model's step-out is tested
+    in the Rust suite), asked of ``_step_out`` with that model (recorded
+    here instead of computed, so no bisection runs)."""
+    asked = []
+
+    def step_out(cfg, model):
+        asked.append(model)
+        return {"bem": 0.316, "rft": 0.320}[model]
+
+    monkeypatch.setattr(heliswim.gym, "_step_out", step_out)
+    for model, bound in (("bem", 0.316), (None, 0.320)):
+        env = heliswim.gym.ReachTarget(model=model, kT=1e-3)
+        assert env.frequency_max == pytest.approx(0.9 * bound, rel=1e-15)
+    assert asked == ["bem", "rft"]
 
 
 def test_a_wall_tables_frequency_bound_is_computed_in_free_space():

@@ -26,6 +26,21 @@ pub fn base_case_hi() -> &'static heliswim::app::hi::HiReport {
     })
 }
 
+/// The error zoo's quick rows (`validate --error-bars --quick`, ~9 s),
+/// computed once per test process for the tests that check them
+/// (`error_bars::the_zoo_estimates_…`, and the close gaps' wall-normal rows
+/// in `wall::a_sphere_close_to_a_wall_…`).
+pub fn quick_zoo() -> &'static heliswim::app::error_zoo::ZooReport {
+    static Z: std::sync::OnceLock<heliswim::app::error_zoo::ZooReport> = std::sync::OnceLock::new();
+    Z.get_or_init(|| {
+        heliswim::app::error_zoo::error_zoo(
+            heliswim::app::error_zoo::ZooRows::Quick,
+            &heliswim::app::Silent,
+        )
+        .unwrap()
+    })
+}
+
 /// Relative difference `|a − b| / max(|b|, floor)`.
 pub fn rel(a: f64, b: f64, floor: f64) -> f64 {
     (a - b).abs() / b.abs().max(floor)
