@@ -43,7 +43,7 @@ fn check_rows(z: &app::error_zoo::ZooReport) {
 fn the_zoo_estimates_are_honest_and_the_tolerances_are_met() {
     let z = crate::common::quick_zoo();
     assert_eq!(z.rows.len(), 15);
-    check_rows(&z);
+    check_rows(z);
     // The 1e-4 runs had to refine (errors 2e-5 … 3e-4 at the requested mesh).
     assert!(
         z.rows

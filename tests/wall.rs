@@ -335,7 +335,10 @@ fn a_sphere_close_to_a_wall_is_right_or_carries_its_error() {
             .iter()
             .find(|r| r.case == case && r.goal == "estimate")
             .unwrap_or_else(|| panic!("the zoo has no row {case}"));
-        eprintln!("normal z gap {gap}: error {:.2e}, estimate {:.2e}", r.actual, r.estimate);
+        eprintln!(
+            "normal z gap {gap}: error {:.2e}, estimate {:.2e}",
+            r.actual, r.estimate
+        );
         honest(gap, r.actual, r.estimate);
     }
     let normal = [1.0, 0.0, 0.0];

@@ -780,20 +780,4 @@ fn a_magnetic_helix_has_a_wall_table_and_swims_by_it() {
         low.z, free.z
     );
     assert!(low.z < 0.0 && low.z.abs() < (1.0 - 2.0 * err) * free.z.abs());
-    // `validate` steps force-free swimming directly: it names the load
-    // section it cannot take, before any work.
-    let v = heliswim::app::wall_table::validate(
-        &at(Some(3.0)),
-        &heliswim::app::wall_table::ValidateRequest {
-            table: out,
-            ..Default::default()
-        },
-        &Silent,
-    )
-    .unwrap_err()
-    .to_string();
-    assert!(
-        v.contains("`magnet`") && v.contains("held-out error"),
-        "{v}"
-    );
 }

@@ -571,20 +571,6 @@ pub fn validate(
     super::count("--periods", req.periods, 1, 1000, "at most 1000 periods")?;
     crate::error::positive("--rtol", req.rtol)?;
     let base = build_config(&input.config);
-    // Direct time stepping here is force-free; a swimmer under loads has its
-    // table checked by the build's held-out error (its mobility's).
-    for (key, given) in [
-        ("magnet", base.magnet.is_some()),
-        ("field", base.field.is_some()),
-        ("gravity", base.gravity.is_some()),
-    ] {
-        if given {
-            return Err(Error::input(
-                key,
-                "`wall-table validate` compares force-free swimming with direct time stepping, which takes no external loads; a table of a swimmer under loads (a magnet, gravity) is checked by its build's held-out error estimate (the mobility's), and `trajectory` steps it",
-            ));
-        }
-    }
     let w0 = base.wall.ok_or_else(|| {
         Error::input(
             "wall",
@@ -603,21 +589,33 @@ pub fn validate(
             normal: [-pitch.sin(), 0.0, pitch.cos()],
             distance: factor * w0.distance,
         });
-        let p = super::problem(&c)?;
+        let p = super::problem_with_loads(&c)?;
         let mut ct = c.clone();
         ct.model.kind = ModelKind::WallTable;
         ct.model.table = Some(table_path.clone());
-        let pt = super::problem(&ct)?;
+        let pt = super::problem_with_loads(&ct)?;
         let tm = pt.wall_table_model()?;
         let wall = c.wall.as_ref().expect("set above");
         progress.begin(1, "meshing the swimmer");
         let st = Stepper::with(&p.swimmer, p.viscosity, &p.mesh, None, Some(wall));
         progress.finish();
         let st = st?;
-        let period = 2.0 * std::f64::consts::PI
-            / crate::swim::solve_at(&st, &Configuration::at_phase(0.0), &p.actuation, &p.dofs)?
-                .motor_rate
-                .abs();
+        // The period of the relative rotation at the start; a rigid
+        // swimmer's (a magnet turned by its field) is the field's.
+        let period = if p.actuation.law == crate::swim::MotorLaw::Rigid {
+            if p.frequency == 0.0 || !p.frequency.is_finite() {
+                return Err(Error::input(
+                    "field",
+                    "a rigid swimmer's comparison runs over periods of a rotating [field]; give one",
+                ));
+            }
+            1.0 / p.frequency.abs()
+        } else {
+            2.0 * std::f64::consts::PI
+                / crate::swim::solve_at(&st, &Configuration::at_phase(0.0), &p.actuation, &p.dofs)?
+                    .motor_rate
+                    .abs()
+        };
         let opts = TrajectoryOptions {
             duration: period * req.periods as f64,
             intervals: super::rft::intervals(req.periods, samples)?,
@@ -671,7 +669,7 @@ pub fn validate(
     // The free-space limit at the top height.
     let mut cf = base.clone();
     cf.wall = None;
-    let pf = super::problem(&cf)?;
+    let pf = super::problem_with_loads(&cf)?;
     progress.begin(1, "free-space boundary-integral solve");
     let free = pf.bem_model();
     progress.finish();
