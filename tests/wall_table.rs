@@ -749,6 +749,9 @@ fn a_magnetic_helix_has_a_wall_table_and_swims_by_it() {
         dry_run: false,
     };
     let r = build(&at(Some(40.0)), &req, &Silent).unwrap();
+    // The loads are stated as not used by the build, not ignored silently.
+    assert_eq!(r.unused.len(), 3, "{:?}", r.unused);
+    assert!(r.human().contains("not used by this build: [magnet]"));
     let e = r.error_estimate.unwrap();
     let err = e["velocity"]
         .as_f64()

@@ -106,6 +106,26 @@ pub struct BuildReport {
     pub error_estimate: Option<serde_json::Value>,
     /// The swimmer fingerprint.
     pub fingerprint: String,
+    /// Config sections the build does not use, each with what uses it
+    /// (the loads: `[magnet]`, `[field]`, `[gravity]`), stated rather than
+    /// silently ignored.
+    pub unused: Vec<String>,
+}
+
+/// [`BuildReport::unused`] of a config: its load sections, which enter the
+/// force balance where the table is used, not the table.
+fn unused_loads(c: &Config) -> Vec<String> {
+    [
+        ("[magnet]", c.magnet.is_some()),
+        ("[field]", c.field.is_some()),
+        ("[gravity]", c.gravity.is_some()),
+    ]
+    .into_iter()
+    .filter(|(_, given)| *given)
+    .map(|(k, _)| {
+        format!("{k} (a load: used where the table is used — trajectory, the simulator — not by its solves)")
+    })
+    .collect()
 }
 
 /// The grid of a plan.
@@ -141,6 +161,7 @@ impl BuildReport {
             seconds: 0.0,
             error_estimate: None,
             fingerprint: pl.fingerprint.clone(),
+            unused: Vec::new(),
         }
     }
 
@@ -187,6 +208,12 @@ impl BuildReport {
                 "  error estimate ({} held-out points): U {:.2e}, Ω {:.2e} (largest relative error of the interpolated {})\n",
                 e["points"], e["velocity"].as_f64().unwrap_or(f64::NAN), e["angular_velocity"].as_f64().unwrap_or(f64::NAN),
                 e["basis"].as_str().unwrap_or("force-free velocities")
+            ));
+        }
+        if !self.unused.is_empty() {
+            s.push_str(&format!(
+                "  not used by this build: {}\n",
+                self.unused.join("; ")
             ));
         }
         if let Some(o) = &self.out {
@@ -255,6 +282,7 @@ pub fn build(input: &Loaded, req: &BuildRequest, progress: &dyn Progress) -> Res
     let pool = super::pool_for(pl.memory_bytes)?;
     let threads = pool.current_num_threads().max(1);
     let mut report = BuildReport::of_plan(input.source.clone(), "plan", &pl, threads);
+    report.unused = unused_loads(&config);
     if req.dry_run {
         // One solve timed on one thread, as the build runs them.
         progress.begin(1, "timing one solve");
@@ -425,6 +453,7 @@ pub fn merge(parts: &[PathBuf], out: &Path, progress: &dyn Progress) -> Result<B
     r.out = Some(out.to_path_buf());
     r.seconds = t.elapsed().as_secs_f64();
     r.error_estimate = Some(table.metadata["error_estimate"].clone());
+    r.unused = unused_loads(&config);
     Ok(r)
 }
 
