@@ -751,7 +751,10 @@ fn a_magnetic_helix_has_a_wall_table_and_swims_by_it() {
     let r = build(&at(Some(40.0)), &req, &Silent).unwrap();
     // The loads are stated as not used by the build, not ignored silently.
     assert_eq!(r.unused.len(), 3, "{:?}", r.unused);
-    assert!(r.human().contains("not used by this build: [magnet]"));
+    assert!(
+        r.human()
+            .contains("not used by this build: [magnet], [field], [gravity]")
+    );
     let e = r.error_estimate.unwrap();
     let err = e["velocity"]
         .as_f64()

@@ -106,9 +106,9 @@ pub struct BuildReport {
     pub error_estimate: Option<serde_json::Value>,
     /// The swimmer fingerprint.
     pub fingerprint: String,
-    /// Config sections the build does not use, each with what uses it
-    /// (the loads: `[magnet]`, `[field]`, `[gravity]`), stated rather than
-    /// silently ignored.
+    /// Config sections the build does not use, stated rather than silently
+    /// ignored: the loads (`[magnet]`, `[field]`, `[gravity]`), which enter
+    /// the force balance where the table is used, not the table.
     pub unused: Vec<String>,
 }
 
@@ -122,9 +122,7 @@ fn unused_loads(c: &Config) -> Vec<String> {
     ]
     .into_iter()
     .filter(|(_, given)| *given)
-    .map(|(k, _)| {
-        format!("{k} (a load: used where the table is used — trajectory, the simulator — not by its solves)")
-    })
+    .map(|(k, _)| k.to_string())
     .collect()
 }
 
@@ -212,8 +210,8 @@ impl BuildReport {
         }
         if !self.unused.is_empty() {
             s.push_str(&format!(
-                "  not used by this build: {}\n",
-                self.unused.join("; ")
+                "  not used by this build: {} (loads: they act where the table is used — trajectory, the simulator — not in its solves)\n",
+                self.unused.join(", ")
             ));
         }
         if let Some(o) = &self.out {
