@@ -137,6 +137,27 @@ pub fn bem(input: &Loaded, req: &BemRequest, progress: &dyn Progress) -> Result<
     Ok(report)
 }
 
+/// The period a time-stepped run counts in: of the relative rotation of
+/// tail and body at the start (`model` at tail phase 0); for a swimmer
+/// without a motor (magnetic, or passive), its rotating field's. Without
+/// either (a static field, gravity alone) there is none: refused.
+pub(crate) fn stepping_period(
+    p: &crate::problem::Problem,
+    model: &dyn crate::hydro::Hydrodynamics,
+) -> Result<f64> {
+    if p.actuation.law == crate::swim::MotorLaw::Rigid {
+        if p.frequency == 0.0 || !p.frequency.is_finite() {
+            return Err(Error::input(
+                "--periods",
+                "this swimmer has no period (no motor and no rotating field): use `heliswim trajectory --duration` with an RFT or wall-table model",
+            ));
+        }
+        return Ok(1.0 / p.frequency.abs());
+    }
+    let s = crate::swim::solve_at(model, &Configuration::at_phase(0.0), &p.actuation, &p.dofs)?;
+    Ok(2.0 * std::f64::consts::PI / s.motor_rate.abs())
+}
+
 /// `heliswim bem --time-stepping`: the swimmer moved in time relative to its
 /// surroundings (the paper's moving-mesh run) — free space, its channel
 /// (re-solved at every stage with the channel's wall factored once) or a
@@ -182,29 +203,8 @@ pub fn bem_time_stepping(
     );
     progress.finish();
     let stepper = stepper?;
-    // Period of the relative rotation from the rotation-invariant model at the start.
     // (The force-free solve the trajectory's first evaluation repeats: solved once.)
-    // A swimmer without a motor (magnetic, or passive) takes its field's
-    // period; without one (a static field, gravity alone) there is none.
-    let period = if p.actuation.law == crate::swim::MotorLaw::Rigid {
-        if p.frequency == 0.0 {
-            return Err(Error::input(
-                "--periods",
-                "this swimmer has no period (no motor and no rotating field): use `heliswim trajectory --duration` with an RFT or wall-table model",
-            ));
-        }
-        1.0 / p.frequency.abs()
-    } else {
-        2.0 * std::f64::consts::PI
-            / crate::swim::solve_at(
-                &stepper,
-                &Configuration::at_phase(0.0),
-                &p.actuation,
-                &p.dofs,
-            )?
-            .motor_rate
-            .abs()
-    };
+    let period = stepping_period(&p, &stepper)?;
     let opts = TrajectoryOptions {
         duration: period * req.periods as f64,
         intervals: n,

@@ -627,22 +627,7 @@ pub fn validate(
         let st = Stepper::with(&p.swimmer, p.viscosity, &p.mesh, None, Some(wall));
         progress.finish();
         let st = st?;
-        // The period of the relative rotation at the start; a rigid
-        // swimmer's (a magnet turned by its field) is the field's.
-        let period = if p.actuation.law == crate::swim::MotorLaw::Rigid {
-            if p.frequency == 0.0 || !p.frequency.is_finite() {
-                return Err(Error::input(
-                    "field",
-                    "a rigid swimmer's comparison runs over periods of a rotating [field]; give one",
-                ));
-            }
-            1.0 / p.frequency.abs()
-        } else {
-            2.0 * std::f64::consts::PI
-                / crate::swim::solve_at(&st, &Configuration::at_phase(0.0), &p.actuation, &p.dofs)?
-                    .motor_rate
-                    .abs()
-        };
+        let period = super::bem::stepping_period(&p, &st)?;
         let opts = TrajectoryOptions {
             duration: period * req.periods as f64,
             intervals: super::rft::intervals(req.periods, samples)?,
